@@ -1,0 +1,8 @@
+add_executable(imuposer
+  main.cpp
+  body_info.cpp
+  body_generate.cpp
+  body_convert.cpp
+  body_export.cpp
+)
+target_link_libraries(imuposer PRIVATE imuposer::pose CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,40 @@
+// `imuposer body convert --makehuman DIR --out FILE`
+// `imuposer body convert --rigged MESH --map MAP.json --out FILE`
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/makehuman_import.h"
+#include "imuposer/pose/rigged_mesh_import.h"
+
+namespace imuposer::cli {
+
+void add_body_convert(CLI::App& body) {
+  auto* cmd = body.add_subcommand("convert", "Convert a MakeHuman folder or a rigged mesh (glTF/FBX/Collada) into a body model");
+  struct Args {
+    std::string makehuman, rigged, map, out;
+  };
+  auto a = std::make_shared<Args>();
+  auto* mh = cmd->add_option("--makehuman", a->makehuman, "MakeHuman data folder (base.obj, default.mhskel, default_weights.mhw, targets/)");
+  auto* rg = cmd->add_option("--rigged", a->rigged, "Rigged mesh readable by assimp (.glb/.gltf/.fbx/.dae)");
+  cmd->add_option("--map", a->map, "JSON joint-name map for --rigged (SMPL joint → source bone; see docs/body-models.md)");
+  cmd->add_option("--out", a->out, "Output body model .npz")->required();
+  mh->excludes(rg);
+  cmd->callback([a] {
+    BodyModel b;
+    if (!a->makehuman.empty()) {
+      b = import_makehuman(a->makehuman);
+    } else if (!a->rigged.empty()) {
+      if (a->map.empty()) throw InputError("--rigged needs --map MAP.json (SMPL joint name → source bone name)");
+      b = import_rigged_mesh(a->rigged, a->map);
+    } else {
+      throw InputError("give --makehuman DIR or --rigged MESH --map MAP.json");
+    }
+    save_body_model(b, a->out);
+    std::cout << "wrote " << a->out << ": " << b.name << ", " << b.vertex_count() << " vertices, " << b.joint_count()
+              << " joints, height " << b.height() << " m, " << b.shape_count() << " shapes\n";
+  });
+}
+
+}  // namespace imuposer::cli

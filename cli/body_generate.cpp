@@ -1,0 +1,22 @@
+// `imuposer body generate --out FILE`: regenerates the procedural default body (deterministic).
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/procedural_body.h"
+
+namespace imuposer::cli {
+
+void add_body_generate(CLI::App& body) {
+  auto* cmd = body.add_subcommand("generate", "Generate the procedural default body (assets/bodies/default_body.npz)");
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("--out", *out, "Output body model .npz")->required();
+  cmd->callback([out] {
+    const BodyModel b = generate_procedural_body();
+    save_body_model(b, *out);
+    std::cout << "wrote " << *out << ": " << b.vertex_count() << " vertices, " << b.faces.rows() << " faces, height "
+              << b.height() << " m\n";
+  });
+}
+
+}  // namespace imuposer::cli

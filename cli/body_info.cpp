@@ -1,0 +1,44 @@
+// `imuposer body info [--body FILE] [--json]`
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/body_model_io.h"
+
+namespace imuposer::cli {
+
+void add_body_info(CLI::App& body) {
+  auto* cmd = body.add_subcommand("info", "Print a body model's sizes, joints, height and IMU sites");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("--body", *path, "Body model .npz (default: the embedded procedural body)");
+  cmd->add_flag("--json", *json, "Machine-readable output");
+  cmd->callback([path, json] {
+    const BodyModel b = load_body_or_default(*path);
+    nlohmann::ordered_json j;
+    j["name"] = b.name;
+    j["vertices"] = b.vertex_count();
+    j["faces"] = b.faces.rows();
+    j["joints"] = b.joint_count();
+    j["joint_names"] = b.joint_names;
+    j["height_m"] = std::round(b.height() * 1e4) / 1e4;
+    j["shapes"] = b.shape_count();
+    j["pose_blend_shapes"] = b.has_pose_dirs();
+    j["sites"] = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : b.sites) j["sites"][k] = v;
+    j["licence"] = b.licence;
+    if (*json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << "body      " << b.name << "\n"
+              << "vertices  " << b.vertex_count() << "\nfaces     " << b.faces.rows() << "\njoints    " << b.joint_count()
+              << "\nheight    " << j["height_m"].get<double>() << " m\nshapes    " << b.shape_count()
+              << "\npose blend shapes " << (b.has_pose_dirs() ? "yes" : "no") << "\nsites    ";
+    for (const auto& [k, v] : b.sites) std::cout << " " << k << "=" << v;
+    std::cout << "\nlicence   " << b.licence << "\n";
+  });
+}
+
+}  // namespace imuposer::cli

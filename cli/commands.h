@@ -1,0 +1,12 @@
+// Registration of the `imuposer` subcommands; each lives in its own file.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace imuposer::cli {
+
+void add_body_info(CLI::App& body);
+void add_body_generate(CLI::App& body);
+void add_body_convert(CLI::App& body);
+void add_body_export(CLI::App& body);
+
+}  // namespace imuposer::cli

@@ -1,0 +1,27 @@
+// SMPL's 24-joint kinematic tree, joint names and the paper's IMU sites.
+#pragma once
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace imuposer {
+
+constexpr int kSmplJointCount = 24;
+
+// Parent of each joint (−1 for the pelvis), SMPL order.
+extern const std::array<int, kSmplJointCount> kSmplParents;
+// SMPL joint names as in the SMPL/SMPL-X code ("pelvis", "left_hip", ..., "right_hand").
+extern const std::array<std::string_view, kSmplJointCount> kSmplJointNames;
+
+// Named IMU sites: the five device locations of the paper plus the pelvis.
+constexpr int kSiteCount = 6;
+extern const std::array<std::string_view, kSiteCount> kSiteNames;          // lw rw lp rp h pelvis
+// Vertex of each site on the official SMPL mesh (6,890 vertices) and the joint whose global
+// rotation gives the site's orientation.
+extern const std::array<int, kSiteCount> kSmplSiteVertices;               // 1961 5424 876 4362 411 3021
+extern const std::array<int, kSiteCount> kSiteOrientationJoints;          // 18 19 1 2 15 0
+
+// Index of the SMPL joint called `name`, or −1.
+int smpl_joint_index(std::string_view name);
+
+}  // namespace imuposer

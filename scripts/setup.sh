@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine (as root) and builds imuposer into build/.
+# Idempotent: installs only the Debian packages that are missing, then configures and builds.
+#   bash scripts/setup.sh            release build (programs, tests, benchmarks) in build/
+#   bash scripts/setup.sh --sanitize AddressSanitizer/UBSan build in build-asan/
+#   bash scripts/setup.sh --fuzz     libFuzzer targets (clang) in build-fuzz/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=release
+case "${1:-}" in
+  "") ;;
+  --sanitize) mode=asan ;;
+  --fuzz) mode=fuzz ;;
+  *) echo "setup.sh: unknown option '$1' (expected --sanitize or --fuzz)" >&2; exit 2 ;;
+esac
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libzip-dev zlib1g-dev libassimp-dev
+  libopenblas-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+[ "$mode" = fuzz ] && packages+=(clang libclang-rt-14-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then echo "setup: run as root to install packages (or install them: ${missing[*]})" >&2; exit 1; fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc)
+case "$mode" in
+  release)
+    cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+    cmake --build build -j "$jobs" ;;
+  asan)
+    cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_SANITIZE=ON -DIMUPOSER_BUILD_BENCH=OFF
+    cmake --build build-asan -j "$jobs" ;;
+  fuzz)
+    CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_FUZZ=ON \
+      -DIMUPOSER_BUILD_TESTS=OFF -DIMUPOSER_BUILD_BENCH=OFF
+    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds ;;
+esac

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(imuposer_tests
+  pose/npy_test.cpp
+  pose/npz_test.cpp
+  pose/rotation_test.cpp
+  pose/forward_kinematics_test.cpp
+  pose/skinning_test.cpp
+  pose/body_model_io_test.cpp
+  pose/pose_file_test.cpp
+  pose/procedural_body_test.cpp
+  pose/makehuman_import_test.cpp
+  pose/rigged_mesh_import_test.cpp
+  pose/mesh_export_test.cpp
+)
+target_include_directories(imuposer_tests PRIVATE .)
+target_link_libraries(imuposer_tests PRIVATE imuposer::pose GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp)
+target_compile_definitions(imuposer_tests PRIVATE
+  IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
+  IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(imuposer_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli.body_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/body_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# End-to-end checks of `imuposer body ...` as a user runs it: outputs, JSON keys, exit codes and
+# one-line errors for bad input, and that a failed command leaves nothing behind.
+# Usage: body_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
+}
+# expect_error NAME FRAGMENT CMD...: non-zero exit, one line on stderr containing FRAGMENT.
+expect_error() {
+  local name=$1 fragment=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$tmp/err")
+  if [ $rc -ne 0 ] && grep -qF -- "$fragment" "$tmp/err" && [ "$lines" -eq 1 ]; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1))
+    echo "FAIL: $name (exit $rc, $lines stderr lines, wanted '$fragment'):"
+    cat "$tmp/err"
+  fi
+}
+
+# body info --json: the keys scripts rely on.
+"$bin" body info --json >"$tmp/info.json"
+check "info exits 0" test $? -eq 0
+for key in '"vertices"' '"faces"' '"joints": 24' '"joint_names"' '"height_m"' '"sites"' '"lw"' '"rw"' '"lp"' '"rp"' '"h"' '"left_elbow"'; do
+  check "info has $key" grep -qF -- "$key" "$tmp/info.json"
+done
+
+# generate is deterministic and equals the shipped default body.
+"$bin" body generate --out "$tmp/gen1.npz" >/dev/null && "$bin" body generate --out "$tmp/gen2.npz" >/dev/null
+check "generate twice: same bytes" cmp -s "$tmp/gen1.npz" "$tmp/gen2.npz"
+check "generate equals the shipped asset" cmp -s "$tmp/gen1.npz" "$src/assets/bodies/default_body.npz"
+"$bin" body info --body "$tmp/gen1.npz" --json >"$tmp/info2.json"
+check "generated body reads back" grep -qF '"joints": 24' "$tmp/info2.json"
+
+# export in every format, rest and posed, rigged.
+for ext in ply obj glb; do
+  "$bin" body export --pose "$src/samples/poses/bent.json" --out "$tmp/bent.$ext" >/dev/null
+  check "export .$ext" test -s "$tmp/bent.$ext"
+done
+"$bin" body export --colour joints --out "$tmp/joints.ply" >/dev/null
+check "export --colour joints" test -s "$tmp/joints.ply"
+"$bin" body export --rigged --out "$tmp/rig.glb" >/dev/null
+check "export --rigged" test -s "$tmp/rig.glb"
+
+# Bad input: one line naming the input, non-zero exit, nothing half-written.
+expect_error "missing body" "$tmp/nope.npz: no such file" "$bin" body info --body "$tmp/nope.npz"
+printf 'not a zip' >"$tmp/bad.npz"
+expect_error "non-zip body" "$tmp/bad.npz: not a valid .npz" "$bin" body info --body "$tmp/bad.npz"
+head -c 3000 "$tmp/gen1.npz" >"$tmp/trunc.npz"
+expect_error "truncated body" "$tmp/trunc.npz" "$bin" body info --body "$tmp/trunc.npz"
+printf '{"pose": [[0,0,0]]}' >"$tmp/short.json"
+expect_error "pose with 1 joint" "has 1 joints (expected 24" "$bin" body export --pose "$tmp/short.json" --out "$tmp/x.ply"
+check "failed export wrote nothing" test ! -e "$tmp/x.ply"
+printf '{"joints": {"left_elbow": [0, NaN, 0]}}' >"$tmp/nan.json"
+expect_error "NaN in pose" "$tmp/nan.json: not valid JSON" "$bin" body export --pose "$tmp/nan.json" --out "$tmp/x.ply"
+expect_error "unknown mesh format" "unsupported mesh format '.xyz'" "$bin" body export --out "$tmp/x.xyz"
+expect_error "missing output folder" "folder does not exist" "$bin" body generate --out "$tmp/no/such/dir/b.npz"
+check "no folder created" test ! -e "$tmp/no"
+expect_error "rigged without map" "--rigged needs --map" "$bin" body convert --rigged "$tmp/rig.glb" --out "$tmp/r.npz"
+expect_error "missing makehuman folder" "$tmp/mh: no such folder" "$bin" body convert --makehuman "$tmp/mh" --out "$tmp/r.npz"
+check "failed convert wrote nothing" test ! -e "$tmp/r.npz"
+"$bin" body info --bogus >/dev/null 2>&1
+check "unknown flag is a usage error" test $? -ne 0
+ls -A "$tmp" | grep -q '^\.' && { fail=$((fail + 1)); echo "FAIL: temporary files left behind: $(ls -A "$tmp" | grep '^\.')"; }
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

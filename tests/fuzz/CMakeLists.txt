@@ -1,0 +1,9 @@
+# libFuzzer targets (clang only): configure with -DIMUPOSER_FUZZ=ON and CXX=clang++.
+add_executable(npz_fuzz npz_fuzz.cpp)
+target_compile_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(npz_fuzz PRIVATE imuposer::pose)
+
+# Writes a small seed corpus of valid archives (the fuzzer mutates from there).
+add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
+target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::pose)

@@ -1,0 +1,64 @@
+// Helpers shared by the tests: the open-data folder, scratch folders, and tiny hand-made bodies.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "imuposer/pose/body_model.h"
+#include "imuposer/pose/error.h"
+
+namespace imuposer::test {
+
+// ../shared/data (as configured), or "" when absent.
+inline std::string shared_data_dir() {
+  const std::filesystem::path p(IMUPOSER_SHARED_DATA_DIR);
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec) ? p.string() : std::string();
+}
+
+// A fresh, empty folder for the running test, under the system temp folder.
+inline std::filesystem::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("imuposer-test-" + std::string(info->test_suite_name()) + "-" + info->name());
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+// The message of the InputError that `f` throws, or "" when it throws none.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A 3-joint chain along +X (root at the origin, joints at x = 0, 1, 2) with 4 vertices:
+// v0 at (0.5, 0, 0) on joint 0, v1 at (1.5, 0, 0) on joint 1, v2 at (2.5, 0, 0) on joint 2,
+// v3 at (1.0, 1.0, 0) half on joints 0 and 1. Regressor: joint j = vertex mean of a helper set chosen
+// so that the rest joints are exactly (0,0,0), (1,0,0), (2,0,0).
+inline BodyModel chain_body() {
+  BodyModel b;
+  b.name = "chain";
+  b.v_template.resize(4, 3);
+  b.v_template << 0.5, 0, 0, 1.5, 0, 0, 2.5, 0, 0, 1.0, 1.0, 0;
+  b.faces.resize(2, 3);
+  b.faces << 0, 1, 3, 1, 2, 3;
+  b.parents = {-1, 0, 1};
+  b.joint_names = {"root", "middle", "tip"};
+  std::vector<Eigen::Triplet<double>> r = {{0, 0, 1.5}, {0, 1, -0.5}, {1, 0, 0.5}, {1, 1, 0.5}, {2, 1, 0.5}, {2, 2, 0.5}};
+  b.joint_regressor.resize(3, 4);
+  b.joint_regressor.setFromTriplets(r.begin(), r.end());
+  std::vector<Eigen::Triplet<double>> w = {{0, 0, 1.0}, {1, 1, 1.0}, {2, 2, 1.0}, {3, 0, 0.5}, {3, 1, 0.5}};
+  b.skinning_weights.resize(4, 3);
+  b.skinning_weights.setFromTriplets(w.begin(), w.end());
+  b.sites["tip"] = 2;
+  return b;
+}
+
+}  // namespace imuposer::test
