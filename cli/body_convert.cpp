@@ -31,6 +31,9 @@ void add_body_convert(CLI::App& body) {
     } else {
       throw InputError("give --makehuman DIR or --rigged MESH --map MAP.json");
     }
+    if (b.height() < 0.5 || b.height() > 2.5)
+      std::cerr << "imuposer: warning: the converted body is " << b.height()
+                << " m tall; if that is wrong, set \"scale\" (metres per unit) in the joint map\n";
     save_body_model(b, a->out);
     std::cout << "wrote " << a->out << ": " << b.name << ", " << b.vertex_count() << " vertices, " << b.joint_count()
               << " joints, height " << b.height() << " m, " << b.shape_count() << " shapes\n";

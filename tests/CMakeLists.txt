@@ -15,7 +15,7 @@ add_executable(imuposer_tests
   pose/mesh_export_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
-target_link_libraries(imuposer_tests PRIVATE imuposer::pose GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp)
+target_link_libraries(imuposer_tests PRIVATE imuposer::pose GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 target_compile_definitions(imuposer_tests PRIVATE
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -180,8 +180,8 @@ BodyModel body_model_from_npz(const NpzArchive& a, const std::string& what) {
       throw InputError(what + ":posedirs: " + std::to_string(b.pose_dirs.cols()) + " pose blend shapes (expected 9×(J−1) = " + std::to_string(9 * (J - 1)) + ")");
   }
 
-  if (auto it = a.find("imuposer_meta"); it != a.end()) {
-    apply_meta(b, it->second, what);
+  if (a.count("imuposer_meta")) {
+    apply_meta(b, npz_get(a, "imuposer_meta", what), what);
   } else {
     b.name = J == kSmplhJointCount ? "SMPL-H" : "SMPL";
     b.licence = "see the model's own licence (SMPL/SMPL-H: non-commercial research licence)";

@@ -16,19 +16,25 @@ constexpr std::size_t kMagicLen = 6;
   throw InputError(what + ": " + msg);
 }
 
+[[noreturn]] void fail_dtype(const std::string& what, const std::string& d) {
+  std::string hint = " (expected one of <f4 <f8 <i4 <i8 <u4 |u1)";
+  if (d.find('O') != std::string::npos) hint = " (a pickled Python object: re-save it as a numeric array)";
+  throw UnsupportedDtypeError(what + ": unsupported dtype '" + d + "'" + hint);
+}
+
 DType parse_descr(const std::string& d, const std::string& what) {
-  if (d.size() < 2) fail(what, "unsupported dtype '" + d + "'");
+  if (d.size() < 2) fail_dtype(what, d);
   const char order = d[0];
   const std::string kind = d.substr(1);
   if (order == '>') fail(what, "big-endian dtype '" + d + "' is not supported (expected little-endian)");
-  if (order != '<' && order != '|' && order != '=') fail(what, "unsupported dtype '" + d + "'");
+  if (order != '<' && order != '|' && order != '=') fail_dtype(what, d);
   if (kind == "f4") return DType::f32;
   if (kind == "f8") return DType::f64;
   if (kind == "i4") return DType::i32;
   if (kind == "i8") return DType::i64;
   if (kind == "u4") return DType::u32;
   if (kind == "u1" || kind == "b1") return DType::u8;
-  fail(what, "unsupported dtype '" + d + "' (expected one of <f4 <f8 <i4 <i8 <u4 |u1)");
+  fail_dtype(what, d);
 }
 
 // Position just after `'key':` in the header dict, or npos.

@@ -64,7 +64,11 @@ NpzArchive read_npz_bytes(std::span<const std::uint8_t> data, const std::string&
     if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
       throw InputError(member + ": truncated or corrupt member (" + std::string(zip_file_strerror(f.get())) + ")");
     if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) name.resize(name.size() - 4);
-    out[name] = parse_npy(buf, what + ":" + name);
+    try {
+      out[name] = parse_npy(buf, what + ":" + name);
+    } catch (const UnsupportedDtypeError& e) {
+      out[name].unsupported = e.what();  // fails only if someone asks for this key
+    }
   }
   return out;
 }
@@ -80,8 +84,10 @@ NpzArchive read_npz(const std::string& path) {
 
 void write_npz(const std::string& path, const NpzArchive& archive, bool compress) {
   const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() /
-      ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  std::string tmp_name = ".";  // hidden, in the same folder so the final rename is atomic
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp" + std::to_string(::getpid());
+  const std::filesystem::path tmp = target.parent_path() / tmp_name;
   std::error_code ec;
   if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path(), ec))
     throw InputError(path + ": folder does not exist");
@@ -119,6 +125,7 @@ void write_npz(const std::string& path, const NpzArchive& archive, bool compress
 const NpyArray& npz_get(const NpzArchive& archive, const std::string& key, const std::string& what) {
   auto it = archive.find(key);
   if (it == archive.end()) throw InputError(what + ": missing key '" + key + "'");
+  if (!it->second.unsupported.empty()) throw InputError(it->second.unsupported);
   return it->second;
 }
 

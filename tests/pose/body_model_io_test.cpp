@@ -1,6 +1,7 @@
 #include "imuposer/pose/body_model_io.h"
 
 #include <gtest/gtest.h>
+#include <zip.h>
 
 #include <cmath>
 #include <random>
@@ -182,6 +183,35 @@ TEST(BodyModelIo, EveryBadInputNamesTheFileAndKey) {
                                               {static_cast<std::int64_t>(meta.size())});
     EXPECT_NE(error_of(a).find("model.npz:imuposer_meta: not valid JSON"), std::string::npos) << error_of(a);
   }
+}
+
+// Adds a raw member (any bytes) to an existing zip file, as numpy would write a string array.
+void add_raw_member(const std::string& path, const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), 0, &err);
+  ASSERT_NE(z, nullptr);
+  zip_source_t* s = zip_source_buffer(z, bytes.data(), bytes.size(), 0);
+  ASSERT_GE(zip_file_add(z, name.c_str(), s, 0), 0);
+  ASSERT_EQ(zip_close(z), 0);
+}
+
+TEST(BodyModelIo, ExtraStringMembersAsInSmplhFilesAreIgnored) {
+  const auto dir = test::scratch_dir();
+  const auto path = (dir / "model.npz").string();
+  write_npz(path, smpl_layout(52, 80, 16));
+  // SMPL-H's model.npz holds bs_type = 'lrotmin' as a numpy unicode array ('<U7').
+  std::string header = "{'descr': '<U7', 'fortran_order': False, 'shape': (), }";
+  while ((10 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::vector<std::uint8_t> npy = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, static_cast<std::uint8_t>(header.size()), 0};
+  npy.insert(npy.end(), header.begin(), header.end());
+  npy.resize(npy.size() + 28, 0);
+  add_raw_member(path, "bs_type.npy", npy);
+  const BodyModel b = load_body_model(path);
+  EXPECT_EQ(b.joint_count(), 24);
+  const NpzArchive a = read_npz(path);
+  const std::string e = test::error_of([&] { npz_get(a, "bs_type", path); });
+  EXPECT_NE(e.find(path + ":bs_type: unsupported dtype '<U7'"), std::string::npos) << e;
 }
 
 TEST(BodyModelIo, MissingFileAndFolderErrors) {

@@ -45,6 +45,21 @@ TEST(RiggedMeshImport, RoundTripsTheDefaultBodyThroughRiggedGlbAndCollada) {
   }
 }
 
+TEST(RiggedMeshImport, TheShippedMixamoMapReadsAMixamoNamedRigInCentimetres) {
+  const auto dir = test::scratch_dir();
+  const std::string map_path = std::string(IMUPOSER_SOURCE_DIR) + "/samples/maps/mixamo_body.json";
+  std::ifstream in(map_path);
+  const nlohmann::json map = nlohmann::json::parse(in);
+  BodyModel src = load_default_body();
+  for (auto& [smpl, bone] : map["joints"].items()) src.joint_names[smpl_joint_index(smpl)] = bone.get<std::string>();
+  src.v_template *= 100.0;  // a centimetre rig
+  const auto mesh = (dir / "mixamo.glb").string();
+  export_rigged_body(src, mesh);
+  const BodyModel b = import_rigged_mesh(mesh, map_path);
+  EXPECT_NEAR(b.height(), load_default_body().height(), 1e-3);
+  EXPECT_EQ(b.joint_names[18], "left_elbow");
+}
+
 TEST(RiggedMeshImport, ScaleAndMapErrors) {
   const auto dir = test::scratch_dir();
   const BodyModel src = load_default_body();

@@ -11,4 +11,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An array whose element type the project does not read (strings, pickled objects, complex).
+// Archives keep such members as placeholders, so a model file with extra string fields still loads.
+class UnsupportedDtypeError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 }  // namespace imuposer

@@ -23,6 +23,7 @@ struct NpyArray {
   DType dtype = DType::f64;
   std::vector<std::int64_t> shape;   // empty = scalar
   std::vector<std::uint8_t> bytes;   // element data, C order, little-endian
+  std::string unsupported;           // non-empty: a placeholder for a member of unsupported dtype (the error text)
 
   std::int64_t size() const;         // number of elements (product of shape)
   // Element values converted to double / int64 (C order). Integer ↔ float conversion is exact for
