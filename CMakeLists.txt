@@ -42,11 +42,20 @@ find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# Debian's split OpenCV packages (core, imgproc, imgcodecs) ship no CMake config: find them directly.
+find_path(OpenCV_INCLUDE_DIR opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(m core imgproc imgcodecs)
+  find_library(OpenCV_${m}_LIBRARY opencv_${m} REQUIRED)
+  list(APPEND OpenCV_LIBS ${OpenCV_${m}_LIBRARY})
+endforeach()
 
 # Where tests and benchmarks look for the shared open data (absent: they skip).
 set(IMUPOSER_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Open data folder (see shared/data/README.md)")
 
 add_subdirectory(pose)
+add_subdirectory(renderer)
 add_subdirectory(cli)
 if(IMUPOSER_FUZZ)
   add_subdirectory(tests/fuzz)

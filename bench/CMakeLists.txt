@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(skinning_bench skinning_bench.cpp)
 target_link_libraries(skinning_bench PRIVATE imuposer::pose benchmark::benchmark)
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE imuposer::renderer benchmark::benchmark)

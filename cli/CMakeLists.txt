@@ -4,5 +4,7 @@ add_executable(imuposer
   body_generate.cpp
   body_convert.cpp
   body_export.cpp
+  snapshot.cpp
+  imgdiff.cpp
 )
-target_link_libraries(imuposer PRIVATE imuposer::pose CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,5 +8,7 @@ void add_body_info(CLI::App& body);
 void add_body_generate(CLI::App& body);
 void add_body_convert(CLI::App& body);
 void add_body_export(CLI::App& body);
+void add_snapshot(CLI::App& app);
+void add_imgdiff(CLI::App& app);
 
 }  // namespace imuposer::cli

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   imuposer::cli::add_body_generate(*body);
   imuposer::cli::add_body_convert(*body);
   imuposer::cli::add_body_export(*body);
+  imuposer::cli::add_snapshot(app);
+  imuposer::cli::add_imgdiff(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

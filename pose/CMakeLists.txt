@@ -9,6 +9,7 @@ add_library(imuposer_pose
   src/forward_kinematics.cpp
   src/skinning.cpp
   src/pose_file.cpp
+  src/amass_frame.cpp
   src/joint_regressor_fit.cpp
   src/implicit_body.cpp
   src/surface_nets.cpp

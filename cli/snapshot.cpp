@@ -1,0 +1,116 @@
+// `imuposer snapshot [--body FILE] [--pose POSE.json | --motion M.npz --frame N] [--compare OTHER.json|npz]
+//                    [--view front|side|top] [--size WxH] [--gl auto|osmesa|egl] --out IMG.png`
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/amass_frame.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/pose_file.h"
+#include "imuposer/renderer/body_scene.h"
+#include "imuposer/renderer/image_io.h"
+#include "imuposer/renderer/renderer.h"
+
+namespace imuposer::cli {
+namespace {
+
+struct Args {
+  std::string body, pose, motion, compare, view = "front", size = "1280x720", gl = "auto", out;
+  std::string colour_map = "white-red", shading = "lit", aa = "fxaa", background = "white";
+  long frame = 0;
+  double error_max = 1.0;
+  bool no_floor = false, no_shadows = false;
+};
+
+void parse_size(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  try {
+    std::size_t a = 0, b = 0;
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    w = std::stoi(text.substr(0, x), &a);
+    h = std::stoi(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720");
+  }
+  check_image_size(w, h);
+}
+
+// "white", "black", "transparent" or "#rrggbb".
+Eigen::Vector4f parse_background(const std::string& t) {
+  if (t == "white") return {1, 1, 1, 1};
+  if (t == "black") return {0, 0, 0, 1};
+  if (t == "transparent") return {1, 1, 1, 0};
+  if (t.size() == 7 && t[0] == '#' && t.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos) {
+    const unsigned long v = std::stoul(t.substr(1), nullptr, 16);
+    return {((v >> 16) & 255) / 255.0f, ((v >> 8) & 255) / 255.0f, (v & 255) / 255.0f, 1.0f};
+  }
+  throw InputError("--background '" + t + "': expected white, black, transparent or #rrggbb");
+}
+
+// A pose from a JSON pose file or one frame of an AMASS-layout .npz.
+Pose load_pose(const std::string& path, long frame, const BodyModel& body) {
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".npz") == 0) return read_amass_frame(path, frame);
+  return read_pose_file(path, body);
+}
+
+void run(const Args& a) {
+  int w = 0, h = 0;
+  parse_size(a.size, w, h);
+  const View view = parse_view(a.view);
+  const GlBackend backend = parse_gl_backend(a.gl);
+  const ColourMap map = parse_colour_map(a.colour_map);
+  const Eigen::Vector4f background = parse_background(a.background);
+  if (!(a.error_max > 0)) throw InputError("--error-max must be positive (metres)");
+  if (!a.pose.empty() && !a.motion.empty()) throw InputError("give --pose or --motion, not both");
+  const BodyModel body = load_body_or_default(a.body);
+  const Pose pose = !a.motion.empty() ? read_amass_frame(a.motion, a.frame)
+                    : !a.pose.empty() ? read_pose_file(a.pose, body)
+                                      : identity_pose(body.joint_count());
+  if (pose.rotations.size() != static_cast<std::size_t>(body.joint_count()))
+    throw InputError("the pose has " + std::to_string(pose.rotations.size()) + " joints but the body " + std::to_string(body.joint_count()));
+  const double aspect = static_cast<double>(w) / h;
+  Scene scene = a.compare.empty() ? compose_bodies(body, {pose}, {}, view, aspect)
+                                  : compose_error_pair(body, pose, load_pose(a.compare, a.frame, body), map, 0.0, a.error_max, view, aspect);
+  scene.background = background;
+  scene.shading = a.shading == "unlit" ? Shading::unlit : Shading::lit;
+  scene.floor = !a.no_floor;
+  scene.shadows = !a.no_shadows;
+  RenderSettings settings;
+  settings.width = w;
+  settings.height = h;
+  settings.anti_aliasing = parse_anti_aliasing(a.aa);
+  Renderer renderer(backend, settings);
+  std::cout << "gl: " << renderer.gl_description() << "\n";
+  const Image image = renderer.render(scene);
+  write_png(background[3] < 1 ? image : image.with_channels(3), a.out);
+  std::cout << "wrote " << a.out << " (" << w << "×" << h << ")\n";
+}
+
+}  // namespace
+
+void add_snapshot(CLI::App& app) {
+  auto* cmd = app.add_subcommand("snapshot", "Render a body (optionally beside the truth, coloured by error) to a PNG, headless");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--body", a->body, "Body model .npz (default: the embedded procedural body)");
+  cmd->add_option("--pose", a->pose, "Pose JSON (default: rest pose)");
+  cmd->add_option("--motion", a->motion, "AMASS-layout motion .npz (poses, trans)");
+  cmd->add_option("--frame", a->frame, "Frame of --motion (and of an .npz --compare)")->default_val(0);
+  cmd->add_option("--compare", a->compare, "Ground truth (pose JSON or motion .npz): draws it beside the body, which is coloured by its error");
+  cmd->add_option("--view", a->view, "front | side | top")->default_val("front");
+  cmd->add_option("--size", a->size, "WIDTHxHEIGHT, 16–8192 each")->default_val("1280x720");
+  cmd->add_option("--gl", a->gl, "auto | osmesa | egl")->default_val("auto");
+  cmd->add_option("--colour-map", a->colour_map, "Error colours: white-red (the paper's) | viridis | turbo")->default_val("white-red");
+  cmd->add_option("--error-max", a->error_max, "Error at the top of the colour map, metres")->default_val(1.0);
+  cmd->add_option("--shading", a->shading, "lit (brightness only, hue kept) | unlit (exact colours)")
+      ->check(CLI::IsMember({"lit", "unlit"}))
+      ->default_val("lit");
+  cmd->add_option("--aa", a->aa, "Anti-aliasing: fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+  cmd->add_option("--background", a->background, "white | black | transparent | #rrggbb")->default_val("white");
+  cmd->add_flag("--no-floor", a->no_floor, "Leave out the ground plane");
+  cmd->add_flag("--no-shadows", a->no_shadows, "Leave out shadows");
+  cmd->add_option("--out", a->out, "Output PNG")->required();
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace imuposer::cli

@@ -1,0 +1,67 @@
+#include "imuposer/renderer/image_io.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "imuposer/pose/error.h"
+
+namespace imuposer {
+
+void write_png(const Image& image, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (!target.parent_path().empty() && !fs::is_directory(target.parent_path(), ec))
+    throw InputError(path + ": folder does not exist");
+  cv::Mat rgb(image.height, image.width, image.channels == 4 ? CV_8UC4 : CV_8UC3, const_cast<std::uint8_t*>(image.pixels.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, image.channels == 4 ? cv::COLOR_RGBA2BGRA : cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) throw InputError(path + ": PNG encoding failed");
+  std::string tmp_name = ".";
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp" + std::to_string(::getpid());
+  const fs::path tmp = target.parent_path() / tmp_name;
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError(path + ": cannot create");
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !ok) {
+    fs::remove(tmp, ec);
+    throw InputError(path + ": cannot write");
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path + ": cannot move the finished file into place");
+  }
+}
+
+Image read_png(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    m.release();
+  }
+  if (m.empty()) throw InputError(path + ": not a readable image (corrupt or unsupported)");
+  if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
+  cv::Mat rgb;
+  int channels = 3;
+  switch (m.channels()) {
+    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
+    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
+    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGBA); channels = 4; break;
+    default: throw InputError(path + ": unsupported channel count " + std::to_string(m.channels()));
+  }
+  Image out(rgb.cols, rgb.rows, channels);
+  for (int y = 0; y < rgb.rows; ++y) std::memcpy(out.at(0, y), rgb.ptr(y), static_cast<std::size_t>(rgb.cols) * channels);
+  return out;
+}
+
+}  // namespace imuposer
