@@ -18,6 +18,8 @@ esac
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev nlohmann-json3-dev libcli11-dev libzip-dev zlib1g-dev libassimp-dev
+  libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -13,13 +13,19 @@ add_executable(imuposer_tests
   pose/makehuman_import_test.cpp
   pose/rigged_mesh_import_test.cpp
   pose/mesh_export_test.cpp
+  renderer/golden_test.cpp
+  renderer/shading_test.cpp
+  renderer/image_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
-target_link_libraries(imuposer_tests PRIVATE imuposer::pose GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
+target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::renderer GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 target_compile_definitions(imuposer_tests PRIVATE
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
-  IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  IMUPOSER_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(imuposer_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli.body_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/body_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.render_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})

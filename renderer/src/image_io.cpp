@@ -5,7 +5,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include <filesystem>
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
 
 #include "imuposer/pose/error.h"
 
@@ -44,10 +48,23 @@ Image read_png(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
   cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    m.release();
+  {
+    // libpng prints its own "libpng error: ..." to stderr before OpenCV returns an empty image;
+    // silence it so a corrupt file gives our one line only.
+    std::fflush(stderr);
+    const int saved = ::dup(2);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    if (devnull >= 0) ::dup2(devnull, 2);
+    try {
+      m = cv::imread(path, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      m.release();
+    }
+    if (saved >= 0) {
+      ::dup2(saved, 2);
+      ::close(saved);
+    }
+    if (devnull >= 0) ::close(devnull);
   }
   if (m.empty()) throw InputError(path + ": not a readable image (corrupt or unsupported)");
   if (m.depth() != CV_8U) m.convertTo(m, CV_8U, m.depth() == CV_16U ? 1.0 / 257.0 : 1.0);

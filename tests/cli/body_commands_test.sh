@@ -2,34 +2,9 @@
 # End-to-end checks of `imuposer body ...` as a user runs it: outputs, JSON keys, exit codes and
 # one-line errors for bad input, and that a failed command leaves nothing behind.
 # Usage: body_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
-set -u
 bin=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name"; fi
-}
-# expect_error NAME FRAGMENT CMD...: non-zero exit, one line on stderr containing FRAGMENT.
-expect_error() {
-  local name=$1 fragment=$2
-  shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  local lines
-  lines=$(wc -l <"$tmp/err")
-  if [ $rc -ne 0 ] && grep -qF -- "$fragment" "$tmp/err" && [ "$lines" -eq 1 ]; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL: $name (exit $rc, $lines stderr lines, wanted '$fragment'):"
-    cat "$tmp/err"
-  fi
-}
+source "$(dirname "$0")/lib.sh"
 
 # body info --json: the keys scripts rely on.
 "$bin" body info --json >"$tmp/info.json"
@@ -74,7 +49,4 @@ expect_error "missing makehuman folder" "$tmp/mh: no such folder" "$bin" body co
 check "failed convert wrote nothing" test ! -e "$tmp/r.npz"
 "$bin" body info --bogus >/dev/null 2>&1
 check "unknown flag is a usage error" test $? -ne 0
-ls -A "$tmp" | grep -q '^\.' && { fail=$((fail + 1)); echo "FAIL: temporary files left behind: $(ls -A "$tmp" | grep '^\.')"; }
-
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
