@@ -1,6 +1,7 @@
 // `imuposer snapshot [--body FILE] [--pose POSE.json | --motion M.npz --frame N] [--compare OTHER.json|npz]
 //                    [--view front|side|top] [--size WxH] [--gl auto|osmesa|egl] --out IMG.png`
 #include <iostream>
+#include <sstream>
 
 #include "commands.h"
 #include "imuposer/pose/amass_frame.h"
@@ -16,7 +17,7 @@ namespace {
 
 struct Args {
   std::string body, pose, motion, compare, view = "front", size = "1280x720", gl = "auto", out;
-  std::string colour_map = "white-red", shading = "lit", aa = "fxaa", background = "white";
+  std::string colour_map = "white-red", shading = "lit", aa = "fxaa", background = "white", eye, target;
   long frame = 0;
   double error_max = 1.0;
   bool no_floor = false, no_shadows = false;
@@ -48,6 +49,16 @@ Eigen::Vector4f parse_background(const std::string& t) {
   throw InputError("--background '" + t + "': expected white, black, transparent or #rrggbb");
 }
 
+// "x,y,z" in metres.
+Eigen::Vector3d parse_point(const std::string& text, const char* flag) {
+  Eigen::Vector3d p;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> p.x() >> c1 >> p.y() >> c2 >> p.z()) || c1 != ',' || c2 != ',' || !in.eof() || !p.allFinite())
+    throw InputError(std::string(flag) + " '" + text + "': expected x,y,z in metres");
+  return p;
+}
+
 // A pose from a JSON pose file or one frame of an AMASS-layout .npz.
 Pose load_pose(const std::string& path, long frame, const BodyModel& body) {
   if (path.size() > 4 && path.compare(path.size() - 4, 4, ".npz") == 0) return read_amass_frame(path, frame);
@@ -72,6 +83,9 @@ void run(const Args& a) {
   const double aspect = static_cast<double>(w) / h;
   Scene scene = a.compare.empty() ? compose_bodies(body, {pose}, {}, view, aspect)
                                   : compose_error_pair(body, pose, load_pose(a.compare, a.frame, body), map, 0.0, a.error_max, view, aspect);
+  if (!a.eye.empty()) scene.camera.eye = parse_point(a.eye, "--eye");
+  if (!a.target.empty()) scene.camera.target = parse_point(a.target, "--target");
+  if ((scene.camera.eye - scene.camera.target).norm() < 1e-6) throw InputError("--eye and --target must differ");
   scene.background = background;
   scene.shading = a.shading == "unlit" ? Shading::unlit : Shading::lit;
   scene.floor = !a.no_floor;
@@ -98,6 +112,8 @@ void add_snapshot(CLI::App& app) {
   cmd->add_option("--frame", a->frame, "Frame of --motion (and of an .npz --compare)")->default_val(0);
   cmd->add_option("--compare", a->compare, "Ground truth (pose JSON or motion .npz): draws it beside the body, which is coloured by its error");
   cmd->add_option("--view", a->view, "front | side | top")->default_val("front");
+  cmd->add_option("--eye", a->eye, "Explicit camera position x,y,z (metres; overrides the view's)");
+  cmd->add_option("--target", a->target, "Explicit point the camera looks at, x,y,z (metres)");
   cmd->add_option("--size", a->size, "WIDTHxHEIGHT, 16–8192 each")->default_val("1280x720");
   cmd->add_option("--gl", a->gl, "auto | osmesa | egl")->default_val("auto");
   cmd->add_option("--colour-map", a->colour_map, "Error colours: white-red (the paper's) | viridis | turbo")->default_val("white-red");

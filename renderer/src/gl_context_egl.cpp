@@ -66,10 +66,12 @@ class EglContext final : public GlContext {
     make_current();
     load_api([](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }, GlBackend::egl);
   }
+  // The display is not terminated: EGL hands every caller the same display per platform, and
+  // terminating it makes Mesa unload its driver (which also hides the driver's own allocations from
+  // leak checkers). It is released at process exit.
   ~EglContext() override {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, ctx_);
-    eglTerminate(display_);
   }
   void make_current() override {
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) throw InputError("egl: cannot make the context current");

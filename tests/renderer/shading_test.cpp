@@ -97,6 +97,35 @@ TEST(VertexError, IsRootAlignedDistance) {
   EXPECT_NEAR(e[1], 1.0, 1e-12);
 }
 
+TEST(Camera, NamedViewsFrameTheBoundsAndRigsFollowAndOrbit) {
+  const Bounds b{Eigen::Vector3d(-0.9, 0, -0.2), Eigen::Vector3d(0.9, 1.7, 0.2)};
+  for (View v : {View::front, View::side, View::top}) {
+    const Camera c = frame_view(v, b, 16.0 / 9);
+    const Eigen::Matrix4f m = perspective_matrix(c, 16.0 / 9, 0.05, 100) * view_matrix(c);
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector4f p(corner & 1 ? 0.9f : -0.9f, corner & 2 ? 1.7f : 0.0f, corner & 4 ? 0.2f : -0.2f, 1.0f);
+      const Eigen::Vector4f q = m * p;
+      EXPECT_LT(std::abs(q.x() / q.w()), 1.0f) << static_cast<int>(v);  // every corner inside the image
+      EXPECT_LT(std::abs(q.y() / q.w()), 1.0f) << static_cast<int>(v);
+    }
+  }
+  EXPECT_GT(frame_view(View::front, b, 1.5).eye.z(), 1.0);  // front looks from +Z
+  EXPECT_GT(frame_view(View::side, b, 1.5).eye.x(), 1.0);   // side from +X
+  CameraRig rig;
+  rig.mode = CameraRig::Mode::follow;
+  const Eigen::Vector3d start(0, 1, 0), moved(2, 1, -1);
+  const Camera c0 = rig.at(0, start, start, b, 1.5), c1 = rig.at(1, moved, start, b, 1.5);
+  EXPECT_TRUE((c1.eye - c0.eye).isApprox(moved - start, 1e-12));
+  rig.mode = CameraRig::Mode::orbit;
+  rig.orbit_deg_per_s = 90;
+  const Camera o = rig.at(1, start, start, b, 1.5);  // a quarter turn about the root
+  const Eigen::Vector3d before = c0.eye - c0.target, after = o.eye - o.target;
+  EXPECT_NEAR(before.x() * after.x() + before.z() * after.z(), 0.0, 1e-9);  // horizontally at right angles
+  EXPECT_NEAR(before.y(), after.y(), 1e-12);
+  rig.mode = CameraRig::Mode::fixed;
+  EXPECT_TRUE(rig.at(5, moved, start, b, 1.5).eye.isApprox(c0.eye, 1e-12));
+}
+
 TEST(Renderer, RejectsBadSizes) {
   for (auto [w, h] : {std::pair{0, 0}, std::pair{100000, 100000}, std::pair{15, 100}}) {
     RenderSettings s;
