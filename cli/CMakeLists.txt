@@ -6,5 +6,7 @@ add_executable(imuposer
   body_export.cpp
   snapshot.cpp
   imgdiff.cpp
+  combos.cpp
+  motion_info.cpp
 )
 target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer CLI11::CLI11 nlohmann_json::nlohmann_json)

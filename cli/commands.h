@@ -10,5 +10,7 @@ void add_body_convert(CLI::App& body);
 void add_body_export(CLI::App& body);
 void add_snapshot(CLI::App& app);
 void add_imgdiff(CLI::App& app);
+void add_combos(CLI::App& app);
+void add_motion_info(CLI::App& motion);
 
 }  // namespace imuposer::cli

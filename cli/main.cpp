@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
   imuposer::cli::add_body_export(*body);
   imuposer::cli::add_snapshot(app);
   imuposer::cli::add_imgdiff(app);
+  imuposer::cli::add_combos(app);
+  CLI::App* motion = app.add_subcommand("motion", "Motions: inspect");
+  motion->require_subcommand(1);
+  imuposer::cli::add_motion_info(*motion);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

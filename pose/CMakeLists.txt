@@ -10,6 +10,9 @@ add_library(imuposer_pose
   src/skinning.cpp
   src/pose_file.cpp
   src/amass_frame.cpp
+  src/device_model.cpp
+  src/motion.cpp
+  src/imu_synthesis.cpp
   src/joint_regressor_fit.cpp
   src/implicit_body.cpp
   src/surface_nets.cpp

@@ -13,6 +13,8 @@ add_executable(imuposer_tests
   pose/makehuman_import_test.cpp
   pose/rigged_mesh_import_test.cpp
   pose/mesh_export_test.cpp
+  pose/device_model_test.cpp
+  pose/imu_synthesis_test.cpp
   renderer/golden_test.cpp
   renderer/shading_test.cpp
   renderer/image_test.cpp

@@ -30,6 +30,13 @@ check "export --colour joints" test -s "$tmp/joints.ply"
 "$bin" body export --rigged --out "$tmp/rig.glb" >/dev/null
 check "export --rigged" test -s "$tmp/rig.glb"
 
+# combos --json: the derived device model.
+"$bin" combos --json >"$tmp/combos.json"
+check "combos exits 0" test $? -eq 0
+check "combos: 68 arrangements" test "$(grep -c '"devices"' "$tmp/combos.json")" -eq 68
+check "combos: lw_rp_h listed" grep -qF '"lw_rp_h"' "$tmp/combos.json"
+check "combos: 12 groups" test "$(grep -c '"name"' "$tmp/combos.json")" -eq 12
+
 # Bad input: one line naming the input, non-zero exit, nothing half-written.
 expect_error "missing body" "$tmp/nope.npz: no such file" "$bin" body info --body "$tmp/nope.npz"
 printf 'not a zip' >"$tmp/bad.npz"
@@ -44,6 +51,8 @@ expect_error "NaN in pose" "$tmp/nan.json: not valid JSON" "$bin" body export --
 expect_error "unknown mesh format" "unsupported mesh format '.xyz'" "$bin" body export --out "$tmp/x.xyz"
 expect_error "missing output folder" "folder does not exist" "$bin" body generate --out "$tmp/no/such/dir/b.npz"
 check "no folder created" test ! -e "$tmp/no"
+expect_error "motion info of a body file" "$tmp/gen1.npz: missing key 'poses'" "$bin" motion info "$tmp/gen1.npz"
+expect_error "motion info of a missing file" "$tmp/m.npz: no such file" "$bin" motion info "$tmp/m.npz"
 expect_error "rigged without map" "--rigged needs --map" "$bin" body convert --rigged "$tmp/rig.glb" --out "$tmp/r.npz"
 expect_error "missing makehuman folder" "$tmp/mh: no such folder" "$bin" body convert --makehuman "$tmp/mh" --out "$tmp/r.npz"
 check "failed convert wrote nothing" test ! -e "$tmp/r.npz"

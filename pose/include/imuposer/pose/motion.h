@@ -1,0 +1,35 @@
+// A motion: T frames of SMPL's 24 local joint rotations plus root translation, at a frame rate.
+// Metres, seconds, radians; Y up (SMPL's frame).
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "imuposer/pose/pose.h"
+
+namespace imuposer {
+
+struct Motion {
+  double fps = 0;
+  std::vector<Pose> frames;   // each with 24 rotations
+  Eigen::VectorXd betas;      // body shape (may be empty)
+
+  int frame_count() const { return static_cast<int>(frames.size()); }
+  double seconds() const { return fps > 0 && !frames.empty() ? (frames.size() - 1) / fps : 0.0; }
+};
+
+// AMASS-schema .npz: `poses` (N, 72) SMPL or (N, 156) SMPL-H axis-angle (SMPL-H keeps joints 0–21 and
+// takes hand joints 22 and 37 for slots 22 and 23, as the official IMUPoser code does), `trans` (N, 3,
+// optional: zeros), `mocap_framerate` (scalar; `mocap_frame_rate` accepted), `betas` (optional).
+// Throws InputError naming the file and key for a missing key, wrong shape, NaN, a frame rate ≤ 0,
+// or no frames.
+Motion read_amass_motion(const std::string& path);
+// Writes `poses` (N, 72), `trans`, `betas`, `mocap_framerate` atomically.
+void write_amass_motion(const Motion& motion, const std::string& path);
+
+// Resamples to `fps` by quaternion slerp of every joint rotation and linear interpolation of the
+// translation, over the same time span (the official code interpolates matrices element-wise,
+// which leaves non-rotations between samples). Throws InputError for fps ≤ 0.
+Motion resample(const Motion& motion, double fps);
+
+}  // namespace imuposer
