@@ -13,6 +13,7 @@ add_library(imuposer_pose
   src/device_model.cpp
   src/motion.cpp
   src/imu_synthesis.cpp
+  src/device_noise.cpp
   src/joint_regressor_fit.cpp
   src/implicit_body.cpp
   src/surface_nets.cpp
