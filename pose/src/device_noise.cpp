@@ -1,12 +1,10 @@
 #include "imuposer/pose/device_noise.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
-#include <fstream>
 
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/rotation.h"
+#include "json_file.h"
 
 namespace imuposer {
 namespace {
@@ -69,14 +67,7 @@ NoiseModel NoiseModel::defaults() {
 }
 
 NoiseModel NoiseModel::from_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open noise model");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json j = read_json_file(path, "noise model");
   if (!j.is_object()) throw InputError(path + ": expected {\"phone\": {...}, \"watch\": {...}, \"earbuds\": {...}}");
   NoiseModel m = defaults();
   for (auto& [device, params] : j.items()) {

@@ -15,6 +15,7 @@
 #include "imuposer/pose/joint_regressor_fit.h"
 #include "imuposer/pose/rest_pose_alignment.h"
 #include "imuposer/pose/smpl_skeleton.h"
+#include "json_file.h"
 
 namespace imuposer {
 namespace {
@@ -74,15 +75,6 @@ Obj read_obj(const fs::path& path) {
   return obj;
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in = open_or_fail(p);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(p.string() + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
-}
-
 // SMPL joint of every bone: its own mapping, the finger/toe rules, else its nearest mapped ancestor.
 std::map<std::string, int> fold_bones(const nlohmann::json& bones, const std::string& what) {
   std::map<std::string, int> out;
@@ -129,8 +121,8 @@ BodyModel import_makehuman(const std::string& dir_text) {
   if (!fs::is_directory(dir, ec)) throw InputError(dir_text + ": no such folder");
   const Obj obj = read_obj(dir / "base.obj");
   const fs::path skel_path = dir / "default.mhskel", weights_path = dir / "default_weights.mhw";
-  const nlohmann::json skel = read_json(skel_path);
-  const nlohmann::json wfile = read_json(weights_path);
+  const nlohmann::json skel = read_json_file(skel_path.string(), "MakeHuman skeleton");
+  const nlohmann::json wfile = read_json_file(weights_path.string(), "MakeHuman weights");
   if (!skel.contains("bones") || !skel.contains("joints")) throw InputError(skel_path.string() + ": missing 'bones' or 'joints'");
   if (!wfile.contains("weights")) throw InputError(weights_path.string() + ": missing 'weights'");
 

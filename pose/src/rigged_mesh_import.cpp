@@ -13,6 +13,7 @@
 #include "imuposer/pose/joint_regressor_fit.h"
 #include "imuposer/pose/rest_pose_alignment.h"
 #include "imuposer/pose/smpl_skeleton.h"
+#include "json_file.h"
 
 namespace imuposer {
 namespace {
@@ -24,14 +25,7 @@ struct JointMap {
 };
 
 JointMap read_joint_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open joint map");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json j = read_json_file(path, "joint map");
   if (!j.is_object() || !j.contains("joints") || !j["joints"].is_object())
     throw InputError(path + ": expected {\"joints\": {SMPL joint name: source bone name, ...}}");
   JointMap m;
