@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   CLI::App* motion = app.add_subcommand("motion", "Motions: inspect");
   motion->require_subcommand(1);
   imuposer::cli::add_motion_info(*motion);
+  imuposer::cli::add_synth(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@ add_library(imuposer_pose
   src/motion.cpp
   src/imu_synthesis.cpp
   src/device_noise.cpp
+  src/training_data.cpp
   src/joint_regressor_fit.cpp
   src/implicit_body.cpp
   src/surface_nets.cpp

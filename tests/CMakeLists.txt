@@ -16,6 +16,7 @@ add_executable(imuposer_tests
   pose/device_model_test.cpp
   pose/imu_synthesis_test.cpp
   pose/device_noise_test.cpp
+  pose/training_data_test.cpp
   renderer/golden_test.cpp
   renderer/shading_test.cpp
   renderer/image_test.cpp

@@ -1,0 +1,53 @@
+// `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F] [--no-mirror]
+//                 [--no-random-heading] [--seed N] [--shard-frames N]`
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/training_data.h"
+
+namespace imuposer::cli {
+
+void add_synth(CLI::App& app) {
+  auto* cmd = app.add_subcommand("synth", "Synthesize IMU + pose training shards from AMASS-schema motions (split by subject)");
+  auto o = std::make_shared<SynthOptions>();
+  auto body_path = std::make_shared<std::string>();
+  auto no_mirror = std::make_shared<bool>(false), no_heading = std::make_shared<bool>(false);
+  cmd->add_option("--motions", o->motions_dir, "Folder of motions (.npz, AMASS schema; subject = parent folder)")->required();
+  cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
+  cmd->add_option("--body", *body_path, "Body model .npz (default: the embedded procedural body)");
+  cmd->add_option("--val-fraction", o->val_fraction, "Share of subjects held out for validation")->default_val(0.1);
+  cmd->add_flag("--no-mirror", *no_mirror, "Do not add left-right mirrored copies");
+  cmd->add_flag("--no-random-heading", *no_heading, "Do not rotate sequences about the vertical");
+  cmd->add_option("--seed", o->seed, "Seed of the split and the headings")->default_val(0);
+  cmd->add_option("--shard-frames", o->shard_frames, "Frames per shard before it is written")->default_val(100000);
+  cmd->callback([o, body_path, no_mirror, no_heading] {
+    o->mirror = !*no_mirror;
+    o->random_heading = !*no_heading;
+    const BodyModel body = load_body_or_default(*body_path);
+    const bool tty = ::isatty(STDERR_FILENO);
+    const auto t0 = std::chrono::steady_clock::now();
+    // A bar on terminals; plain lines (every tenth clip) otherwise.
+    auto progress = [&](int done, int total, long frames) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double left = done > 0 ? s / done * (total - done) : 0;
+      if (tty) {
+        const int width = 30, fill = width * done / total;
+        std::fprintf(stderr, "\r[%.*s%*s] %d/%d clips, %ld frames, %.0f frames/s, %.0f s left ", fill,
+                     "##############################", width - fill, "", done, total, frames, frames / std::max(s, 1e-9), left);
+        if (done == total) std::fprintf(stderr, "\n");
+      } else if (done == total || done % 10 == 0) {
+        std::fprintf(stderr, "synth: %d/%d clips, %ld frames, %.0f frames/s\n", done, total, frames, frames / std::max(s, 1e-9));
+      }
+    };
+    const SynthSummary s = synthesize_dataset(body, *o, progress);
+    std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences << " sequences, "
+              << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size() << ", val " << s.val_subjects.size() << "\n";
+  });
+}
+
+}  // namespace imuposer::cli
