@@ -5,8 +5,9 @@
 // the baseline. Run: build/bin/render_bench
 #include <benchmark/benchmark.h>
 
+#include "summary_reporter.h"
+
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 
@@ -66,33 +67,6 @@ void BM_Render(benchmark::State& state, Config config, int width, int height) {
   state.SetLabel(renderer.gl_description().substr(0, 40));
 }
 
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration) fps_[r.run_name.function_name] = 1.0 / r.GetAdjustedRealTime() * 1e3;  // ms per frame
-    ConsoleReporter::ReportRuns(runs);
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    for (const char* size : {"1280x720", "1920x1080"}) {
-      const double base = fps_[std::string("BM_Render/raw_baseline/") + size];
-      std::printf("\n%s (two bodies, %d vertices each, read back): raw baseline %.1f frames/s\n", size, body().vertex_count(), base);
-      for (const Config& c : configs()) {
-        if (c.raw) continue;
-        const double f = fps_["BM_Render/" + c.name + "/" + size];
-        std::printf("  %-11s %6.1f frames/s = %5.1f %% of baseline\n", c.name.c_str(), f, 100 * f / base);
-      }
-    }
-    const double d = fps_["BM_Render/default/1280x720"], b = fps_["BM_Render/raw_baseline/1280x720"];
-    std::printf("\ntargets at 720p, default quality: >= 60 frames/s: %s (%.1f); >= 70 %% of baseline: %s (%.1f %%)\n",
-                d >= 60 ? "met" : "MISSED", d, d >= 0.7 * b ? "met" : "MISSED", 100 * d / b);
-  }
-
- private:
-  std::map<std::string, double> fps_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,9 +76,21 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
           ->MinTime(1.0);
-  benchmark::Initialize(&argc, argv);
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
+    auto fps = [&](const std::string& name) { return 1e3 / r[name].real_time; };  // real time is ms per frame
+    for (const char* size : {"1280x720", "1920x1080"}) {
+      if (!r.count(std::string("BM_Render/raw_baseline/") + size)) continue;  // filtered out
+      const double base = fps(std::string("BM_Render/raw_baseline/") + size);
+      std::printf("\n%s (two bodies, %d vertices each, read back): raw baseline %.1f frames/s\n", size, body().vertex_count(), base);
+      for (const Config& c : configs()) {
+        if (c.raw || !r.count("BM_Render/" + c.name + "/" + size)) continue;
+        const double f = fps("BM_Render/" + c.name + "/" + size);
+        std::printf("  %-11s %6.1f frames/s = %5.1f %% of baseline\n", c.name.c_str(), f, 100 * f / base);
+      }
+    }
+    if (!r.count("BM_Render/default/1280x720") || !r.count("BM_Render/raw_baseline/1280x720")) return;
+    const double d = fps("BM_Render/default/1280x720"), b = fps("BM_Render/raw_baseline/1280x720");
+    std::printf("\ntargets at 720p, default quality: >= 60 frames/s: %s (%.1f); >= 70 %% of baseline: %s (%.1f %%)\n",
+                d >= 60 ? "met" : "MISSED", d, d >= 0.7 * b ? "met" : "MISSED", 100 * d / b);
+  });
 }

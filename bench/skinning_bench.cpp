@@ -4,9 +4,9 @@
 // and sites-only ≤ 5 µs per frame. Run: build/bin/skinning_bench
 #include <benchmark/benchmark.h>
 
+#include "summary_reporter.h"
+
 #include <cstdio>
-#include <map>
-#include <string>
 
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/rotation.h"
@@ -72,34 +72,16 @@ BENCHMARK(BM_RigidTransformBaseline)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FullSkinning)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SitesOnlySkinning)->Unit(benchmark::kMicrosecond);
 
-// Console output plus a summary of each benchmark against the baseline and the targets.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration) us_[r.benchmark_name()] = r.GetAdjustedRealTime();  // in the run's unit, µs
-    ConsoleReporter::ReportRuns(runs);
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const double base = us_["BM_RigidTransformBaseline"], full = us_["BM_FullSkinning"], sites = us_["BM_SitesOnlySkinning"];
+}  // namespace
+
+int main(int argc, char** argv) {
+  return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
+    const double base = r["BM_RigidTransformBaseline"].real_time, full = r["BM_FullSkinning"].real_time,
+                 sites = r["BM_SitesOnlySkinning"].real_time;  // µs
     std::printf("\nsummary (one core, %d-vertex default body)\n", body().vertex_count());
     std::printf("  full skinning      %8.1f us/frame  = %.2f x rigid baseline (%.1f us)   target <= 200 us: %s\n", full,
                 full / base, base, full <= 200 ? "met" : "MISSED");
     std::printf("  sites-only (6)     %8.2f us/frame  = %.4f x full skinning                target <= 5 us: %s\n", sites,
                 sites / full, sites <= 5 ? "met" : "MISSED");
-  }
-
- private:
-  std::map<std::string, double> us_;
-};
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  });
 }

@@ -4,9 +4,9 @@
 // Run: taskset -c 0 build/bin/synthesis_bench
 #include <benchmark/benchmark.h>
 
+#include "summary_reporter.h"
+
 #include <cstdio>
-#include <map>
-#include <string>
 
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/imu_synthesis.h"
@@ -67,30 +67,12 @@ void BM_FullMeshSitePositions(benchmark::State& state) {
 BENCHMARK(BM_SynthesizeImus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FullMeshSitePositions)->Unit(benchmark::kMillisecond);
 
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration) rate_[r.benchmark_name()] = r.counters.at("items_per_second").value;
-    ConsoleReporter::ReportRuns(runs);
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const double s = rate_["BM_SynthesizeImus"], f = rate_["BM_FullMeshSitePositions"];
-    std::printf("\nsynthesis: %.2f M source frames/s (sites-only) vs %.3f M (full mesh) = %.0f x; target >= 1 M/s: %s\n", s / 1e6,
-                f / 1e6, s / f, s >= 1e6 ? "met" : "MISSED");
-  }
-
- private:
-  std::map<std::string, double> rate_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  SummaryReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
+    const double s = r["BM_SynthesizeImus"].counters["items_per_second"], f = r["BM_FullMeshSitePositions"].counters["items_per_second"];
+    std::printf("\nsynthesis: %.2f M source frames/s (sites-only) vs %.3f M (full mesh) = %.0f x; target >= 1 M/s: %s\n", s / 1e6,
+                f / 1e6, s / f, s >= 1e6 ? "met" : "MISSED");
+  });
 }
