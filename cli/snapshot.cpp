@@ -75,9 +75,8 @@ void run(const Args& a) {
   if (!(a.error_max > 0)) throw InputError("--error-max must be positive (metres)");
   if (!a.pose.empty() && !a.motion.empty()) throw InputError("give --pose or --motion, not both");
   const BodyModel body = load_body_or_default(a.body);
-  const Pose pose = !a.motion.empty() ? read_amass_frame(a.motion, a.frame)
-                    : !a.pose.empty() ? read_pose_file(a.pose, body)
-                                      : identity_pose(body.joint_count());
+  const std::string pose_source = !a.motion.empty() ? a.motion : a.pose;
+  const Pose pose = pose_source.empty() ? identity_pose(body.joint_count()) : load_pose(pose_source, a.frame, body);
   if (pose.rotations.size() != static_cast<std::size_t>(body.joint_count()))
     throw InputError("the pose has " + std::to_string(pose.rotations.size()) + " joints but the body " + std::to_string(body.joint_count()));
   const double aspect = static_cast<double>(w) / h;

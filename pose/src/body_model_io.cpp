@@ -13,8 +13,6 @@ namespace {
 
 constexpr int kSmplhJointCount = 52;
 constexpr int kSmplVertexCount = 6890;
-// SMPL-H joints that become SMPL's hand slots 22 and 23 (index finger base), as in the official code.
-constexpr int kSmplhLeftHand = 22, kSmplhRightHand = 37;
 
 std::string shape_text(const std::vector<std::int64_t>& s) {
   std::ostringstream o;
@@ -74,9 +72,10 @@ NpyArray blend_shapes_to_npy(const Eigen::MatrixXd& m) {
 // Reduces a 52-joint SMPL-H body to SMPL's 24 joints (see the header).
 void reduce_smplh_to_smpl(BodyModel& b) {
   const int V = b.vertex_count();
+  // Every SMPL-H joint's weight goes to its slot: fingers of each hand into that hand's slot.
   auto slot_of = [](int j) {
     if (j < 22) return j;
-    return j < kSmplhRightHand ? 22 : 23;
+    return j < smplh_joint_of_smpl_slot(23) ? 22 : 23;
   };
   std::vector<Eigen::Triplet<double>> w;
   for (int v = 0; v < V; ++v)
@@ -85,7 +84,7 @@ void reduce_smplh_to_smpl(BodyModel& b) {
   weights.setFromTriplets(w.begin(), w.end());  // duplicates are summed
   std::vector<Eigen::Triplet<double>> r;
   for (int j = 0; j < kSmplJointCount; ++j) {
-    const int src = j < 22 ? j : (j == 22 ? kSmplhLeftHand : kSmplhRightHand);
+    const int src = smplh_joint_of_smpl_slot(j);
     for (SparseRows::InnerIterator it(b.joint_regressor, src); it; ++it) r.emplace_back(j, it.col(), it.value());
   }
   SparseRows regressor(kSmplJointCount, V);
@@ -93,7 +92,7 @@ void reduce_smplh_to_smpl(BodyModel& b) {
   if (b.has_pose_dirs()) {
     Eigen::MatrixXd pd(3 * V, 9 * (kSmplJointCount - 1));
     for (int j = 1; j < kSmplJointCount; ++j) {
-      const int src = j < 22 ? j : (j == 22 ? kSmplhLeftHand : kSmplhRightHand);
+      const int src = smplh_joint_of_smpl_slot(j);
       pd.middleCols(9 * (j - 1), 9) = b.pose_dirs.middleCols(9 * (src - 1), 9);
     }
     b.pose_dirs = std::move(pd);

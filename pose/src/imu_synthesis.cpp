@@ -7,20 +7,10 @@
 #include "imuposer/pose/rotation.h"
 #include "imuposer/pose/skinning.h"
 #include "imuposer/pose/smpl_skeleton.h"
+#include "resample_grid.h"
 
 namespace imuposer {
 namespace {
-
-// Output sample i sits at source position i · in/out; returns (k, u) with source = k + u.
-std::pair<long, double> source_position(long i, double in_fps, double out_fps, long n) {
-  const double t = static_cast<double>(i) * in_fps / out_fps;
-  const long k = std::min<long>(static_cast<long>(std::floor(t)), n - 1);
-  return {k, t - static_cast<double>(k)};
-}
-
-long resampled_count(long n, double in_fps, double out_fps) {
-  return static_cast<long>(std::floor((static_cast<double>(n) - 1) / in_fps * out_fps + 1e-9)) + 1;
-}
 
 }  // namespace
 

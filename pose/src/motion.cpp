@@ -6,6 +6,7 @@
 #include "imuposer/pose/npz.h"
 #include "imuposer/pose/rotation.h"
 #include "imuposer/pose/smpl_skeleton.h"
+#include "resample_grid.h"
 
 namespace imuposer {
 
@@ -36,7 +37,7 @@ Motion read_amass_motion(const std::string& path) {
     Pose& pose = m.frames[f];
     pose = identity_pose(kSmplJointCount);
     for (int j = 0; j < kSmplJointCount; ++j) {
-      const int src = width == 72 || j < 22 ? j : (j == 22 ? 22 : 37);
+      const int src = width == 72 ? j : smplh_joint_of_smpl_slot(j);
       const Eigen::Vector3d aa(row[3 * src], row[3 * src + 1], row[3 * src + 2]);
       if (!aa.allFinite()) throw InputError(path + ":poses: frame " + std::to_string(f) + " holds NaN or infinite values");
       pose.rotations[j] = axis_angle_to_matrix(aa);
@@ -75,13 +76,11 @@ Motion resample(const Motion& m, double fps) {
   out.fps = fps;
   out.betas = m.betas;
   if (m.frames.empty()) return out;
-  const long n = static_cast<long>(std::floor(m.seconds() * fps + 1e-9)) + 1;
+  const long n = resampled_count(m.frame_count(), m.fps, fps);
   out.frames.resize(static_cast<std::size_t>(n));
   for (long i = 0; i < n; ++i) {
-    const double t = i / fps * m.fps;  // position in source frames
-    const long k = std::min<long>(static_cast<long>(std::floor(t)), m.frame_count() - 1);
+    const auto [k, u] = source_position(i, m.fps, fps, m.frame_count());
     const long k1 = std::min<long>(k + 1, m.frame_count() - 1);
-    const double u = t - static_cast<double>(k);
     const Pose& a = m.frames[k];
     const Pose& b = m.frames[k1];
     Pose& p = out.frames[i];

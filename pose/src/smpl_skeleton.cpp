@@ -15,6 +15,8 @@ const std::array<std::string_view, kSiteCount> kSiteNames = {"lw", "rw", "lp", "
 const std::array<int, kSiteCount> kSmplSiteVertices = {1961, 5424, 876, 4362, 411, 3021};
 const std::array<int, kSiteCount> kSiteOrientationJoints = {18, 19, 1, 2, 15, 0};
 
+int smplh_joint_of_smpl_slot(int j) { return j < 22 ? j : (j == 22 ? 22 : 37); }
+
 int smpl_joint_index(std::string_view name) {
   for (int j = 0; j < kSmplJointCount; ++j)
     if (kSmplJointNames[j] == name) return j;

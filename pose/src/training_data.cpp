@@ -37,7 +37,8 @@ struct ShardWriter {
   nlohmann::ordered_json sequences = nlohmann::ordered_json::array();
   std::vector<std::string> written;
 
-  void add(const ImuSequence& imu, const Motion& targets, const nlohmann::ordered_json& info) {
+  // Appends one sequence; returns its frame count (IMUs and targets share resample_grid.h's grid).
+  long add(const ImuSequence& imu, const Motion& targets, const nlohmann::ordered_json& info) {
     const long n = std::min<long>(imu.frame_count(), targets.frame_count());
     for (long f = 0; f < n; ++f) {
       for (int l = 0; l < kLocationCount; ++l) {
@@ -56,6 +57,7 @@ struct ShardWriter {
     s["frames"] = n;
     sequences.push_back(s);
     if (starts.back() >= limit) flush();
+    return n;
   }
 
   void flush() {
@@ -149,11 +151,10 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
       if (yaw != 0.0) seq = rotate_heading(seq, yaw);
       const ImuSequence imu = synthesize_imus(body, seq, kFps);
       const Motion targets = resample(seq, kFps);
-      w.add(imu, targets,
+      summary.frames += w.add(imu, targets,
             {{"source", fs::relative(clips[i], o.motions_dir).string()}, {"subject", subject}, {"mirrored", mirrored == 1},
              {"heading_deg", yaw * 180 / M_PI}});
       ++summary.sequences;
-      summary.frames += std::min(imu.frame_count(), targets.frame_count());
     }
     ++summary.clips;
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(clips.size()), summary.frames);

@@ -6,7 +6,7 @@
 namespace imuposer {
 namespace {
 
-// One box-blur pass of radius r along x then z, in place (float buffer).
+// A separable box blur of radius r (along x, then along z), in place.
 void box_blur(std::vector<float>& v, int n, int r) {
   std::vector<float> tmp(v.size());
   for (int pass = 0; pass < 2; ++pass) {

@@ -21,6 +21,10 @@ extern const std::array<std::string_view, kSiteCount> kSiteNames;          // lw
 extern const std::array<int, kSiteCount> kSmplSiteVertices;               // 1961 5424 876 4362 411 3021
 extern const std::array<int, kSiteCount> kSiteOrientationJoints;          // 18 19 1 2 15 0
 
+// The SMPL-H (52-joint) joint that fills SMPL slot `j`, as the official IMUPoser/AMASS code maps it:
+// joints 0–21 are shared; slots 22 and 23 (hands) take SMPL-H 22 and 37 (the index-finger bases).
+int smplh_joint_of_smpl_slot(int j);
+
 // Index of the SMPL joint called `name`, or −1.
 int smpl_joint_index(std::string_view name);
 

@@ -16,7 +16,7 @@ struct FloorShadow {
 
   // Vertices projected along `to_light` (unit, pointing toward the light) onto the plane y = floor_y
   // mark the shadow; vertices within 0.25 m of the floor add contact darkening straight below; both
-  // blurred (two box passes) so edges are soft.
+  // blurred (a separable box blur of radius 2 texels) so edges are soft.
   static FloorShadow compute(const Scene& scene, const Eigen::Vector3f& to_light, float floor_y, const Eigen::Vector2f& centre,
                              float extent, int size = 128);
 };
