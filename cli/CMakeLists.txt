@@ -8,6 +8,7 @@ add_executable(imuposer
   imgdiff.cpp
   combos.cpp
   motion_info.cpp
+  motion_import.cpp
   synth.cpp
 )
 target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@ void add_snapshot(CLI::App& app);
 void add_imgdiff(CLI::App& app);
 void add_combos(CLI::App& app);
 void add_motion_info(CLI::App& motion);
+void add_motion_import(CLI::App& motion);
 void add_synth(CLI::App& app);
 
 }  // namespace imuposer::cli

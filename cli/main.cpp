@@ -18,9 +18,10 @@ int main(int argc, char** argv) {
   imuposer::cli::add_snapshot(app);
   imuposer::cli::add_imgdiff(app);
   imuposer::cli::add_combos(app);
-  CLI::App* motion = app.add_subcommand("motion", "Motions: inspect");
+  CLI::App* motion = app.add_subcommand("motion", "Motions: import, inspect");
   motion->require_subcommand(1);
   imuposer::cli::add_motion_info(*motion);
+  imuposer::cli::add_motion_import(*motion);
   imuposer::cli::add_synth(app);
   try {
     app.parse(argc, argv);

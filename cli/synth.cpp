@@ -1,12 +1,9 @@
 // `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F] [--no-mirror]
 //                 [--no-random-heading] [--seed N] [--shard-frames N]`
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <iostream>
 
 #include "commands.h"
+#include "progress.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/training_data.h"
 
@@ -29,21 +26,7 @@ void add_synth(CLI::App& app) {
     o->mirror = !*no_mirror;
     o->random_heading = !*no_heading;
     const BodyModel body = load_body_or_default(*body_path);
-    const bool tty = ::isatty(STDERR_FILENO);
-    const auto t0 = std::chrono::steady_clock::now();
-    // A bar on terminals; plain lines (every tenth clip) otherwise.
-    auto progress = [&](int done, int total, long frames) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double left = done > 0 ? s / done * (total - done) : 0;
-      if (tty) {
-        const int width = 30, fill = width * done / total;
-        std::fprintf(stderr, "\r[%.*s%*s] %d/%d clips, %ld frames, %.0f frames/s, %.0f s left ", fill,
-                     "##############################", width - fill, "", done, total, frames, frames / std::max(s, 1e-9), left);
-        if (done == total) std::fprintf(stderr, "\n");
-      } else if (done == total || done % 10 == 0) {
-        std::fprintf(stderr, "synth: %d/%d clips, %ld frames, %.0f frames/s\n", done, total, frames, frames / std::max(s, 1e-9));
-      }
-    };
+    const Progress progress("synth", "clips");
     const SynthSummary s = synthesize_dataset(body, *o, progress);
     std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences << " sequences, "
               << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size() << ", val " << s.val_subjects.size() << "\n";

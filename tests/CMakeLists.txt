@@ -17,6 +17,7 @@ add_executable(imuposer_tests
   pose/imu_synthesis_test.cpp
   pose/device_noise_test.cpp
   pose/training_data_test.cpp
+  pose/motion_import_test.cpp
   renderer/golden_test.cpp
   renderer/shading_test.cpp
   renderer/image_test.cpp

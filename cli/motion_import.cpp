@@ -1,0 +1,141 @@
+// `imuposer motion import IN --out OUT [--map NAME|FILE] [--asf FILE] [--fps F] [--rest MODE]
+//                          [--up y|z] [--units U] [--body FILE] [--json]`
+// IN a file (.bvh, .amc, .npz) → OUT an AMASS-schema .npz. IN a folder → every motion file below it
+// (sorted) → OUT/SUBJECT/NAME.npz, so that `imuposer synth --motions OUT` splits by subject; a file
+// that fails is reported in one line and skipped, and the command exits 1 after the rest are done.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/motion_import.h"
+#include "progress.h"
+
+namespace imuposer::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+double parse_units(const std::string& text) {
+  if (text.empty()) return 0;
+  if (text == "m") return 1;
+  if (text == "dm") return 0.1;
+  if (text == "cm") return 0.01;
+  if (text == "mm") return 0.001;
+  if (text == "in") return 0.0254;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && v > 0 && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError("--units " + text + ": expected m, dm, cm, mm, in or metres per file unit (> 0)");
+}
+
+bool is_motion_file(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e == ".bvh" || e == ".amc" || e == ".npz";
+}
+
+nlohmann::ordered_json describe(const std::string& in, const std::string& out, const Motion& m, const MotionImportReport& r) {
+  nlohmann::ordered_json j;
+  j["input"] = in;
+  j["output"] = out;
+  j["format"] = r.format;
+  j["frames"] = m.frame_count();
+  j["fps"] = m.fps;
+  j["seconds"] = m.seconds();
+  if (r.format != "amass") {
+    j["map"] = r.retarget.map;
+    j["rest"] = r.retarget.rest;
+    j["up"] = std::string(1, r.retarget.up);
+    j["metres_per_unit"] = r.retarget.metres_per_unit;
+    j["translation_scale"] = r.retarget.translation_scale;
+    j["dropped_rest_frame"] = r.retarget.dropped_rest_frame;
+    j["filled_frames"] = r.retarget.filled_frames;
+    j["trimmed_frames"] = r.retarget.trimmed_frames;
+  }
+  return j;
+}
+
+}  // namespace
+
+void add_motion_import(CLI::App& motion) {
+  auto* cmd = motion.add_subcommand("import", "Import BVH, ASF/AMC or AMASS motion onto SMPL's 24 joints (AMASS-schema .npz)");
+  auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+  auto body_path = std::make_shared<std::string>(), rest = std::make_shared<std::string>("auto");
+  auto up = std::make_shared<std::string>(), units = std::make_shared<std::string>();
+  auto o = std::make_shared<MotionImportOptions>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("IN", *in, "Motion file (.bvh, .amc, .npz) or a folder of them")->required();
+  cmd->add_option("--out", *out, "Output .npz (a folder when IN is a folder)")->required();
+  cmd->add_option("--map", o->map, "Joint map: a shipped name (cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic) or a JSON file; default: detected");
+  cmd->add_option("--asf", o->asf, "ASF skeleton of an .amc (default: found beside it)");
+  cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
+  cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
+  cmd->add_option("--up", *up, "Up axis of the source: y or z (default: detected)");
+  cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)");
+  cmd->add_option("--body", *body_path, "Body model .npz whose rest pose and legs the motion is fitted to (default: embedded)");
+  cmd->add_flag("--json", *json, "Print what was imported as JSON");
+  cmd->callback([=] {
+    o->retarget.rest = parse_retarget_rest(*rest);
+    if (!up->empty() && *up != "y" && *up != "z") throw InputError("--up " + *up + ": expected y or z");
+    o->retarget.up = up->empty() ? 0 : (*up)[0];
+    o->retarget.metres_per_unit = parse_units(*units);
+    if (o->fps < 0) throw InputError("--fps: must be > 0");
+    const BodyModel body = load_body_or_default(*body_path);
+
+    if (!fs::is_directory(*in)) {
+      MotionImportReport report;
+      const Motion m = import_motion(*in, body, *o, &report);
+      if (fs::is_directory(*out)) throw InputError("--out " + *out + ": is a folder; give a .npz file name");
+      if (!fs::path(*out).parent_path().empty() && !fs::is_directory(fs::path(*out).parent_path()))
+        throw InputError("--out " + *out + ": folder " + fs::path(*out).parent_path().string() + " does not exist");
+      write_amass_motion(m, *out);
+      const auto j = describe(*in, *out, m, report);
+      if (*json) std::cout << j.dump(2) << "\n";
+      else std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at " << m.fps << " fps (" << report.format
+                     << (report.format == "amass" ? "" : ", map " + report.retarget.map + ", rest " + report.retarget.rest) << ")\n";
+      return;
+    }
+
+    std::vector<fs::path> files;
+    for (const auto& e : fs::recursive_directory_iterator(*in))
+      if (e.is_regular_file() && is_motion_file(e.path())) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw InputError(*in + ": no .bvh, .amc or .npz files below this folder");
+    std::error_code ec;
+    fs::create_directories(*out, ec);
+    if (ec || !fs::is_directory(*out)) throw InputError("--out " + *out + ": cannot create this folder");
+    const Progress progress("motion import", "files");
+    nlohmann::ordered_json all = nlohmann::ordered_json::array();
+    int failed = 0;
+    long frames = 0;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::string path = files[i].string();
+      try {
+        MotionImportReport report;
+        const Motion m = import_motion(path, body, *o, &report);
+        const fs::path target = fs::path(*out) / motion_subject(path) / (files[i].stem().string() + ".npz");
+        fs::create_directories(target.parent_path());
+        write_amass_motion(m, target.string());
+        all.push_back(describe(path, target.string(), m, report));
+        frames += m.frame_count();
+      } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << " (skipped)\n";
+        ++failed;
+      }
+      progress(static_cast<int>(i + 1), static_cast<int>(files.size()), frames);
+    }
+    if (*json) std::cout << all.dump(2) << "\n";
+    else std::cout << "imported " << files.size() - failed << " of " << files.size() << " files into " << *out << "\n";
+    if (failed) throw InputError(std::to_string(failed) + " of " + std::to_string(files.size()) + " files could not be imported (see above)");
+  });
+}
+
+}  // namespace imuposer::cli
