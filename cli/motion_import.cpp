@@ -109,6 +109,7 @@ void add_motion_import(CLI::App& motion) {
       if (e.is_regular_file() && is_motion_file(e.path())) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     if (files.empty()) throw InputError(*in + ": no .bvh, .amc or .npz files below this folder");
+    if (fs::exists(*out) && !fs::is_directory(*out)) throw InputError("--out " + *out + ": exists and is not a folder");
     std::error_code ec;
     fs::create_directories(*out, ec);
     if (ec || !fs::is_directory(*out)) throw InputError("--out " + *out + ": cannot create this folder");

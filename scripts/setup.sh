@@ -48,5 +48,5 @@ case "$mode" in
   fuzz)
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_FUZZ=ON \
       -DIMUPOSER_BUILD_TESTS=OFF -DIMUPOSER_BUILD_BENCH=OFF
-    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds ;;
+    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds bvh_fuzz asf_amc_fuzz ;;
 esac

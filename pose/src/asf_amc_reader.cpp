@@ -229,18 +229,22 @@ void parse_amc(std::string_view text, const std::string& source, SkeletonClip& c
     if (h == ":degrees") clip.radians_per_unit = std::numbers::pi / 180.0;
     ++i;
   }
+  // Every frame lists every bone that has dof (":FULLY-SPECIFIED"), once; this also keeps memory
+  // proportional to the file's size.
   long expected_frame = -1;
-  std::size_t listed_per_frame = 0;  // bones in the first frame
   std::vector<double> frame(clip.channel_count, 0.0);
-  std::size_t listed = 0;
+  std::map<std::string, bool> seen;
   int frames = 0;
   std::string frame_where;
   auto finish_frame = [&] {
     if (expected_frame < 0) return;
-    if (frames == 0) listed_per_frame = listed;
-    else if (listed != listed_per_frame)
-      throw InputError(frame_where + ": frame lists " + std::to_string(listed) + " bones, the first frame " +
-                       std::to_string(listed_per_frame) + (listed < listed_per_frame ? " (truncated?)" : ""));
+    if (seen.size() != slots.size()) {
+      std::string missing;
+      for (const auto& [name, slot] : slots)
+        if (!seen.count(name)) { missing = name; break; }
+      throw InputError(frame_where + ": frame " + std::to_string(expected_frame) + " lists " + std::to_string(seen.size()) + " of " +
+                       std::to_string(slots.size()) + " bones (no '" + missing + "'; truncated?)");
+    }
     clip.values.insert(clip.values.end(), frame.begin(), frame.end());
     ++frames;
   };
@@ -254,20 +258,18 @@ void parse_amc(std::string_view text, const std::string& source, SkeletonClip& c
         throw InputError(where + ": frame " + std::to_string(n) + " follows frame " + std::to_string(expected_frame) + " (frames must be consecutive)");
       expected_frame = n;
       frame_where = where;
-      listed = 0;
+      seen.clear();
       continue;
     }
     if (expected_frame < 0) throw InputError(where + ": expected a frame number, found '" + std::string(line.tokens[0].substr(0, 40)) + "'");
     const std::string name(line.tokens[0]);
     const auto slot = slots.find(name);
-    if (slot == slots.end()) throw InputError(where + ": bone '" + name + "' has no dof in the ASF skeleton");
+    if (slot == slots.end()) throw InputError(where + ": bone '" + name.substr(0, 40) + "' has no dof in the ASF skeleton");
+    if (!seen.emplace(name, true).second) throw InputError(where + ": bone '" + name + "' appears twice in frame " + std::to_string(expected_frame));
     const auto [first, count] = slot->second;
     if (static_cast<int>(line.tokens.size()) - 1 != count)
       throw InputError(where + ": bone '" + name + "' has " + std::to_string(line.tokens.size() - 1) + " values, its dof needs " + std::to_string(count));
-    for (int k = 0; k < count; ++k) {
-      frame[first + k] = parse_number(line.tokens[k + 1], where);
-    }
-    ++listed;
+    for (int k = 0; k < count; ++k) frame[first + k] = parse_number(line.tokens[k + 1], where);
   }
   finish_frame();
   clip.frame_rows = frames;

@@ -7,3 +7,11 @@ target_link_libraries(npz_fuzz PRIVATE imuposer::pose)
 # Writes a small seed corpus of valid archives (the fuzzer mutates from there).
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
 target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::pose)
+
+# Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds in tests/fuzz/seeds/).
+foreach(target bvh_fuzz asf_amc_fuzz)
+  add_executable(${target} ${target}.cpp)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${target} PRIVATE imuposer::pose)
+endforeach()

@@ -323,7 +323,7 @@ TEST(AsfAmcReader, RejectsBadFiles) {
   const std::string good = small_amc(2);
   EXPECT_EQ(amc_error(good), "");
   // Truncated: the last frame stops part-way.
-  EXPECT_NE(amc_error(good.substr(0, good.rfind("rtibia"))).find("m.amc:30: frame lists 22 bones, the first frame 25 (truncated?)"), std::string::npos);
+  EXPECT_NE(amc_error(good.substr(0, good.rfind("rtibia"))).find("m.amc:30: frame 2 lists 22 of 25 bones (no 'rfoot'; truncated?)"), std::string::npos);
   EXPECT_NE(amc_error(good.substr(0, good.size() - 4)).find("bone 'rtoes' has 0 values, its dof needs 1"), std::string::npos);
   std::string bad = good;
   bad.replace(bad.find("lowerback"), 9, "lowerbock");
@@ -331,6 +331,9 @@ TEST(AsfAmcReader, RejectsBadFiles) {
   bad = good;
   bad.replace(bad.find("ltibia 0"), 8, "ltibia 0 0");
   EXPECT_NE(amc_error(bad).find("bone 'ltibia' has 2 values, its dof needs 1"), std::string::npos);
+  bad = good;
+  bad.replace(bad.find("lowerneck"), 9, "upperneck");
+  EXPECT_NE(amc_error(bad).find("bone 'upperneck' appears twice in frame 1"), std::string::npos);
   bad = good;
   bad.replace(bad.find("\r\n2\r\n"), 5, "\r\n5\r\n");
   EXPECT_NE(amc_error(bad).find("frames must be consecutive"), std::string::npos);
@@ -385,7 +388,7 @@ TEST(MocapData, EveryClipImports) {
   const std::string data = test::shared_data_dir();
   if (data.empty()) GTEST_SKIP() << "../shared/data is absent: the mocap import check needs it";
   const auto clips = mocap_clips(data);
-  ASSERT_GE(clips.size(), 61u + 188u);  // 61 CMU/iClone BVH, HDM05 AMC (train and test)
+  ASSERT_GE(clips.size(), 61u + 287u);  // 61 CMU/iClone BVH, 287 HDM05 AMC (train and test)
   int frames = 0;
   for (const fs::path& p : clips) {
     SCOPED_TRACE(p.string());
@@ -479,7 +482,9 @@ TEST(MocapData, ReallusionWalkFollowsTheSourceBonesAndFloor) {
   for (int s = 0; s < kSmplJointCount; ++s) src[s] = clip.joint_index(map.joints[s]);
   Skinner skinner(body());
   Vertices verts;
-  double worst = 0, lowest = HUGE_VAL, highest_low = -HUGE_VAL;
+  GlobalPose g;
+  double worst = 0, lowest = HUGE_VAL, highest_low = -HUGE_VAL, worst_turn = 0;
+  std::array<Eigen::Matrix3d, kSiteCount> offset0;
   std::vector<Eigen::Matrix3d> gr;
   std::vector<Vector3d> gp;
   for (int f = 0; f < m.frame_count(); ++f) {
@@ -492,6 +497,17 @@ TEST(MocapData, ReallusionWalkFollowsTheSourceBonesAndFloor) {
       worst = std::max(worst, a);
       EXPECT_LT(a, 10.0) << "frame " << f << " " << kSmplJointNames[c];
     }
+    // IMU orientations follow the source's bone rotations: SMPL's global rotation of each site joint
+    // stays a fixed offset from the source joint's (up to the small turn that aligns bone directions).
+    forward_kinematics(body().parents, body().rest_joints(), m.frames[f], g);
+    for (int k = 0; k < kSiteCount; ++k) {
+      const int s = kSiteOrientationJoints[k];
+      const Eigen::Matrix3d offset = gr[src[s]].transpose() * g.rotations[s];
+      if (f == 0) offset0[k] = offset;
+      const double turn = Eigen::AngleAxisd(offset0[k].transpose() * offset).angle() * 180.0 / std::numbers::pi;
+      worst_turn = std::max(worst_turn, turn);
+      EXPECT_LT(turn, 5.0) << "frame " << f << " site " << kSiteNames[k];
+    }
     verts = skinner.skin(m.frames[f]);
     const double low = verts.col(1).minCoeff();
     lowest = std::min(lowest, low);
@@ -500,7 +516,8 @@ TEST(MocapData, ReallusionWalkFollowsTheSourceBonesAndFloor) {
   // Feet on the floor: never more than 5 cm below it, and down to within 5 cm of it at every step.
   EXPECT_GT(lowest, -0.05);
   EXPECT_LT(highest_low, 0.05);
-  std::cout << "worst bone direction " << worst << "°, lowest vertex " << lowest << " m, highest lowest vertex " << highest_low << " m\n";
+  std::cout << "worst bone direction " << worst << "°, worst site-orientation drift " << worst_turn << "°, lowest vertex " << lowest
+            << " m, highest lowest vertex " << highest_low << " m\n";
 }
 
 }  // namespace

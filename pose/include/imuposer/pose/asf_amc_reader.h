@@ -8,8 +8,8 @@
 // M from the AMC values: Rz·Ry·Rx for dof "rx ry rz", i.e. applied in the dof's order); a bone with
 // no child bone gets an end joint "NAME/end" at its tip. The root joint is "root".
 // AMC: `:FULLY-SPECIFIED`, `:DEGREES|:RADIANS`, then a frame number line followed by one line per bone
-// with dof ("NAME v1 v2 …"); frames must be numbered consecutively and each must list every bone that
-// the first frame lists. The frame rate is not in the files: `fps` (CMU and HDM05 record at 120).
+// with dof ("NAME v1 v2 …"); frames must be numbered consecutively and each must list every bone with
+// dof, once (`:FULLY-SPECIFIED`). The frame rate is not in the files: `fps` (CMU and HDM05 record at 120).
 // Errors (InputError naming the file and line): an unknown bone, a value count that does not match a
 // bone's dof, an incomplete last frame (truncated file), missing sections, cycles in the hierarchy.
 #pragma once
