@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -76,7 +77,7 @@ void add_motion_import(CLI::App& motion) {
   cmd->add_option("--out", *out, "Output .npz (a folder when IN is a folder)")->required();
   cmd->add_option("--map", o->map, "Joint map: a shipped name (cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic) or a JSON file; default: detected");
   cmd->add_option("--asf", o->asf, "ASF skeleton of an .amc (default: found beside it)");
-  cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
+  auto* fps = cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
   cmd->add_option("--up", *up, "Up axis of the source: y or z (default: detected)");
   cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)");
@@ -87,7 +88,7 @@ void add_motion_import(CLI::App& motion) {
     if (!up->empty() && *up != "y" && *up != "z") throw InputError("--up " + *up + ": expected y or z");
     o->retarget.up = up->empty() ? 0 : (*up)[0];
     o->retarget.metres_per_unit = parse_units(*units);
-    if (o->fps < 0) throw InputError("--fps: must be > 0");
+    if (fps->count() > 0 && !(o->fps > 0 && std::isfinite(o->fps))) throw InputError("--fps " + fps->as<std::string>() + ": must be > 0");
     const BodyModel body = load_body_or_default(*body_path);
 
     if (!fs::is_directory(*in)) {

@@ -30,6 +30,8 @@ void add_synth(CLI::App& app) {
     const SynthSummary s = synthesize_dataset(body, *o, progress);
     std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences << " sequences, "
               << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size() << ", val " << s.val_subjects.size() << "\n";
+    if (!s.skipped.empty())
+      std::cerr << "synth: skipped " << s.skipped.size() << " clip(s) with fewer than 3 frames (listed in manifest.json), e.g. " << s.skipped[0] << "\n";
   });
 }
 

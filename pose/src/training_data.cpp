@@ -142,7 +142,11 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const std::string path = clips[i].string();
     Motion m = read_amass_motion(path);
-    if (m.frame_count() < 3) throw InputError(path + ": only " + std::to_string(m.frame_count()) + " frames (IMU synthesis needs 3)");
+    if (m.frame_count() < 3) {  // a second difference needs three frames: skipped, listed in the manifest
+      summary.skipped.push_back(fs::relative(clips[i], o.motions_dir).string());
+      if (progress) progress(static_cast<int>(i + 1), static_cast<int>(clips.size()), summary.frames);
+      continue;
+    }
     const std::string subject = subject_of(clips[i]);
     ShardWriter& w = val.count(subject) ? valw : train;
     for (int mirrored = 0; mirrored <= (o.mirror ? 1 : 0); ++mirrored) {
@@ -166,6 +170,7 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
                                      {"train", {{"subjects", summary.train_subjects}, {"shards", train.written}}},
                                      {"val", {{"subjects", summary.val_subjects}, {"shards", valw.written}}},
                                      {"clips", summary.clips},
+                                     {"skipped_short_clips", summary.skipped},
                                      {"sequences", summary.sequences},
                                      {"frames", summary.frames},
                                      {"seed", o.seed},

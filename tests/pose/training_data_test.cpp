@@ -138,7 +138,15 @@ TEST(TrainingData, BadInputIsNamed) {
   Motion one = walkish(1, 30, 0);
   fs::remove(dir / "m" / "s" / "broken.npz");
   write_amass_motion(one, (dir / "m" / "s" / "one.npz").string());
-  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("one.npz: only 1 frames"), std::string::npos);
+  // A clip too short for a second difference is skipped and listed, not fatal.
+  write_amass_motion(walkish(40, 60, 1), (dir / "m" / "s" / "two.npz").string());
+  const SynthSummary s = synthesize_dataset(body, o);
+  EXPECT_EQ(s.clips, 1);
+  ASSERT_EQ(s.skipped.size(), 1u);
+  EXPECT_EQ(s.skipped[0], "s/one.npz");
+  std::ifstream manifest(dir / "out" / "manifest.json");
+  const std::string text((std::istreambuf_iterator<char>(manifest)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"skipped_short_clips\": [\n    \"s/one.npz\""), std::string::npos);
 }
 
 }  // namespace

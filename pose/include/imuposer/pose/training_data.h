@@ -8,7 +8,9 @@
 // Shard `OUT/{train,val}_NNNN.npz`: acc (N,5,3) m/s² and ori (N,5,9) row-major rotations, in the
 // location order lw rw lp rp h; pose (N,72) axis-angle and trans (N,3) at 25 Hz; starts (S+1,) the
 // first frame of each sequence; meta (uint8 JSON: fps and per-sequence source, subject, mirrored,
-// heading_deg). OUT/manifest.json lists the shards and the subjects of each split.
+// heading_deg). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
+// for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
+// still counts in the split).
 #pragma once
 #include <functional>
 #include <string>
@@ -31,6 +33,7 @@ struct SynthSummary {
   int clips = 0, sequences = 0, shards = 0;
   long frames = 0;  // output frames (25 Hz), all sequences
   std::vector<std::string> train_subjects, val_subjects;
+  std::vector<std::string> skipped;  // clips (relative paths) with fewer than 3 frames, left out
 };
 
 // Mirrors a motion left ↔ right (x → −x): left/right joints swap, rotations reflect.
