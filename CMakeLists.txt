@@ -54,8 +54,10 @@ endforeach()
 # Where tests and benchmarks look for the shared open data (absent: they skip).
 set(IMUPOSER_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Open data folder (see shared/data/README.md)")
 
+include(${CMAKE_SOURCE_DIR}/cmake/EmbedFile.cmake)
 add_subdirectory(pose)
 add_subdirectory(renderer)
+add_subdirectory(model)
 add_subdirectory(cli)
 if(IMUPOSER_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -14,5 +14,8 @@ void add_combos(CLI::App& app);
 void add_motion_info(CLI::App& motion);
 void add_motion_import(CLI::App& motion);
 void add_synth(CLI::App& app);
+void add_train(CLI::App& app);
+void add_predict(CLI::App& app);
+void add_eval(CLI::App& app);
 
 }  // namespace imuposer::cli

@@ -1,11 +1,34 @@
-// `imuposer`: the command-line program. Exit codes: 0 success; 1 bad input or failed processing (one
-// line on stderr naming the input); CLI11's own codes (≥ 100) for usage errors.
+// `imuposer`: the command-line program (exit codes: run_app.h). The pose-model commands (train,
+// predict, eval) live in the sibling program `imuposer-model`, which links libtorch; `imuposer` hands
+// them over with exec, so the other commands do not pay libtorch's start-up (~0.5 s, ~300 libraries).
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <string_view>
 
 #include "commands.h"
-#include "imuposer/pose/error.h"
+#include "run_app.h"
+
+namespace {
+
+bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval"; }
+
+int exec_model_program(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path program = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "imuposer-model";
+  ::execv(program.c_str(), argv);
+  std::cerr << "imuposer: error: cannot run " << program.string() << " (" << std::strerror(errno) << "); build it with scripts/setup.sh\n";
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && is_model_command(argv[1])) return exec_model_program(argv);
   CLI::App app{"imuposer: full-body pose from the IMUs in phones, watches and earbuds (IMUPoser, CHI 2023)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("imuposer 0.1.0"));
@@ -23,16 +46,9 @@ int main(int argc, char** argv) {
   imuposer::cli::add_motion_info(*motion);
   imuposer::cli::add_motion_import(*motion);
   imuposer::cli::add_synth(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const imuposer::InputError& e) {
-    std::cerr << "imuposer: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "imuposer: internal error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  // Listed for --help; handled by imuposer-model before parsing.
+  app.add_subcommand("train", "Train the pose model (BiLSTM) on `imuposer synth` shards");
+  app.add_subcommand("predict", "Estimate full-body pose from IMUs at some of the 5 locations");
+  app.add_subcommand("eval", "Score a pose model per location combination → results.json");
+  return imuposer::cli::run_app(app, argc, argv);
 }

@@ -1,4 +1,4 @@
-// `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F] [--no-mirror]
+// `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F | --val-subjects A,B] [--no-mirror]
 //                 [--no-random-heading] [--seed N] [--shard-frames N]`
 #include <iostream>
 
@@ -18,6 +18,7 @@ void add_synth(CLI::App& app) {
   cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
   cmd->add_option("--body", *body_path, "Body model .npz (default: the embedded procedural body)");
   cmd->add_option("--val-fraction", o->val_fraction, "Share of subjects held out for validation")->default_val(0.1);
+  cmd->add_option("--val-subjects", o->val_subjects, "Exactly these subjects (folder names) for validation, comma-separated")->delimiter(',');
   cmd->add_flag("--no-mirror", *no_mirror, "Do not add left-right mirrored copies");
   cmd->add_flag("--no-random-heading", *no_heading, "Do not rotate sequences about the vertical");
   cmd->add_option("--seed", o->seed, "Seed of the split and the headings")->default_val(0);

@@ -40,14 +40,7 @@ target_link_libraries(imuposer_pose
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::LIBZIP assimp::assimp)
 # The default body is embedded in the library (.incbin), so the programs run with no asset path.
-set(IMUPOSER_DEFAULT_BODY "${CMAKE_SOURCE_DIR}/assets/bodies/default_body.npz")
-if(EXISTS "${IMUPOSER_DEFAULT_BODY}")
-  set_source_files_properties(src/default_body.cpp PROPERTIES
-    COMPILE_DEFINITIONS "IMUPOSER_DEFAULT_BODY_PATH=\"${IMUPOSER_DEFAULT_BODY}\""
-    OBJECT_DEPENDS "${IMUPOSER_DEFAULT_BODY}")
-else()
-  message(WARNING "No ${IMUPOSER_DEFAULT_BODY}: building without an embedded default body")
-endif()
+imuposer_embed_file(src/default_body.cpp IMUPOSER_DEFAULT_BODY_PATH "${CMAKE_SOURCE_DIR}/assets/bodies/default_body.npz")
 
 # The shipped joint maps (assets/maps/*.json) are compiled in as strings, so `motion import` needs no
 # asset path at run time. Regenerated when a map changes (CMake re-runs on CONFIGURE_DEPENDS).

@@ -20,7 +20,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libzip-dev zlib1g-dev libassimp-dev
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libopenblas-dev
+  libtorch-dev libopenblas-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 [ "$mode" = fuzz ] && packages+=(clang libclang-rt-14-dev)

@@ -18,12 +18,14 @@ add_executable(imuposer_tests
   pose/device_noise_test.cpp
   pose/training_data_test.cpp
   pose/motion_import_test.cpp
+  model/pose_model_test.cpp
+  model/eigen_pose_network_test.cpp
   renderer/golden_test.cpp
   renderer/shading_test.cpp
   renderer/image_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
-target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::renderer GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
+target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::model imuposer::renderer GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 target_compile_definitions(imuposer_tests PRIVATE
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -36,3 +38,5 @@ add_test(NAME cli.render_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.motion_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/motion_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.model_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})

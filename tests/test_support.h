@@ -2,12 +2,15 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
 
 #include "imuposer/pose/body_model.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
+#include "imuposer/pose/rotation.h"
 
 namespace imuposer::test {
 
@@ -36,6 +39,21 @@ inline std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+// A walking-like SMPL motion: the left hip and elbow swing, the root moves forward; `frames` at `fps`.
+inline Motion walking_motion(int frames, double fps, double phase) {
+  Motion m;
+  m.fps = fps;
+  for (int f = 0; f < frames; ++f) {
+    Pose p = identity_pose(24);
+    const double t = f / fps;
+    p.rotations[1] = axis_angle_to_matrix(Eigen::Vector3d(0.5 * std::sin(6 * t + phase), 0, 0));
+    p.rotations[18] = axis_angle_to_matrix(Eigen::Vector3d(0, -0.8 - 0.3 * std::sin(6 * t), 0));
+    p.translation = Eigen::Vector3d(0.2 * t, 0, 1.0 * t);
+    m.frames.push_back(p);
+  }
+  return m;
 }
 
 // A 3-joint chain along +X (root at the origin, joints at x = 0, 1, 2) with 4 vertices:

@@ -131,7 +131,14 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
   std::size_t n_val = o.val_fraction > 0 ? std::max<std::size_t>(1, std::lround(o.val_fraction * static_cast<double>(subjects.size()))) : 0;
   if (subjects.size() < 2) n_val = 0;
   n_val = std::min(n_val, subjects.size() - 1);
-  const std::set<std::string> val(shuffled.begin(), shuffled.begin() + static_cast<long>(n_val));
+  std::set<std::string> val(shuffled.begin(), shuffled.begin() + static_cast<long>(n_val));
+  if (!o.val_subjects.empty()) {
+    val.clear();
+    for (const auto& v : o.val_subjects) {
+      if (!subject_set.count(v)) throw InputError("--val-subjects: no subject '" + v + "' below " + o.motions_dir);
+      val.insert(v);
+    }
+  }
 
   fs::create_directories(o.out_dir, ec);
   if (ec) throw InputError(o.out_dir + ": cannot create the folder");

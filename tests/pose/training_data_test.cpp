@@ -17,19 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Motion walkish(int frames, double fps, double phase) {
-  Motion m;
-  m.fps = fps;
-  for (int f = 0; f < frames; ++f) {
-    Pose p = identity_pose(24);
-    const double t = f / fps;
-    p.rotations[1] = axis_angle_to_matrix(Eigen::Vector3d(0.5 * std::sin(6 * t + phase), 0, 0));
-    p.rotations[18] = axis_angle_to_matrix(Eigen::Vector3d(0, -0.8 - 0.3 * std::sin(6 * t), 0));
-    p.translation = Eigen::Vector3d(0.2 * t, 0, 1.0 * t);
-    m.frames.push_back(p);
-  }
-  return m;
-}
+Motion walkish(int frames, double fps, double phase) { return test::walking_motion(frames, fps, phase); }
 
 // Three subjects, four clips, in AMASS's DATASET/SUBJECT/clip.npz layout.
 fs::path make_motions(const fs::path& dir) {

@@ -14,6 +14,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "imuposer/pose/body_model.h"
 #include "imuposer/pose/motion.h"
@@ -23,6 +24,7 @@ namespace imuposer {
 struct SynthOptions {
   std::string motions_dir, out_dir;
   double val_fraction = 0.1;     // share of subjects, rounded (at least one when > 0 and there are two or more)
+  std::vector<std::string> val_subjects;  // when not empty: exactly these subjects are validation (val_fraction unused)
   bool mirror = true;            // also write each clip mirrored left ↔ right
   bool random_heading = true;    // rotate each sequence about the vertical by a random angle
   unsigned long long seed = 0;   // split and headings are drawn from it: same seed, same bytes

@@ -1,0 +1,70 @@
+// Online per-frame latency of the pose model (batch 1, exact window semantics: each frame is the last
+// of the network run on the 125 frames ending there), for the paper's H = 512 and the shipped model's
+// H: the Eigen path (eigen_pose_network.h) beside libtorch's own forward of the full window, in the
+// same run. Targets on 2 cores: ≤ 20 ms/frame at H = 512, ≤ 5 ms/frame for the shipped model.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/model/pose_model.h"
+#include "summary_reporter.h"
+
+namespace {
+
+using namespace imuposer;
+
+int shipped_hidden() {
+  try {
+    return PoseModel::load_default().architecture().hidden;
+  } catch (const std::exception&) {
+    return 128;  // no shipped model in this build: the size it would have
+  }
+}
+
+const ModelMatrix& window() {
+  static const ModelMatrix w = [] {
+    std::srand(1);
+    return ModelMatrix(ModelMatrix::Random(kModelWindowFrames, kModelInputWidth));
+  }();
+  return w;
+}
+
+struct Models {
+  std::unique_ptr<PoseModel> torch;
+  std::unique_ptr<EigenPoseNetwork> eigen;
+};
+Models& models(int hidden) {
+  static std::map<int, Models> cache;
+  Models& m = cache[hidden];
+  if (!m.torch) {
+    m.torch = std::make_unique<PoseModel>(ModelArchitecture{hidden, 2, 0.2}, 0);
+    m.eigen = std::make_unique<EigenPoseNetwork>(*m.torch);
+  }
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int shipped = shipped_hidden();
+  for (const int h : {512, shipped}) {
+    benchmark::RegisterBenchmark(("LibtorchWindow_H" + std::to_string(h)).c_str(), [h](benchmark::State& state) {
+      Models& m = models(h);
+      for (auto _ : state) benchmark::DoNotOptimize(m.torch->predict_offline(window()));
+    })->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("EigenOnlineFrame_H" + std::to_string(h)).c_str(), [h](benchmark::State& state) {
+      Models& m = models(h);
+      for (auto _ : state) benchmark::DoNotOptimize(m.eigen->last_frame(window()));
+    })->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+  return imuposer::bench::run_with_summary(argc, argv, [shipped](imuposer::bench::Results& r) {
+    std::printf("\nsummary (online, batch 1, one 125-frame window per frame)\n");
+    for (const auto& [h, target] : {std::pair{512, 20.0}, std::pair{shipped, 5.0}}) {
+      const double torch = r["LibtorchWindow_H" + std::to_string(h)].real_time, eigen = r["EigenOnlineFrame_H" + std::to_string(h)].real_time;
+      std::printf("  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h, eigen,
+                  eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
+    }
+  });
+}

@@ -1,0 +1,52 @@
+// `imuposer eval --motions DIR --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
+//                [--batch N] [--body FILE]`
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/model/evaluation.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "progress.h"
+
+namespace imuposer::cli {
+
+void add_eval(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Score a pose model per location combination (MPJRE, MPJPE, MPJVE, jitter) → results.json");
+  auto o = std::make_shared<EvalOptions>();
+  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
+  auto combos = std::make_shared<std::vector<std::string>>();
+  auto record = std::make_shared<std::string>();
+  cmd->add_option("--motions", o->motions_dir, "Test motions (.npz, AMASS schema) below this folder")->required();
+  cmd->add_option("--out", *out, "results.json to write")->required();
+  cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
+  cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
+  cmd->add_flag("--online", o->online, "Rolling-window inference (slower; what a live system does)");
+  cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
+  cmd->add_option("--body", *body_path, "Body for IMU synthesis and vertex errors (default: embedded)");
+  cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
+  cmd->callback([=] {
+    if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
+      o->combinations.clear();
+      for (const auto& c : *combos) o->combinations.push_back(parse_location_set(c));
+    }
+    const PoseModel model = PoseModel::load_or_default(*model_path);
+    const BodyModel body = load_body_or_default(*body_path);
+    const Progress progress("eval", "items");
+    const EvalResults r = evaluate_model(model, body, *o, [&](int done, int total) { progress(done, total, -1); });
+    write_results_json(r, *out);
+    if (!record->empty()) {
+      if (model_path->empty()) throw InputError("--record needs --model FILE (the shipped model is built in)");
+      nlohmann::ordered_json meta = nlohmann::ordered_json::parse(model.metadata_json());
+      meta["evaluation"][*record] = nlohmann::ordered_json::parse(results_json(r));
+      meta["evaluation"][*record]["motions"] = o->motions_dir;
+      model.save(*model_path, meta.dump());
+    }
+    std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.frames << " frames per combination";
+    for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+    std::cout << "\n";
+  });
+}
+
+}  // namespace imuposer::cli

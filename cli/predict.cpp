@@ -1,0 +1,75 @@
+// `imuposer predict (--imu IMU.npz | --motion M.npz) --combo lw_rp_h --out P.npz [--model FILE]
+//                   [--online] [--batch N] [--body FILE]`
+// IMU.npz: `acc` (N, 5, 3) m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world, at 25 Hz, locations
+// lw rw lp rp h (a `synth` shard's layout); or a motion whose virtual IMUs are synthesized first.
+// Output: an AMASS-schema motion at 25 Hz (root translation zero: the model estimates pose only).
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/npz.h"
+
+namespace imuposer::cli {
+
+namespace {
+ImuSequence read_imu_file(const std::string& path) {
+  const NpzArchive a = read_npz(path);
+  const NpyArray& acc = npz_get(a, "acc", path);
+  const NpyArray& ori = npz_get(a, "ori", path);
+  if (acc.shape.size() != 3 || acc.shape[1] != kLocationCount || acc.shape[2] != 3)
+    throw InputError(path + ":acc: expected shape (N, 5, 3)");
+  const std::int64_t n = acc.shape[0];
+  const bool ori_ok = (ori.shape.size() == 3 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 9) ||
+                      (ori.shape.size() == 4 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 3 && ori.shape[3] == 3);
+  if (!ori_ok) throw InputError(path + ":ori: expected shape (N, 5, 9) or (N, 5, 3, 3) with N = " + std::to_string(n));
+  const std::vector<double> av = acc.to_doubles(), ov = ori.to_doubles();
+  ImuSequence imu;
+  imu.fps = kModelFps;
+  imu.acceleration.resize(n);
+  imu.orientation.resize(n);
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      for (int c = 0; c < 3; ++c) imu.acceleration[f][l][c] = av[(f * kLocationCount + l) * 3 + c];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = ov[(f * kLocationCount + l) * 9 + 3 * r + c];
+    }
+  return imu;
+}
+}  // namespace
+
+void add_predict(CLI::App& app) {
+  auto* cmd = app.add_subcommand("predict", "Estimate full-body pose from IMUs at 1–3 (or more) of the 5 locations");
+  auto imu_path = std::make_shared<std::string>(), motion_path = std::make_shared<std::string>(), combo = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
+  auto online = std::make_shared<bool>(false);
+  auto batch = std::make_shared<int>(64);
+  auto* imu_opt = cmd->add_option("--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9) at 25 Hz");
+  cmd->add_option("--motion", *motion_path, "Or a motion .npz: its virtual IMUs are synthesized")->excludes(imu_opt);
+  cmd->add_option("--combo", *combo, "Locations that carry a device, e.g. lw_rp_h (others are masked)")->required();
+  cmd->add_option("--out", *out, "Predicted motion .npz (AMASS schema, 25 Hz)")->required();
+  cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
+  cmd->add_flag("--online", *online, "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
+  cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64);
+  cmd->add_option("--body", *body_path, "Body for --motion's IMU synthesis (default: embedded)");
+  cmd->callback([=] {
+    if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
+    const LocationSet present = parse_location_set(*combo);
+    const PoseModel model = PoseModel::load_or_default(*model_path);
+    ImuSequence imu;
+    if (!imu_path->empty()) imu = read_imu_file(*imu_path);
+    else imu = synthesize_imus(load_body_or_default(*body_path), read_amass_motion(*motion_path), kModelFps);
+    const ModelMatrix in = model_input(imu, present, model.acc_scale());
+    check_model_input(in, imu_path->empty() ? *motion_path : *imu_path);
+    const ModelMatrix y = *online ? model.predict_online(in, *batch) : model.predict_offline(in);
+    Motion m;
+    m.fps = kModelFps;
+    m.frames = poses_from_model_output(y);
+    write_amass_motion(m, *out);
+    std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "
+              << (*online ? "online" : "offline") << ")\n";
+  });
+}
+
+}  // namespace imuposer::cli

@@ -1,0 +1,60 @@
+// `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
+//                 [--patience P] [--lr LR] [--seed S] [--threads T] [--resume] [--max-seconds S]
+//                 [--meta EXTRA.json] [--body FILE]`
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "imuposer/model/training.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+
+namespace imuposer::cli {
+
+void add_train(CLI::App& app) {
+  auto* cmd = app.add_subcommand("train", "Train the pose model (BiLSTM) on `imuposer synth` shards");
+  auto o = std::make_shared<TrainOptions>();
+  auto body_path = std::make_shared<std::string>(), meta_path = std::make_shared<std::string>();
+  cmd->add_option("--data", o->shards_dir, "Shard folder written by `imuposer synth`")->required();
+  cmd->add_option("--out", o->out, "Model file to write (.npz); the checkpoint goes to OUT.ckpt/")->required();
+  cmd->add_option("--hidden", o->architecture.hidden, "LSTM hidden size H (the paper's 512)")->default_val(512);
+  cmd->add_option("--batch-size", o->batch_size, "Windows per step")->default_val(256);
+  cmd->add_option("--epochs", o->max_epochs, "Most epochs")->default_val(100);
+  cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")->default_val(10);
+  cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4);
+  cmd->add_option("--seed", o->seed, "Seed of initialization, shuffling, combinations and dropout")->default_val(0);
+  cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
+  cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
+  cmd->add_option("--max-seconds", o->max_seconds, "Stop after this much training time, with a checkpoint (0: no limit)")->default_val(0);
+  cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
+  cmd->add_option("--body", *body_path, "Body whose rest skeleton the joint-position loss uses (default: embedded)");
+  cmd->callback([o, body_path, meta_path] {
+    if (!meta_path->empty()) {
+      std::ifstream in(*meta_path);
+      if (!in) throw InputError("--meta " + *meta_path + ": cannot open");
+      std::stringstream s;
+      s << in.rdbuf();
+      o->metadata_json = s.str();
+    }
+    const BodyModel body = load_body_or_default(*body_path);
+    const bool tty = ::isatty(STDERR_FILENO);
+    auto progress = [tty](const TrainProgress& p) {
+      if (p.epoch_done) {
+        std::fprintf(stderr, "%sepoch %d: train loss %.5f, val loss %.5f (best %.5f), %.0f windows/s\n", tty ? "\r\033[K" : "", p.epoch,
+                     p.train_loss, p.val_loss, p.best_val_loss, p.windows_per_second);
+      } else if (tty) {
+        std::fprintf(stderr, "\r\033[Kepoch %d [%d/%d] loss %.5f, %.0f windows/s", p.epoch, p.batch, p.batches, p.train_loss, p.windows_per_second);
+      }
+    };
+    const TrainSummary s = train_pose_model(body, *o, progress);
+    std::cout << "trained " << s.epochs << " epochs (" << s.train_windows << " training windows, " << s.val_windows
+              << " validation); best validation loss " << s.best_val_loss << " at epoch " << s.best_epoch
+              << (s.early_stopped ? " (stopped early)" : "") << "; model in " << o->out << "\n";
+  });
+}
+
+}  // namespace imuposer::cli

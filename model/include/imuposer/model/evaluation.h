@@ -1,0 +1,41 @@
+// Evaluation of a pose model the way the paper reports it: test motions → virtual IMUs (as `synth`
+// makes them, 25 Hz, no augmentation) → for each location combination, the model's prediction →
+// metrics.h against the motion resampled to 25 Hz. Results per combination, per the 12
+// left/right-agnostic groups, and as 1-, 2- and 3-device means.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "imuposer/model/metrics.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/pose/device_model.h"
+
+namespace imuposer {
+
+struct EvalOptions {
+  std::string motions_dir;          // AMASS-schema .npz below it (sorted)
+  std::vector<LocationSet> combinations = supported_combinations();
+  bool online = false;              // rolling-window inference (pose_model.h); else offline
+  int batch = 64;                   // online windows per forward
+};
+
+struct EvalResults {
+  std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
+  int sequences = 0;
+  long frames = 0;                  // per combination
+  bool online = false;
+};
+
+// `progress(done, total)` after each (sequence, combination). InputError for a missing folder or no motions.
+EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
+                           const std::function<void(int, int)>& progress = {});
+
+// results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
+// "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
+// "sequences", "frames", "mode"}; keys stable. Written atomically.
+std::string results_json(const EvalResults& results);
+void write_results_json(const EvalResults& results, const std::string& path);
+
+}  // namespace imuposer

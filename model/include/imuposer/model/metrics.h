@@ -1,0 +1,35 @@
+// Pose-estimation metrics as the TransPose/IMUPoser evaluators compute them.
+//
+// Before scoring, joints 0, 7, 8, 10, 11, 20, 21, 22, 23 (root, ankles, feet, wrists, hands) are set to
+// the identity in both motions (the official protocol: IMUs cannot observe them). Then, per frame:
+//   MPJRE  mean over the 24 joints of the angle between predicted and true global rotations, degrees
+//   MPJPE  mean joint-position distance, root at the origin (no translation), cm
+//   MPJVE  mean mesh-vertex distance, same alignment, cm
+//   jitter mean norm of the predicted joints' third difference × fps³, in 10² m/s³
+// and per body region (vertices and joints by their dominant joint: arms, legs, torso, head) and for
+// end effectors (joints 7, 8, 20, 21: the official set; vertices of those joints) vs the other joints.
+#pragma once
+#include <map>
+#include <string>
+
+#include "imuposer/pose/body_model.h"
+#include "imuposer/pose/motion.h"
+
+namespace imuposer {
+
+struct PoseErrors {
+  double mpjre_deg = 0, mpjpe_cm = 0, mpjve_cm = 0, jitter = 0;
+  std::map<std::string, double> region_mpjpe_cm, region_mpjve_cm;  // "arms" "legs" "torso" "head" "end_effectors" "other_joints"
+  long frames = 0;
+};
+
+// Throws InputError when the two motions differ in frame count.
+PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Motion& truth);
+
+// Frame-weighted mean of several results.
+PoseErrors mean_errors(const std::vector<PoseErrors>& parts);
+
+// The joints the official protocol sets to identity before scoring.
+extern const std::array<int, 9> kIgnoredJoints;
+
+}  // namespace imuposer

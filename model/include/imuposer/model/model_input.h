@@ -1,0 +1,38 @@
+// The pose model's input and output layouts, as the official IMUPoser code has them.
+//
+// Input, per frame (60 floats): the five locations' accelerations (lw rw lp rp h, 3 each, m/s² divided by
+// `acc_scale`, world frame), then their orientations (3×3 row-major each, sensor → world); a location
+// without a device is all zeros (acceleration and orientation alike).
+// Output, per frame (144 floats): SMPL's 24 local joint rotations in 6D (the first two columns of each
+// rotation matrix, column after column), SMPL joint order.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "imuposer/pose/device_model.h"
+#include "imuposer/pose/imu_synthesis.h"
+#include "imuposer/pose/pose.h"
+
+namespace imuposer {
+
+constexpr int kModelInputWidth = 60;
+constexpr int kModelOutputWidth = 144;
+constexpr int kModelWindowFrames = 125;   // 5 s at 25 Hz: training windows and the online window
+constexpr double kModelFps = 25.0;
+constexpr double kDefaultAccScale = 30.0;
+
+using ModelMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  // frames × width
+
+// Frames × 60 model input of `imu`, with only the locations in `present` filled.
+ModelMatrix model_input(const ImuSequence& imu, LocationSet present, double acc_scale = kDefaultAccScale);
+// Zeroes the columns of every location not in `present` (rows × 60, in place).
+void mask_model_input(ModelMatrix& input, LocationSet present);
+// Throws InputError naming `what` and the first bad frame when a value is NaN or infinite.
+void check_model_input(const ModelMatrix& input, const std::string& what);
+
+// Frames × 144 6D output → poses (24 local rotations each; translation zero).
+std::vector<Pose> poses_from_model_output(const ModelMatrix& output);
+// Poses → frames × 144 6D.
+ModelMatrix model_output_from_poses(const std::vector<Pose>& poses);
+
+}  // namespace imuposer

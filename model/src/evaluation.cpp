@@ -1,0 +1,104 @@
+#include "imuposer/model/evaluation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/imu_synthesis.h"
+
+namespace imuposer {
+namespace fs = std::filesystem;
+
+EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
+                           const std::function<void(int, int)>& progress) {
+  std::error_code ec;
+  if (!fs::is_directory(o.motions_dir, ec)) throw InputError(o.motions_dir + ": no such folder");
+  std::vector<fs::path> clips;
+  for (const auto& e : fs::recursive_directory_iterator(o.motions_dir))
+    if (e.is_regular_file() && e.path().extension() == ".npz") clips.push_back(e.path());
+  std::sort(clips.begin(), clips.end());
+  if (clips.empty()) throw InputError(o.motions_dir + ": no .npz motions found");
+  if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
+  std::map<std::string, std::vector<PoseErrors>> per_combo;
+  EvalResults r;
+  r.online = o.online;
+  const int total = static_cast<int>(clips.size() * o.combinations.size());
+  int done = 0;
+  for (const fs::path& clip : clips) {
+    const Motion m = read_amass_motion(clip.string());
+    if (m.frame_count() < 3) {
+      done += static_cast<int>(o.combinations.size());
+      continue;  // too short for IMU synthesis (as in `synth`)
+    }
+    const ImuSequence imu = synthesize_imus(body, m, kModelFps);
+    const Motion truth = resample(m, kModelFps);
+    ++r.sequences;
+    r.frames += truth.frame_count();
+    for (const LocationSet& c : o.combinations) {
+      const ModelMatrix in = model_input(imu, c, model.acc_scale());
+      const ModelMatrix out = o.online ? model.predict_online(in, o.batch) : model.predict_offline(in);
+      Motion pred;
+      pred.fps = kModelFps;
+      pred.frames = poses_from_model_output(out);
+      per_combo[c.name()].push_back(pose_errors(body, pred, truth));
+      if (progress) progress(++done, total);
+    }
+  }
+  std::map<int, std::vector<PoseErrors>> per_count;
+  for (const LocationSet& c : o.combinations) {
+    r.combinations[c.name()] = mean_errors(per_combo[c.name()]);
+    per_count[c.size()].push_back(r.combinations[c.name()]);
+  }
+  for (const CombinationGroup& g : combination_groups()) {
+    std::vector<PoseErrors> members;
+    for (const LocationSet& c : g.combinations)
+      if (r.combinations.count(c.name())) members.push_back(r.combinations[c.name()]);
+    if (!members.empty()) r.groups[g.name] = mean_errors(members);
+  }
+  for (const auto& [n, v] : per_count) r.devices[std::to_string(n)] = mean_errors(v);
+  return r;
+}
+
+namespace {
+nlohmann::ordered_json to_json(const PoseErrors& e) {
+  nlohmann::ordered_json j;
+  j["mpjre_deg"] = e.mpjre_deg;
+  j["mpjpe_cm"] = e.mpjpe_cm;
+  j["mpjve_cm"] = e.mpjve_cm;
+  j["jitter"] = e.jitter;
+  j["regions_mpjpe_cm"] = e.region_mpjpe_cm;
+  j["regions_mpjve_cm"] = e.region_mpjve_cm;
+  return j;
+}
+}  // namespace
+
+std::string results_json(const EvalResults& r) {
+  nlohmann::ordered_json j;
+  for (const char* key : {"combinations", "groups", "devices"}) j[key] = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : r.combinations) j["combinations"][k] = to_json(v);
+  for (const auto& [k, v] : r.groups) j["groups"][k] = to_json(v);
+  for (const auto& [k, v] : r.devices) j["devices"][k] = to_json(v);
+  j["sequences"] = r.sequences;
+  j["frames"] = r.frames;
+  j["mode"] = r.online ? "online" : "offline";
+  j["units"] = {{"mpjre_deg", "degrees"}, {"mpjpe_cm", "cm"}, {"mpjve_cm", "cm"}, {"jitter", "10^2 m/s^3"}};
+  return j.dump(2);
+}
+
+void write_results_json(const EvalResults& r, const std::string& path) {
+  const fs::path tmp = fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot write");
+    out << results_json(r) << "\n";
+    if (!out) throw InputError(path + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot write (" + ec.message() + ")");
+}
+
+}  // namespace imuposer

@@ -1,0 +1,119 @@
+#include "imuposer/model/metrics.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/forward_kinematics.h"
+#include "imuposer/pose/skinning.h"
+#include "imuposer/pose/smpl_skeleton.h"
+
+namespace imuposer {
+
+const std::array<int, 9> kIgnoredJoints = {0, 7, 8, 10, 11, 20, 21, 22, 23};
+
+namespace {
+
+constexpr int J = kSmplJointCount;
+
+std::string region_of_joint(int j) {
+  switch (j) {
+    case 1: case 2: case 4: case 5: case 7: case 8: case 10: case 11: return "legs";
+    case 16: case 17: case 18: case 19: case 20: case 21: case 22: case 23: return "arms";
+    case 12: case 15: return "head";
+    default: return "torso";
+  }
+}
+bool end_effector(int j) { return j == 7 || j == 8 || j == 20 || j == 21; }
+
+Pose scoring_pose(const Pose& p) {
+  Pose q = p;
+  for (const int j : kIgnoredJoints) q.rotations[j].setIdentity();
+  q.translation.setZero();
+  return q;
+}
+
+}  // namespace
+
+PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Motion& truth) {
+  if (predicted.frame_count() != truth.frame_count())
+    throw InputError("prediction has " + std::to_string(predicted.frame_count()) + " frames, the truth " + std::to_string(truth.frame_count()));
+  if (body.joint_count() != J) throw InputError("metrics need a 24-joint SMPL-layout body");
+  PoseErrors e;
+  const int n = truth.frame_count();
+  e.frames = n;
+  if (n == 0) return e;
+  // Dominant joint of every vertex, for regions.
+  std::vector<int> vertex_joint(body.vertex_count(), 0);
+  {
+    std::vector<double> best(body.vertex_count(), -1);
+    for (int k = 0; k < body.skinning_weights.outerSize(); ++k)
+      for (SparseRows::InnerIterator it(body.skinning_weights, k); it; ++it)
+        if (it.value() > best[it.row()]) { best[it.row()] = it.value(); vertex_joint[it.row()] = static_cast<int>(it.col()); }
+  }
+  const Skinner skinner(body);
+  const Vertices rest = body.rest_joints();
+  std::map<std::string, double> jsum, vsum;
+  std::map<std::string, long> jcount, vcount;
+  std::vector<Vertices> pred_joints(n);
+  GlobalPose gp, gt;
+  Vertices vp, vt;
+  double rot = 0, jpe = 0, vpe = 0;
+  for (int f = 0; f < n; ++f) {
+    const Pose p = scoring_pose(predicted.frames[f]), t = scoring_pose(truth.frames[f]);
+    skinner.skin(p, vp, gp);
+    skinner.skin(t, vt, gt);
+    pred_joints[f] = gp.joints;
+    for (int j = 0; j < J; ++j) {
+      rot += Eigen::AngleAxisd(gp.rotations[j].transpose() * gt.rotations[j]).angle();
+      const double d = (gp.joints.row(j) - gt.joints.row(j)).norm();
+      jpe += d;
+      for (const std::string& r : {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+        jsum[r] += d;
+        ++jcount[r];
+      }
+    }
+    for (Eigen::Index v = 0; v < vp.rows(); ++v) {
+      const double d = (vp.row(v) - vt.row(v)).norm();
+      vpe += d;
+      const int j = vertex_joint[v];
+      for (const std::string& r : {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+        vsum[r] += d;
+        ++vcount[r];
+      }
+    }
+  }
+  e.mpjre_deg = rot / (n * J) * 180.0 / std::numbers::pi;
+  e.mpjpe_cm = jpe / (n * J) * 100.0;
+  e.mpjve_cm = vpe / (static_cast<double>(n) * static_cast<double>(vp.rows())) * 100.0;
+  for (const auto& [r, s] : jsum) e.region_mpjpe_cm[r] = s / jcount[r] * 100.0;
+  for (const auto& [r, s] : vsum) e.region_mpjve_cm[r] = s / vcount[r] * 100.0;
+  if (n >= 4) {
+    const double fps3 = std::pow(truth.fps > 0 ? truth.fps : 25.0, 3);
+    double jit = 0;
+    for (int f = 3; f < n; ++f)
+      for (int j = 0; j < J; ++j)
+        jit += (pred_joints[f].row(j) - 3 * pred_joints[f - 1].row(j) + 3 * pred_joints[f - 2].row(j) - pred_joints[f - 3].row(j)).norm();
+    e.jitter = jit / ((n - 3) * J) * fps3 / 100.0;
+  }
+  return e;
+}
+
+PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
+  PoseErrors m;
+  for (const PoseErrors& p : parts) m.frames += p.frames;
+  if (m.frames == 0) return m;
+  for (const PoseErrors& p : parts) {
+    const double w = static_cast<double>(p.frames) / static_cast<double>(m.frames);
+    m.mpjre_deg += w * p.mpjre_deg;
+    m.mpjpe_cm += w * p.mpjpe_cm;
+    m.mpjve_cm += w * p.mpjve_cm;
+    m.jitter += w * p.jitter;
+    for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v;
+    for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v;
+  }
+  return m;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,186 @@
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "imuposer/model/pose_model.h"
+#include "imuposer/pose/error.h"
+#include "pose_network.h"
+
+namespace imuposer {
+
+PoseNetworkImpl::PoseNetworkImpl(int hidden, int layers, double p) {
+  dropout = register_module("dropout", torch::nn::Dropout(torch::nn::DropoutOptions(p)));
+  linear1 = register_module("linear1", torch::nn::Linear(kModelInputWidth, hidden));
+  rnn = register_module("rnn", torch::nn::LSTM(torch::nn::LSTMOptions(hidden, hidden).num_layers(layers).bidirectional(true).batch_first(true)));
+  linear2 = register_module("linear2", torch::nn::Linear(2 * hidden, kModelOutputWidth));
+}
+
+torch::Tensor PoseNetworkImpl::forward(const torch::Tensor& x) {
+  return linear2(std::get<0>(rnn(torch::relu(linear1(dropout(x))))));
+}
+
+torch::Tensor to_tensor(const ModelMatrix& m) {
+  return torch::from_blob(const_cast<float*>(m.data()), {m.rows(), m.cols()}, torch::kFloat32).clone();
+}
+
+ModelMatrix to_matrix(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kFloat32).contiguous();
+  ModelMatrix m(c.size(0), c.size(1));
+  std::memcpy(m.data(), c.data_ptr<float>(), sizeof(float) * static_cast<std::size_t>(m.size()));
+  return m;
+}
+
+PoseModel::PoseModel(const ModelArchitecture& a, unsigned long long seed) : impl_(std::make_shared<Impl>()) {
+  if (a.hidden < 1 || a.hidden > 4096) throw InputError("hidden size must be 1–4096 (got " + std::to_string(a.hidden) + ")");
+  if (a.layers < 1 || a.layers > 8) throw InputError("layers must be 1–8");
+  torch::manual_seed(seed);
+  impl_->architecture = a;
+  impl_->network = PoseNetwork(a.hidden, a.layers, a.dropout);
+  impl_->network->eval();
+}
+
+const ModelArchitecture& PoseModel::architecture() const { return impl_->architecture; }
+const std::string& PoseModel::metadata_json() const { return impl_->metadata; }
+double PoseModel::acc_scale() const { return impl_->acc_scale; }
+
+long PoseModel::parameter_count() const {
+  long n = 0;
+  for (const auto& p : impl_->network->parameters()) n += p.numel();
+  return n;
+}
+
+NpzArchive PoseModel::weights() const {
+  NpzArchive a;
+  for (const auto& item : impl_->network->named_parameters()) {
+    const torch::Tensor t = item.value().detach().contiguous().to(torch::kFloat32);
+    std::vector<std::int64_t> shape(t.sizes().begin(), t.sizes().end());
+    a[item.key()] = NpyArray::from_floats(std::span<const float>(t.data_ptr<float>(), static_cast<std::size_t>(t.numel())), shape);
+  }
+  return a;
+}
+
+void PoseModel::save(const std::string& path, const std::string& metadata_json) const {
+  nlohmann::ordered_json meta;
+  try {
+    meta = nlohmann::ordered_json::parse(metadata_json);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("PoseModel::save: metadata is not JSON: ") + e.what());
+  }
+  meta["format"] = "imuposer-pose-model";
+  meta["version"] = 1;
+  meta["architecture"] = {{"type", "bilstm"},      {"input", kModelInputWidth}, {"hidden", impl_->architecture.hidden},
+                          {"layers", impl_->architecture.layers}, {"bidirectional", true},
+                          {"output", kModelOutputWidth}, {"dropout", impl_->architecture.dropout},
+                          {"parameters", parameter_count()}};
+  meta["input_layout"] = {{"locations", {"lw", "rw", "lp", "rp", "h"}},
+                          {"order", "acc (5 x 3, m/s^2 / acc_scale, world) then ori (5 x 9, row-major, sensor->world)"},
+                          {"absent", "zeros"}};
+  meta["output_layout"] = "24 SMPL joints x 6D local rotation (first two matrix columns)";
+  meta["acc_scale"] = impl_->acc_scale;
+  meta["fps"] = kModelFps;
+  meta["window_frames"] = kModelWindowFrames;
+  NpzArchive a = weights();
+  const std::string text = meta.dump(2);
+  a["meta"] = NpyArray::from_bytes(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+                                   {static_cast<std::int64_t>(text.size())});
+  write_npz(path, a);
+  impl_->metadata = text;
+}
+
+PoseModel PoseModel::load(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such model file");
+  return from_archive(read_npz(path), path);
+}
+
+PoseModel PoseModel::load_default() {
+  const std::span<const std::uint8_t> bytes = embedded_default_model_bytes();
+  if (bytes.empty()) throw InputError("this build has no shipped model (assets/models/imuposer_default.npz); pass --model FILE");
+  return from_archive(read_npz_bytes(bytes, "the shipped model"), "the shipped model");
+}
+
+PoseModel PoseModel::load_or_default(const std::string& path) { return path.empty() ? load_default() : load(path); }
+
+PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) {
+  const NpyArray& meta_bytes = npz_get(a, "meta", path);
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(std::string(meta_bytes.bytes.begin(), meta_bytes.bytes.end()));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ":meta: not valid JSON (" + std::string(e.what()) + ")");
+  }
+  auto need = [&](const nlohmann::json& j, const std::string& key, const std::string& where) -> const nlohmann::json& {
+    if (!j.is_object() || !j.contains(key)) throw InputError(path + ":meta: missing key '" + where + key + "'");
+    return j[key];
+  };
+  const auto& arch = need(meta, "architecture", "");
+  ModelArchitecture a_;
+  try {
+    a_.hidden = need(arch, "hidden", "architecture.").get<int>();
+    a_.layers = need(arch, "layers", "architecture.").get<int>();
+    a_.dropout = arch.value("dropout", 0.2);
+    if (need(arch, "input", "architecture.").get<int>() != kModelInputWidth || need(arch, "output", "architecture.").get<int>() != kModelOutputWidth)
+      throw InputError(path + ":meta: architecture input/output must be " + std::to_string(kModelInputWidth) + "/" + std::to_string(kModelOutputWidth));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ":meta: architecture: " + std::string(e.what()));
+  }
+  const double acc_scale = need(meta, "acc_scale", "").get<double>();
+  need(meta, "fps", "");
+  need(meta, "window_frames", "");
+  PoseModel model(a_, 0);
+  model.impl_->acc_scale = acc_scale;
+  torch::NoGradGuard no_grad;
+  for (auto& item : model.impl_->network->named_parameters()) {
+    const NpyArray& w = npz_get(a, item.key(), path);
+    const std::vector<std::int64_t> want(item.value().sizes().begin(), item.value().sizes().end());
+    if (w.shape != want) {
+      std::string ws, hs;
+      for (auto d : want) ws += (ws.empty() ? "" : ", ") + std::to_string(d);
+      for (auto d : w.shape) hs += (hs.empty() ? "" : ", ") + std::to_string(d);
+      throw InputError(path + ":" + item.key() + ": shape (" + hs + "), the architecture needs (" + ws + ")");
+    }
+    const std::vector<double> v = w.to_doubles();
+    std::vector<float> f(v.begin(), v.end());
+    item.value().copy_(torch::from_blob(f.data(), item.value().sizes(), torch::kFloat32));
+  }
+  model.impl_->metadata = meta.dump(2);
+  return model;
+}
+
+ModelMatrix PoseModel::predict_offline(const ModelMatrix& input) const {
+  check_model_input(input, "predict");
+  if (input.rows() == 0) return ModelMatrix(0, kModelOutputWidth);
+  torch::NoGradGuard no_grad;
+  impl_->network->eval();
+  const torch::Tensor x = to_tensor(input).unsqueeze(0);
+  return to_matrix(impl_->network->forward(x).squeeze(0));
+}
+
+ModelMatrix PoseModel::predict_online(const ModelMatrix& input, int batch) const {
+  check_model_input(input, "predict");
+  const Eigen::Index n = input.rows();
+  ModelMatrix out(n, kModelOutputWidth);
+  if (n == 0) return out;
+  torch::NoGradGuard no_grad;
+  impl_->network->eval();
+  const torch::Tensor all = to_tensor(input);
+  // The first frames' windows are shorter than a full one: each runs alone (equal lengths in a batch
+  // need no packed sequences, which are slow in libtorch's CPU LSTM).
+  const Eigen::Index full_from = std::min<Eigen::Index>(n, kModelWindowFrames - 1);
+  for (Eigen::Index t = 0; t < full_from; ++t) {
+    const torch::Tensor y = impl_->network->forward(all.narrow(0, 0, t + 1).unsqueeze(0));
+    const torch::Tensor last = y[0][t].contiguous();
+    std::memcpy(out.row(t).data(), last.data_ptr<float>(), sizeof(float) * kModelOutputWidth);
+  }
+  batch = std::max(1, batch);
+  for (Eigen::Index first = full_from; first < n; first += batch) {
+    const Eigen::Index count = std::min<Eigen::Index>(batch, n - first);
+    std::vector<torch::Tensor> windows;
+    for (Eigen::Index k = 0; k < count; ++k) windows.push_back(all.narrow(0, first + k + 1 - kModelWindowFrames, kModelWindowFrames));
+    const torch::Tensor y = impl_->network->forward(torch::stack(windows));
+    const torch::Tensor last = y.select(1, kModelWindowFrames - 1).contiguous();
+    std::memcpy(out.row(first).data(), last.data_ptr<float>(), sizeof(float) * kModelOutputWidth * static_cast<std::size_t>(count));
+  }
+  return out;
+}
+
+}  // namespace imuposer

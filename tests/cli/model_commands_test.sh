@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# End-to-end checks of the pose-model commands (train, predict, eval) as a user runs them, on a tiny
+# BVH written here: outputs, exit codes, one-line errors.
+# Usage: model_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
+bin=$1
+src=$2
+source "$(dirname "$0")/lib.sh"
+
+# A 4-second clip on the CMU skeleton: the seed's T-pose hierarchy, 240 frames swinging the legs and arms.
+sed '/^MOTION/,$d' "$src/tests/fuzz/seeds/bvh/cmu_tpose.bvh" >"$tmp/walk.bvh"
+{
+  echo "MOTION"; echo "Frames: 240"; echo "Frame Time: 0.016667"
+  awk 'BEGIN { for (f = 0; f < 240; f++) { s = sin(f / 60 * 6); line = sprintf("0 %.3f 0 0 0 0", f * 1.0);
+    for (j = 1; j <= 23; j++) { x = 0; if (j == 1) x = 30 * s; if (j == 5) x = -30 * s; if (j == 2 || j == 6) x = 20 + 20 * s;
+      if (j == 16) x = -40 * s; if (j == 21) x = 40 * s; line = line sprintf(" 0 %.3f 0", x) } print line } }'
+} >>"$tmp/walk.bvh"
+mkdir -p "$tmp/motions/a" "$tmp/motions/b"
+"$bin" motion import "$tmp/walk.bvh" --out "$tmp/motions/a/walk.npz" >/dev/null
+cp "$tmp/motions/a/walk.npz" "$tmp/motions/b/walk.npz"
+"$bin" synth --motions "$tmp/motions" --out "$tmp/shards" --val-subjects b >/dev/null 2>&1
+check "synth for training" test -s "$tmp/shards/manifest.json"
+
+"$bin" train --data "$tmp/shards" --out "$tmp/m.npz" --hidden 8 --batch-size 4 --epochs 2 --threads 1 >"$tmp/train.out" 2>/dev/null
+check "train exits 0" test $? -eq 0
+check "train wrote the model" test -s "$tmp/m.npz"
+check "train wrote a checkpoint" test -s "$tmp/m.npz.ckpt/state.json"
+check "train reports epochs" grep -qF "trained 2 epochs" "$tmp/train.out"
+"$bin" train --data "$tmp/shards" --out "$tmp/m.npz" --hidden 8 --batch-size 4 --epochs 3 --threads 1 --resume >"$tmp/resume.out" 2>/dev/null
+check "resume continues to epoch 3" grep -qF "trained 3 epochs" "$tmp/resume.out"
+
+"$bin" predict --model "$tmp/m.npz" --motion "$tmp/motions/a/walk.npz" --combo lw_rp_h --out "$tmp/p.npz" >/dev/null
+check "predict --motion" test -s "$tmp/p.npz"
+"$bin" motion info "$tmp/p.npz" --json >"$tmp/p.json"
+check "prediction at 25 fps" grep -qF '"fps": 25.0' "$tmp/p.json"
+"$bin" predict --model "$tmp/m.npz" --imu "$tmp/shards/train_0000.npz" --combo h --online --out "$tmp/q.npz" >/dev/null
+check "predict --imu --online" test -s "$tmp/q.npz"
+"$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --combos lw,lw_rp_h --out "$tmp/results.json" --record tiny >/dev/null 2>&1
+check "eval exits 0" test $? -eq 0
+for key in '"combinations"' '"lw_rp_h"' '"mpjve_cm"' '"mpjpe_cm"' '"mpjre_deg"' '"jitter"' '"groups"' '"devices"' '"mode": "offline"'; do
+  check "results.json has $key" grep -qF -- "$key" "$tmp/results.json"
+done
+
+# Bad input.
+expect_exit "missing model" 1 "$tmp/none.npz: no such model file" "$bin" predict --model "$tmp/none.npz" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
+expect_exit "IMU file without acc" 1 "missing key 'acc'" "$bin" predict --model "$tmp/m.npz" --imu "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
+expect_exit "unknown combination" 1 "unknown location 'lx'" "$bin" predict --model "$tmp/m.npz" --motion "$tmp/motions/a/walk.npz" --combo lx --out "$tmp/x.npz"
+expect_exit "a motion file as model" 1 "missing key 'meta'" "$bin" eval --model "$tmp/motions/a/walk.npz" --motions "$tmp/motions" --out "$tmp/r.json"
+expect_exit "train without shards" 1 "no manifest.json" "$bin" train --data "$tmp/none" --out "$tmp/x.npz"
+expect_exit "eval without motions" 1 "$tmp/none: no such folder" "$bin" eval --model "$tmp/m.npz" --motions "$tmp/none" --out "$tmp/r.json"
+check "no failed command wrote x.npz" test ! -e "$tmp/x.npz"
+
+finish

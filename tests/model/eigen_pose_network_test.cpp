@@ -1,0 +1,28 @@
+// The hand-written Eigen inference path equals libtorch on the same weights (within 1e-4).
+#include <gtest/gtest.h>
+
+#include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/model/pose_model.h"
+
+namespace imuposer {
+namespace {
+
+TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
+  for (const int hidden : {16, 96}) {
+    const PoseModel model({hidden, 2, 0.2}, 11);
+    const EigenPoseNetwork eigen(model);
+    std::srand(hidden);
+    const ModelMatrix in = ModelMatrix::Random(kModelWindowFrames + 20, kModelInputWidth);
+    const ModelMatrix torch_off = model.predict_offline(in), eigen_off = eigen.forward(in);
+    EXPECT_LT((torch_off - eigen_off).cwiseAbs().maxCoeff(), 1e-4) << hidden;
+    const ModelMatrix torch_on = model.predict_online(in);
+    for (const int t : {0, 29, kModelWindowFrames - 1, kModelWindowFrames + 19}) {
+      const int first = std::max(0, t + 1 - kModelWindowFrames);
+      const Eigen::VectorXf e = eigen.last_frame(in.middleRows(first, t + 1 - first));
+      EXPECT_LT((torch_on.row(t).transpose() - e).cwiseAbs().maxCoeff(), 1e-4) << hidden << " frame " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace imuposer

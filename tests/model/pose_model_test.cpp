@@ -1,0 +1,195 @@
+// The pose model: input layout and masking, model files, offline vs online inference, training
+// (a tiny model overfits a tiny set; resume), and the metrics on hand-made cases.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "imuposer/model/evaluation.h"
+#include "imuposer/model/metrics.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/model/training.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/npz.h"
+#include "imuposer/pose/rotation.h"
+#include "imuposer/pose/training_data.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::error_of;
+
+const BodyModel& body() {
+  static const BodyModel b = load_body_or_default("");
+  return b;
+}
+
+Motion swing(int frames, double fps, double phase) { return test::walking_motion(frames, fps, phase); }
+
+ModelMatrix random_input(int frames, unsigned seed) {
+  std::srand(seed);
+  return ModelMatrix::Random(frames, kModelInputWidth);
+}
+
+TEST(ModelInput, MaskingZeroesExactlyTheAbsentLocations) {
+  const ImuSequence imu = synthesize_imus(body(), swing(60, 60, 0), kModelFps);
+  const ModelMatrix all = model_input(imu, parse_location_set("lw_rw_lp_rp_h"));
+  const LocationSet some = parse_location_set("lw_rp_h");
+  const ModelMatrix masked = model_input(imu, some);
+  ModelMatrix masked_after = all;
+  mask_model_input(masked_after, some);
+  EXPECT_EQ(masked, masked_after);
+  for (int l = 0; l < kLocationCount; ++l) {
+    const bool present = some.has(static_cast<Location>(l));
+    for (const auto [first, width] : {std::pair{3 * l, 3}, std::pair{15 + 9 * l, 9}}) {
+      const auto block = masked.middleCols(first, width);
+      if (present) EXPECT_EQ(block, all.middleCols(first, width)) << l;
+      else EXPECT_EQ(block.cwiseAbs().maxCoeff(), 0.0f) << l;
+      if (present) EXPECT_GT(block.cwiseAbs().maxCoeff(), 0.0f) << l;
+    }
+  }
+  // Layout: accelerations divided by 30, orientations row-major.
+  EXPECT_NEAR(all(10, 3 * 4 + 1), imu.acceleration[10][4][1] / 30.0, 1e-6);
+  EXPECT_NEAR(all(10, 15 + 9 * 2 + 3 * 1 + 2), imu.orientation[10][2](1, 2), 1e-6);
+}
+
+TEST(ModelInput, BadInputIsRefused) {
+  ModelMatrix wide(3, 61);
+  wide.setZero();
+  EXPECT_NE(error_of([&] { check_model_input(wide, "x.npz"); }).find("x.npz: IMU input has 61 values per frame, the model takes 60"), std::string::npos);
+  ModelMatrix nan = ModelMatrix::Zero(4, kModelInputWidth);
+  nan(2, 7) = std::nanf("");
+  const PoseModel m({16, 2, 0.2}, 1);
+  EXPECT_NE(error_of([&] { m.predict_offline(nan); }).find("frame 2 has a NaN or infinite IMU value"), std::string::npos);
+  EXPECT_NE(error_of([&] { m.predict_online(nan); }).find("frame 2 has a NaN"), std::string::npos);
+}
+
+TEST(PoseModel, OnlineLastFrameEqualsOfflineForShortSequences) {
+  const PoseModel m({16, 2, 0.2}, 3);
+  for (const int frames : {1, 40, kModelWindowFrames}) {
+    const ModelMatrix in = random_input(frames, frames);
+    const ModelMatrix off = m.predict_offline(in), on = m.predict_online(in, 7);
+    ASSERT_EQ(on.rows(), frames);
+    EXPECT_LT((on.row(frames - 1) - off.row(frames - 1)).cwiseAbs().maxCoeff(), 1e-5) << frames;
+  }
+  // Past a window, frame t is the last frame of the network run on the 125 frames ending at t, and
+  // (unlike offline) sees nothing after t.
+  const ModelMatrix in = random_input(kModelWindowFrames + 10, 9);
+  const ModelMatrix on = m.predict_online(in, 4), off = m.predict_offline(in);
+  const int t = kModelWindowFrames + 5;
+  const ModelMatrix window = m.predict_offline(in.middleRows(t + 1 - kModelWindowFrames, kModelWindowFrames));
+  EXPECT_LT((on.row(t) - window.row(kModelWindowFrames - 1)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_GT((on.row(t) - off.row(t)).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(PoseModel, FileRoundTripAndBadFiles) {
+  const fs::path dir = test::scratch_dir();
+  const PoseModel m({16, 2, 0.2}, 5);
+  EXPECT_EQ(m.parameter_count(), 60 * 16 + 16 + 2 * (4 * 16 * (16 + 16) + 8 * 16) + 2 * (4 * 16 * (32 + 16) + 8 * 16) + 32 * 144 + 144);
+  const std::string path = (dir / "m.npz").string();
+  m.save(path, R"({"licence": "test"})");
+  const PoseModel back = PoseModel::load(path);
+  const ModelMatrix in = random_input(30, 2);
+  EXPECT_EQ(m.predict_offline(in), back.predict_offline(in));
+  EXPECT_EQ(nlohmann::json::parse(back.metadata_json())["licence"], "test");
+  EXPECT_EQ(nlohmann::json::parse(back.metadata_json())["architecture"]["hidden"], 16);
+  // A weight of the wrong shape; a missing metadata key; a missing weight.
+  NpzArchive a = read_npz(path);
+  a["linear1.weight"] = NpyArray::from_floats(std::vector<float>(16 * 59, 0.f), {16, 59});
+  write_npz((dir / "shape.npz").string(), a);
+  EXPECT_NE(error_of([&] { PoseModel::load((dir / "shape.npz").string()); }).find("linear1.weight: shape (16, 59), the architecture needs (16, 60)"), std::string::npos);
+  a = read_npz(path);
+  nlohmann::json meta = nlohmann::json::parse(std::string(a["meta"].bytes.begin(), a["meta"].bytes.end()));
+  meta.erase("acc_scale");
+  const std::string text = meta.dump();
+  a["meta"] = NpyArray::from_bytes(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), {static_cast<std::int64_t>(text.size())});
+  write_npz((dir / "meta.npz").string(), a);
+  EXPECT_NE(error_of([&] { PoseModel::load((dir / "meta.npz").string()); }).find("meta: missing key 'acc_scale'"), std::string::npos);
+  a = read_npz(path);
+  a.erase("rnn.weight_hh_l1_reverse");
+  write_npz((dir / "weight.npz").string(), a);
+  EXPECT_NE(error_of([&] { PoseModel::load((dir / "weight.npz").string()); }).find("rnn.weight_hh_l1_reverse"), std::string::npos);
+  EXPECT_NE(error_of([&] { PoseModel::load((dir / "none.npz").string()); }).find("no such model file"), std::string::npos);
+}
+
+TEST(Training, TinyModelOverfitsTinySetAndResumes) {
+  const fs::path dir = test::scratch_dir();
+  for (const char* s : {"a", "b"}) {
+    fs::create_directories(dir / "motions" / s);
+    write_amass_motion(swing(300, 60, s[0] == 'a' ? 0.0 : 1.0), (dir / "motions" / s / "clip.npz").string());
+  }
+  SynthOptions so;
+  so.motions_dir = (dir / "motions").string();
+  so.out_dir = (dir / "shards").string();
+  so.val_subjects = {"b"};
+  synthesize_dataset(body(), so);
+  TrainOptions o;
+  o.shards_dir = so.out_dir;
+  o.out = (dir / "tiny.npz").string();
+  o.architecture = {32, 2, 0.0};
+  o.batch_size = 4;
+  o.max_epochs = 60;
+  o.patience = 1000;
+  o.learning_rate = 3e-3;
+  o.threads = 1;
+  std::vector<double> losses;
+  const TrainSummary s = train_pose_model(body(), o, [&](const TrainProgress& p) {
+    if (p.epoch_done) losses.push_back(p.train_loss);
+  });
+  ASSERT_EQ(losses.size(), 60u);
+  EXPECT_LT(losses.back(), 0.2 * losses.front()) << losses.front() << " → " << losses.back();
+  EXPECT_GT(s.best_epoch, 0);
+  EXPECT_TRUE(fs::is_regular_file(o.out));
+  // Resume: ten more epochs continue from the checkpoint (epochs count on), with the same options.
+  o.max_epochs = 62;
+  o.resume = true;
+  const TrainSummary r = train_pose_model(body(), o);
+  EXPECT_EQ(r.epochs, 62);
+  o.learning_rate = 1e-3;
+  EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("was written with other options"), std::string::npos);
+  o.shards_dir = (dir / "nothing").string();
+  EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("no manifest.json"), std::string::npos);
+}
+
+TEST(Metrics, HandMadeCases) {
+  const Motion truth = swing(20, 25, 0.3);
+  PoseErrors same = pose_errors(body(), truth, truth);
+  EXPECT_NEAR(same.mpjre_deg, 0, 1e-9);
+  EXPECT_NEAR(same.mpjpe_cm, 0, 1e-9);
+  EXPECT_NEAR(same.mpjve_cm, 0, 1e-9);
+  // A translation of the whole motion is removed by root alignment.
+  Motion moved = truth;
+  for (Pose& p : moved.frames) p.translation += Eigen::Vector3d(0.3, -0.1, 0.2);
+  EXPECT_NEAR(pose_errors(body(), moved, truth).mpjve_cm, 0, 1e-9);
+  // 30° more at the left elbow: its global rotation and those of the (identity-set) wrist and hand
+  // below it are 30° off, 3 of 24 joints.
+  Motion bent = truth;
+  for (Pose& p : bent.frames) p.rotations[18] = p.rotations[18] * axis_angle_to_matrix(Eigen::Vector3d(0, 30 * std::numbers::pi / 180, 0));
+  const PoseErrors e = pose_errors(body(), bent, truth);
+  EXPECT_NEAR(e.mpjre_deg, 30.0 * 3 / 24, 1e-6);
+  // Joint error: the wrist and hand swing by 2 sin(15°) times their distance to the elbow.
+  const Vertices rest = body().rest_joints();
+  const double expected = 2 * std::sin(15 * std::numbers::pi / 180) * ((rest.row(20) - rest.row(18)).norm() + (rest.row(22) - rest.row(18)).norm()) / 24 * 100;
+  EXPECT_NEAR(e.mpjpe_cm, expected, 1e-6);
+  EXPECT_GT(e.region_mpjpe_cm.at("arms"), e.mpjpe_cm);
+  EXPECT_NEAR(e.region_mpjpe_cm.at("legs"), 0, 1e-9);
+  // Ignored joints do not count: a change at the left wrist (20) scores nothing.
+  Motion wrist = truth;
+  for (Pose& p : wrist.frames) p.rotations[20] = axis_angle_to_matrix(Eigen::Vector3d(1, 0, 0));
+  EXPECT_NEAR(pose_errors(body(), wrist, truth).mpjve_cm, 0, 1e-9);
+  // Jitter: a still prediction has none.
+  Motion still = truth;
+  for (Pose& p : still.frames) p = truth.frames[0];
+  EXPECT_NEAR(pose_errors(body(), still, truth).jitter, 0, 1e-9);
+  Motion shorter = truth;
+  shorter.frames.pop_back();
+  EXPECT_NE(error_of([&] { pose_errors(body(), shorter, truth); }).find("prediction has 19 frames, the truth 20"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imuposer
