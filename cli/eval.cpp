@@ -23,6 +23,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
   cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
   cmd->add_flag("--online", o->online, "Rolling-window inference (slower; what a live system does)");
+  cmd->add_flag("--refine", o->refine, "Joint-rotation refinement towards the IMU orientations");
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
   cmd->add_option("--body", *body_path, "Body for IMU synthesis and vertex errors (default: embedded)");
   cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");

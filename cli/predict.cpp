@@ -1,5 +1,5 @@
 // `imuposer predict (--imu IMU.npz | --motion M.npz) --combo lw_rp_h --out P.npz [--model FILE]
-//                   [--online] [--batch N] [--body FILE]`
+//                   [--online] [--batch N] [--refine] [--body FILE]`
 // IMU.npz: `acc` (N, 5, 3) m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world, at 25 Hz, locations
 // lw rw lp rp h (a `synth` shard's layout); or a motion whose virtual IMUs are synthesized first.
 // Output: an AMASS-schema motion at 25 Hz (root translation zero: the model estimates pose only).
@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/model/refinement.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/npz.h"
@@ -43,7 +44,7 @@ void add_predict(CLI::App& app) {
   auto* cmd = app.add_subcommand("predict", "Estimate full-body pose from IMUs at 1–3 (or more) of the 5 locations");
   auto imu_path = std::make_shared<std::string>(), motion_path = std::make_shared<std::string>(), combo = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
-  auto online = std::make_shared<bool>(false);
+  auto online = std::make_shared<bool>(false), refine = std::make_shared<bool>(false);
   auto batch = std::make_shared<int>(64);
   auto* imu_opt = cmd->add_option("--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9) at 25 Hz");
   cmd->add_option("--motion", *motion_path, "Or a motion .npz: its virtual IMUs are synthesized")->excludes(imu_opt);
@@ -52,6 +53,7 @@ void add_predict(CLI::App& app) {
   cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
   cmd->add_flag("--online", *online, "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
   cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64);
+  cmd->add_flag("--refine", *refine, "Joint-rotation refinement: turn the chains above the devices to match their orientations");
   cmd->add_option("--body", *body_path, "Body for --motion's IMU synthesis (default: embedded)");
   cmd->callback([=] {
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
@@ -66,6 +68,7 @@ void add_predict(CLI::App& app) {
     Motion m;
     m.fps = kModelFps;
     m.frames = poses_from_model_output(y);
+    if (*refine) refine_poses(m.frames, imu, present);
     write_amass_motion(m, *out);
     std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "
               << (*online ? "online" : "offline") << ")\n";

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/model/refinement.h"
 #include "imuposer/pose/imu_synthesis.h"
 
 namespace imuposer {
@@ -25,6 +26,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   EvalResults r;
   r.online = o.online;
+  r.refined = o.refine;
   const int total = static_cast<int>(clips.size() * o.combinations.size());
   int done = 0;
   for (const fs::path& clip : clips) {
@@ -43,6 +45,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
       Motion pred;
       pred.fps = kModelFps;
       pred.frames = poses_from_model_output(out);
+      if (o.refine) refine_poses(pred.frames, imu, c);
       per_combo[c.name()].push_back(pose_errors(body, pred, truth));
       if (progress) progress(++done, total);
     }
@@ -84,6 +87,7 @@ std::string results_json(const EvalResults& r) {
   j["sequences"] = r.sequences;
   j["frames"] = r.frames;
   j["mode"] = r.online ? "online" : "offline";
+  j["refined"] = r.refined;
   j["units"] = {{"mpjre_deg", "degrees"}, {"mpjpe_cm", "cm"}, {"mpjve_cm", "cm"}, {"jitter", "10^2 m/s^3"}};
   return j.dump(2);
 }

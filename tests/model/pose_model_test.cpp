@@ -11,6 +11,9 @@
 #include "imuposer/model/evaluation.h"
 #include "imuposer/model/metrics.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/model/refinement.h"
+#include "imuposer/pose/forward_kinematics.h"
+#include "imuposer/pose/smpl_skeleton.h"
 #include "imuposer/model/training.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/npz.h"
@@ -154,6 +157,35 @@ TEST(Training, TinyModelOverfitsTinySetAndResumes) {
   EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("was written with other options"), std::string::npos);
   o.shards_dir = (dir / "nothing").string();
   EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("no manifest.json"), std::string::npos);
+}
+
+TEST(Refinement, TurnsTheChainTowardsTheImuOrientation) {
+  const Motion truth = swing(30, 25, 0.0);
+  const ImuSequence imu = synthesize_imus(body(), truth, kModelFps);
+  const Motion truth25 = resample(truth, kModelFps);
+  // A prediction with the left elbow and the neck 25° off.
+  std::vector<Pose> pred = truth25.frames;
+  for (Pose& p : pred) {
+    p.rotations[18] = p.rotations[18] * axis_angle_to_matrix(Eigen::Vector3d(0.44, 0, 0));
+    p.rotations[12] = p.rotations[12] * axis_angle_to_matrix(Eigen::Vector3d(0, 0, 0.44));
+  }
+  auto site_error = [&](const std::vector<Pose>& poses, int frame, int location) {
+    GlobalPose g;
+    forward_kinematics(body().parents, body().rest_joints(), poses[frame], g);
+    return Eigen::AngleAxisd(g.rotations[kSiteOrientationJoints[location]].transpose() * imu.orientation[frame][location]).angle();
+  };
+  const double before = site_error(pred, 10, 0), head_before = site_error(pred, 10, 4);
+  std::vector<Pose> refined = pred;
+  refine_poses(refined, imu, parse_location_set("lw_h"));
+  EXPECT_NEAR(before, 0.44, 1e-6);
+  EXPECT_LT(site_error(refined, 10, 0), 0.45 * before);  // 0.44 → ~0.17 rad in 10 steps
+  EXPECT_LT(site_error(refined, 10, 4), 0.45 * head_before);
+  // Locations without a device are left alone.
+  std::vector<Pose> only_head = pred;
+  refine_poses(only_head, imu, parse_location_set("h"));
+  EXPECT_EQ(only_head[10].rotations[18], pred[10].rotations[18]);
+  std::vector<Pose> shorter(pred.begin(), pred.end() - 1);
+  EXPECT_NE(error_of([&] { refine_poses(shorter, imu, parse_location_set("h")); }).find("poses but"), std::string::npos);
 }
 
 TEST(Metrics, HandMadeCases) {

@@ -19,13 +19,14 @@ struct EvalOptions {
   std::vector<LocationSet> combinations = supported_combinations();
   bool online = false;              // rolling-window inference (pose_model.h); else offline
   int batch = 64;                   // online windows per forward
+  bool refine = false;              // joint-rotation refinement (refinement.h) on the predictions
 };
 
 struct EvalResults {
   std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
   int sequences = 0;
   long frames = 0;                  // per combination
-  bool online = false;
+  bool online = false, refined = false;
 };
 
 // `progress(done, total)` after each (sequence, combination). InputError for a missing folder or no motions.
