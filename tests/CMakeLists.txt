@@ -32,6 +32,9 @@ target_compile_definitions(imuposer_tests PRIVATE
   IMUPOSER_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(imuposer_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(write_test_motions write_test_motions.cpp)
+add_dependencies(imuposer_tests write_test_motions)
+
 add_test(NAME cli.body_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/body_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.render_commands

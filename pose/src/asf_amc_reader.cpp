@@ -77,9 +77,6 @@ SkeletonClip parse_asf(std::string_view text, const std::string& source) {
       section = lower(head);
       if (section == ":bonedata") have_bonedata = true;
       if (section == ":hierarchy") have_hierarchy = true;
-      if (section == ":units" || section == ":root") {
-        // values may follow on the same line in some writers; handled below as "key value" lines
-      }
       if (line.tokens.size() < 2) continue;
     }
     const std::vector<std::string_view>& t = line.tokens;

@@ -203,7 +203,6 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
   // A candidate rest pose decides its own up axis, so that clips spent lying down still find theirs.
   RetargetRest rest = options.rest;
   const Matrix3d* rest_rot = nullptr;
-  const Vector3d* rest_pos = nullptr;
   Matrix3d world = Matrix3d::Identity();
   auto try_rest = [&](RetargetRest candidate, bool must) {
     const bool first = candidate == RetargetRest::kFirstFrame;
@@ -221,7 +220,6 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
     if (!must && !is_tpose(*turn, p)) return false;
     rest = candidate;
     rest_rot = first ? &m.rotations[0] : zero_rot.data();
-    rest_pos = p;
     world = facing_turn(*turn, p);
     if (!given_up) up = axis;
     return true;

@@ -5,9 +5,10 @@
 bin=$1
 src=$2
 source "$(dirname "$0")/lib.sh"
+"$(dirname "$bin")/write_test_motions" "$tmp/files" || { echo "FAIL: write_test_motions"; exit 1; }
 
 # A 4-second clip on the CMU skeleton: the seed's T-pose hierarchy, 240 frames swinging the legs and arms.
-sed '/^MOTION/,$d' "$src/tests/fuzz/seeds/bvh/cmu_tpose.bvh" >"$tmp/walk.bvh"
+sed '/^MOTION/,$d' "$tmp/files/cmu_tpose.bvh" >"$tmp/walk.bvh"
 {
   echo "MOTION"; echo "Frames: 240"; echo "Frame Time: 0.016667"
   awk 'BEGIN { for (f = 0; f < 240; f++) { s = sin(f / 60 * 6); line = sprintf("0 %.3f 0 0 0 0", f * 1.0);

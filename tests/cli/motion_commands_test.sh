@@ -5,7 +5,8 @@
 bin=$1
 src=$2
 source "$(dirname "$0")/lib.sh"
-bvh="$src/tests/fuzz/seeds/bvh/cmu_tpose.bvh"   # CMU-named skeleton: a T-pose frame, then a posed one (with a NaN)
+"$(dirname "$bin")/write_test_motions" "$tmp/files" || { echo "FAIL: write_test_motions"; exit 1; }
+bvh="$tmp/files/cmu_tpose.bvh"   # CMU-named skeleton: a T-pose frame, then a posed one (with a NaN)
 
 # A single file (its posed frame has a NaN and is trimmed; the T-pose frame stays): written, readable by `motion info`, described as JSON.
 "$bin" motion import "$bvh" --out "$tmp/m.npz" --json >"$tmp/import.json"
@@ -40,7 +41,7 @@ expect_exit "missing input" 1 "$tmp/none.bvh: no such file" "$bin" motion import
 echo x >"$tmp/a.fbx"
 expect_exit "unknown format" 1 "unknown motion format '.fbx'" "$bin" motion import "$tmp/a.fbx" --out "$tmp/x.npz"
 check "no failed import wrote x.npz" test ! -e "$tmp/x.npz"
-expect_exit "folder into a file" 1 "exists and is not a folder" "$bin" motion import "$src/tests/fuzz/seeds/bvh" --out "$tmp/m.npz"
+expect_exit "folder into a file" 1 "exists and is not a folder" "$bin" motion import "$tmp/files" --out "$tmp/m.npz"
 
 # A folder: every file imported into OUT/SUBJECT/, a bad one reported and skipped, exit 1 at the end.
 mkdir -p "$tmp/in/s1"

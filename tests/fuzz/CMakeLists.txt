@@ -8,7 +8,7 @@ target_link_libraries(npz_fuzz PRIVATE imuposer::pose)
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
 target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::pose)
 
-# Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds in tests/fuzz/seeds/).
+# Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds: build/bin/write_test_motions).
 foreach(target bvh_fuzz asf_amc_fuzz)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -148,7 +148,7 @@ TEST(Training, TinyModelOverfitsTinySetAndResumes) {
   EXPECT_LT(losses.back(), 0.2 * losses.front()) << losses.front() << " → " << losses.back();
   EXPECT_GT(s.best_epoch, 0);
   EXPECT_TRUE(fs::is_regular_file(o.out));
-  // Resume: ten more epochs continue from the checkpoint (epochs count on), with the same options.
+  // Resume: two more epochs continue from the checkpoint (epochs count on), with the same options.
   o.max_epochs = 62;
   o.resume = true;
   const TrainSummary r = train_pose_model(body(), o);

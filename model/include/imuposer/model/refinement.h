@@ -2,7 +2,8 @@
 // the local rotations of the chain above its bone are adjusted so that the bone's global orientation
 // matches the IMU's — wrist (site joint 18/19): shoulder and elbow; head (15): neck and head; pocket
 // (1/2): the hip — by a few Adam iterations per frame on small axis-angle corrections, with a prior
-// that keeps them near the network's prediction. Cheap enough for real time (~µs per frame).
+// that keeps them near the network's prediction (central-difference gradients; 10 steps cost
+// 60–120 loss evaluations per device and frame).
 #pragma once
 #include <vector>
 

@@ -1,0 +1,20 @@
+// Writes the hand-written test motions (motion_test_files.h) into the folder argv[1]: cmu_tpose.bvh
+// (CLI tests, BVH fuzz seed) and small.asf_amc (an ASF, a NUL byte, an AMC: the ASF/AMC fuzz seed).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "motion_test_files.h"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: write_test_motions DIR\n";
+    return 2;
+  }
+  const std::filesystem::path dir(argv[1]);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "cmu_tpose.bvh", std::ios::binary) << imuposer::test::cmu_tpose_bvh();
+  std::ofstream asf_amc(dir / "small.asf_amc", std::ios::binary);
+  asf_amc << imuposer::test::small_asf() << '\0' << imuposer::test::small_amc(2);
+  return asf_amc ? 0 : 1;
+}
