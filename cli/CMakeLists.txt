@@ -13,12 +13,13 @@ add_executable(imuposer
 )
 target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-# The pose-model commands, linked with libtorch; `imuposer train|predict|eval` execs it.
+# The pose-model commands, linked with libtorch; `imuposer train|predict|eval|model` execs it.
 add_executable(imuposer-model
   model_main.cpp
   train.cpp
   predict.cpp
   eval.cpp
+  model_convert.cpp
 )
 target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

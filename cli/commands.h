@@ -17,5 +17,6 @@ void add_synth(CLI::App& app);
 void add_train(CLI::App& app);
 void add_predict(CLI::App& app);
 void add_eval(CLI::App& app);
+void add_model_convert(CLI::App& model);
 
 }  // namespace imuposer::cli

@@ -1,5 +1,5 @@
 // `imuposer eval --motions DIR --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
-//                [--batch N] [--body FILE]`
+//                [--refine] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body FILE] [--record NAME]`
 #include <nlohmann/json.hpp>
 
 #include <iostream>
@@ -24,6 +24,10 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
   cmd->add_flag("--online", o->online, "Rolling-window inference (slower; what a live system does)");
   cmd->add_flag("--refine", o->refine, "Joint-rotation refinement towards the IMU orientations");
+  auto noise_model = std::make_shared<std::string>();
+  cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
+  cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
+  cmd->add_option("--seed", o->seed, "Seed of the noise draws")->default_val(0);
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
   cmd->add_option("--body", *body_path, "Body for IMU synthesis and vertex errors (default: embedded)");
   cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
@@ -31,6 +35,10 @@ void add_eval(CLI::App& app) {
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
       o->combinations.clear();
       for (const auto& c : *combos) o->combinations.push_back(parse_location_set(c));
+    }
+    if (!noise_model->empty()) {
+      o->noise_model = NoiseModel::from_json_file(*noise_model);
+      o->noise = true;
     }
     const PoseModel model = PoseModel::load_or_default(*model_path);
     const BodyModel body = load_body_or_default(*body_path);

@@ -1,5 +1,5 @@
 // `imuposer`: the command-line program (exit codes: run_app.h). The pose-model commands (train,
-// predict, eval) live in the sibling program `imuposer-model`, which links libtorch; `imuposer` hands
+// predict, eval, model) live in the sibling program `imuposer-model`, which links libtorch; `imuposer` hands
 // them over with exec, so the other commands do not pay libtorch's start-up (~0.5 s, ~300 libraries).
 #include <unistd.h>
 
@@ -14,7 +14,7 @@
 
 namespace {
 
-bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval"; }
+bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval" || s == "model"; }
 
 int exec_model_program(char** argv) {
   std::error_code ec;
@@ -50,5 +50,6 @@ int main(int argc, char** argv) {
   app.add_subcommand("train", "Train the pose model (BiLSTM) on `imuposer synth` shards");
   app.add_subcommand("predict", "Estimate full-body pose from IMUs at some of the 5 locations");
   app.add_subcommand("eval", "Score a pose model per location combination → results.json");
+  app.add_subcommand("model", "Pose-model files: convert between .npz and TorchScript");
   return imuposer::cli::run_app(app, argc, argv);
 }

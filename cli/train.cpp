@@ -1,6 +1,6 @@
 // `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
 //                 [--patience P] [--lr LR] [--seed S] [--threads T] [--resume] [--max-seconds S]
-//                 [--meta EXTRA.json] [--body FILE]`
+//                 [--noise [--noise-model FILE.json]] [--meta EXTRA.json] [--body FILE]`
 #include <unistd.h>
 
 #include <cstdio>
@@ -30,9 +30,16 @@ void add_train(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
   cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
   cmd->add_option("--max-seconds", o->max_seconds, "Stop after this much training time, with a checkpoint (0: no limit)")->default_val(0);
+  auto noise_model = std::make_shared<std::string>();
+  cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
+  cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   cmd->add_option("--body", *body_path, "Body whose rest skeleton the joint-position loss uses (default: embedded)");
-  cmd->callback([o, body_path, meta_path] {
+  cmd->callback([o, body_path, meta_path, noise_model] {
+    if (!noise_model->empty()) {
+      o->noise_model = NoiseModel::from_json_file(*noise_model);
+      o->noise = true;
+    }
     if (!meta_path->empty()) {
       std::ifstream in(*meta_path);
       if (!in) throw InputError("--meta " + *meta_path + ": cannot open");

@@ -8,6 +8,7 @@ add_library(imuposer_model
   src/evaluation.cpp
   src/default_model.cpp
   src/eigen_pose_network.cpp
+  src/lstm_step.cpp
   src/refinement.cpp
 )
 add_library(imuposer::model ALIAS imuposer_model)

@@ -20,7 +20,9 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libzip-dev zlib1g-dev libassimp-dev
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libcairo2-dev fonts-dejavu-core
   libtorch-dev libopenblas-dev
+  python3-torch python3-numpy   # tests: a TorchScript module exported as a PyTorch user would
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 [ "$mode" = fuzz ] && packages+=(clang libclang-rt-14-dev)

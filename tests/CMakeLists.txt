@@ -25,11 +25,23 @@ add_executable(imuposer_tests
   renderer/image_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
+# torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile
+# flags (the rest of the tests stay light); the test binary links torch without them.
+find_package(Torch REQUIRED)
+add_library(imuposer_torchscript_test OBJECT model/torchscript_test.cpp)
+target_include_directories(imuposer_torchscript_test PRIVATE .)
+target_link_libraries(imuposer_torchscript_test PRIVATE ${TORCH_LIBRARIES} imuposer::model GTest::gtest)
+target_sources(imuposer_tests PRIVATE $<TARGET_OBJECTS:imuposer_torchscript_test>)
+set(torch_link_only ${TORCH_LIBRARIES})
+list(TRANSFORM torch_link_only REPLACE "^(.+)$" "$<LINK_ONLY:\\1>")
+target_link_libraries(imuposer_tests PRIVATE ${torch_link_only})
 target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::model imuposer::renderer GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
-target_compile_definitions(imuposer_tests PRIVATE
+set(test_definitions
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   IMUPOSER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(imuposer_tests PRIVATE ${test_definitions})
+target_compile_definitions(imuposer_torchscript_test PRIVATE ${test_definitions})
 gtest_discover_tests(imuposer_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(write_test_motions write_test_motions.cpp)

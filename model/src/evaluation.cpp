@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "imuposer/model/eigen_pose_network.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/model/refinement.h"
 #include "imuposer/pose/imu_synthesis.h"
@@ -24,12 +25,28 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   if (clips.empty()) throw InputError(o.motions_dir + ": no .npz motions found");
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
   std::map<std::string, std::vector<PoseErrors>> per_combo;
+  // Online: the exact-window Eigen path (what a live system runs; equal to libtorch within 1e-4 and
+  // ~10× faster per window) where the weights are known, libtorch's batched windows otherwise.
+  std::unique_ptr<EigenPoseNetwork> eigen;
+  if (o.online && !model.is_torchscript()) eigen = std::make_unique<EigenPoseNetwork>(model);
+  const auto online = [&](const ModelMatrix& in) {
+    if (!eigen) return model.predict_online(in, o.batch);
+    ModelMatrix out(in.rows(), kModelOutputWidth);
+    for (Eigen::Index t = 0; t < in.rows(); ++t) {
+      const Eigen::Index first = std::max<Eigen::Index>(0, t + 1 - kModelWindowFrames);
+      out.row(t) = eigen->last_frame(in.middleRows(first, t + 1 - first)).transpose();
+    }
+    return out;
+  };
   EvalResults r;
   r.online = o.online;
   r.refined = o.refine;
+  r.noise = o.noise;
+  int clip_index = -1;
   const int total = static_cast<int>(clips.size() * o.combinations.size());
   int done = 0;
   for (const fs::path& clip : clips) {
+    ++clip_index;
     const Motion m = read_amass_motion(clip.string());
     if (m.frame_count() < 3) {
       done += static_cast<int>(o.combinations.size());
@@ -39,13 +56,19 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
     const Motion truth = resample(m, kModelFps);
     ++r.sequences;
     r.frames += truth.frame_count();
-    for (const LocationSet& c : o.combinations) {
-      const ModelMatrix in = model_input(imu, c, model.acc_scale());
-      const ModelMatrix out = o.online ? model.predict_online(in, o.batch) : model.predict_offline(in);
+    for (std::size_t k = 0; k < o.combinations.size(); ++k) {
+      const LocationSet& c = o.combinations[k];
+      ImuSequence seen = imu;
+      if (o.noise) {
+        std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(clip_index) * 1009ULL + k);
+        apply_device_noise(seen, draw_arrangement(c, rng), o.noise_model, rng);
+      }
+      const ModelMatrix in = model_input(seen, c, model.acc_scale());
+      const ModelMatrix out = o.online ? online(in) : model.predict_offline(in);
       Motion pred;
       pred.fps = kModelFps;
       pred.frames = poses_from_model_output(out);
-      if (o.refine) refine_poses(pred.frames, imu, c);
+      if (o.refine) refine_poses(pred.frames, seen, c);
       per_combo[c.name()].push_back(pose_errors(body, pred, truth));
       if (progress) progress(++done, total);
     }
@@ -88,6 +111,7 @@ std::string results_json(const EvalResults& r) {
   j["frames"] = r.frames;
   j["mode"] = r.online ? "online" : "offline";
   j["refined"] = r.refined;
+  j["noise"] = r.noise;
   j["units"] = {{"mpjre_deg", "degrees"}, {"mpjpe_cm", "cm"}, {"mpjve_cm", "cm"}, {"jitter", "10^2 m/s^3"}};
   return j.dump(2);
 }

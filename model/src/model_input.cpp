@@ -20,6 +20,20 @@ ModelMatrix model_input(const ImuSequence& imu, LocationSet present, double acc_
   return in;
 }
 
+ImuSequence imu_from_model_input(const ModelMatrix& input, double acc_scale, double fps) {
+  ImuSequence imu;
+  imu.fps = fps;
+  imu.acceleration.resize(static_cast<std::size_t>(input.rows()));
+  imu.orientation.resize(static_cast<std::size_t>(input.rows()));
+  for (Eigen::Index f = 0; f < input.rows(); ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      imu.acceleration[f][l] = input.row(f).segment(3 * l, 3).transpose().cast<double>() * acc_scale;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = input(f, 15 + 9 * l + 3 * r + c);
+    }
+  return imu;
+}
+
 void mask_model_input(ModelMatrix& input, LocationSet present) {
   for (int l = 0; l < kLocationCount; ++l) {
     if (present.has(static_cast<Location>(l))) continue;

@@ -1,7 +1,10 @@
 // The libtorch module behind PoseModel (internal to the model library; the only header that
 // includes torch, so that only a few translation units pay for it).
 #pragma once
+#include <torch/script.h>
 #include <torch/torch.h>
+
+#include <optional>
 
 #include <string>
 
@@ -25,6 +28,12 @@ struct PoseModel::Impl {
   PoseNetwork network{nullptr};
   std::string metadata = "{}";
   double acc_scale = kDefaultAccScale;
+  // A loaded TorchScript module (pose_model.h): it runs inference instead of `network`, whose
+  // weights are valid only when `weights_known`.
+  std::optional<torch::jit::Module> script;
+  bool weights_known = true;
+  // B × T × 60 → B × T × 144 through the script module or the network.
+  torch::Tensor forward(const torch::Tensor& x);
 };
 
 // Rows × cols float tensor ↔ ModelMatrix (copies).

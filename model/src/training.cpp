@@ -102,8 +102,11 @@ struct Batch {
 // holding its last frame — zero acceleration, the same orientations and pose, as a body that stands
 // still — and its padding is left out of the loss. (Equal lengths avoid packed sequences, which cost
 // libtorch's CPU LSTM some 40× here.)
+// `rng` draws the combinations (and the noise); without it (validation) window w gets combination
+// w mod 24 and noise from a seed of its own.
 Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::size_t first, std::size_t count,
-                 const std::vector<LocationSet>& combos, std::mt19937_64* rng) {
+                 const std::vector<LocationSet>& combos, std::mt19937_64* rng, const NoiseModel* noise, double acc_scale,
+                 unsigned long long seed) {
   const int width = kModelWindowFrames;
   const auto n = static_cast<long>(count);
   Batch b;
@@ -121,7 +124,15 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
       in.row(r) = in.row(len - 1);
       in.row(r).head(15).setZero();
     }
-    mask_model_input(in, combo);
+    if (noise) {
+      std::mt19937_64 fixed(seed * 7919ULL + w);
+      std::mt19937_64& r = rng ? *rng : fixed;
+      ImuSequence imu = imu_from_model_input(in, acc_scale);
+      apply_device_noise(imu, draw_arrangement(combo, r), *noise, r);
+      in = model_input(imu, combo, acc_scale);
+    } else {
+      mask_model_input(in, combo);
+    }
     b.x[k].copy_(torch::from_blob(in.data(), {width, kModelInputWidth}, torch::kFloat32));
     b.sixd[k].narrow(0, 0, len).copy_(torch::from_blob(const_cast<float*>(s.sixd.data() + start * kModelOutputWidth), {len, kModelOutputWidth}, torch::kFloat32));
     b.joints[k].narrow(0, 0, len).copy_(torch::from_blob(const_cast<float*>(s.joints.data() + start * J * 3), {len, J, 3}, torch::kFloat32));
@@ -150,7 +161,7 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
 std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size << "/"
-    << o.learning_rate << "/" << o.seed << "/" << fs::absolute(o.shards_dir).lexically_normal().string();
+    << o.learning_rate << "/" << o.seed << "/" << (o.noise ? "noise/" : "") << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
 }
 
@@ -187,6 +198,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
   for (int j = 1; j < J; ++j)
     for (int c = 0; c < 3; ++c) offsets[j][c] = static_cast<float>(rest(j, c) - rest(kSmplParents[j], c));
   const std::vector<LocationSet> combos = supported_combinations();
+  const NoiseModel* noise = o.noise ? &o.noise_model : nullptr;
 
   PoseNetwork& net = model.impl().network;
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
@@ -235,7 +247,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
     const double epoch_start = elapsed();
     for (std::size_t first = 0; first < order.size(); first += static_cast<std::size_t>(o.batch_size)) {
       const std::size_t count = std::min<std::size_t>(o.batch_size, order.size() - first);
-      const Batch b = make_batch(train, order, first, count, combos, &rng);
+      const Batch b = make_batch(train, order, first, count, combos, &rng, noise, acc_scale, o.seed);
       optimizer.zero_grad();
       const torch::Tensor loss = batch_loss(net, b, offsets);
       loss.backward();
@@ -257,7 +269,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
       for (std::size_t i = 0; i < vorder.size(); ++i) vorder[i] = i;
       for (std::size_t first = 0; first < vorder.size(); first += 256) {
         const std::size_t count = std::min<std::size_t>(256, vorder.size() - first);
-        const Batch b = make_batch(val, vorder, first, count, combos, nullptr);
+        const Batch b = make_batch(val, vorder, first, count, combos, nullptr, noise, acc_scale, o.seed);
         const double frames = b.mask.sum().item<double>();
         val_sum += batch_loss(net, b, offsets).item<double>() * frames;
         val_frames += static_cast<long>(frames);
@@ -278,6 +290,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
       meta["training"]["batch_size"] = o.batch_size;
       meta["training"]["learning_rate"] = o.learning_rate;
       meta["training"]["seed"] = o.seed;
+      meta["training"]["noise_augmentation"] = o.noise;
       model.save(o.out, meta.dump());
     } else {
       ++stale;

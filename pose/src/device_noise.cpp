@@ -147,4 +147,13 @@ void apply_device_noise(ImuSequence& imu, const Arrangement& arrangement, const 
   }
 }
 
+Arrangement draw_arrangement(LocationSet locations, std::mt19937_64& rng) {
+  static const std::vector<Arrangement> all = valid_arrangements();
+  std::vector<Arrangement> matching;
+  for (const Arrangement& a : all)
+    if (a.locations() == locations) matching.push_back(a);
+  if (matching.empty()) throw InputError("no device arrangement gives the locations '" + locations.name() + "'");
+  return matching[std::uniform_int_distribution<std::size_t>(0, matching.size() - 1)(rng)];
+}
+
 }  // namespace imuposer

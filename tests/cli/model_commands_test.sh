@@ -41,6 +41,38 @@ for key in '"combinations"' '"lw_rp_h"' '"mpjve_cm"' '"mpjpe_cm"' '"mpjre_deg"' 
   check "results.json has $key" grep -qF -- "$key" "$tmp/results.json"
 done
 
+# Noise: training augmentation and noise-on evaluation.
+"$bin" train --data "$tmp/shards" --out "$tmp/noisy.npz" --hidden 8 --batch-size 4 --epochs 1 --threads 1 --noise >/dev/null 2>&1
+check "train --noise" test -s "$tmp/noisy.npz"
+"$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --combos lw_rp_h --noise --seed 3 --out "$tmp/noisy.json" >/dev/null 2>&1
+check "eval --noise records it" grep -qF '"noise": true' "$tmp/noisy.json"
+echo '{"watch": {"bogus": 1}}' >"$tmp/bad_noise.json"
+expect_error "unknown noise field" "bogus" "$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --noise-model "$tmp/bad_noise.json" --out "$tmp/r.json"
+
+# TorchScript: convert to a module and back; predict with the module.
+"$bin" model convert --model "$tmp/m.npz" --out "$tmp/m.pt" >/dev/null
+check "model convert → TorchScript" test -s "$tmp/m.pt"
+"$bin" predict --model "$tmp/m.pt" --motion "$tmp/motions/a/walk.npz" --combo lw_rp_h --out "$tmp/pt.npz" >/dev/null
+check "predict with a TorchScript module" test -s "$tmp/pt.npz"
+"$bin" model convert --model "$tmp/m.pt" --out "$tmp/back.npz" >/dev/null
+check "model convert → .npz" test -s "$tmp/back.npz"
+# A module exported from PyTorch as docs/pose-model.md says (Debian's python3-torch, installed by setup.sh).
+py=/usr/bin/python3
+if "$py" -c 'import torch, numpy' 2>/dev/null; then
+  "$py" "$src/tests/model/export_official_model.py" export "$tmp"
+  check "torch.jit.trace export written" test -s "$tmp/official.pt"
+  "$bin" predict --model "$tmp/official.pt" --imu "$tmp/imu.npz" --combo lw_rw_lp_rp_h --out "$tmp/official_pred.npz" >/dev/null
+  check "predict with the PyTorch export equals PyTorch" "$py" "$src/tests/model/export_official_model.py" check "$tmp" "$tmp/official_pred.npz"
+  "$bin" model convert --model "$tmp/official.pt" --out "$tmp/official.npz" >/dev/null
+  "$bin" predict --model "$tmp/official.npz" --imu "$tmp/imu.npz" --combo lw_rw_lp_rp_h --out "$tmp/converted_pred.npz" >/dev/null
+  check "its conversion to a model file too" "$py" "$src/tests/model/export_official_model.py" check "$tmp" "$tmp/converted_pred.npz"
+else
+  echo "SKIP: the PyTorch export checks need Debian's python3-torch (bash scripts/setup.sh installs it)"
+fi
+printf 'junk' >"$tmp/junk.pt"
+expect_error "not TorchScript" "junk.pt: not a TorchScript module" "$bin" predict --model "$tmp/junk.pt" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
+expect_error "convert to an unknown format" "expected .npz or .pt" "$bin" model convert --model "$tmp/m.npz" --out "$tmp/x.onnx"
+
 # Bad input.
 expect_exit "missing model" 1 "$tmp/none.npz: no such model file" "$bin" predict --model "$tmp/none.npz" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
 expect_exit "IMU file without acc" 1 "missing key 'acc'" "$bin" predict --model "$tmp/m.npz" --imu "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"

@@ -8,9 +8,12 @@ namespace imuposer {
 namespace {
 
 TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
-  for (const int hidden : {16, 96}) {
+  // 20: a last panel of 4 units (panels hold 16); every kernel this CPU runs.
+  for (const int hidden : {16, 20, 96})
+    for (const std::string& kernel : EigenPoseNetwork::available_kernels()) {
     const PoseModel model({hidden, 2, 0.2}, 11);
-    const EigenPoseNetwork eigen(model);
+    const EigenPoseNetwork eigen(model, kernel);
+    ASSERT_EQ(eigen.kernel_name(), kernel);
     std::srand(hidden);
     const ModelMatrix in = ModelMatrix::Random(kModelWindowFrames + 20, kModelInputWidth);
     const ModelMatrix torch_off = model.predict_offline(in), eigen_off = eigen.forward(in);
@@ -21,7 +24,7 @@ TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
       const Eigen::VectorXf e = eigen.last_frame(in.middleRows(first, t + 1 - first));
       EXPECT_LT((torch_on.row(t).transpose() - e).cwiseAbs().maxCoeff(), 1e-4) << hidden << " frame " << t;
     }
-  }
+    }
 }
 
 }  // namespace

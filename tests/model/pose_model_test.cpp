@@ -49,16 +49,28 @@ TEST(ModelInput, MaskingZeroesExactlyTheAbsentLocations) {
   EXPECT_EQ(masked, masked_after);
   for (int l = 0; l < kLocationCount; ++l) {
     const bool present = some.has(static_cast<Location>(l));
-    for (const auto [first, width] : {std::pair{3 * l, 3}, std::pair{15 + 9 * l, 9}}) {
+    for (const auto& [first, width] : {std::pair{3 * l, 3}, std::pair{15 + 9 * l, 9}}) {
       const auto block = masked.middleCols(first, width);
-      if (present) EXPECT_EQ(block, all.middleCols(first, width)) << l;
-      else EXPECT_EQ(block.cwiseAbs().maxCoeff(), 0.0f) << l;
-      if (present) EXPECT_GT(block.cwiseAbs().maxCoeff(), 0.0f) << l;
+      if (present) {
+        EXPECT_EQ(block, all.middleCols(first, width)) << l;
+        EXPECT_GT(block.cwiseAbs().maxCoeff(), 0.0f) << l;
+      } else {
+        EXPECT_EQ(block.cwiseAbs().maxCoeff(), 0.0f) << l;
+      }
     }
   }
   // Layout: accelerations divided by 30, orientations row-major.
   EXPECT_NEAR(all(10, 3 * 4 + 1), imu.acceleration[10][4][1] / 30.0, 1e-6);
   EXPECT_NEAR(all(10, 15 + 9 * 2 + 3 * 1 + 2), imu.orientation[10][2](1, 2), 1e-6);
+}
+
+TEST(ModelInput, ImuRoundTrip) {
+  const ModelMatrix in = random_input(7, 5);
+  const ImuSequence imu = imu_from_model_input(in, 30.0);
+  EXPECT_EQ(imu.frame_count(), 7);
+  EXPECT_DOUBLE_EQ(imu.acceleration[3][2].y(), in(3, 7) * 30.0);
+  EXPECT_DOUBLE_EQ(imu.orientation[6][4](1, 2), in(6, 15 + 36 + 5));
+  EXPECT_LT((model_input(imu, parse_location_set("lw_rw_lp_rp_h"), 30.0) - in).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(ModelInput, BadInputIsRefused) {
@@ -157,6 +169,88 @@ TEST(Training, TinyModelOverfitsTinySetAndResumes) {
   EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("was written with other options"), std::string::npos);
   o.shards_dir = (dir / "nothing").string();
   EXPECT_NE(error_of([&] { train_pose_model(body(), o); }).find("no manifest.json"), std::string::npos);
+}
+
+// Noise augmentation: the same seed gives the same model; noise changes training (another model than
+// without it); it is recorded in the metadata and part of the options a resume must match.
+TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
+  const fs::path dir = test::scratch_dir();
+  fs::create_directories(dir / "motions" / "a");
+  fs::create_directories(dir / "motions" / "b");
+  write_amass_motion(swing(300, 60, 0.0), (dir / "motions" / "a" / "clip.npz").string());
+  write_amass_motion(swing(200, 60, 1.0), (dir / "motions" / "b" / "clip.npz").string());
+  SynthOptions so;
+  so.motions_dir = (dir / "motions").string();
+  so.out_dir = (dir / "shards").string();
+  so.val_subjects = {"b"};
+  synthesize_dataset(body(), so);
+  auto options = [&](const std::string& name, bool noise, int epochs) {
+    TrainOptions o;
+    o.shards_dir = so.out_dir;
+    o.out = (dir / name).string();
+    o.architecture = {16, 2, 0.0};
+    o.batch_size = 4;
+    o.max_epochs = epochs;
+    o.threads = 1;
+    o.noise = noise;
+    return o;
+  };
+  auto train = [&](const std::string& name, bool noise) {
+    train_pose_model(body(), options(name, noise, 2));
+    return PoseModel::load((dir / name).string());
+  };
+  const PoseModel a = train("a.npz", true), b = train("b.npz", true), clean = train("clean.npz", false);
+  const ModelMatrix in = random_input(30, 2);
+  EXPECT_EQ((a.predict_offline(in) - b.predict_offline(in)).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT((a.predict_offline(in) - clean.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
+  EXPECT_TRUE(nlohmann::json::parse(a.metadata_json())["training"]["noise_augmentation"].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(clean.metadata_json())["training"]["noise_augmentation"].get<bool>());
+  TrainOptions resume = options("clean.npz", true, 3);
+  resume.resume = true;
+  EXPECT_NE(error_of([&] { train_pose_model(body(), resume); }).find("was written with other options"), std::string::npos);
+}
+
+TEST(Evaluation, NoiseIsSeededAndChangesTheErrors) {
+  const fs::path dir = test::scratch_dir();
+  fs::create_directories(dir / "test" / "s");
+  write_amass_motion(swing(240, 60, 0.3), (dir / "test" / "s" / "clip.npz").string());
+  const PoseModel model({16, 2, 0.0}, 4);
+  EvalOptions o;
+  o.motions_dir = (dir / "test").string();
+  o.combinations = {parse_location_set("lw_rp_h")};
+  const EvalResults clean = evaluate_model(model, body(), o);
+  o.noise = true;
+  const EvalResults n1 = evaluate_model(model, body(), o), n2 = evaluate_model(model, body(), o);
+  o.seed = 9;
+  const EvalResults n3 = evaluate_model(model, body(), o);
+  const auto mpjve = [](const EvalResults& r) { return r.combinations.at("lw_rp_h").mpjve_cm; };
+  EXPECT_EQ(mpjve(n1), mpjve(n2));
+  EXPECT_NE(mpjve(n1), mpjve(clean));
+  EXPECT_NE(mpjve(n1), mpjve(n3));
+  EXPECT_TRUE(nlohmann::json::parse(results_json(n1))["noise"].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(results_json(clean))["noise"].get<bool>());
+}
+
+// Online evaluation (run by the Eigen path) scores what PoseModel::predict_online predicts.
+TEST(Evaluation, OnlineScoresTheRollingWindowPredictions) {
+  const fs::path dir = test::scratch_dir();
+  fs::create_directories(dir / "test" / "s");
+  const Motion m = swing(400, 60, 0.2);  // 167 frames at 25 Hz: full and shorter windows
+  write_amass_motion(m, (dir / "test" / "s" / "clip.npz").string());
+  const PoseModel model({16, 2, 0.0}, 8);
+  EvalOptions o;
+  o.motions_dir = (dir / "test").string();
+  o.combinations = {parse_location_set("rw_lp")};
+  o.online = true;
+  const PoseErrors got = evaluate_model(model, body(), o).combinations.at("rw_lp");
+  const ImuSequence imu = synthesize_imus(body(), read_amass_motion((dir / "test" / "s" / "clip.npz").string()), kModelFps);
+  Motion pred;
+  pred.fps = kModelFps;
+  pred.frames = poses_from_model_output(model.predict_online(model_input(imu, o.combinations[0], model.acc_scale())));
+  const PoseErrors want = pose_errors(body(), pred, resample(read_amass_motion((dir / "test" / "s" / "clip.npz").string()), kModelFps));
+  EXPECT_NEAR(got.mpjve_cm, want.mpjve_cm, 1e-3);
+  EXPECT_NEAR(got.mpjre_deg, want.mpjre_deg, 1e-2);
+  EXPECT_NEAR(got.jitter, want.jitter, 1e-2 * std::max(1.0, want.jitter));
 }
 
 TEST(Refinement, TurnsTheChainTowardsTheImuOrientation) {

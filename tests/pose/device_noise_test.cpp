@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <fstream>
 
@@ -84,6 +86,23 @@ TEST(DeviceNoise, WhichDeviceServesALocation) {
   EXPECT_EQ(device_noise_at(m, {Phone::none, Watch::none, Earbuds::case_left_pocket}, Location::lp), &m.earbuds);
   EXPECT_EQ(device_noise_at(m, {Phone::head, Watch::none, Earbuds::none}, Location::h), &m.phone);
   EXPECT_EQ(device_noise_at(m, {Phone::head, Watch::none, Earbuds::none}, Location::lw), nullptr);
+}
+
+TEST(DeviceNoise, DrawnArrangementsGiveTheCombinationAndCoverItsDevices) {
+  std::mt19937_64 rng(3);
+  for (const LocationSet& c : supported_combinations()) {
+    std::set<std::string> seen, expected;
+    for (const Arrangement& a : valid_arrangements())
+      if (a.locations() == c) expected.insert(a.name());
+    for (int i = 0; i < 200; ++i) {
+      const Arrangement a = draw_arrangement(c, rng);
+      EXPECT_EQ(a.locations(), c);
+      seen.insert(a.name());
+    }
+    EXPECT_EQ(seen, expected) << c.name();  // every arrangement of the set is drawn
+  }
+  EXPECT_NE(test::error_of([&] { draw_arrangement(parse_location_set("lw_rw_lp_rp_h"), rng); }).find("no device arrangement gives the locations 'lw_rw_lp_rp_h'"),
+            std::string::npos);
 }
 
 TEST(DeviceNoise, JsonOverridesDefaultsAndRejectsBadFields) {

@@ -1,19 +1,29 @@
-// A hand-written inference path over a PoseModel's weights (Eigen, float32): the same network, for
-// the online case where only a window's last frame is needed. For that frame the second layer's
+// A hand-written inference path over a PoseModel's weights (float32): the same network, for the
+// online case where only a window's last frame is needed. For that frame the second layer's
 // backward direction has seen one step, so it runs one cell instead of 125; the first layer's two
-// directions run on two threads; every input projection is one matrix product per window.
+// directions run on two threads, the second layer's forward direction is split between them. The
+// LSTM arithmetic is hand-vectorized (AVX-512 or AVX2 + FMA, chosen at run time; portable C++ otherwise);
+// the small Linear layers are Eigen products.
 // Held equal to libtorch within 1e-4 by tests/model/eigen_pose_network_test.cpp.
 #pragma once
 #include <Eigen/Core>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "imuposer/model/pose_model.h"
 
 namespace imuposer {
 
+namespace lstm {
+struct Kernels;
+}
+
 class EigenPoseNetwork {
  public:
-  explicit EigenPoseNetwork(const PoseModel& model);
+  // `kernel`: "" for the fastest this CPU runs, or one of available_kernels() (tests hold all equal).
+  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "");
+  ~EigenPoseNetwork();
 
   // The whole sequence (frames × 60 → frames × 144), as PoseModel::predict_offline.
   ModelMatrix forward(const ModelMatrix& input) const;
@@ -21,20 +31,23 @@ class EigenPoseNetwork {
   // step, as PoseModel::predict_online's row for that frame.
   Eigen::VectorXf last_frame(const ModelMatrix& window) const;
 
+  const char* kernel_name() const;  // "avx512", "avx2+fma" or "portable"
+  static std::vector<std::string> available_kernels();
+
  private:
   using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  struct Direction {
-    Matrix w_ih, w_hh;      // 4H × in, 4H × H (gate order i, f, g, o)
-    Eigen::VectorXf bias;   // b_ih + b_hh
-  };
+  struct Direction;
   // Hidden states (frames × H) of one direction over `x` (frames × in); reverse runs from the end.
-  Matrix run(const Direction& d, const Matrix& x, bool reverse) const;
+  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads) const;
+  // Layer `layer`'s output (frames × 2H: forward, backward) for its input `x`, directions in parallel.
+  Matrix both_directions(int layer, const Matrix& x) const;
   Matrix first_layer_input(const ModelMatrix& input) const;
 
+  const lstm::Kernels* kernels_;
   int hidden_ = 0, layers_ = 0;
   Matrix w1_;                       // H × 60
   Eigen::VectorXf b1_;
-  std::vector<Direction> forward_, backward_;  // per layer
+  std::vector<std::shared_ptr<const Direction>> forward_, backward_;  // per layer
   Matrix w2_;                       // 144 × 2H
   Eigen::VectorXf b2_;
 };

@@ -1,6 +1,6 @@
 // Evaluation of a pose model the way the paper reports it: test motions → virtual IMUs (as `synth`
 // makes them, 25 Hz, no augmentation) → for each location combination, the model's prediction →
-// metrics.h against the motion resampled to 25 Hz. Results per combination, per the 12
+// metrics.h against the motion resampled to 25 Hz; optionally with consumer-device noise. Results per combination, per the 12
 // left/right-agnostic groups, and as 1-, 2- and 3-device means.
 #pragma once
 #include <functional>
@@ -11,22 +11,28 @@
 #include "imuposer/model/metrics.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/pose/device_model.h"
+#include "imuposer/pose/device_noise.h"
 
 namespace imuposer {
 
 struct EvalOptions {
   std::string motions_dir;          // AMASS-schema .npz below it (sorted)
   std::vector<LocationSet> combinations = supported_combinations();
-  bool online = false;              // rolling-window inference (pose_model.h); else offline
+  bool online = false;              // rolling-window inference (pose_model.h; the Eigen path runs it where it can); else offline
   int batch = 64;                   // online windows per forward
   bool refine = false;              // joint-rotation refinement (refinement.h) on the predictions
+  // Consumer-device noise (device_noise.h) on the synthesized IMUs: for sequence i and combination
+  // k, an arrangement giving k and its noise drawn from a generator seeded by (seed, i, k).
+  bool noise = false;
+  NoiseModel noise_model = NoiseModel::defaults();
+  unsigned long long seed = 0;
 };
 
 struct EvalResults {
   std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
   int sequences = 0;
   long frames = 0;                  // per combination
-  bool online = false, refined = false;
+  bool online = false, refined = false, noise = false;
 };
 
 // `progress(done, total)` after each (sequence, combination). InputError for a missing folder or no motions.
@@ -35,7 +41,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
 
 // results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
-// "sequences", "frames", "mode"}; keys stable. Written atomically.
+// "sequences", "frames", "mode", "refined", "noise"}; keys stable. Written atomically.
 std::string results_json(const EvalResults& results);
 void write_results_json(const EvalResults& results, const std::string& path);
 

@@ -25,6 +25,8 @@ using ModelMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 
 // Frames × 60 model input of `imu`, with only the locations in `present` filled.
 ModelMatrix model_input(const ImuSequence& imu, LocationSet present, double acc_scale = kDefaultAccScale);
+// The IMUs of a model input (frames × 60; accelerations times `acc_scale`), at `fps`: model_input's inverse.
+ImuSequence imu_from_model_input(const ModelMatrix& input, double acc_scale = kDefaultAccScale, double fps = kModelFps);
 // Zeroes the columns of every location not in `present` (rows × 60, in place).
 void mask_model_input(ModelMatrix& input, LocationSet present);
 // Throws InputError naming `what` and the first bad frame when a value is NaN or infinite.

@@ -7,6 +7,12 @@
 // `rnn.bias_ih_l0`, `rnn.bias_hh_l0`, the same with `_reverse`, layer 1 with input 2H, `linear2.weight`
 // (144, 2H), `linear2.bias`; float32) and `meta` (uint8 JSON: see docs/pose-model.md — architecture,
 // input layout, acc_scale, fps, window, training data and licence, evaluation results).
+//
+// TorchScript: `load` also takes a TorchScript module (.pt, .pth, .ts, .torchscript; e.g. the official
+// PyTorch model exported with torch.jit.trace, docs/pose-model.md) whose forward maps B × T × 60 to
+// B × T × 144 (or a tuple whose first element does). That module runs inference as it is; when its
+// parameters carry the official names (under any common prefix, e.g. "net.linear1.weight") their
+// values are also taken over, so the Eigen path, refinement and `save` work on it.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -39,6 +45,9 @@ class PoseModel {
   static PoseModel load_default();
   static PoseModel load_or_default(const std::string& path);
   static PoseModel from_archive(const NpzArchive& archive, const std::string& what);
+  // Writes the network as a TorchScript module (a module `Export` with the official `RNN` as its
+  // submodule `net`, as docs/pose-model.md's export makes), loadable here and by torch.jit.load.
+  void save_torchscript(const std::string& path) const;
   // Writes the model file atomically, with `metadata_json` (an object; architecture, input layout,
   // acc_scale, fps and window are filled in).
   void save(const std::string& path, const std::string& metadata_json = "{}") const;
@@ -55,11 +64,14 @@ class PoseModel {
   // Windows are batched `batch` at a time.
   ModelMatrix predict_online(const ModelMatrix& input, int batch = 64) const;
 
-  // The weights as float32 arrays under their state-dict names.
+  // The weights as float32 arrays under their state-dict names. InputError for a TorchScript module
+  // whose parameters do not carry the official names.
   NpzArchive weights() const;
+  bool is_torchscript() const;
 
   struct Impl;
   Impl& impl() const { return *impl_; }
+  static PoseModel from_impl(std::shared_ptr<Impl> impl) { return PoseModel(std::move(impl)); }
 
  private:
   explicit PoseModel(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -7,13 +7,14 @@
 // the manifest's val split (subjects never seen in training; each window scored with a fixed
 // combination), early stopping on it. A checkpoint (OUT.ckpt/: weights, optimizer, epoch, RNG state)
 // is written after every epoch; `resume` continues from it exactly. The best model by validation loss
-// is written to OUT (model file, pose_model.h) as training goes.
+// is written to OUT (model file, pose_model.h) as training goes. Optional noise augmentation (below).
 #pragma once
 #include <functional>
 #include <string>
 
 #include "imuposer/model/pose_model.h"
 #include "imuposer/pose/body_model.h"
+#include "imuposer/pose/device_noise.h"
 
 namespace imuposer {
 
@@ -29,6 +30,11 @@ struct TrainOptions {
   int threads = 2;
   bool resume = false;          // continue from OUT.ckpt/
   double max_seconds = 0;       // > 0: stop (with a checkpoint) after this much training time
+  // Consumer-device noise augmentation (device_noise.h): each window use draws, with its
+  // combination, one of the device arrangements giving it and that arrangement's noise. Validation
+  // windows get noise too, from a fixed per-window seed.
+  bool noise = false;
+  NoiseModel noise_model = NoiseModel::defaults();
   std::string metadata_json = "{}";  // extra metadata for the model file (training data, licence, …)
 };
 

@@ -41,4 +41,9 @@ const DeviceNoise* device_noise_at(const NoiseModel& model, const Arrangement& a
 // (the model masks them anyway). Throws InputError if `imu` runs faster than a device's cap.
 void apply_device_noise(ImuSequence& imu, const Arrangement& arrangement, const NoiseModel& model, std::mt19937_64& rng);
 
+// One of the valid arrangements whose locations are exactly `locations`, drawn uniformly from
+// `rng` (so a combination's noise mixes the device types that can give it). Throws InputError for
+// a set no arrangement gives.
+Arrangement draw_arrangement(LocationSet locations, std::mt19937_64& rng);
+
 }  // namespace imuposer

@@ -1,0 +1,37 @@
+// `imuposer model convert [--model IN] --out OUT`: a model file (.npz) or TorchScript module (.pt,
+// .pth, .ts, .torchscript) to either form, by OUT's extension. TorchScript → .npz keeps the weights
+// under the official names with imuposer's metadata (so the Eigen path and refinement use them);
+// .npz → TorchScript gives a module torch.jit.load reads in Python.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/pose/error.h"
+
+namespace imuposer::cli {
+
+void add_model_convert(CLI::App& model) {
+  auto* cmd = model.add_subcommand("convert", "Convert a model between the .npz model file and TorchScript (by --out's extension)");
+  auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
+  cmd->add_option("--model", *in, "Model file or TorchScript module to read (default: the shipped model)");
+  cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")->required();
+  cmd->callback([in, out] {
+    const PoseModel m = PoseModel::load_or_default(*in);
+    const std::string ext = std::filesystem::path(*out).extension().string();
+    if (ext == ".npz") {
+      nlohmann::ordered_json meta = nlohmann::ordered_json::parse(m.metadata_json());
+      if (m.is_torchscript()) meta["converted_from"] = in->empty() ? "the shipped model" : *in;
+      m.save(*out, meta.dump());
+    } else if (ext == ".pt" || ext == ".pth" || ext == ".ts" || ext == ".torchscript") {
+      m.save_torchscript(*out);
+    } else {
+      throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");
+    }
+    std::cout << "wrote " << *out << " (H = " << m.architecture().hidden << ", " << m.parameter_count() << " parameters)\n";
+  });
+}
+
+}  // namespace imuposer::cli
