@@ -20,6 +20,7 @@ add_executable(imuposer-model
   predict.cpp
   eval.cpp
   model_convert.cpp
+  render.cpp
 )
-target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

@@ -18,5 +18,6 @@ void add_train(CLI::App& app);
 void add_predict(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_model_convert(CLI::App& model);
+void add_render(CLI::App& app);
 
 }  // namespace imuposer::cli

@@ -14,7 +14,7 @@
 
 namespace {
 
-bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval" || s == "model"; }
+bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval" || s == "model" || s == "render"; }
 
 int exec_model_program(char** argv) {
   std::error_code ec;
@@ -51,5 +51,6 @@ int main(int argc, char** argv) {
   app.add_subcommand("predict", "Estimate full-body pose from IMUs at some of the 5 locations");
   app.add_subcommand("eval", "Score a pose model per location combination → results.json");
   app.add_subcommand("model", "Pose-model files: convert between .npz and TorchScript");
+  app.add_subcommand("render", "Comparison video: ground truth beside the prediction coloured by per-vertex error");
   return imuposer::cli::run_app(app, argc, argv);
 }

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "image_size.h"
 #include "imuposer/pose/amass_frame.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
@@ -23,19 +24,6 @@ struct Args {
   bool no_floor = false, no_shadows = false;
 };
 
-void parse_size(const std::string& text, int& w, int& h) {
-  const auto x = text.find('x');
-  try {
-    std::size_t a = 0, b = 0;
-    if (x == std::string::npos) throw std::invalid_argument("no x");
-    w = std::stoi(text.substr(0, x), &a);
-    h = std::stoi(text.substr(x + 1), &b);
-    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720");
-  }
-  check_image_size(w, h);
-}
 
 // "white", "black", "transparent" or "#rrggbb".
 Eigen::Vector4f parse_background(const std::string& t) {

@@ -23,6 +23,8 @@ add_executable(imuposer_tests
   renderer/golden_test.cpp
   renderer/shading_test.cpp
   renderer/image_test.cpp
+  video/video_test.cpp
+  report/composed_frame_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile
@@ -35,7 +37,7 @@ target_sources(imuposer_tests PRIVATE $<TARGET_OBJECTS:imuposer_torchscript_test
 set(torch_link_only ${TORCH_LIBRARIES})
 list(TRANSFORM torch_link_only REPLACE "^(.+)$" "$<LINK_ONLY:\\1>")
 target_link_libraries(imuposer_tests PRIVATE ${torch_link_only})
-target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::model imuposer::renderer GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
+target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::model imuposer::renderer imuposer::video imuposer::report GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 set(test_definitions
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

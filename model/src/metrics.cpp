@@ -60,7 +60,10 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   GlobalPose gp, gt;
   Vertices vp, vt;
   double rot = 0, jpe = 0, vpe = 0;
+  e.frame_mpjpe_cm.resize(n);
+  e.frame_mpjve_cm.resize(n);
   for (int f = 0; f < n; ++f) {
+    const double jpe_before = jpe, vpe_before = vpe;
     const Pose p = scoring_pose(predicted.frames[f]), t = scoring_pose(truth.frames[f]);
     skinner.skin(p, vp, gp);
     skinner.skin(t, vt, gt);
@@ -83,6 +86,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
         ++vcount[r];
       }
     }
+    e.frame_mpjpe_cm[f] = (jpe - jpe_before) / J * 100.0;
+    e.frame_mpjve_cm[f] = (vpe - vpe_before) / static_cast<double>(vp.rows()) * 100.0;
   }
   e.mpjre_deg = rot / (n * J) * 180.0 / std::numbers::pi;
   e.mpjpe_cm = jpe / (n * J) * 100.0;

@@ -73,6 +73,31 @@ printf 'junk' >"$tmp/junk.pt"
 expect_error "not TorchScript" "junk.pt: not a TorchScript module" "$bin" predict --model "$tmp/junk.pt" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
 expect_error "convert to an unknown format" "expected .npz or .pt" "$bin" model convert --model "$tmp/m.npz" --out "$tmp/x.onnx"
 
+# Comparison videos.
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lw_rp_h --size 320x180 --out "$tmp/cmp.mp4" >/dev/null 2>&1
+check "render → MP4" test -s "$tmp/cmp.mp4"
+check "the MP4 starts with an ftyp box" grep -q ftyp <(head -c 12 "$tmp/cmp.mp4")
+frames=$("$bin" motion info "$tmp/p.npz" --json | sed -n 's/.*"frames": \([0-9]*\).*/\1/p')
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/pngs" >/dev/null 2>&1
+check "render → one PNG per frame" test "$(ls "$tmp/pngs" | wc -l)" -eq "$frames"
+"$bin" predict --model "$tmp/m.npz" --imu "$tmp/shards/train_0000.npz" --combo h --out "$tmp/other.npz" >/dev/null
+expect_error "render: mismatched lengths" "not the same sequence?" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/other.npz" --size 320x180 --out "$tmp/x.mp4"
+expect_error "render: missing truth" "$tmp/none.npz" "$bin" render --truth "$tmp/none.npz" --pred "$tmp/p.npz" --out "$tmp/x.mp4"
+expect_error "render: no such folder" "no such folder" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/none/x.mp4"
+expect_error "render: bad combination" "unknown location" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lq --out "$tmp/x.mp4"
+expect_error "render: bad crf" "--crf must be 0–51" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --crf 99 --size 320x180 --out "$tmp/x.mp4"
+# A full disk: a 64 KiB tmpfs (needs root; skipped where mounting is not allowed).
+mkdir -p "$tmp/full"
+if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
+  cp "$tmp/cmp.mp4" "$tmp/full/keep.mp4" 2>/dev/null || true
+  expect_error "render: full disk" "cannot write" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 1280x720 --crf 0 --out "$tmp/full/big.mp4"
+  check "full disk: no partial output" test ! -e "$tmp/full/big.mp4"
+  check "full disk: no temporary left" test -z "$(ls -A "$tmp/full" | grep -v '^keep.mp4$')"
+  umount "$tmp/full"
+else
+  echo "SKIP: full-disk check (mounting a tmpfs needs root)"
+fi
+
 # Bad input.
 expect_exit "missing model" 1 "$tmp/none.npz: no such model file" "$bin" predict --model "$tmp/none.npz" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
 expect_exit "IMU file without acc" 1 "missing key 'acc'" "$bin" predict --model "$tmp/m.npz" --imu "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"

@@ -1,0 +1,72 @@
+// `imuposer render --truth M.npz --pred P.npz --out OUT.mp4|DIR/ [--body FILE] [--combo NAME]
+//                  [--size WxH] [--view front|side|top] [--second-row VIEW] [--crf N] [--preset P]
+//                  [--colour-map MAP] [--error-max M] [--gl auto|osmesa|egl] [--aa MODE]`
+// A comparison video: ground truth | prediction coloured by per-vertex error, with the overlay of
+// report/compositor.h. The truth (any rate) is resampled to the prediction's rate; then both must have
+// the same number of frames.
+#include <iostream>
+
+#include "commands.h"
+#include "image_size.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/device_model.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
+#include "imuposer/renderer/camera.h"
+#include "imuposer/renderer/colour_map.h"
+#include "imuposer/report/comparison_video.h"
+#include "progress.h"
+
+namespace imuposer::cli {
+
+void add_render(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "Comparison video: ground truth beside the prediction coloured by per-vertex error");
+  struct Args {
+    std::string truth, pred, out, body, combo, size = "1280x720", view = "front", second_row, colour_map = "white-red", gl = "auto", aa = "fxaa",
+                                                   preset = "veryfast";
+    int crf = 20;
+    double error_max = 1.0;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--truth", a->truth, "Ground-truth motion (AMASS-schema .npz, any rate)")->required();
+  cmd->add_option("--pred", a->pred, "Predicted motion (`imuposer predict` output)")->required();
+  cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
+  cmd->add_option("--body", a->body, "Body model (default: embedded)");
+  cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h");
+  cmd->add_option("--size", a->size, "WIDTHxHEIGHT")->default_val("1280x720");
+  cmd->add_option("--view", a->view, "front | side | top")->default_val("front");
+  cmd->add_option("--second-row", a->second_row, "A second row from another view (front | side | top)");
+  cmd->add_option("--crf", a->crf, "x264 quality, 0–51 (lower is better)")->default_val(20);
+  cmd->add_option("--preset", a->preset, "x264 preset, ultrafast … veryslow")->default_val("veryfast");
+  cmd->add_option("--colour-map", a->colour_map, "white-red | viridis | turbo")->default_val("white-red");
+  cmd->add_option("--error-max", a->error_max, "Error (m) at the top of the colour map")->default_val(1.0);
+  cmd->add_option("--gl", a->gl, "auto | osmesa | egl")->default_val("auto");
+  cmd->add_option("--aa", a->aa, "fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+  cmd->callback([a] {
+    ComparisonOptions o;
+    parse_size(a->size, o.width, o.height);
+    o.view = parse_view(a->view);
+    if (!a->second_row.empty()) o.second_row = parse_view(a->second_row);
+    o.colour_map = parse_colour_map(a->colour_map);
+    if (!(a->error_max > 0)) throw InputError("--error-max must be positive");
+    o.error_max_m = a->error_max;
+    o.gl = parse_gl_backend(a->gl);
+    o.anti_aliasing = parse_anti_aliasing(a->aa);
+    o.video.crf = a->crf;
+    o.video.preset = a->preset;
+    if (!a->combo.empty()) parse_location_set(a->combo);  // a clear error for a typo
+    o.combination = a->combo;
+    const BodyModel body = load_body_or_default(a->body);
+    const Motion pred = read_amass_motion(a->pred);
+    const Motion truth = resample(read_amass_motion(a->truth), pred.fps);
+    if (truth.frame_count() != pred.frame_count())
+      throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " + std::to_string(pred.fps) + " fps, " + a->pred +
+                       " " + std::to_string(pred.frame_count()) + ": not the same sequence?");
+    const Progress progress("render", "frames");
+    const PoseErrors e = write_comparison_video(body, truth, pred, o, a->out, [&](int done, int total) { progress(done, total, done); });
+    std::cout << "wrote " << a->out << ": " << truth.frame_count() << " frames at " << pred.fps << " fps; MPJVE " << e.mpjve_cm << " cm, MPJPE "
+              << e.mpjpe_cm << " cm\n";
+  });
+}
+
+}  // namespace imuposer::cli

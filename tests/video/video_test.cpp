@@ -1,0 +1,115 @@
+// Video files: H.264/MP4 encode → libav decode round trip (frames, size, timestamps, pixels), odd
+// sizes, faststart, options and bad input; PNG sequences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "imuposer/renderer/image_io.h"
+#include "imuposer/video/video_reader.h"
+#include "imuposer/video/video_writer.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::error_of;
+
+// A moving gradient with a bright square whose position encodes the frame number.
+Image test_frame(int w, int h, int t) {
+  Image im(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = im.at(x, y);
+      p[0] = static_cast<std::uint8_t>((x * 255) / w);
+      p[1] = static_cast<std::uint8_t>((y * 255) / h);
+      p[2] = static_cast<std::uint8_t>((t * 20) % 256);
+      if (x / 16 == t % (w / 16) && y < 16) p[0] = p[1] = p[2] = 255;
+    }
+  return im;
+}
+
+double mean_abs_difference(const Image& a, const Image& b) {
+  double sum = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
+  return sum / (3.0 * a.width * a.height);
+}
+
+TEST(Video, Mp4RoundTripKeepsFramesSizeTimestampsAndPixels) {
+  const fs::path dir = test::scratch_dir();
+  const std::string path = (dir / "clip.mp4").string();
+  const int frames = 30, w = 160, h = 96;
+  {
+    VideoWriter v(path, w, h, {25.0, 18, "veryfast"});
+    for (int t = 0; t < frames; ++t) v.write(test_frame(w, h, t));
+    v.finish();
+  }
+  std::vector<Image> decoded;
+  const VideoInfo info = read_video(path, [&](const Image& im) { decoded.push_back(im); });
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.pixel_format, "yuv420p");
+  EXPECT_EQ(info.width, w);
+  EXPECT_EQ(info.height, h);
+  EXPECT_EQ(info.frames, frames);
+  EXPECT_NEAR(info.fps, 25.0, 1e-9);
+  EXPECT_NEAR(info.duration_s, frames / 25.0, 1e-3);
+  ASSERT_EQ(info.timestamps_s.size(), static_cast<std::size_t>(frames));
+  for (int t = 0; t < frames; ++t) EXPECT_NEAR(info.timestamps_s[t], t / 25.0, 1e-6) << t;
+  EXPECT_TRUE(info.index_before_data);  // faststart
+  ASSERT_EQ(decoded.size(), static_cast<std::size_t>(frames));
+  for (int t : {0, 13, frames - 1}) EXPECT_LT(mean_abs_difference(decoded[t], test_frame(w, h, t)), 3.0) << t;
+  EXPECT_FALSE(fs::exists(dir / ".clip.mp4.tmp"));
+}
+
+TEST(Video, OddSizesArePaddedToEven) {
+  const fs::path dir = test::scratch_dir();
+  const std::string path = (dir / "odd.mp4").string();
+  VideoWriter v(path, 101, 57);
+  EXPECT_EQ(v.encoded_width(), 102);
+  EXPECT_EQ(v.encoded_height(), 58);
+  for (int t = 0; t < 3; ++t) v.write(test_frame(101, 57, t));
+  v.finish();
+  Image first;
+  const VideoInfo info = read_video(path, [&](const Image& im) {
+    if (first.width == 0) first = im;
+  });
+  EXPECT_EQ(info.width, 102);
+  EXPECT_EQ(info.height, 58);
+  EXPECT_EQ(info.frames, 3);
+  // The padding repeats the last column.
+  EXPECT_NEAR(first.at(101, 20)[0], first.at(100, 20)[0], 8);
+}
+
+TEST(Video, PngSequence) {
+  const fs::path dir = test::scratch_dir() / "frames";
+  VideoWriter v(dir.string(), 40, 30);
+  for (int t = 0; t < 4; ++t) v.write(test_frame(40, 30, t));
+  v.finish();
+  EXPECT_EQ(v.frames_written(), 4);
+  const Image back = read_png((dir / "frame_000003.png").string());
+  EXPECT_EQ(mean_abs_difference(back, test_frame(40, 30, 3)), 0.0);
+  EXPECT_FALSE(fs::exists(dir / "frame_000004.png"));
+}
+
+TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {
+  const fs::path dir = test::scratch_dir();
+  const std::string path = (dir / "x.mp4").string();
+  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 60, "veryfast"}); }).find("--crf must be 0–51"), std::string::npos);
+  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 20, "warp"}); }).find("unknown x264 preset 'warp'"), std::string::npos);
+  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {0, 20, "veryfast"}); }).find("fps must be"), std::string::npos);
+  EXPECT_NE(error_of([&] { VideoWriter((dir / "none" / "x.mp4").string(), 64, 64); }).find("no such folder"), std::string::npos);
+  {
+    VideoWriter v(path, 64, 64);
+    EXPECT_NE(error_of([&] { v.write(test_frame(32, 64, 0)); }).find("frame 0 is 32×64×3, the video is 64×64"), std::string::npos);
+    v.write(test_frame(64, 64, 0));
+  }  // destroyed without finish: no output, no temporary
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(dir / ".x.mp4.tmp"));
+  EXPECT_NE(error_of([&] { read_video((dir / "missing.mp4").string()); }).find("missing.mp4: cannot open as a video"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imuposer
