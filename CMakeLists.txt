@@ -56,6 +56,7 @@ endforeach()
 set(IMUPOSER_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Open data folder (see shared/data/README.md)")
 
 include(${CMAKE_SOURCE_DIR}/cmake/EmbedFile.cmake)
+include(${CMAKE_SOURCE_DIR}/cmake/EmbedTexts.cmake)
 add_subdirectory(pose)
 add_subdirectory(renderer)
 add_subdirectory(video)

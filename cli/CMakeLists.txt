@@ -21,6 +21,9 @@ add_executable(imuposer-model
   eval.cpp
   model_convert.cpp
   render.cpp
+  report.cpp
+  figure.cpp
+  demo.cpp
 )
 target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

@@ -19,5 +19,8 @@ void add_predict(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_model_convert(CLI::App& model);
 void add_render(CLI::App& app);
+void add_report(CLI::App& app);
+void add_figure(CLI::App& app);
+void add_demo(CLI::App& app);
 
 }  // namespace imuposer::cli

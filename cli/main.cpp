@@ -14,7 +14,7 @@
 
 namespace {
 
-bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval" || s == "model" || s == "render"; }
+bool is_model_command(std::string_view s) { return s == "train" || s == "predict" || s == "eval" || s == "model" || s == "render" || s == "report" || s == "figure" || s == "demo"; }
 
 int exec_model_program(char** argv) {
   std::error_code ec;
@@ -52,5 +52,8 @@ int main(int argc, char** argv) {
   app.add_subcommand("eval", "Score a pose model per location combination → results.json");
   app.add_subcommand("model", "Pose-model files: convert between .npz and TorchScript");
   app.add_subcommand("render", "Comparison video: ground truth beside the prediction coloured by per-vertex error");
+  app.add_subcommand("report", "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)");
+  app.add_subcommand("figure", "The paper's figures and table from results.json files");
+  app.add_subcommand("demo", "The full pipeline on the embedded defaults → a report (index.html)");
   return imuposer::cli::run_app(app, argc, argv);
 }

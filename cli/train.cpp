@@ -12,6 +12,7 @@
 #include "imuposer/model/training.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer::cli {
 
@@ -41,11 +42,7 @@ void add_train(CLI::App& app) {
       o->noise = true;
     }
     if (!meta_path->empty()) {
-      std::ifstream in(*meta_path);
-      if (!in) throw InputError("--meta " + *meta_path + ": cannot open");
-      std::stringstream s;
-      s << in.rdbuf();
-      o->metadata_json = s.str();
+      o->metadata_json = read_text_file(*meta_path, "metadata (--meta)");
     }
     const BodyModel body = load_body_or_default(*body_path);
     const bool tty = ::isatty(STDERR_FILENO);

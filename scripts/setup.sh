@@ -23,6 +23,7 @@ packages=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libcairo2-dev fonts-dejavu-core
   libtorch-dev libopenblas-dev
   python3-torch python3-numpy   # tests: a TorchScript module exported as a PyTorch user would
+  chromium                      # tests: the MP4s play in a browser's <video>
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 [ "$mode" = fuzz ] && packages+=(clang libclang-rt-14-dev)

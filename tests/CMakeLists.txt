@@ -25,6 +25,8 @@ add_executable(imuposer_tests
   renderer/image_test.cpp
   video/video_test.cpp
   report/composed_frame_test.cpp
+  report/report_test.cpp
+  pose/keyframe_motion_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile

@@ -118,6 +118,9 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
     for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v;
     for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v;
   }
+  double var = 0;
+  for (const PoseErrors& p : parts) var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) * (p.mpjve_cm - m.mpjve_cm);
+  m.mpjve_cm_sd = std::sqrt(var);
   return m;
 }
 

@@ -8,6 +8,7 @@
 
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/rotation.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 namespace {
@@ -65,11 +66,7 @@ Pose parse_pose_json(const std::string& text, const BodyModel& body, const std::
 }
 
 Pose read_pose_file(const std::string& path, const BodyModel& body) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open pose file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_pose_json(ss.str(), body, path);
+  return parse_pose_json(read_text_file(path, "pose file"), body, path);
 }
 
 }  // namespace imuposer

@@ -3,6 +3,7 @@
 // are kept as they are (HDM05 is Latin-1; names are compared byte for byte). Braces are tokens of
 // their own even when glued to a word ("Hips{").
 #pragma once
+#include "imuposer/pose/text_file.h"
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,8 +25,5 @@ double parse_number(std::string_view token, const std::string& where);
 double parse_finite(std::string_view token, const std::string& where);
 // A non-negative integer up to `max`.
 long parse_count(std::string_view token, long max, const std::string& where);
-
-// The whole file as bytes; InputError naming it when it cannot be read.
-std::string read_text_file(const std::string& path, const std::string& kind);
 
 }  // namespace imuposer

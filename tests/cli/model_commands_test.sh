@@ -86,6 +86,51 @@ expect_error "render: missing truth" "$tmp/none.npz" "$bin" render --truth "$tmp
 expect_error "render: no such folder" "no such folder" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/none/x.mp4"
 expect_error "render: bad combination" "unknown location" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lq --out "$tmp/x.mp4"
 expect_error "render: bad crf" "--crf must be 0–51" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --crf 99 --size 320x180 --out "$tmp/x.mp4"
+# The MP4 plays in a browser: headless Chromium (Debian's `chromium`, installed by setup.sh) loads it
+# in a <video> element over loopback HTTP and reports its duration and size.
+if command -v chromium >/dev/null && [ -x /usr/bin/python3 ]; then
+  cat >"$tmp/page.html" <<'HTML'
+<!doctype html><video id="v" src="cmp.mp4" muted preload="metadata"></video><pre id="out">pending</pre>
+<script>
+const v = document.getElementById('v'), out = document.getElementById('out');
+v.addEventListener('loadedmetadata', () => { out.textContent = `duration=${v.duration.toFixed(2)} size=${v.videoWidth}x${v.videoHeight}`; });
+v.addEventListener('error', () => { out.textContent = 'error ' + (v.error && v.error.code); });
+</script>
+HTML
+  port=$((20000 + $$ % 20000))
+  /usr/bin/python3 -m http.server "$port" --bind 127.0.0.1 --directory "$tmp" >/dev/null 2>&1 &
+  server=$!
+  for _ in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/"$port") 2>/dev/null && break; sleep 0.1; done
+  chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking \
+    --disable-component-update --disable-sync --user-data-dir="$tmp/chromium" --virtual-time-budget=5000 \
+    --dump-dom "http://127.0.0.1:$port/page.html" >"$tmp/dom.html" 2>/dev/null
+  kill "$server" 2>/dev/null
+  rm -rf "$tmp/chromium"
+  want=$(awk -v n="$frames" 'BEGIN { printf "duration=%.2f size=320x180", n / 25 }')
+  check "Chromium plays the MP4 ($want)" grep -qF "$want" "$tmp/dom.html"
+  grep -qF "$want" "$tmp/dom.html" || sed -n 's/.*<pre id="out">\(.*\)<\/pre>.*/Chromium said: \1/p' "$tmp/dom.html"
+else
+  echo "SKIP: browser check (needs Debian's chromium; bash scripts/setup.sh installs it)"
+fi
+
+# Reports and figures.
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" >"$tmp/report.out" 2>/dev/null
+check "report completes" grep -qF "complete — open $tmp/report/index.html" "$tmp/report.out"
+check "report wrote results.json" grep -qF '"lw_rp_h"' "$tmp/report/results.json"
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" >"$tmp/report2.out" 2>/dev/null
+check "a rerun skips finished items" grep -qF "0 rendered, 2 already done" "$tmp/report2.out"
+"$bin" figure "$tmp/report/results.json" "$tmp/results.json" --labels mine,eval --out "$tmp/figs" >/dev/null
+check "figure → SVG" grep -qF "<svg" "$tmp/figs/accuracy_by_group.svg"
+check "figure → CSV table" grep -qF "eval,lw_rp_h," "$tmp/figs/table.csv"
+echo '{"sequences": ["walk.npz"], "combinations": ["lw_rw_lp_rp"]}' >"$tmp/motions/a/spec.json"
+expect_error "spec: unsupported combination" "'lw_rw_lp_rp' is not one of the 24" "$bin" report "$tmp/motions/a/spec.json" --out "$tmp/r2"
+echo '{"sequences": ["gone.npz"]}' >"$tmp/motions/a/spec2.json"
+expect_error "spec: missing file" "gone.npz: no such file" "$bin" report "$tmp/motions/a/spec2.json" --out "$tmp/r2"
+expect_error "report: unwritable folder" "cannot create the folder" "$bin" report --motions "$tmp/motions/a" --out /proc/imuposer_report
+expect_error "report: bad shard" "K must be 1 … N" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r2" --shard 3/2
+expect_error "figure: not results" "missing key 'combinations'" "$bin" figure "$tmp/motions/a/spec.json" --out "$tmp/figs2"
+rm -f "$tmp/motions/a/spec.json" "$tmp/motions/a/spec2.json"
+
 # A full disk: a 64 KiB tmpfs (needs root; skipped where mounting is not allowed).
 mkdir -p "$tmp/full"
 if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then

@@ -39,10 +39,20 @@ struct EvalResults {
 EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
                            const std::function<void(int, int)>& progress = {});
 
+// Fills `r`'s combinations (frame-weighted means over their sequences), groups and devices from
+// per-combination, per-sequence errors (what evaluate_model does after scoring; reports reuse it).
+void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
+                       EvalResults& r);
+
 // results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
 // "sequences", "frames", "mode", "refined", "noise"}; keys stable. Written atomically.
 std::string results_json(const EvalResults& results);
+// results.json back (figures, reports); InputError naming `what` for missing keys.
+EvalResults parse_results_json(const std::string& text, const std::string& what);
+// One PoseErrors as results.json writes it (plus "frames"), and back.
+std::string pose_errors_json(const PoseErrors& errors);
+PoseErrors parse_pose_errors_json(const std::string& text, const std::string& what);
 void write_results_json(const EvalResults& results, const std::string& path);
 
 }  // namespace imuposer

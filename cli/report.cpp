@@ -1,0 +1,88 @@
+// `imuposer report SPEC.json [--out DIR] [--shard K/N]`, or flags for the common case:
+// `imuposer report --motions DIR|FILE... --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
+//                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
+// See report/report.h for the outputs, resuming and sharding.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "image_size.h"
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/report/report.h"
+#include "progress.h"
+
+namespace imuposer::cli {
+
+namespace fs = std::filesystem;
+
+void print_report_summary(const ReportSummary& s, const std::string& out) {
+  std::cout << "report " << out << ": " << s.items << " items in this run, " << s.rendered << " rendered, " << s.skipped << " already done; "
+            << (s.complete ? "complete — open " + (fs::path(out) / "index.html").string() : std::string("other shards still to finish")) << "\n";
+}
+
+void add_report(CLI::App& app) {
+  auto* cmd = app.add_subcommand("report", "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)");
+  struct Args {
+    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1", body;
+    std::vector<std::string> motions;
+    int crf = 20;
+    bool no_refine = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("spec", a->spec, "Report spec (JSON; report/report.h)");
+  cmd->add_option("--motions", a->motions, "Ground-truth motions (.npz files or folders of them), instead of a spec");
+  cmd->add_option("--out", a->out, "Output folder (overrides the spec's)");
+  cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (with --motions)")->default_val("all");
+  cmd->add_option("--model", a->model, "Model file or TorchScript module (default: the shipped model)");
+  cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement (with --motions)");
+  cmd->add_option("--size", a->size, "Video size WIDTHxHEIGHT (with --motions)")->default_val("1280x720");
+  cmd->add_option("--crf", a->crf, "x264 quality 0–51 (with --motions)")->default_val(20);
+  cmd->add_option("--preset", a->preset, "x264 preset (with --motions)")->default_val("veryfast");
+  cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)");
+  cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")->default_val("1/1");
+  cmd->add_option("--body", a->body, "Body model (default: embedded)");
+  cmd->callback([a] {
+    const BodyModel body = load_body_or_default(a->body);
+    ReportOptions o;
+    if (!a->spec.empty()) {
+      if (!a->motions.empty()) throw InputError("give a spec or --motions, not both");
+      o = read_report_spec(a->spec, body);
+    } else {
+      if (a->motions.empty()) throw InputError("give a report spec (SPEC.json) or --motions");
+      for (const std::string& m : a->motions) {
+        std::vector<fs::path> files;
+        if (fs::is_directory(m)) {
+          for (const auto& e : fs::recursive_directory_iterator(m))
+            if (e.is_regular_file() && e.path().extension() == ".npz") files.push_back(e.path());
+          std::sort(files.begin(), files.end());
+          if (files.empty()) throw InputError("--motions " + m + ": no .npz motions found");
+        } else if (fs::is_regular_file(m)) {
+          files.push_back(m);
+        } else {
+          throw InputError("--motions " + m + ": no such file or folder");
+        }
+        for (const fs::path& f : files) o.sequences.push_back({f.stem().string(), read_amass_motion(f.string())});
+      }
+      if (a->combos != "all") {
+        o.combinations.clear();
+        std::stringstream list(a->combos);
+        for (std::string c; std::getline(list, c, ',');) o.combinations.push_back(parse_location_set(c));
+      }
+      o.model = a->model;
+      o.refine = !a->no_refine;
+      parse_size(a->size, o.video.width, o.video.height);
+      o.video.video.crf = a->crf;
+      o.video.video.preset = a->preset;
+      if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
+    }
+    if (!a->out.empty()) o.out_dir = a->out;
+    if (!a->model.empty()) o.model = a->model;
+    parse_shard(a->shard, o.shard, o.shards);
+    const Progress progress("report", "items");
+    const ReportSummary s = run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
+    print_report_summary(s, o.out_dir);
+  });
+}
+
+}  // namespace imuposer::cli

@@ -1,0 +1,29 @@
+// The paper's figures and table from results.json files (evaluation.h), one series per dataset:
+//   accuracy_by_group.svg/.png   MPJVE per device-location group (the 12, fewest devices first), bars
+//                                per series with ± one standard deviation (over the group's members)
+//   accuracy_by_region.svg/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
+//   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination and 1/2/3-device means
+// Drawn with cairo (SVG and PNG from the same drawing), DejaVu Sans. Every file is written to a
+// temporary name and renamed. The numbers drawn are exactly those of the results (tests read them back).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "imuposer/model/evaluation.h"
+
+namespace imuposer {
+
+struct FigureSeries {
+  std::string label;     // e.g. the dataset's name
+  EvalResults results;
+};
+
+// The bar values of accuracy_by_group in drawing order: [series][group] MPJVE (NaN where a group is absent).
+std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSeries>& series);
+// The group names along its x axis (those present in any series, combination_groups() order).
+std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
+
+// Writes the files above into `dir` (created); returns their paths. InputError for an unwritable folder.
+std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir);
+
+}  // namespace imuposer

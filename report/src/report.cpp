@@ -1,0 +1,429 @@
+#include "imuposer/report/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cairo.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "imuposer/model/evaluation.h"
+#include "imuposer/model/model_input.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/model/refinement.h"
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/imu_synthesis.h"
+#include "imuposer/pose/keyframe_motion.h"
+#include "imuposer/renderer/body_scene.h"
+#include "imuposer/renderer/image_io.h"
+#include "imuposer/report/figures.h"
+
+namespace imuposer {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kThumbW = 320, kThumbH = 180;
+
+// FNV-1a, 64 bit: a stable digest of an item's inputs (std::hash is not stable across builds).
+struct Digest {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  }
+  void text(const std::string& s) { bytes(s.data(), s.size()); bytes("\0", 1); }
+  void number(double v) { bytes(&v, sizeof v); }
+  std::string hex() const {
+    char b[17];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+    return b;
+  }
+};
+
+void digest_motion(Digest& d, const Motion& m) {
+  d.number(m.fps);
+  for (const Pose& p : m.frames) {
+    for (const Eigen::Matrix3d& r : p.rotations) d.bytes(r.data(), sizeof(double) * 9);
+    d.bytes(p.translation.data(), sizeof(double) * 3);
+  }
+}
+
+std::string model_digest(const PoseModel& model) {
+  Digest d;
+  d.text(model.metadata_json());
+  try {
+    for (const auto& [name, a] : model.weights()) {
+      d.text(name);
+      const std::vector<double> v = a.to_doubles();
+      d.bytes(v.data(), v.size() * sizeof(double));
+    }
+  } catch (const InputError&) {
+    d.text("torchscript without official names");
+  }
+  return d.hex();
+}
+
+std::string video_digest(const ComparisonOptions& o) {
+  std::ostringstream s;
+  s << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/" << static_cast<int>(o.view) << "/"
+    << (o.second_row ? static_cast<int>(*o.second_row) : -1) << "/" << static_cast<int>(o.colour_map) << "/" << o.error_max_m << "/" << o.video.crf
+    << "/" << o.video.preset;
+  return s.str();
+}
+
+void write_atomically(const fs::path& path, const std::string& content) {
+  fs::create_directories(path.parent_path());
+  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp);
+    out << content;
+    if (!(out << std::flush)) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError(path.string() + ": cannot write");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Item {
+  const ReportSequence* sequence;
+  LocationSet combination;
+  std::string rel_video, rel_thumb;
+  fs::path video, thumb, json;
+  std::string stamp;
+};
+
+// The item's recorded metrics when its files are complete and carry `stamp`.
+bool finished(const Item& it, PoseErrors* errors) {
+  std::error_code ec;
+  if (!fs::is_regular_file(it.json, ec) || !fs::is_regular_file(it.video, ec) || !fs::is_regular_file(it.thumb, ec)) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_text(it.json));
+    if (j.value("stamp", "") != it.stamp) return false;
+    if (errors) *errors = parse_pose_errors_json(j.at("errors").dump(), it.json.string());
+    return true;
+  } catch (const std::exception&) {
+    return false;  // unreadable: redo it
+  }
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  return o;
+}
+
+// A grid of the sample meshes: sequences (rows) × up to six combinations (columns), their thumbnails
+// (frame 3/8 of the way, prediction coloured by error) with labels and the 0–1 m colour bar.
+void write_mesh_grid(const std::vector<Item>& items, const ReportOptions& o, const fs::path& dir) {
+  std::vector<LocationSet> cols;
+  for (const char* name : {"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"})
+    for (const LocationSet& c : o.combinations)
+      if (c.name() == name) cols.push_back(c);
+  for (const LocationSet& c : o.combinations)
+    if (cols.size() < 3 && std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
+  const std::size_t rows = std::min<std::size_t>(o.sequences.size(), 4);
+  const double cell_w = kThumbW, cell_h = kThumbH, left = 110, top = 40, bar = 70;
+  const double W = left + cols.size() * cell_w + bar, H = top + rows * cell_h + 10;
+  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(W), static_cast<int>(H));
+  cairo_t* cr = cairo_create(s);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 13);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    cairo_move_to(cr, left + c * cell_w + 8, top - 12);
+    cairo_show_text(cr, cols[c].name().c_str());
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+    cairo_move_to(cr, 8, top + r * cell_h + cell_h / 2);
+    cairo_show_text(cr, o.sequences[r].name.c_str());
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      for (const Item& it : items)
+        if (it.sequence == &o.sequences[r] && it.combination == cols[c]) {
+          cairo_surface_t* img = cairo_image_surface_create_from_png(it.thumb.c_str());
+          if (cairo_surface_status(img) == CAIRO_STATUS_SUCCESS) {
+            cairo_set_source_surface(cr, img, left + c * cell_w, top + r * cell_h);
+            cairo_paint(cr);
+          }
+          cairo_surface_destroy(img);
+        }
+  }
+  const double bx = left + cols.size() * cell_w + 20, by = top, bh = rows * cell_h - 20;
+  cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
+  for (int k = 0; k <= 16; ++k) {
+    const Eigen::Vector3f col = map_colour(o.video.colour_map, k / 16.0, 0.0, 1.0);
+    cairo_pattern_add_color_stop_rgb(grad, k / 16.0, col.x(), col.y(), col.z());
+  }
+  cairo_rectangle(cr, bx, by, 14, bh);
+  cairo_set_source(cr, grad);
+  cairo_fill(cr);
+  cairo_pattern_destroy(grad);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  cairo_set_font_size(cr, 11);
+  char label[32];
+  for (int k = 0; k <= 2; ++k) {
+    std::snprintf(label, sizeof label, "%.2g m", o.video.error_max_m * k / 2.0);
+    cairo_move_to(cr, bx + 18, by + bh * (1 - k / 2.0) + 4);
+    cairo_show_text(cr, label);
+  }
+  cairo_destroy(cr);
+  const fs::path png = dir / "sample_meshes.png", tmp = dir / ".sample_meshes.png.tmp";
+  const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
+  cairo_surface_destroy(s);
+  if (st != CAIRO_STATUS_SUCCESS) throw InputError(png.string() + ": cannot write");
+  fs::rename(tmp, png);
+}
+
+void write_index(const std::vector<Item>& items, const EvalResults& r, const ReportOptions& o, const fs::path& out) {
+  std::ostringstream h;
+  h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(o.title) << "</title>\n"
+    << "<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;color:#222}table{border-collapse:collapse}td,th{padding:4px 10px;"
+       "border-bottom:1px solid #ddd;text-align:right}td:first-child,th:first-child{text-align:left}.grid{display:flex;flex-wrap:wrap;gap:12px}"
+       ".card{width:320px}.card video{width:320px;height:180px;background:#eee}figure{display:inline-block;margin:0 1em 1em 0}</style></head><body>\n"
+    << "<h1>" << html_escape(o.title) << "</h1>\n<p>" << o.sequences.size() << " sequences × " << o.combinations.size()
+    << " device-location combinations; " << (o.refine ? "refined" : "not refined") << "; offline inference. Metrics: <a href=\"results.json\">results.json</a>, "
+    << "table: <a href=\"figures/table.md\">Markdown</a>, <a href=\"figures/table.tex\">LaTeX</a>, <a href=\"figures/table.csv\">CSV</a>.</p>\n";
+  h << "<h2>Combinations</h2>\n<table><tr><th>combination</th><th>devices</th><th>MPJVE cm</th><th>MPJPE cm</th><th>MPJRE °</th><th>jitter 10² m/s³</th></tr>\n";
+  char row[256];
+  for (const LocationSet& c : o.combinations) {
+    const PoseErrors& e = r.combinations.at(c.name());
+    std::snprintf(row, sizeof row, "<tr><td><a href=\"#%s\">%s</a></td><td>%d</td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n", c.name().c_str(),
+                  c.name().c_str(), c.size(), e.mpjve_cm, e.mpjpe_cm, e.mpjre_deg, e.jitter);
+    h << row;
+  }
+  for (const auto& [n, e] : r.devices) {
+    std::snprintf(row, sizeof row, "<tr><th>%s-device mean</th><td></td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n", n.c_str(), e.mpjve_cm,
+                  e.mpjpe_cm, e.mpjre_deg, e.jitter);
+    h << row;
+  }
+  h << "</table>\n<h2>Figures</h2>\n";
+  for (const char* f : {"accuracy_by_group", "accuracy_by_region"})
+    h << "<figure><a href=\"figures/" << f << ".svg\"><img src=\"figures/" << f << ".png\" width=\"450\" alt=\"" << f << "\"></a></figure>\n";
+  h << "<figure><img src=\"figures/sample_meshes.png\" width=\"900\" alt=\"sample mesh predictions\"></figure>\n<h2>Videos</h2>\n";
+  for (const LocationSet& c : o.combinations) {
+    h << "<h3 id=\"" << c.name() << "\">" << c.name() << "</h3>\n<div class=\"grid\">\n";
+    for (const Item& it : items)
+      if (it.combination == c)
+        h << "<div class=\"card\"><video controls preload=\"none\" poster=\"" << it.rel_thumb << "\" src=\"" << it.rel_video << "\"></video><br>"
+          << html_escape(it.sequence->name) << "</div>\n";
+    h << "</div>\n";
+  }
+  h << "</body></html>\n";
+  write_atomically(out / "index.html", h.str());
+}
+
+}  // namespace
+
+void parse_shard(const std::string& text, int& shard, int& shards) {
+  const std::regex re(R"((\d+)/(\d+))");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) throw InputError("--shard '" + text + "': expected K/N, e.g. 2/8");
+  shard = std::stoi(m[1]);
+  shards = std::stoi(m[2]);
+  if (shards < 1 || shard < 1 || shard > shards) throw InputError("--shard '" + text + "': K must be 1 … N");
+}
+
+ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const std::function<void(int, int, long)>& progress) {
+  if (o.sequences.empty()) throw InputError("the report has no sequences");
+  if (o.combinations.empty()) throw InputError("the report has no combinations");
+  if (o.out_dir.empty()) throw InputError("the report needs an output folder (--out)");
+  if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) throw InputError("bad shard");
+  const std::regex safe("[A-Za-z0-9_.-]+");
+  for (std::size_t i = 0; i < o.sequences.size(); ++i) {
+    if (!std::regex_match(o.sequences[i].name, safe)) throw InputError("sequence name '" + o.sequences[i].name + "': use letters, digits, _ . -");
+    for (std::size_t k = 0; k < i; ++k)
+      if (o.sequences[k].name == o.sequences[i].name) throw InputError("sequence name '" + o.sequences[i].name + "' appears twice");
+    if (o.sequences[i].motion.frame_count() < 3) throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
+  }
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (!fs::is_directory(out)) throw InputError(o.out_dir + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
+  {
+    const fs::path probe = out / ".write_test";
+    std::ofstream t(probe);
+    if (!(t << "x" << std::flush)) throw InputError(o.out_dir + ": not writable");
+    t.close();
+    fs::remove(probe, ec);
+  }
+  const PoseModel model = PoseModel::load_or_default(o.model);
+  const std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video);
+  std::vector<Item> items;
+  for (const ReportSequence& s : o.sequences) {
+    Digest md;
+    digest_motion(md, s.motion);
+    for (const LocationSet& c : o.combinations) {
+      Item it;
+      it.sequence = &s;
+      it.combination = c;
+      it.rel_video = "videos/" + s.name + "/" + c.name() + ".mp4";
+      it.rel_thumb = "thumbs/" + s.name + "/" + c.name() + ".png";
+      it.video = out / it.rel_video;
+      it.thumb = out / it.rel_thumb;
+      it.json = out / "items" / s.name / (c.name() + ".json");
+      Digest d = md;
+      d.text(c.name());
+      d.text(common);
+      it.stamp = d.hex();
+      items.push_back(std::move(it));
+    }
+  }
+  ReportSummary summary;
+  std::vector<const Item*> mine;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (static_cast<int>(i % o.shards) == o.shard - 1) mine.push_back(&items[i]);
+  summary.items = static_cast<int>(mine.size());
+  std::unique_ptr<Renderer> thumbs;
+  std::map<const ReportSequence*, std::pair<ImuSequence, Motion>> prepared;  // IMUs and 25 Hz truth per sequence
+  long frames = 0;
+  int done = 0;
+  for (const Item* it : mine) {
+    if (finished(*it, nullptr)) {
+      ++summary.skipped;
+      if (progress) progress(++done, summary.items, frames);
+      continue;
+    }
+    auto& prep = prepared[it->sequence];
+    if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, it->sequence->motion, kModelFps), resample(it->sequence->motion, kModelFps)};
+    const auto& [imu, truth] = prep;
+    Motion pred;
+    pred.fps = kModelFps;
+    pred.frames = poses_from_model_output(model.predict_offline(model_input(imu, it->combination, model.acc_scale())));
+    if (o.refine) refine_poses(pred.frames, imu, it->combination);
+    fs::create_directories(it->video.parent_path());
+    fs::create_directories(it->thumb.parent_path());
+    ComparisonOptions vo = o.video;
+    vo.combination = it->combination.name();
+    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
+    if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
+    const int mid = truth.frame_count() * 3 / 8;  // away from cycle ends, where sample motions rest
+    Pose shown = pred.frames[mid];
+    shown.translation = truth.frames[mid].translation;
+    write_png(thumbs->render(compose_error_pair(body, shown, truth.frames[mid], o.video.colour_map, 0, o.video.error_max_m, o.video.view,
+                                                static_cast<double>(kThumbW) / kThumbH))
+                  .with_channels(3),
+              it->thumb.string());
+    nlohmann::ordered_json j;
+    j["sequence"] = it->sequence->name;
+    j["combination"] = it->combination.name();
+    j["stamp"] = it->stamp;
+    j["video"] = it->rel_video;
+    j["thumbnail"] = it->rel_thumb;
+    j["errors"] = nlohmann::ordered_json::parse(pose_errors_json(e));
+    write_atomically(it->json, j.dump(2) + "\n");  // last: marks the item finished
+    ++summary.rendered;
+    frames += truth.frame_count();
+    if (progress) progress(++done, summary.items, frames);
+  }
+  // Summary files, when every item (of every shard) is finished.
+  std::map<std::string, std::vector<PoseErrors>> per_combo;
+  for (const Item& it : items) {
+    PoseErrors e;
+    if (!finished(it, &e)) return summary;
+    per_combo[it.combination.name()].push_back(e);
+  }
+  EvalResults r;
+  r.sequences = static_cast<int>(o.sequences.size());
+  r.refined = o.refine;
+  for (const ReportSequence& s : o.sequences) r.frames += resample(s.motion, kModelFps).frame_count();
+  aggregate_results(per_combo, o.combinations, r);
+  write_results_json(r, (out / "results.json").string());
+  write_figures({{o.label, r}}, (out / "figures").string());
+  write_mesh_grid(items, o, out / "figures");
+  write_index(items, r, o, out);
+  summary.complete = true;
+  return summary;
+}
+
+ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!j.is_object()) throw InputError(path + ": expected a JSON object");
+  static const std::vector<std::string> keys = {"title", "label", "sequences", "combinations", "model", "refine", "size", "crf", "preset", "view", "second_row", "out"};
+  for (const auto& [k, v] : j.items())
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
+  const fs::path base = fs::path(path).parent_path();
+  const auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
+  ReportOptions o;
+  try {
+    o.title = j.value("title", o.title);
+    o.label = j.value("label", o.label);
+    if (!j.contains("sequences") || !j["sequences"].is_array()) throw InputError(path + ":sequences: expected a list");
+    for (std::size_t i = 0; i < j["sequences"].size(); ++i) {
+      const nlohmann::json& s = j["sequences"][i];
+      const std::string where = path + ":sequences[" + std::to_string(i) + "]";
+      ReportSequence seq;
+      if (s.is_string()) {
+        const std::string file = resolve(s.get<std::string>());
+        if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
+        seq.name = fs::path(file).stem().string();
+        seq.motion = read_amass_motion(file);
+      } else if (s.is_object() && s.contains("motion")) {
+        const std::string file = resolve(s["motion"].get<std::string>());
+        if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
+        seq.name = s.value("name", fs::path(file).stem().string());
+        seq.motion = read_amass_motion(file);
+      } else if (s.is_object() && s.contains("keyframes")) {
+        const std::string file = resolve(s["keyframes"].get<std::string>());
+        if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
+        seq.name = s.value("name", fs::path(file).stem().string());
+        seq.motion = read_keyframe_motion(file, body);
+      } else {
+        throw InputError(where + ": expected a motion path or {\"name\", \"motion\" | \"keyframes\"}");
+      }
+      o.sequences.push_back(std::move(seq));
+    }
+    if (j.contains("combinations") && !(j["combinations"].is_string() && j["combinations"] == "all")) {
+      o.combinations.clear();
+      if (!j["combinations"].is_array()) throw InputError(path + ":combinations: expected \"all\" or a list");
+      for (const auto& c : j["combinations"]) {
+        const LocationSet set = parse_location_set(c.get<std::string>());
+        bool supported = false;
+        for (const LocationSet& s : supported_combinations()) supported = supported || s == set;
+        if (!supported) throw InputError(path + ":combinations: '" + c.get<std::string>() + "' is not one of the 24 (see `imuposer combos`)");
+        o.combinations.push_back(set);
+      }
+    }
+    if (j.contains("model")) o.model = resolve(j["model"].get<std::string>());
+    o.refine = j.value("refine", true);
+    if (j.contains("size")) {
+      const std::string size = j["size"].get<std::string>();
+      if (std::sscanf(size.c_str(), "%dx%d", &o.video.width, &o.video.height) != 2) throw InputError(path + ":size: expected WIDTHxHEIGHT");
+      check_image_size(o.video.width, o.video.height);
+    }
+    o.video.video.crf = j.value("crf", o.video.video.crf);
+    o.video.video.preset = j.value("preset", o.video.video.preset);
+    if (j.contains("view")) o.video.view = parse_view(j["view"].get<std::string>());
+    if (j.contains("second_row")) o.video.second_row = parse_view(j["second_row"].get<std::string>());
+    if (j.contains("out")) o.out_dir = resolve(j["out"].get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": " + std::string(e.what()));
+  }
+  return o;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,160 @@
+// Reports: outputs and their agreement with results.json (figure values, table), resuming an
+// interrupted run without redoing finished items, shards adding up to one unsharded run, and bad
+// specs, folders and names.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "imuposer/pose/body_model_io.h"
+#include "imuposer/report/figures.h"
+#include "imuposer/report/report.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::error_of;
+
+const BodyModel& body() {
+  static const BodyModel b = load_default_body();
+  return b;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ReportOptions small_report(const fs::path& out) {
+  ReportOptions o;
+  o.sequences = {{"walk_a", test::walking_motion(60, 30, 0.0)}, {"walk_b", test::walking_motion(45, 30, 0.9)}};
+  o.combinations = {parse_location_set("lw"), parse_location_set("rp_h"), parse_location_set("lw_rp_h")};
+  o.video.width = 160;
+  o.video.height = 90;
+  o.out_dir = out.string();
+  return o;
+}
+
+TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
+  const fs::path out = test::scratch_dir() / "r";
+  const ReportSummary s = run_report(body(), small_report(out));
+  EXPECT_EQ(s.items, 6);
+  EXPECT_EQ(s.rendered, 6);
+  EXPECT_TRUE(s.complete);
+  for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png", "figures/accuracy_by_region.svg",
+                        "figures/accuracy_by_region.png", "figures/sample_meshes.png", "figures/table.md", "figures/table.tex", "figures/table.csv",
+                        "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "items/walk_a/lw_rp_h.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  const EvalResults r = parse_results_json(slurp(out / "results.json"), "results.json");
+  ASSERT_EQ(r.combinations.size(), 3u);
+  // The group figure draws exactly the groups' MPJVE of results.json.
+  const std::vector<FigureSeries> series = {{"report", r}};
+  const std::vector<std::string> groups = figure_groups(series);
+  const std::vector<std::vector<double>> v = group_figure_values(series);
+  ASSERT_EQ(groups.size(), 3u);  // wrist, pocket+head, wrist+pocket+head
+  for (std::size_t g = 0; g < groups.size(); ++g) EXPECT_EQ(v[0][g], r.groups.at(groups[g]).mpjve_cm) << groups[g];
+  // The CSV table carries results.json's numbers (4 decimals).
+  std::istringstream csv(slurp(out / "figures" / "table.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "series,combination,mpjre_deg,mpjpe_cm,mpjve_cm,jitter");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream cells(line);
+    std::string label, combo, cell;
+    std::getline(cells, label, ',');
+    std::getline(cells, combo, ',');
+    double vals[4];
+    for (double& x : vals) {
+      std::getline(cells, cell, ',');
+      x = std::stod(cell);
+    }
+    const PoseErrors& e = r.combinations.count(combo) ? r.combinations.at(combo) : r.devices.at(combo.substr(0, 1));
+    EXPECT_NEAR(vals[0], e.mpjre_deg, 5e-5) << combo;
+    EXPECT_NEAR(vals[2], e.mpjve_cm, 5e-5) << combo;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3 + 3);  // the combinations, then 1/2/3-device means
+  // index.html plays every video in place.
+  const std::string html = slurp(out / "index.html");
+  EXPECT_NE(html.find("<video controls preload=\"none\" poster=\"thumbs/walk_b/lw_rp_h.png\" src=\"videos/walk_b/lw_rp_h.mp4\">"), std::string::npos);
+}
+
+TEST(Report, AnInterruptedRunResumesWithoutRedoingFinishedItems) {
+  const fs::path out = test::scratch_dir() / "r";
+  const ReportOptions o = small_report(out);
+  // Interrupt after the second finished item (an exception out of the progress callback).
+  EXPECT_THROW(run_report(body(), o, [](int done, int, long) {
+    if (done == 2) throw std::runtime_error("interrupted");
+  }), std::runtime_error);
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  const auto before = fs::last_write_time(out / "videos" / "walk_a" / "lw.mp4");
+  const ReportSummary s = run_report(body(), o);
+  EXPECT_EQ(s.skipped, 2);
+  EXPECT_EQ(s.rendered, 4);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(fs::last_write_time(out / "videos" / "walk_a" / "lw.mp4"), before);
+  // A changed input (refinement off) makes every item stale.
+  ReportOptions raw = o;
+  raw.refine = false;
+  EXPECT_EQ(run_report(body(), raw).rendered, 6);
+}
+
+TEST(Report, TwoShardsGiveExactlyTheUnshardedOutputs) {
+  const fs::path dir = test::scratch_dir();
+  run_report(body(), small_report(dir / "whole"));
+  ReportOptions a = small_report(dir / "sharded"), b = a;
+  a.shard = 1;
+  a.shards = b.shards = 2;
+  b.shard = 2;
+  const ReportSummary sa = run_report(body(), a);
+  EXPECT_EQ(sa.items, 3);
+  EXPECT_FALSE(sa.complete);
+  const ReportSummary sb = run_report(body(), b);
+  EXPECT_TRUE(sb.complete);
+  std::vector<std::string> whole, sharded;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "whole")) if (e.is_regular_file()) whole.push_back(fs::relative(e.path(), dir / "whole").string());
+  for (const auto& e : fs::recursive_directory_iterator(dir / "sharded")) if (e.is_regular_file()) sharded.push_back(fs::relative(e.path(), dir / "sharded").string());
+  std::sort(whole.begin(), whole.end());
+  std::sort(sharded.begin(), sharded.end());
+  EXPECT_EQ(whole, sharded);
+  for (const std::string& f : whole) EXPECT_EQ(slurp(dir / "whole" / f), slurp(dir / "sharded" / f)) << f;
+}
+
+TEST(Report, BadSpecsFoldersAndNames) {
+  const fs::path dir = test::scratch_dir();
+  write_amass_motion(test::walking_motion(30, 30, 0), (dir / "m.npz").string());
+  const auto spec = [&](const std::string& text) {
+    std::ofstream(dir / "spec.json") << text;
+    return (dir / "spec.json").string();
+  };
+  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "combinations": ["lw_rw_lp_rp_h"]})"), body()); })
+                .find("'lw_rw_lp_rp_h' is not one of the 24"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["gone.npz"]})"), body()); }).find("gone.npz: no such file"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "colour": "red"})"), body()); }).find("unknown key 'colour'"),
+            std::string::npos);
+  const ReportOptions ok = read_report_spec(spec(R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90"})"), body());
+  EXPECT_EQ(ok.sequences.size(), 2u);
+  EXPECT_EQ(ok.sequences[0].name, "m");
+  EXPECT_EQ(ok.video.width, 160);
+  ReportOptions o = small_report(dir / "x");
+  o.sequences[1].name = "bad name";
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("sequence name 'bad name'"), std::string::npos);
+  o = small_report("/proc/imuposer_report");
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("/proc/imuposer_report: cannot create the folder"), std::string::npos);
+  int shard = 0, shards = 0;
+  EXPECT_NE(error_of([&] { parse_shard("3/2", shard, shards); }).find("K must be 1 … N"), std::string::npos);
+  parse_shard("2/5", shard, shards);
+  EXPECT_EQ(shard, 2);
+  EXPECT_EQ(shards, 5);
+}
+
+}  // namespace
+}  // namespace imuposer
