@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <regex>
 #include <sstream>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/report/compositor.h"
 
 namespace imuposer {
@@ -160,11 +162,22 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
       fs::remove(tmp);
       throw InputError(svg.string() + ": cannot write (" + cairo_status_to_string(st) + ")");
     }
-    // cairo numbers its surfaces per process ("surface18432"): a fixed id keeps the file deterministic.
-    std::stringstream content;
-    content << std::ifstream(tmp).rdbuf();
-    const std::string fixed_ids = std::regex_replace(content.str(), std::regex("id=\"surface[0-9]+\""), "id=\"surface1\"");
-    std::ofstream(tmp, std::ios::trunc) << fixed_ids;
+    // cairo numbers surfaces, images and gradients per process ("surface18432", "image57"): renumber
+    // them in order of appearance, so the same figure gives the same bytes in any process.
+    const std::string content = read_text_file(tmp, "SVG");
+    // Only ids and references to them (id="…", href="#…", url(#…)), never inside embedded image data.
+    const std::regex counted("(id=\"|#)(surface|image|linear|radial|pattern|mask|clip)([0-9]+)");
+    std::map<std::string, int> ids;
+    std::string renumbered;
+    auto last = content.cbegin();
+    for (std::sregex_iterator m(content.begin(), content.end(), counted), end; m != end; ++m) {
+      renumbered.append(last, (*m)[0].first);
+      const auto [it, added] = ids.try_emplace((*m)[2].str() + (*m)[3].str(), static_cast<int>(ids.size()) + 1);
+      renumbered += (*m)[1].str() + (*m)[2].str() + std::to_string(it->second);
+      last = (*m)[0].second;
+    }
+    renumbered.append(last, content.cend());
+    std::ofstream(tmp, std::ios::trunc) << renumbered;
     rename_into_place(tmp, svg);
   }
   {
@@ -283,6 +296,66 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   write_text(dir / "table.md", md.str(), written);
   write_text(dir / "table.tex", tex.str(), written);
   write_text(dir / "table.csv", csv.str(), written);
+  return written;
+}
+
+std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
+                                         const std::vector<std::vector<std::string>>& images, ColourMap map, double max_m, const std::string& dir) {
+  std::vector<cairo_surface_t*> loaded;
+  double cell_w = 320, cell_h = 180;
+  for (const auto& row : images)
+    for (const std::string& f : row) {
+      cairo_surface_t* img = cairo_image_surface_create_from_png(f.c_str());
+      if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+        for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+        cairo_surface_destroy(img);
+        throw InputError(f + ": cannot read the image");
+      }
+      cell_w = cairo_image_surface_get_width(img);
+      cell_h = cairo_image_surface_get_height(img);
+      loaded.push_back(img);
+    }
+  const double left = 110, top = 40, bar = 80;
+  const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
+  const Font font;
+  std::vector<std::string> written;
+  try {
+    write_svg_and_png(dir, "sample_meshes", W, H, font, [&](cairo_t* cr, double, double) {
+      cairo_set_source_rgb(cr, 1, 1, 1);
+      cairo_paint(cr);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+      for (std::size_t c = 0; c < columns.size(); ++c) text(cr, columns[c], left + (c + 0.5) * cell_w, top - 12, 13, 0.5);
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+        text(cr, rows[r], 8, top + r * cell_h + cell_h / 2, 13);
+        for (std::size_t c = 0; c < images[r].size(); ++c) {
+          cairo_set_source_surface(cr, loaded[k++], left + c * cell_w, top + r * cell_h);
+          cairo_paint(cr);
+        }
+      }
+      const double bx = left + columns.size() * cell_w + 20, by = top, bh = std::max(40.0, rows.size() * cell_h - 20);
+      cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
+      for (int s = 0; s <= 16; ++s) {
+        const Eigen::Vector3f col = map_colour(map, s / 16.0, 0.0, 1.0);
+        cairo_pattern_add_color_stop_rgb(grad, s / 16.0, col.x(), col.y(), col.z());
+      }
+      cairo_rectangle(cr, bx, by, 14, bh);
+      cairo_set_source(cr, grad);
+      cairo_fill(cr);
+      cairo_pattern_destroy(grad);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+      for (int s = 0; s <= 2; ++s) {
+        char label[32];
+        std::snprintf(label, sizeof label, "%.2g m", max_m * s / 2.0);
+        text(cr, label, bx + 18, by + bh * (1 - s / 2.0) + 4, 11);
+      }
+    }, written);
+  } catch (...) {
+    for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+    throw;
+  }
+  for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
   return written;
 }
 

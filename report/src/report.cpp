@@ -2,8 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cairo.h>
-
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,68 +128,27 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
-// A grid of the sample meshes: sequences (rows) × up to six combinations (columns), their thumbnails
-// (frame 3/8 of the way, prediction coloured by error) with labels and the 0–1 m colour bar.
-void write_mesh_grid(const std::vector<Item>& items, const ReportOptions& o, const fs::path& dir) {
+// The grid of sample meshes (figures.h): sequences (rows, at most 4) × the chosen combinations.
+void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const fs::path& dir) {
   std::vector<LocationSet> cols;
-  for (const char* name : {"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"})
+  const std::vector<std::string> wanted = o.grid_combinations.empty() ? std::vector<std::string>{"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"}
+                                                                       : o.grid_combinations;
+  for (const std::string& name : wanted)
     for (const LocationSet& c : o.combinations)
       if (c.name() == name) cols.push_back(c);
   for (const LocationSet& c : o.combinations)
     if (cols.size() < 3 && std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
-  const std::size_t rows = std::min<std::size_t>(o.sequences.size(), 4);
-  const double cell_w = kThumbW, cell_h = kThumbH, left = 110, top = 40, bar = 70;
-  const double W = left + cols.size() * cell_w + bar, H = top + rows * cell_h + 10;
-  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(W), static_cast<int>(H));
-  cairo_t* cr = cairo_create(s);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 13);
-  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-  for (std::size_t c = 0; c < cols.size(); ++c) {
-    cairo_move_to(cr, left + c * cell_w + 8, top - 12);
-    cairo_show_text(cr, cols[c].name().c_str());
-  }
-  for (std::size_t r = 0; r < rows; ++r) {
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-    cairo_move_to(cr, 8, top + r * cell_h + cell_h / 2);
-    cairo_show_text(cr, o.sequences[r].name.c_str());
-    for (std::size_t c = 0; c < cols.size(); ++c)
+  std::vector<std::string> row_names, col_names;
+  std::vector<std::vector<std::string>> images;
+  for (const LocationSet& c : cols) col_names.push_back(c.name());
+  for (std::size_t r = 0; r < std::min<std::size_t>(o.sequences.size(), 4); ++r) {
+    row_names.push_back(o.sequences[r].name);
+    images.emplace_back();
+    for (const LocationSet& c : cols)
       for (const Item& it : items)
-        if (it.sequence == &o.sequences[r] && it.combination == cols[c]) {
-          cairo_surface_t* img = cairo_image_surface_create_from_png(it.thumb.c_str());
-          if (cairo_surface_status(img) == CAIRO_STATUS_SUCCESS) {
-            cairo_set_source_surface(cr, img, left + c * cell_w, top + r * cell_h);
-            cairo_paint(cr);
-          }
-          cairo_surface_destroy(img);
-        }
+        if (it.sequence == &o.sequences[r] && it.combination == c) images.back().push_back(it.thumb.string());
   }
-  const double bx = left + cols.size() * cell_w + 20, by = top, bh = rows * cell_h - 20;
-  cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
-  for (int k = 0; k <= 16; ++k) {
-    const Eigen::Vector3f col = map_colour(o.video.colour_map, k / 16.0, 0.0, 1.0);
-    cairo_pattern_add_color_stop_rgb(grad, k / 16.0, col.x(), col.y(), col.z());
-  }
-  cairo_rectangle(cr, bx, by, 14, bh);
-  cairo_set_source(cr, grad);
-  cairo_fill(cr);
-  cairo_pattern_destroy(grad);
-  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-  cairo_set_font_size(cr, 11);
-  char label[32];
-  for (int k = 0; k <= 2; ++k) {
-    std::snprintf(label, sizeof label, "%.2g m", o.video.error_max_m * k / 2.0);
-    cairo_move_to(cr, bx + 18, by + bh * (1 - k / 2.0) + 4);
-    cairo_show_text(cr, label);
-  }
-  cairo_destroy(cr);
-  const fs::path png = dir / "sample_meshes.png", tmp = dir / ".sample_meshes.png.tmp";
-  const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
-  cairo_surface_destroy(s);
-  if (st != CAIRO_STATUS_SUCCESS) throw InputError(png.string() + ": cannot write");
-  fs::rename(tmp, png);
+  write_mesh_grid(row_names, col_names, images, o.video.colour_map, o.video.error_max_m, dir.string());
 }
 
 void write_index(const std::vector<Item>& items, const EvalResults& r, const ReportOptions& o, const fs::path& out) {
@@ -217,7 +176,7 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
   h << "</table>\n<h2>Figures</h2>\n";
   for (const char* f : {"accuracy_by_group", "accuracy_by_region"})
     h << "<figure><a href=\"figures/" << f << ".svg\"><img src=\"figures/" << f << ".png\" width=\"450\" alt=\"" << f << "\"></a></figure>\n";
-  h << "<figure><img src=\"figures/sample_meshes.png\" width=\"900\" alt=\"sample mesh predictions\"></figure>\n<h2>Videos</h2>\n";
+  h << "<figure><a href=\"figures/sample_meshes.svg\"><img src=\"figures/sample_meshes.png\" width=\"900\" alt=\"sample mesh predictions\"></a></figure>\n<h2>Videos</h2>\n";
   for (const LocationSet& c : o.combinations) {
     h << "<h3 id=\"" << c.name() << "\">" << c.name() << "</h3>\n<div class=\"grid\">\n";
     for (const Item& it : items)
@@ -265,7 +224,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     fs::remove(probe, ec);
   }
   const PoseModel model = PoseModel::load_or_default(o.model);
-  const std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video);
+  const std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   std::vector<Item> items;
   for (const ReportSequence& s : o.sequences) {
     Digest md;
@@ -314,7 +273,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     vo.combination = it->combination.name();
     const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
     if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
-    const int mid = truth.frame_count() * 3 / 8;  // away from cycle ends, where sample motions rest
+    const int mid = std::clamp(static_cast<int>(std::lround(o.thumbnail_at * (truth.frame_count() - 1))), 0, truth.frame_count() - 1);
     Pose shown = pred.frames[mid];
     shown.translation = truth.frames[mid].translation;
     write_png(thumbs->render(compose_error_pair(body, shown, truth.frames[mid], o.video.colour_map, 0, o.video.error_max_m, o.video.view,
@@ -347,7 +306,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
   aggregate_results(per_combo, o.combinations, r);
   write_results_json(r, (out / "results.json").string());
   write_figures({{o.label, r}}, (out / "figures").string());
-  write_mesh_grid(items, o, out / "figures");
+  write_sample_grid(items, o, out / "figures");
   write_index(items, r, o, out);
   summary.complete = true;
   return summary;
@@ -363,7 +322,7 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!j.is_object()) throw InputError(path + ": expected a JSON object");
-  static const std::vector<std::string> keys = {"title", "label", "sequences", "combinations", "model", "refine", "size", "crf", "preset", "view", "second_row", "out"};
+  static const std::vector<std::string> keys = {"title", "label", "grid_combinations", "thumbnail_at", "sequences", "combinations", "model", "refine", "size", "crf", "preset", "view", "second_row", "out"};
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
@@ -372,6 +331,10 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
   try {
     o.title = j.value("title", o.title);
     o.label = j.value("label", o.label);
+    o.thumbnail_at = j.value("thumbnail_at", o.thumbnail_at);
+    if (!(o.thumbnail_at >= 0 && o.thumbnail_at <= 1)) throw InputError(path + ":thumbnail_at: a fraction of the sequence, 0 to 1");
+    if (j.contains("grid_combinations"))
+      for (const auto& c : j["grid_combinations"]) o.grid_combinations.push_back(parse_location_set(c.get<std::string>()).name());
     if (!j.contains("sequences") || !j["sequences"].is_array()) throw InputError(path + ":sequences: expected a list");
     for (std::size_t i = 0; i < j["sequences"].size(); ++i) {
       const nlohmann::json& s = j["sequences"][i];

@@ -48,7 +48,7 @@ TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
   EXPECT_EQ(s.rendered, 6);
   EXPECT_TRUE(s.complete);
   for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png", "figures/accuracy_by_region.svg",
-                        "figures/accuracy_by_region.png", "figures/sample_meshes.png", "figures/table.md", "figures/table.tex", "figures/table.csv",
+                        "figures/accuracy_by_region.png", "figures/sample_meshes.png", "figures/sample_meshes.svg", "figures/table.md", "figures/table.tex", "figures/table.csv",
                         "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "items/walk_a/lw_rp_h.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   const EvalResults r = parse_results_json(slurp(out / "results.json"), "results.json");

@@ -3,6 +3,7 @@
 //                                per series with ± one standard deviation (over the group's members)
 //   accuracy_by_region.svg/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
 //   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination and 1/2/3-device means
+//   sample_meshes.svg/.png       (write_mesh_grid) meshes coloured by error, frames × combinations, with the colour bar
 // Drawn with cairo (SVG and PNG from the same drawing), DejaVu Sans. Every file is written to a
 // temporary name and renamed. The numbers drawn are exactly those of the results (tests read them back).
 #pragma once
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "imuposer/model/evaluation.h"
+#include "imuposer/renderer/colour_map.h"
 
 namespace imuposer {
 
@@ -25,5 +27,10 @@ std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
 
 // Writes the files above into `dir` (created); returns their paths. InputError for an unwritable folder.
 std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir);
+
+// sample_meshes.svg/.png in `dir`: images[row][column] (PNG files, all one size) under column labels
+// and beside row labels, with the colour bar of `map` over 0 … max_m metres. Returns the paths.
+std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
+                                         const std::vector<std::vector<std::string>>& images, ColourMap map, double max_m, const std::string& dir);
 
 }  // namespace imuposer

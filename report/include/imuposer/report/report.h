@@ -29,6 +29,8 @@ struct ReportSequence {
 struct ReportOptions {
   std::string title = "imuposer report";
   std::string label = "report";  // the series name in the figures and table
+  double thumbnail_at = 0.375;    // the frame (fraction of each sequence) of thumbnails and the mesh grid
+  std::vector<std::string> grid_combinations;  // the mesh grid's columns (default lw rp h lw_rp lw_h lw_rp_h)
   std::vector<ReportSequence> sequences;
   std::vector<LocationSet> combinations = supported_combinations();
   std::string model;            // model file or TorchScript module; "" = the shipped model
@@ -48,7 +50,7 @@ struct ReportSummary {
 ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
                          const std::function<void(int, int, long)>& progress = {});
 
-// A report spec (JSON): {"title", "label", "sequences": ["a.npz" | {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}],
+// A report spec (JSON): {"title", "label", "thumbnail_at", "grid_combinations", "sequences": ["a.npz" | {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}],
 // "combinations": "all" | ["lw_rp_h", …], "model", "refine", "size": "1280x720", "crf", "preset", "view",
 // "second_row", "out"}; paths relative to the spec's folder. InputError naming the spec and the field for
 // a missing file, an unknown combination or key, a bad name or value.
