@@ -27,7 +27,8 @@ class Progress {
                    done, total, items_.c_str(), rate, unit, left);
       if (done == total) std::fprintf(stderr, "\n");
     } else if (done == total || done % 10 == 0) {
-      std::fprintf(stderr, "%s: %d/%d %s, %ld %s, %.0f %s/s\n", command_.c_str(), done, total, items_.c_str(), frames, unit, rate, unit);
+      std::fprintf(stderr, "%s: %d/%d %s, %ld %s, %.0f %s/s, %.0f s left\n", command_.c_str(), done, total, items_.c_str(), frames, unit, rate, unit,
+                   left);
     }
   }
 
