@@ -105,6 +105,7 @@ struct Item {
   LocationSet combination;
   std::string rel_video, rel_thumb;
   fs::path video, thumb, json;
+  std::vector<fs::path> grid_thumbs;  // one per grid frame
   std::string stamp;
 };
 
@@ -112,6 +113,8 @@ struct Item {
 bool finished(const Item& it, PoseErrors* errors) {
   std::error_code ec;
   if (!fs::is_regular_file(it.json, ec) || !fs::is_regular_file(it.video, ec) || !fs::is_regular_file(it.thumb, ec)) return false;
+  for (const fs::path& g : it.grid_thumbs)
+    if (!fs::is_regular_file(g, ec)) return false;
   try {
     const nlohmann::json j = nlohmann::json::parse(read_text(it.json));
     if (j.value("stamp", "") != it.stamp) return false;
@@ -128,7 +131,13 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
-// The grid of sample meshes (figures.h): sequences (rows, at most 4) × the chosen combinations.
+// The frame a fraction of the way through `frames` frames.
+int frame_at(double fraction, int frames) { return std::clamp(static_cast<int>(std::lround(fraction * (frames - 1))), 0, frames - 1); }
+
+std::vector<double> grid_fractions(const ReportOptions& o) { return o.grid_frames.empty() ? std::vector<double>{o.thumbnail_at} : o.grid_frames; }
+
+// The grid of sample meshes (figures.h): sequences (at most 4) × grid frames as rows, the chosen
+// combinations as columns.
 void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const fs::path& dir) {
   std::vector<LocationSet> cols;
   const std::vector<std::string> wanted = o.grid_combinations.empty() ? std::vector<std::string>{"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"}
@@ -141,12 +150,18 @@ void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, c
   std::vector<std::string> row_names, col_names;
   std::vector<std::vector<std::string>> images;
   for (const LocationSet& c : cols) col_names.push_back(c.name());
+  const std::vector<double> fractions = grid_fractions(o);
   for (std::size_t r = 0; r < std::min<std::size_t>(o.sequences.size(), 4); ++r) {
-    row_names.push_back(o.sequences[r].name);
-    images.emplace_back();
-    for (const LocationSet& c : cols)
-      for (const Item& it : items)
-        if (it.sequence == &o.sequences[r] && it.combination == c) images.back().push_back(it.thumb.string());
+    const int n = resample(o.sequences[r].motion, kModelFps).frame_count();
+    for (std::size_t g = 0; g < fractions.size(); ++g) {
+      char label[96];
+      std::snprintf(label, sizeof label, "%s, %.1f s", o.sequences[r].name.c_str(), frame_at(fractions[g], n) / kModelFps);
+      row_names.push_back(label);
+      images.emplace_back();
+      for (const LocationSet& c : cols)
+        for (const Item& it : items)
+          if (it.sequence == &o.sequences[r] && it.combination == c) images.back().push_back(it.grid_thumbs[g].string());
+    }
   }
   write_mesh_grid(row_names, col_names, images, o.video.colour_map, o.video.error_max_m, dir.string());
 }
@@ -224,7 +239,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     fs::remove(probe, ec);
   }
   const PoseModel model = PoseModel::load_or_default(o.model);
-  const std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+  std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+  for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
   std::vector<Item> items;
   for (const ReportSequence& s : o.sequences) {
     Digest md;
@@ -237,6 +253,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
       it.rel_thumb = "thumbs/" + s.name + "/" + c.name() + ".png";
       it.video = out / it.rel_video;
       it.thumb = out / it.rel_thumb;
+      for (const double f : grid_fractions(o))
+        it.grid_thumbs.push_back(out / "thumbs" / s.name / (c.name() + "@" + std::to_string(std::lround(f * 1000)) + ".png"));
       it.json = out / "items" / s.name / (c.name() + ".json");
       Digest d = md;
       d.text(c.name());
@@ -273,13 +291,17 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     vo.combination = it->combination.name();
     const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
     if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
-    const int mid = std::clamp(static_cast<int>(std::lround(o.thumbnail_at * (truth.frame_count() - 1))), 0, truth.frame_count() - 1);
-    Pose shown = pred.frames[mid];
-    shown.translation = truth.frames[mid].translation;
-    write_png(thumbs->render(compose_error_pair(body, shown, truth.frames[mid], o.video.colour_map, 0, o.video.error_max_m, o.video.view,
-                                                static_cast<double>(kThumbW) / kThumbH))
-                  .with_channels(3),
-              it->thumb.string());
+    const auto thumbnail = [&](int f, const fs::path& path) {
+      Pose shown = pred.frames[f];
+      shown.translation = truth.frames[f].translation;
+      write_png(thumbs->render(compose_error_pair(body, shown, truth.frames[f], o.video.colour_map, 0, o.video.error_max_m, o.video.view,
+                                                  static_cast<double>(kThumbW) / kThumbH))
+                    .with_channels(3),
+                path.string());
+    };
+    thumbnail(frame_at(o.thumbnail_at, truth.frame_count()), it->thumb);
+    const std::vector<double> fractions = grid_fractions(o);
+    for (std::size_t g = 0; g < fractions.size(); ++g) thumbnail(frame_at(fractions[g], truth.frame_count()), it->grid_thumbs[g]);
     nlohmann::ordered_json j;
     j["sequence"] = it->sequence->name;
     j["combination"] = it->combination.name();
@@ -322,7 +344,7 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!j.is_object()) throw InputError(path + ": expected a JSON object");
-  static const std::vector<std::string> keys = {"title", "label", "grid_combinations", "thumbnail_at", "sequences", "combinations", "model", "refine", "size", "crf", "preset", "view", "second_row", "out"};
+  static const std::vector<std::string> keys = {"title", "label", "grid_combinations", "grid_frames", "thumbnail_at", "sequences", "combinations", "model", "refine", "size", "crf", "preset", "view", "second_row", "out"};
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
@@ -333,6 +355,12 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
     o.label = j.value("label", o.label);
     o.thumbnail_at = j.value("thumbnail_at", o.thumbnail_at);
     if (!(o.thumbnail_at >= 0 && o.thumbnail_at <= 1)) throw InputError(path + ":thumbnail_at: a fraction of the sequence, 0 to 1");
+    if (j.contains("grid_frames"))
+      for (const auto& f : j["grid_frames"]) {
+        const double v = f.get<double>();
+        if (!(v >= 0 && v <= 1)) throw InputError(path + ":grid_frames: fractions of the sequence, 0 to 1");
+        o.grid_frames.push_back(v);
+      }
     if (j.contains("grid_combinations"))
       for (const auto& c : j["grid_combinations"]) o.grid_combinations.push_back(parse_location_set(c.get<std::string>()).name());
     if (!j.contains("sequences") || !j["sequences"].is_array()) throw InputError(path + ":sequences: expected a list");

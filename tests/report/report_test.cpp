@@ -43,13 +43,16 @@ ReportOptions small_report(const fs::path& out) {
 
 TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
   const fs::path out = test::scratch_dir() / "r";
-  const ReportSummary s = run_report(body(), small_report(out));
+  ReportOptions o = small_report(out);
+  o.grid_frames = {0.2, 0.8};
+  const ReportSummary s = run_report(body(), o);
   EXPECT_EQ(s.items, 6);
   EXPECT_EQ(s.rendered, 6);
   EXPECT_TRUE(s.complete);
   for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png", "figures/accuracy_by_region.svg",
                         "figures/accuracy_by_region.png", "figures/sample_meshes.png", "figures/sample_meshes.svg", "figures/table.md", "figures/table.tex", "figures/table.csv",
-                        "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "items/walk_a/lw_rp_h.json"})
+                        "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "thumbs/walk_a/lw@200.png", "thumbs/walk_b/rp_h@800.png",
+                        "items/walk_a/lw_rp_h.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   const EvalResults r = parse_results_json(slurp(out / "results.json"), "results.json");
   ASSERT_EQ(r.combinations.size(), 3u);
@@ -139,6 +142,8 @@ TEST(Report, BadSpecsFoldersAndNames) {
             std::string::npos);
   EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["gone.npz"]})"), body()); }).find("gone.npz: no such file"), std::string::npos);
   EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "colour": "red"})"), body()); }).find("unknown key 'colour'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "grid_frames": [1.5]})"), body()); }).find("grid_frames: fractions"),
             std::string::npos);
   const ReportOptions ok = read_report_spec(spec(R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90"})"), body());
   EXPECT_EQ(ok.sequences.size(), 2u);

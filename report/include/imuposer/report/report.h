@@ -1,7 +1,7 @@
 // `imuposer report`: sequences × location combinations → for each item a comparison video
 // (comparison_video.h), a thumbnail and its metrics; then results.json (evaluation.h's schema), the
 // figures and table (figures.h), a grid of sample meshes, and index.html. Layout under OUT:
-//   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png   items/SEQ/COMBO.json (metrics + input stamp)
+//   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png (+ COMBO@PERMILLE.png per grid frame)   items/SEQ/COMBO.json (metrics + input stamp)
 //   results.json   figures/…   index.html
 // Resumable: an item whose items/…json carries the stamp of its current inputs (motion, combination,
 // model weights, refinement, video options) and whose video and thumbnail exist is skipped; every file
@@ -31,6 +31,7 @@ struct ReportOptions {
   std::string label = "report";  // the series name in the figures and table
   double thumbnail_at = 0.375;    // the frame (fraction of each sequence) of thumbnails and the mesh grid
   std::vector<std::string> grid_combinations;  // the mesh grid's columns (default lw rp h lw_rp lw_h lw_rp_h)
+  std::vector<double> grid_frames;  // the mesh grid's frames per sequence, as fractions (default: thumbnail_at)
   std::vector<ReportSequence> sequences;
   std::vector<LocationSet> combinations = supported_combinations();
   std::string model;            // model file or TorchScript module; "" = the shipped model
@@ -50,7 +51,7 @@ struct ReportSummary {
 ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
                          const std::function<void(int, int, long)>& progress = {});
 
-// A report spec (JSON): {"title", "label", "thumbnail_at", "grid_combinations", "sequences": ["a.npz" | {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}],
+// A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" | {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}],
 // "combinations": "all" | ["lw_rp_h", …], "model", "refine", "size": "1280x720", "crf", "preset", "view",
 // "second_row", "out"}; paths relative to the spec's folder. InputError naming the spec and the field for
 // a missing file, an unknown combination or key, a bad name or value.
