@@ -315,9 +315,24 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
       cell_h = cairo_image_surface_get_height(img);
       loaded.push_back(img);
     }
-  const double left = 110, top = 40, bar = 80;
-  const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
   const Font font;
+  // The left margin fits the longest row label.
+  double left = 40;
+  {
+    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+    cairo_t* cr = cairo_create(scratch);
+    cairo_set_font_face(cr, font.cairo);
+    cairo_set_font_size(cr, 13);
+    for (const std::string& r : rows) {
+      cairo_text_extents_t e;
+      cairo_text_extents(cr, r.c_str(), &e);
+      left = std::max(left, e.x_advance + 20);
+    }
+    cairo_destroy(cr);
+    cairo_surface_destroy(scratch);
+  }
+  const double top = 40, bar = 80;
+  const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
   std::vector<std::string> written;
   try {
     write_svg_and_png(dir, "sample_meshes", W, H, font, [&](cairo_t* cr, double, double) {
