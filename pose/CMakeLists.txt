@@ -33,6 +33,7 @@ add_library(imuposer_pose
   src/retarget.cpp
   src/motion_import.cpp
   src/keyframe_motion.cpp
+  src/text_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_maps.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/sample_motions.cpp
 )

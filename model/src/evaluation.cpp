@@ -8,6 +8,7 @@
 
 #include "imuposer/model/eigen_pose_network.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/model/refinement.h"
 #include "imuposer/pose/imu_synthesis.h"
 
@@ -172,17 +173,6 @@ std::string results_json(const EvalResults& r) {
   return j.dump(2);
 }
 
-void write_results_json(const EvalResults& r, const std::string& path) {
-  const fs::path tmp = fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot write");
-    out << results_json(r) << "\n";
-    if (!out) throw InputError(path + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot write (" + ec.message() + ")");
-}
+void write_results_json(const EvalResults& r, const std::string& path) { write_text_file(path, results_json(r) + "\n"); }
 
 }  // namespace imuposer

@@ -6,6 +6,7 @@
 
 #include "imuposer/model/pose_model.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "pose_network.h"
 
 namespace imuposer {
@@ -235,15 +236,13 @@ void PoseModel::save_torchscript(const std::string& path) const {
   net.define(src.str());
   root.register_module("net", net);
   root.define("def forward(self, x):\n    return self.net.forward(x)\n");
-  const std::filesystem::path tmp = std::filesystem::path(path).parent_path() / ("." + std::filesystem::path(path).filename().string() + ".tmp");
+  const std::string tmp = temporary_path_for(path);
   try {
-    root.save(tmp.string());
+    root.save(tmp);
   } catch (const c10::Error&) {
     throw InputError(path + ": cannot write");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot write (" + ec.message() + ")");
+  rename_into_place(tmp, path);
 }
 
 PoseModel PoseModel::load_default() {

@@ -66,13 +66,4 @@ long parse_count(std::string_view token, long max, const std::string& where) {
   return value;
 }
 
-std::string read_text_file(const std::string& path, const std::string& kind) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open " + kind);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read " + kind);
-  return std::move(s).str();
-}
-
 }  // namespace imuposer

@@ -23,7 +23,7 @@ Camera sequence_camera(const BodyModel& body, const Motion& truth, const Motion&
   Bounds all{Eigen::Vector3d::Constant(HUGE_VAL), Eigen::Vector3d::Constant(-HUGE_VAL)};
   for (int k = 0; k < samples; ++k) {
     const int f = samples == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (samples - 1)));
-    const Bounds b = compose_error_pair(body, predicted.frames[f], truth.frames[f], o.colour_map, 0, o.error_max_m, view, aspect).bounds();
+    const Bounds b = comparison_scene(body, truth.frames[f], predicted.frames[f], o, view, aspect).bounds();
     all.lo = all.lo.cwiseMin(b.lo);
     all.hi = all.hi.cwiseMax(b.hi);
   }
@@ -99,6 +99,12 @@ bool parse_devices(const std::string& name, LocationSet& out) {
 
 }  // namespace
 
+Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted, const ComparisonOptions& o, View view, double aspect) {
+  Pose shown = predicted;
+  shown.translation = truth.translation;
+  return compose_error_pair(body, shown, truth, o.colour_map, 0, o.error_max_m, view, aspect);
+}
+
 PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted, const ComparisonOptions& o,
                                   const std::string& out, const std::function<void(int, int)>& progress) {
   if (truth.frame_count() != predicted.frame_count())
@@ -109,10 +115,6 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   if (truth.frame_count() == 0) throw InputError("no frames to render");
   check_image_size(o.width, o.height);
   const PoseErrors errors = pose_errors(body, predicted, truth);
-  // Shown on the truth's root translation (a prediction has none; errors are root-aligned anyway), so
-  // a crouching prediction stands on the floor as the truth does.
-  Motion shown = predicted;
-  for (int f = 0; f < shown.frame_count(); ++f) shown.frames[f].translation = truth.frames[f].translation;
   const int rows = o.second_row ? 2 : 1;
   const int row_h = o.height / rows;
   std::vector<View> views{o.view};
@@ -120,7 +122,7 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   Renderer renderer(o.gl, {o.width, row_h, o.anti_aliasing});
   const double aspect = static_cast<double>(o.width) / row_h;
   std::vector<Camera> cameras;
-  for (const View v : views) cameras.push_back(sequence_camera(body, truth, shown, o, v, aspect));
+  for (const View v : views) cameras.push_back(sequence_camera(body, truth, predicted, o, v, aspect));
   VideoOptions vo = o.video;
   vo.fps = truth.fps;
   VideoWriter writer(out, o.width, o.height, vo);
@@ -135,7 +137,7 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   EncodeQueue queue(writer, 2);
   for (int f = 0; f < truth.frame_count(); ++f) {
     for (int r = 0; r < rows; ++r) {
-      Scene scene = compose_error_pair(body, shown.frames[f], truth.frames[f], o.colour_map, 0, o.error_max_m, views[r], aspect);
+      Scene scene = comparison_scene(body, truth.frames[f], predicted.frames[f], o, views[r], aspect);
       scene.camera = cameras[r];
       renderer.render(scene, rows == 1 ? frame : row);
       if (rows > 1) std::copy(row.pixels.begin(), row.pixels.end(), frame.pixels.begin() + static_cast<std::ptrdiff_t>(r) * row.pixels.size());

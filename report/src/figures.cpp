@@ -29,14 +29,6 @@ const std::vector<std::string> kRegions = {"arms", "legs", "torso", "head"};
 // Series colours (colour-blind-safe Okabe–Ito).
 const double kColours[][3] = {{0.0, 0.45, 0.70}, {0.90, 0.62, 0.0}, {0.0, 0.62, 0.45}, {0.80, 0.40, 0.0}, {0.80, 0.60, 0.70}, {0.34, 0.71, 0.91}};
 
-std::string temp_for(const fs::path& p) { return (p.parent_path() / ("." + p.filename().string() + ".tmp")).string(); }
-
-void rename_into_place(const std::string& tmp, const fs::path& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
-}
-
 struct Font {
   FT_Library ft = nullptr;
   FT_Face face = nullptr;
@@ -149,7 +141,7 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
                        const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
   const fs::path svg = dir / (name + ".svg"), png = dir / (name + ".png");
   {
-    const std::string tmp = temp_for(svg);
+    const std::string tmp = temporary_path_for(svg.string());
     cairo_surface_t* s = cairo_svg_surface_create(tmp.c_str(), W, H);
     cairo_t* cr = cairo_create(s);
     cairo_set_font_face(cr, font.cairo);
@@ -178,10 +170,10 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
     }
     renumbered.append(last, content.cend());
     std::ofstream(tmp, std::ios::trunc) << renumbered;
-    rename_into_place(tmp, svg);
+    rename_into_place(tmp, svg.string());
   }
   {
-    const std::string tmp = temp_for(png);
+    const std::string tmp = temporary_path_for(png.string());
     cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(2 * W), static_cast<int>(2 * H));
     cairo_t* cr = cairo_create(s);
     cairo_scale(cr, 2, 2);  // 2× for print
@@ -194,23 +186,14 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
       fs::remove(tmp);
       throw InputError(png.string() + ": cannot write (" + cairo_status_to_string(st) + ")");
     }
-    rename_into_place(tmp, png);
+    rename_into_place(tmp, png.string());
   }
   written.push_back(svg.string());
   written.push_back(png.string());
 }
 
 void write_text(const fs::path& path, const std::string& content, std::vector<std::string>& written) {
-  const std::string tmp = temp_for(path);
-  {
-    std::ofstream out(tmp);
-    out << content;
-    if (!(out << std::flush)) {
-      fs::remove(tmp);
-      throw InputError(path.string() + ": cannot write");
-    }
-  }
-  rename_into_place(tmp, path);
+  write_text_file(path.string(), content);
   written.push_back(path.string());
 }
 

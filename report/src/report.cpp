@@ -18,6 +18,7 @@
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/imu_synthesis.h"
 #include "imuposer/pose/keyframe_motion.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/renderer/body_scene.h"
 #include "imuposer/renderer/image_io.h"
 #include "imuposer/report/figures.h"
@@ -78,26 +79,7 @@ std::string video_digest(const ComparisonOptions& o) {
 
 void write_atomically(const fs::path& path, const std::string& content) {
   fs::create_directories(path.parent_path());
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    out << content;
-    if (!(out << std::flush)) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path.string() + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  write_text_file(path.string(), content);
 }
 
 struct Item {
@@ -116,7 +98,7 @@ bool finished(const Item& it, PoseErrors* errors) {
   for (const fs::path& g : it.grid_thumbs)
     if (!fs::is_regular_file(g, ec)) return false;
   try {
-    const nlohmann::json j = nlohmann::json::parse(read_text(it.json));
+    const nlohmann::json j = nlohmann::json::parse(read_text_file(it.json.string(), "report item"));
     if (j.value("stamp", "") != it.stamp) return false;
     if (errors) *errors = parse_pose_errors_json(j.at("errors").dump(), it.json.string());
     return true;
@@ -138,7 +120,8 @@ std::vector<double> grid_fractions(const ReportOptions& o) { return o.grid_frame
 
 // The grid of sample meshes (figures.h): sequences (at most 4) × grid frames as rows, the chosen
 // combinations as columns.
-void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const fs::path& dir) {
+// `frames[r]`: sequence r's frame count at 25 Hz.
+void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const std::vector<int>& frames, const fs::path& dir) {
   std::vector<LocationSet> cols;
   const std::vector<std::string> wanted = o.grid_combinations.empty() ? std::vector<std::string>{"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"}
                                                                        : o.grid_combinations;
@@ -152,7 +135,7 @@ void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, c
   for (const LocationSet& c : cols) col_names.push_back(c.name());
   const std::vector<double> fractions = grid_fractions(o);
   for (std::size_t r = 0; r < std::min<std::size_t>(o.sequences.size(), 4); ++r) {
-    const int n = resample(o.sequences[r].motion, kModelFps).frame_count();
+    const int n = frames[r];
     for (std::size_t g = 0; g < fractions.size(); ++g) {
       char label[96];
       std::snprintf(label, sizeof label, "%s, %.1f s", o.sequences[r].name.c_str(), frame_at(fractions[g], n) / kModelFps);
@@ -292,10 +275,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
     if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
     const auto thumbnail = [&](int f, const fs::path& path) {
-      Pose shown = pred.frames[f];
-      shown.translation = truth.frames[f].translation;
-      write_png(thumbs->render(compose_error_pair(body, shown, truth.frames[f], o.video.colour_map, 0, o.video.error_max_m, o.video.view,
-                                                  static_cast<double>(kThumbW) / kThumbH))
+      write_png(thumbs->render(comparison_scene(body, truth.frames[f], pred.frames[f], o.video, o.video.view, static_cast<double>(kThumbW) / kThumbH))
                     .with_channels(3),
                 path.string());
     };
@@ -324,11 +304,16 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
   EvalResults r;
   r.sequences = static_cast<int>(o.sequences.size());
   r.refined = o.refine;
-  for (const ReportSequence& s : o.sequences) r.frames += resample(s.motion, kModelFps).frame_count();
+  std::vector<int> frames_25hz;
+  for (const ReportSequence& s : o.sequences) {
+    const auto it = prepared.find(&s);
+    frames_25hz.push_back(it != prepared.end() ? it->second.second.frame_count() : resample(s.motion, kModelFps).frame_count());
+    r.frames += frames_25hz.back();
+  }
   aggregate_results(per_combo, o.combinations, r);
   write_results_json(r, (out / "results.json").string());
   write_figures({{o.label, r}}, (out / "figures").string());
-  write_sample_grid(items, o, out / "figures");
+  write_sample_grid(items, o, frames_25hz, out / "figures");
   write_index(items, r, o, out);
   summary.complete = true;
   return summary;

@@ -15,6 +15,7 @@ extern "C" {
 
 #include "av_error.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/renderer/image_io.h"
 
 namespace imuposer {
@@ -72,7 +73,7 @@ struct VideoWriter::Impl {
   }
 
   void open_mp4() {
-    tmp = (fs::path(path).parent_path() / ("." + fs::path(path).filename().string() + ".tmp")).string();
+    tmp = temporary_path_for(path);
     if (avformat_alloc_output_context2(&fmt, nullptr, "mp4", tmp.c_str()) < 0 || !fmt) fail("cannot set up an MP4 muxer", -1);
     const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
     if (!h264) throw InputError("this libavcodec has no libx264 encoder (Debian's libavcodec59 has one)");
@@ -216,9 +217,7 @@ void VideoWriter::finish() {
   if (const int r = av_write_trailer(m.fmt); r < 0) m.fail("cannot write", r);
   if (m.fmt->pb->error < 0) m.fail("cannot write", m.fmt->pb->error);
   if (const int r = avio_closep(&m.fmt->pb); r < 0) m.fail("cannot write", r);
-  std::error_code ec;
-  fs::rename(m.tmp, m.path, ec);
-  if (ec) throw InputError(m.path + ": cannot write (" + ec.message() + ")");
+  rename_into_place(m.tmp, m.path);
   m.finished = true;
   m.release();
 }

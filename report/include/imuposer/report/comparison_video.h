@@ -14,6 +14,7 @@
 #include "imuposer/renderer/colour_map.h"
 #include "imuposer/renderer/gl_context.h"
 #include "imuposer/renderer/renderer.h"
+#include "imuposer/renderer/scene.h"
 #include "imuposer/video/video_writer.h"
 
 namespace imuposer {
@@ -29,6 +30,12 @@ struct ComparisonOptions {
   std::string combination;           // shown with its pictogram when it names a location set
   VideoOptions video;                // fps is taken from the motions
 };
+
+// One comparison frame's scene from `view`: the truth beside the prediction coloured by its
+// root-aligned vertex error, the prediction placed on the truth's root translation (it has none of its
+// own), so a crouching prediction stands on the floor as the truth does. Framed for that frame alone.
+Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted, const ComparisonOptions& options, View view,
+                       double aspect);
 
 // `truth` and `predicted` must have the same frame count and fps (InputError otherwise, naming both
 // counts). Returns the sequence's metrics (metrics.h). `progress(done, total)` after each frame.
