@@ -33,8 +33,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
   cmd->callback([=] {
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
-      o->combinations.clear();
-      for (const auto& c : *combos) o->combinations.push_back(parse_location_set(c));
+      o->combinations = parse_combination_list(*combos, "--combos");
     }
     if (!noise_model->empty()) {
       o->noise_model = NoiseModel::from_json_file(*noise_model);

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
 #include "imuposer/pose/motion_import.h"
 #include "progress.h"
 
@@ -88,7 +89,7 @@ void add_motion_import(CLI::App& motion) {
     if (!up->empty() && *up != "y" && *up != "z") throw InputError("--up " + *up + ": expected y or z");
     o->retarget.up = up->empty() ? 0 : (*up)[0];
     o->retarget.metres_per_unit = parse_units(*units);
-    if (fps->count() > 0 && !(o->fps > 0 && std::isfinite(o->fps))) throw InputError("--fps " + fps->as<std::string>() + ": must be > 0");
+    if (fps->count() > 0) check_frame_rate(o->fps, "--fps " + fps->as<std::string>());
     const BodyModel body = load_body_or_default(*body_path);
 
     if (!fs::is_directory(*in)) {

@@ -17,8 +17,9 @@ namespace imuposer::cli {
 namespace fs = std::filesystem;
 
 void print_report_summary(const ReportSummary& s, const std::string& out) {
-  std::cout << "report " << out << ": " << s.items << " items in this run, " << s.rendered << " rendered, " << s.skipped << " already done; "
-            << (s.complete ? "complete — open " + (fs::path(out) / "index.html").string() : std::string("other shards still to finish")) << "\n";
+  std::cout << "report " << out << ": " << s.items << " items in this run, " << s.rendered << " rendered, " << s.skipped << " already done"
+            << (s.busy ? ", " + std::to_string(s.busy) + " being rendered by another run" : std::string()) << "; "
+            << (s.complete ? "complete — open " + (fs::path(out) / "index.html").string() : std::string(s.busy ? "the other run writes the summary when it finishes" : "other shards still to finish")) << "\n";
 }
 
 void add_report(CLI::App& app) {
@@ -65,9 +66,10 @@ void add_report(CLI::App& app) {
         for (const fs::path& f : files) o.sequences.push_back({f.stem().string(), read_amass_motion(f.string())});
       }
       if (a->combos != "all") {
-        o.combinations.clear();
+        std::vector<std::string> names;
         std::stringstream list(a->combos);
-        for (std::string c; std::getline(list, c, ',');) o.combinations.push_back(parse_location_set(c));
+        for (std::string c; std::getline(list, c, ',');) names.push_back(c);
+        o.combinations = parse_combination_list(names, "--combos");
       }
       o.model = a->model;
       o.refine = !a->no_refine;

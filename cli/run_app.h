@@ -1,19 +1,33 @@
 // Parses and runs a CLI11 app with the project's exit codes: 0 success; 1 bad input or failed
-// processing (one line on stderr naming the input); CLI11's own codes (≥ 100) for usage errors.
+// processing (one line on stderr naming the input); 2 usage errors (unknown command or flag, a
+// missing or malformed argument: CLI11's parse errors).
 #pragma once
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
 
 #include "imuposer/pose/error.h"
 
 namespace imuposer::cli {
 
+// The top-level command in argv[1] when it is not one of `app`'s subcommands: "imuposer: error:
+// unknown command 'X' (see imuposer --help)", exit 2. CLI11 would say "A subcommand is required".
+inline int refuse_unknown_command(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return 0;
+  const std::string name = argv[1];
+  if (!app.get_subcommands([&](const CLI::App* s) { return s->check_name(name); }).empty()) return 0;
+  std::cerr << "imuposer: error: unknown command '" << argv[1] << "' (see imuposer --help)\n";
+  return 2;
+}
+
 inline int run_app(CLI::App& app, int argc, char** argv) {
+  if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);  // prints the message (or the help)
+    return rc == 0 ? 0 : 2;
   } catch (const imuposer::InputError& e) {
     std::cerr << "imuposer: error: " << e.what() << "\n";
     return 1;

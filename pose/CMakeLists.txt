@@ -34,6 +34,7 @@ add_library(imuposer_pose
   src/motion_import.cpp
   src/keyframe_motion.cpp
   src/text_file.cpp
+  src/file_lock.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_maps.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/sample_motions.cpp
 )
@@ -41,7 +42,7 @@ add_library(imuposer::pose ALIAS imuposer_pose)
 target_include_directories(imuposer_pose PUBLIC include PRIVATE src)
 target_link_libraries(imuposer_pose
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::LIBZIP assimp::assimp)
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::LIBZIP ZLIB::ZLIB assimp::assimp)
 # The default body is embedded in the library (.incbin), so the programs run with no asset path.
 imuposer_embed_file(src/default_body.cpp IMUPOSER_DEFAULT_BODY_PATH "${CMAKE_SOURCE_DIR}/assets/bodies/default_body.npz")
 

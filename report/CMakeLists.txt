@@ -2,6 +2,7 @@
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo freetype2)
 add_library(imuposer_report
   src/compositor.cpp
+  src/overlay_font.cpp
   src/comparison_video.cpp
   src/figures.cpp
   src/report.cpp

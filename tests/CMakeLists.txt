@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(imuposer_tests
   pose/npy_test.cpp
   pose/npz_test.cpp
+  pose/text_file_test.cpp
   pose/rotation_test.cpp
   pose/forward_kinematics_test.cpp
   pose/skinning_test.cpp
@@ -26,6 +27,7 @@ add_executable(imuposer_tests
   video/video_test.cpp
   report/composed_frame_test.cpp
   report/report_test.cpp
+  report/compositor_test.cpp
   pose/keyframe_motion_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)

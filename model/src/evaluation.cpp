@@ -25,6 +25,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   std::sort(clips.begin(), clips.end());
   if (clips.empty()) throw InputError(o.motions_dir + ": no .npz motions found");
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
+  require_distinct(o.combinations, "evaluation");
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   // Online: the exact-window Eigen path (what a live system runs; equal to libtorch within 1e-4 and
   // ~10× faster per window) where the weights are known, libtorch's batched windows otherwise.

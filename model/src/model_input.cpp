@@ -46,6 +46,7 @@ void check_model_input(const ModelMatrix& input, const std::string& what) {
   if (input.cols() != kModelInputWidth)
     throw InputError(what + ": IMU input has " + std::to_string(input.cols()) + " values per frame, the model takes " +
                      std::to_string(kModelInputWidth));
+  if (input.rows() == 0) throw InputError(what + ": no IMU frames");
   for (Eigen::Index f = 0; f < input.rows(); ++f)
     if (!input.row(f).allFinite()) throw InputError(what + ": frame " + std::to_string(f) + " has a NaN or infinite IMU value");
 }

@@ -193,6 +193,7 @@ PoseModel load_torchscript(const std::string& path, std::shared_ptr<PoseModel::I
 
 PoseModel PoseModel::load(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such model file");
+  require_regular_file(path, "model file");
   if (is_torchscript_path(path)) {
     auto impl = std::make_shared<Impl>();
     return load_torchscript(path, impl);

@@ -10,6 +10,7 @@
 
 #include "imuposer/pose/device_model.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/pose/forward_kinematics.h"
 #include "imuposer/pose/npz.h"
 #include "imuposer/pose/rotation.h"
@@ -174,10 +175,11 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
   if (o.out.empty()) throw InputError("--out: a model file name is needed");
   if (o.batch_size < 1) throw InputError("--batch-size must be positive");
   if (o.max_epochs < 1) throw InputError("--epochs must be positive");
+  if (!(o.learning_rate > 0 && o.learning_rate < 1e3)) throw InputError("--lr must be a positive learning rate (e.g. 1e-3)");
   if (body.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
   nlohmann::json manifest;
   try {
-    manifest = nlohmann::json::parse(std::ifstream(manifest_path));
+    manifest = nlohmann::json::parse(read_text_file(manifest_path.string(), "synth manifest"));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(manifest_path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
   }
@@ -211,10 +213,11 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
 
   const fs::path ckpt = o.out + ".ckpt";
   if (o.resume) {
+    if (!fs::is_directory(ckpt) && fs::is_directory(o.out + ".ckpt.old")) fs::rename(o.out + ".ckpt.old", ckpt);  // killed mid-swap
     if (!fs::is_directory(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume from");
     nlohmann::json state;
     try {
-      state = nlohmann::json::parse(std::ifstream(ckpt / "state.json"));
+      state = nlohmann::json::parse(read_text_file((ckpt / "state.json").string(), "checkpoint state"));
     } catch (const nlohmann::json::exception& e) {
       throw InputError((ckpt / "state.json").string() + ": unreadable (" + std::string(e.what()) + ")");
     }
@@ -300,18 +303,31 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
     if (progress) progress(p);
 
     // Checkpoint (into a fresh folder, then swapped in), so an interrupted run resumes from the last epoch.
-    const fs::path tmp = o.out + ".ckpt.tmp";
-    fs::remove_all(tmp);
+    const fs::path tmp = temporary_path_for(ckpt.string());
     fs::create_directories(tmp);
-    torch::save(net, (tmp / "network.pt").string());
-    torch::save(optimizer, (tmp / "optimizer.pt").string());
+    try {
+      torch::save(net, (tmp / "network.pt").string());
+      torch::save(optimizer, (tmp / "optimizer.pt").string());
+    } catch (const c10::Error&) {
+      fs::remove_all(tmp);
+      throw InputError(ckpt.string() + ": cannot write the checkpoint (disk full or not writable?)");
+    }
     std::ostringstream rng_state;
     rng_state << rng;
     const nlohmann::json state = {{"epoch", epoch + 1},        {"best_epoch", summary.best_epoch}, {"best_val_loss", summary.best_val_loss},
                                   {"stale", stale},            {"rng", rng_state.str()},          {"options", options_digest(o)}};
-    std::ofstream(tmp / "state.json") << state.dump(2) << "\n";
-    fs::remove_all(ckpt);
+    try {
+      write_text_file((tmp / "state.json").string(), state.dump(2) + "\n");
+    } catch (const InputError&) {
+      fs::remove_all(tmp);
+      throw;
+    }
+    // Swapped in so that a kill at any point leaves a whole checkpoint under ckpt or ckpt.old.
+    const fs::path old = o.out + ".ckpt.old";
+    fs::remove_all(old);
+    if (fs::exists(ckpt)) fs::rename(ckpt, old);
     fs::rename(tmp, ckpt);
+    fs::remove_all(old);
 
     if (stale >= o.patience) {
       summary.early_stopped = true;

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
 #include "token_lines.h"
 
 namespace imuposer {
@@ -273,7 +274,7 @@ void parse_amc(std::string_view text, const std::string& source, SkeletonClip& c
 }
 
 SkeletonClip read_asf_amc(const std::string& asf_path, const std::string& amc_path, double fps) {
-  if (!(fps > 0)) throw InputError(amc_path + ": frame rate must be > 0 (got " + std::to_string(fps) + ")");
+  check_frame_rate(fps, amc_path);
   SkeletonClip clip = parse_asf(read_text_file(asf_path, "ASF skeleton"), asf_path);
   parse_amc(read_text_file(amc_path, "AMC motion"), amc_path, clip);
   clip.source = amc_path;

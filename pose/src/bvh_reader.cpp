@@ -1,10 +1,12 @@
 #include "imuposer/pose/bvh_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
 #include "token_lines.h"
 
 namespace imuposer {
@@ -141,6 +143,11 @@ SkeletonClip parse_bvh(std::string_view text, const std::string& source) {
   w = c.where();
   const double frame_time = parse_finite(c.next("a frame time"), w + ": Frame Time");
   if (!(frame_time > 0)) throw InputError(w + ": Frame Time must be > 0 seconds (frame rate = 1 / Frame Time)");
+  {
+    char b[48];
+    std::snprintf(b, sizeof b, "%g", frame_time);
+    check_frame_rate(1.0 / frame_time, w + ": Frame Time " + b + " s");
+  }
   clip.fps = 1.0 / frame_time;
   // Writers print the frame time to 6 decimals (0.016667 for 60 Hz): a rate within 0.01 of a whole
   // number is that number.

@@ -72,6 +72,25 @@ LocationSet parse_location_set(const std::string& name) {
   return s;
 }
 
+std::vector<LocationSet> parse_combination_list(const std::vector<std::string>& names, const std::string& what) {
+  if (names.size() == 1 && names[0] == "all") return supported_combinations();
+  std::vector<LocationSet> out;
+  for (const std::string& n : names) {
+    const LocationSet s = parse_location_set(n);
+    if (std::find(out.begin(), out.end(), s) != out.end())
+      throw InputError(what + ": combination '" + n + "' is listed twice" + (n == s.name() ? "" : " (as " + s.name() + ")"));
+    out.push_back(s);
+  }
+  if (out.empty()) throw InputError(what + ": no combinations");
+  return out;
+}
+
+void require_distinct(const std::vector<LocationSet>& sets, const std::string& what) {
+  for (std::size_t i = 0; i < sets.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (sets[k] == sets[i]) throw InputError(what + ": combination " + sets[i].name() + " is listed twice");
+}
+
 LocationSet Arrangement::locations() const {
   LocationSet s;
   switch (phone) {

@@ -6,15 +6,15 @@
 #include <string>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 
 // `kind` names what the file should be in the "cannot open" error ("joint map", "noise model").
 inline nlohmann::json read_json_file(const std::string& path, const std::string& kind) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open " + kind);
+  const std::string text = read_text_file(path, kind);
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
 #include "imuposer/pose/pose_file.h"
 #include "imuposer/pose/rotation.h"
 #include "imuposer/pose/text_file.h"
@@ -33,7 +34,7 @@ Motion parse_keyframe_motion(const std::string& text, const BodyModel& body, con
   if (!j.is_object() || !j.contains("keyframes") || !j["keyframes"].is_array()) throw InputError(what + ": expected an object with \"keyframes\": [...]");
   const double fps = j.value("fps", 60.0);
   const int repeat = j.value("repeat", 1);
-  if (!(fps > 0)) throw InputError(what + ":fps: must be positive");
+  check_frame_rate(fps, what + ":fps");
   if (repeat < 1) throw InputError(what + ":repeat: must be at least 1");
   Eigen::Vector3d advance = Eigen::Vector3d::Zero();
   if (j.contains("advance")) {

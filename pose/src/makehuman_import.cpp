@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/pose/joint_regressor_fit.h"
 #include "imuposer/pose/rest_pose_alignment.h"
 #include "imuposer/pose/smpl_skeleton.h"
@@ -37,6 +38,7 @@ struct Obj {
 };
 
 std::ifstream open_or_fail(const fs::path& p) {
+  require_regular_file(p.string(), "MakeHuman data file");
   std::ifstream in(p);
   if (!in) throw InputError(p.string() + ": cannot open (is this a MakeHuman data folder?)");
   return in;

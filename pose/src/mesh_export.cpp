@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <unistd.h>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 namespace {
@@ -106,8 +106,7 @@ void export_scene_atomically(const aiScene& scene, const char* format_id, const 
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(path + ": folder does not exist");
-  const fs::path tmpdir = parent / (".imuposer-export-" + std::to_string(::getpid()));
-  fs::remove_all(tmpdir, ec);
+  const fs::path tmpdir = temporary_path_for(path);  // a folder: OBJ also writes an .mtl beside the file
   if (!fs::create_directory(tmpdir, ec)) throw InputError(path + ": cannot create a temporary folder beside it");
   Assimp::Exporter exporter;
   const fs::path tmp_file = tmpdir / target.filename();

@@ -1,5 +1,7 @@
 #include "imuposer/pose/motion.h"
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "imuposer/pose/error.h"
@@ -9,6 +11,15 @@
 #include "resample_grid.h"
 
 namespace imuposer {
+
+void check_frame_rate(double fps, const std::string& what) {
+  if (!(fps >= kMinFrameRate && fps <= kMaxFrameRate)) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%g", fps);
+    throw InputError(what + ": frame rate " + b + " Hz is outside " + std::to_string(static_cast<int>(kMinFrameRate)) + "–" +
+                     std::to_string(static_cast<int>(kMaxFrameRate)) + " Hz");
+  }
+}
 
 Motion read_amass_motion(const std::string& path) {
   const NpzArchive a = read_npz(path);
@@ -22,7 +33,7 @@ Motion read_amass_motion(const std::string& path) {
   const NpyArray& rate = npz_get(a, rate_key, path);
   if (rate.size() != 1) throw InputError(path + ":" + rate_key + ": expected a scalar");
   m.fps = rate.to_doubles()[0];
-  if (!(m.fps > 0) || !std::isfinite(m.fps)) throw InputError(path + ":" + rate_key + ": frame rate must be positive");
+  check_frame_rate(m.fps, path + ":" + rate_key);
   std::vector<double> trans(static_cast<std::size_t>(3 * n), 0.0);
   if (a.count("trans")) {
     const NpyArray& t = npz_get(a, "trans", path);

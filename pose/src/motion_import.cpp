@@ -7,6 +7,7 @@
 #include "imuposer/pose/asf_amc_reader.h"
 #include "imuposer/pose/bvh_reader.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -56,7 +57,7 @@ std::string motion_subject(const std::string& path) {
 Motion import_motion(const std::string& path, const BodyModel& body, const MotionImportOptions& options,
                      MotionImportReport* report) {
   const std::string ext = lower_extension(path);
-  if (!fs::exists(path)) throw InputError(path + ": no such file");
+  require_regular_file(path, "motion file");
   MotionImportReport local;
   MotionImportReport& r = report ? *report : local;
   if (ext == ".npz") {

@@ -1,5 +1,7 @@
 #include "imuposer/pose/npy.h"
 
+#include <optional>
+
 #include <cstring>
 #include <limits>
 #include <string_view>
@@ -225,7 +227,15 @@ NpyArray NpyArray::from_int64(std::span<const std::int64_t> v, std::vector<std::
 NpyArray NpyArray::from_uint32(std::span<const std::uint32_t> v, std::vector<std::int64_t> s) { return make(DType::u32, v, std::move(s)); }
 NpyArray NpyArray::from_bytes(std::span<const std::uint8_t> v, std::vector<std::int64_t> s) { return make(DType::u8, v, std::move(s)); }
 
-NpyArray parse_npy(std::span<const std::uint8_t> f, const std::string& what) {
+namespace {
+
+// The magic, version, header length and header of an .npy file: where its data starts and what it holds.
+struct Preamble {
+  Header header;
+  std::size_t data_at = 0, data_bytes = 0;
+};
+
+Preamble parse_preamble(std::span<const std::uint8_t> f, const std::string& what) {
   if (f.size() < kMagicLen + 4 || std::memcmp(f.data(), kMagic, kMagicLen) != 0)
     fail(what, "not an npy array (bad magic)");
   const int major = f[6];
@@ -243,17 +253,39 @@ NpyArray parse_npy(std::span<const std::uint8_t> f, const std::string& what) {
   }
   if (header_len > f.size() - offset) fail(what, "truncated npy header");
   const std::string_view header(reinterpret_cast<const char*>(f.data() + offset), header_len);
-  Header h = parse_header(header, what);
+  Preamble p;
+  p.header = parse_header(header, what);
+  std::int64_t n = 1;
+  for (const std::int64_t d : p.header.shape) n *= d;  // bounded by parse_header
+  p.data_bytes = static_cast<std::size_t>(n) * dtype_size(p.header.dtype);
+  p.data_at = offset + header_len;
+  return p;
+}
+
+}  // namespace
+
+std::optional<std::uint64_t> npy_file_size(std::span<const std::uint8_t> prefix, const std::string& what) {
+  if (prefix.size() < 12) return std::nullopt;
+  const int major = prefix[6];
+  const std::size_t header_end = major == 1 ? 10 + (prefix[8] | (std::size_t(prefix[9]) << 8))
+                                            : 12 + (prefix[8] | (std::size_t(prefix[9]) << 8) | (std::size_t(prefix[10]) << 16) |
+                                                    (std::size_t(prefix[11]) << 24));
+  if (std::memcmp(prefix.data(), kMagic, kMagicLen) == 0 && (major >= 1 && major <= 3) && header_end > prefix.size()) return std::nullopt;
+  const Preamble p = parse_preamble(prefix, what);
+  return static_cast<std::uint64_t>(p.data_at) + p.data_bytes;
+}
+
+NpyArray parse_npy(std::span<const std::uint8_t> f, const std::string& what) {
+  const Preamble p = parse_preamble(f, what);
   NpyArray a;
-  a.dtype = h.dtype;
-  a.shape = h.shape;
+  a.dtype = p.header.dtype;
+  a.shape = p.header.shape;
   const std::size_t esize = dtype_size(a.dtype);
-  const std::size_t nbytes = static_cast<std::size_t>(a.size()) * esize;
-  const std::size_t data_at = offset + header_len;
-  if (f.size() - data_at < nbytes)
-    fail(what, "truncated npy data (" + std::to_string(f.size() - data_at) + " bytes, expected " + std::to_string(nbytes) + ")");
-  a.bytes.assign(f.begin() + data_at, f.begin() + data_at + nbytes);
-  if (h.fortran && a.shape.size() > 1) a.bytes = reorder(a.bytes, a.shape, esize, true);
+  if (f.size() - p.data_at != p.data_bytes)
+    fail(what, std::string(f.size() - p.data_at < p.data_bytes ? "truncated npy data (" : "npy data longer than its header says (") +
+                   std::to_string(f.size() - p.data_at) + " bytes, expected " + std::to_string(p.data_bytes) + ")");
+  a.bytes.assign(f.begin() + p.data_at, f.begin() + p.data_at + p.data_bytes);
+  if (p.header.fortran && a.shape.size() > 1) a.bytes = reorder(a.bytes, a.shape, esize, true);
   return a;
 }
 

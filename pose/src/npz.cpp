@@ -4,16 +4,20 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <optional>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 namespace {
 
-constexpr std::uint64_t kMaxMemberBytes = 4ull << 30;  // refuse absurd sizes before allocating
+constexpr std::uint64_t kMaxMemberBytes = 4ull << 30;   // refuse absurd sizes before allocating
+constexpr std::uint64_t kMaxArchiveBytes = 8ull << 30;  // read whole into memory
 constexpr time_t kFixedMtime = 315532800;              // 1980-01-01, the zip epoch: deterministic bytes
 
 struct ZipCloser {
@@ -22,6 +26,35 @@ struct ZipCloser {
 struct ZipFileCloser {
   void operator()(zip_file_t* f) const { zip_fclose(f); }
 };
+
+constexpr std::uint64_t kHeaderPrefix = 64 * 1024;  // holds any npy header numpy writes
+// Deflate's largest expansion is about 1032:1; anything claiming more is not what it says.
+constexpr std::uint64_t kMaxDeflateRatio = 1100;
+
+bool is_npy_name(const std::string& name) { return name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0; }
+
+std::uint32_t crc32_of(const std::vector<std::uint8_t>& b) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  std::size_t at = 0;
+  while (at < b.size()) {  // zlib takes uInt lengths
+    const uInt n = static_cast<uInt>(std::min<std::size_t>(b.size() - at, 1u << 30));
+    c = crc32(c, b.data() + at, n);
+    at += n;
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+// A member's declared size must fit what the archive can hold: stored members are as large as their
+// bytes in the file; deflated ones expand at most kMaxDeflateRatio times.
+void check_declared_size(const zip_stat_t& st, std::size_t archive_bytes, const std::string& member) {
+  if (!(st.valid & ZIP_STAT_COMP_SIZE)) return;
+  if (st.comp_size > archive_bytes) throw InputError(member + ": compressed size exceeds the archive (damaged file)");
+  const bool stored = (st.valid & ZIP_STAT_COMP_METHOD) && st.comp_method == ZIP_CM_STORE;
+  if (stored && st.size != st.comp_size) throw InputError(member + ": stored member's sizes disagree (damaged file)");
+  if (st.size > st.comp_size * kMaxDeflateRatio + 1024)
+    throw InputError(member + ": declares " + std::to_string(st.size) + " bytes from " + std::to_string(st.comp_size) +
+                     " compressed bytes, more than compression can give (damaged or hostile file)");
+}
 
 std::string zip_error_text(int code) {
   zip_error_t e;
@@ -57,13 +90,35 @@ NpzArchive read_npz_bytes(std::span<const std::uint8_t> data, const std::string&
     if (!name.empty() && name.back() == '/') continue;  // folder entry
     const std::string member = what + ":" + name;
     if (st.size > kMaxMemberBytes) throw InputError(member + ": member too large");
+    check_declared_size(st, data.size(), member);
     std::unique_ptr<zip_file_t, ZipFileCloser> f(zip_fopen_index(z.get(), i, 0));
     if (!f) throw InputError(member + ": cannot open member (" + std::string(zip_strerror(z.get())) + ")");
-    std::vector<std::uint8_t> buf(st.size);
-    zip_int64_t got = buf.empty() ? 0 : zip_fread(f.get(), buf.data(), buf.size());
-    if (got < 0 || static_cast<zip_uint64_t>(got) != st.size)
-      throw InputError(member + ": truncated or corrupt member (" + std::string(zip_file_strerror(f.get())) + ")");
-    if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) name.resize(name.size() - 4);
+    std::vector<std::uint8_t> buf;
+    const auto read_to = [&](std::uint64_t n) {
+      const std::size_t had = buf.size();
+      buf.resize(n);
+      const zip_int64_t got = n == had ? 0 : zip_fread(f.get(), buf.data() + had, n - had);
+      if (got < 0 || static_cast<std::uint64_t>(got) != n - had)
+        throw InputError(member + ": truncated or corrupt member (" + std::string(zip_file_strerror(f.get())) + ")");
+    };
+    // The npy header first: the member's declared size must be the one its shape and dtype give,
+    // before the rest is allocated.
+    read_to(std::min<std::uint64_t>(st.size, kHeaderPrefix));
+    if (st.size > buf.size() && is_npy_name(name)) {
+      try {
+        const std::optional<std::uint64_t> implied = npy_file_size(buf, member);
+        if (implied && *implied != st.size)
+          throw InputError(member + ": the zip entry declares " + std::to_string(st.size) + " bytes but its npy header describes " +
+                           std::to_string(*implied));
+      } catch (const UnsupportedDtypeError& e) {
+        if (is_npy_name(name)) name.resize(name.size() - 4);
+        out[name].unsupported = e.what();  // not read: fails only if someone asks for this key
+        continue;
+      }
+    }
+    read_to(st.size);
+    if ((st.valid & ZIP_STAT_CRC) && crc32_of(buf) != st.crc) throw InputError(member + ": CRC mismatch (the file is damaged)");
+    if (is_npy_name(name)) name.resize(name.size() - 4);
     try {
       out[name] = parse_npy(buf, what + ":" + name);
     } catch (const UnsupportedDtypeError& e) {
@@ -74,20 +129,14 @@ NpzArchive read_npz_bytes(std::span<const std::uint8_t> data, const std::string&
 }
 
 NpzArchive read_npz(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open for reading");
-  std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::uint8_t> data = read_binary_file(path, ".npz archive", kMaxArchiveBytes);
+  if (data.empty()) throw InputError(path + ": empty file, not an .npz archive");
   return read_npz_bytes(data, path);
 }
 
 void write_npz(const std::string& path, const NpzArchive& archive, bool compress) {
   const std::filesystem::path target(path);
-  std::string tmp_name = ".";  // hidden, in the same folder so the final rename is atomic
-  tmp_name += target.filename().string();
-  tmp_name += ".tmp" + std::to_string(::getpid());
-  const std::filesystem::path tmp = target.parent_path() / tmp_name;
+  const std::filesystem::path tmp = temporary_path_for(path);  // same folder: the final rename is atomic
   std::error_code ec;
   if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path(), ec))
     throw InputError(path + ": folder does not exist");
@@ -115,11 +164,7 @@ void write_npz(const std::string& path, const NpzArchive& archive, bool compress
     throw InputError(path + ": cannot write (" + reason + ")");
   }
   z.release();
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot move the finished file into place");
-  }
+  rename_into_place(tmp.string(), path);
 }
 
 const NpyArray& npz_get(const NpzArchive& archive, const std::string& key, const std::string& what) {

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/motion.h"
 #include "imuposer/pose/forward_kinematics.h"
 #include "imuposer/pose/rotation.h"
 
@@ -108,7 +109,7 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
   validate_retarget_map(map, clip);
   const int F = clip.frame_count();
   if (F == 0) throw InputError(clip.source + ": no frames");
-  if (!(clip.fps > 0) || !std::isfinite(clip.fps)) throw InputError(clip.source + ": frame rate must be > 0");
+  check_frame_rate(clip.fps, clip.source);
   std::array<int, J> src{};
   std::array<bool, J> mapped{};
   for (int s = 0; s < J; ++s) {

@@ -1,49 +1,118 @@
 #include "imuposer/pose/text_file.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "imuposer/pose/error.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
 
-std::string read_text_file(const std::string& path, const std::string& kind) {
+namespace {
+
+std::string what_it_is(const struct stat& st) {
+  if (S_ISDIR(st.st_mode)) return "a folder";
+  if (S_ISFIFO(st.st_mode)) return "a FIFO";
+  if (S_ISCHR(st.st_mode)) return "a character device";
+  if (S_ISBLK(st.st_mode)) return "a block device";
+  if (S_ISSOCK(st.st_mode)) return "a socket";
+  return "not a plain file";
+}
+
+// Opens `path` for reading after the checks; returns its size.
+std::uint64_t checked_size(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
+  require_regular_file(path, kind);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": cannot open " + kind + " (" + std::strerror(errno) + ")");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes)
+    throw InputError(path + ": " + kind + " of " + std::to_string(size) + " bytes is larger than the " + std::to_string(max_bytes) + " bytes read at most");
+  return size;
+}
+
+template <typename Bytes>
+Bytes read_whole(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
+  const std::uint64_t size = checked_size(path, kind, max_bytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open " + kind);
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read " + kind);
-  return std::move(s).str();
+  Bytes out;
+  out.resize(size);
+  if (size > 0) in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
+  if (static_cast<std::uint64_t>(in.gcount()) != size && size > 0) throw InputError(path + ": cannot read " + kind);
+  return out;
+}
+
+}  // namespace
+
+void require_regular_file(const std::string& path, const std::string& kind) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) throw InputError(path + ": no such file");
+    throw InputError(path + ": cannot open " + kind + " (" + std::strerror(errno) + ")");
+  }
+  if (!S_ISREG(st.st_mode)) throw InputError(path + ": " + what_it_is(st) + ", not a regular file; expected " + kind);
+}
+
+std::string read_text_file(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
+  return read_whole<std::string>(path, kind, max_bytes);
+}
+
+std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
+  return read_whole<std::vector<std::uint8_t>>(path, kind, max_bytes);
 }
 
 std::string temporary_path_for(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
   const fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp")).string();
+  const std::string suffix = "." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
+  std::string name = p.filename().string();
+  const std::size_t room = 255 - 1 - suffix.size();  // "." + NAME + suffix ≤ 255 bytes
+  if (name.size() > room) name.resize(room);
+  return (p.parent_path() / ("." + name + suffix)).string();
 }
 
 void rename_into_place(const std::string& temporary, const std::string& path) {
   std::error_code ec;
   fs::rename(temporary, path, ec);
   if (ec) {
-    fs::remove(temporary, ec);
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
     throw InputError(path + ": cannot write (" + ec.message() + ")");
   }
 }
 
-void write_text_file(const std::string& path, const std::string& content) {
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = temporary_path_for(path);
+  std::string reason;
   {
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    if (!(out << std::flush)) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path + ": cannot write");
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      reason = std::strerror(errno);
+    } else {
+      errno = 0;
+      write(out);
+      out.flush();
+      if (!out) reason = errno ? std::strerror(errno) : "write failed";
+      out.close();
+      if (reason.empty() && !out) reason = errno ? std::strerror(errno) : "close failed";
     }
   }
+  if (!reason.empty()) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw InputError(path + ": cannot write (" + reason + ")");
+  }
   rename_into_place(tmp, path);
+}
+
+void write_text_file(const std::string& path, const std::string& content) {
+  write_file_atomically(path, [&](std::ostream& out) { out.write(content.data(), static_cast<std::streamsize>(content.size())); });
 }
 
 }  // namespace imuposer

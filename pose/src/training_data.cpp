@@ -10,6 +10,7 @@
 #include <set>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/pose/imu_synthesis.h"
 #include "imuposer/pose/npz.h"
 #include "imuposer/pose/rotation.h"
@@ -184,10 +185,7 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
                                      {"mirror", o.mirror},
                                      {"random_heading", o.random_heading}};
   const fs::path mpath = fs::path(o.out_dir) / "manifest.json";
-  const fs::path tmp = fs::path(o.out_dir) / ".manifest.json.tmp";
-  std::ofstream(tmp) << manifest.dump(2) << "\n";
-  fs::rename(tmp, mpath, ec);
-  if (ec) throw InputError(mpath.string() + ": cannot write");
+  write_text_file(mpath.string(), manifest.dump(2) + "\n");
   return summary;
 }
 

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 
@@ -26,27 +27,11 @@ void write_png(const Image& image, const std::string& path) {
   cv::cvtColor(rgb, bgr, image.channels == 4 ? cv::COLOR_RGBA2BGRA : cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> bytes;
   if (!cv::imencode(".png", bgr, bytes)) throw InputError(path + ": PNG encoding failed");
-  std::string tmp_name = ".";
-  tmp_name += target.filename().string();
-  tmp_name += ".tmp" + std::to_string(::getpid());
-  const fs::path tmp = target.parent_path() / tmp_name;
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw InputError(path + ": cannot create");
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  if (std::fclose(f) != 0 || !ok) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot write");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot move the finished file into place");
-  }
+  write_text_file(path, std::string(bytes.begin(), bytes.end()));
 }
 
 Image read_png(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  require_regular_file(path, "PNG image");
   cv::Mat m;
   {
     // libpng prints its own "libpng error: ..." to stderr before OpenCV returns an empty image;

@@ -108,6 +108,20 @@ void check_image_size(int width, int height) {
                      " is out of range (each side 16 to 8192 pixels)");
 }
 
+void parse_image_size(const std::string& text, const std::string& what, int& w, int& h) {
+  const auto x = text.find('x');
+  try {
+    std::size_t a = 0, b = 0;
+    if (x == std::string::npos) throw std::invalid_argument("no x");
+    w = std::stoi(text.substr(0, x), &a);
+    h = std::stoi(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InputError(what + " '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720 (each side 16 to 8192 pixels)");
+  }
+  check_image_size(w, h);
+}
+
 struct Renderer::Impl {
   std::unique_ptr<GlContext> ctx;
   RenderSettings settings;

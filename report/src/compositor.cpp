@@ -1,14 +1,12 @@
 #include "imuposer/report/compositor.h"
 
-#include <cairo-ft.h>
 #include <cairo.h>
-#include <ft2build.h>
-#include FT_FREETYPE_H
 
 #include <cstdio>
 #include <filesystem>
 
 #include "imuposer/pose/error.h"
+#include "overlay_font.h"
 
 namespace imuposer {
 
@@ -16,9 +14,6 @@ const char* overlay_font_path() { return "/usr/share/fonts/truetype/dejavu/DejaV
 
 struct Compositor::Impl {
   int width = 0, height = 0;
-  FT_Library ft = nullptr;
-  FT_Face face = nullptr;
-  cairo_font_face_t* font = nullptr;
   std::vector<std::uint8_t> bgra;  // cairo's ARGB32 (B, G, R, A bytes on little-endian)
   cairo_surface_t* surface = nullptr;
   cairo_t* cr = nullptr;
@@ -26,9 +21,6 @@ struct Compositor::Impl {
   ~Impl() {
     if (cr) cairo_destroy(cr);
     if (surface) cairo_surface_destroy(surface);
-    if (font) cairo_font_face_destroy(font);
-    if (face) FT_Done_Face(face);
-    if (ft) FT_Done_FreeType(ft);
   }
 
   double unit() const { return height / 720.0; }  // 1 at 720p
@@ -113,17 +105,13 @@ Compositor::Compositor(int width, int height) : impl_(std::make_unique<Impl>()) 
   Impl& m = *impl_;
   m.width = width;
   m.height = height;
-  if (!std::filesystem::exists(overlay_font_path()))
-    throw InputError(std::string(overlay_font_path()) + ": font missing (install fonts-dejavu-core)");
-  if (FT_Init_FreeType(&m.ft) || FT_New_Face(m.ft, overlay_font_path(), 0, &m.face))
-    throw InputError(std::string(overlay_font_path()) + ": cannot load the font");
-  m.font = cairo_ft_font_face_create_for_ft_face(m.face, 0);
+  cairo_font_face_t* font = overlay_font_face();
   m.bgra.assign(static_cast<std::size_t>(width) * height * 4, 0);
   const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
   if (stride != 4 * width) throw std::invalid_argument("Compositor: unexpected cairo stride");
   m.surface = cairo_image_surface_create_for_data(m.bgra.data(), CAIRO_FORMAT_ARGB32, width, height, stride);
   m.cr = cairo_create(m.surface);
-  cairo_set_font_face(m.cr, m.font);
+  cairo_set_font_face(m.cr, font);
   cairo_font_options_t* fo = cairo_font_options_create();
   cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
   cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_SLIGHT);

@@ -1,10 +1,7 @@
 #include "imuposer/report/figures.h"
 
-#include <cairo-ft.h>
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <ft2build.h>
-#include FT_FREETYPE_H
 
 #include <cmath>
 #include <cstdio>
@@ -18,6 +15,7 @@
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/text_file.h"
 #include "imuposer/report/compositor.h"
+#include "overlay_font.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -29,21 +27,11 @@ const std::vector<std::string> kRegions = {"arms", "legs", "torso", "head"};
 // Series colours (colour-blind-safe Okabe–Ito).
 const double kColours[][3] = {{0.0, 0.45, 0.70}, {0.90, 0.62, 0.0}, {0.0, 0.62, 0.45}, {0.80, 0.40, 0.0}, {0.80, 0.60, 0.70}, {0.34, 0.71, 0.91}};
 
-struct Font {
-  FT_Library ft = nullptr;
-  FT_Face face = nullptr;
-  cairo_font_face_t* cairo = nullptr;
-  Font() {
-    if (FT_Init_FreeType(&ft) || FT_New_Face(ft, overlay_font_path(), 0, &face))
-      throw InputError(std::string(overlay_font_path()) + ": cannot load the font (install fonts-dejavu-core)");
-    cairo = cairo_ft_font_face_create_for_ft_face(face, 0);
-  }
-  ~Font() {
-    cairo_font_face_destroy(cairo);
-    FT_Done_Face(face);
-    FT_Done_FreeType(ft);
-  }
-};
+// Collects cairo's stream output (SVG, PNG) in memory, to be written through the atomic writer.
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
 
 void text(cairo_t* cr, const std::string& s, double x, double y, double size, double align = 0.0, double angle = 0.0) {
   cairo_save(cr);
@@ -137,26 +125,22 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
 }
 
 // Draws with `draw(cr, W, H)` into DIR/NAME.svg and DIR/NAME.png.
-void write_svg_and_png(const fs::path& dir, const std::string& name, double W, double H, const Font& font,
+void write_svg_and_png(const fs::path& dir, const std::string& name, double W, double H,
                        const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
   const fs::path svg = dir / (name + ".svg"), png = dir / (name + ".png");
   {
-    const std::string tmp = temporary_path_for(svg.string());
-    cairo_surface_t* s = cairo_svg_surface_create(tmp.c_str(), W, H);
+    std::string content;
+    cairo_surface_t* s = cairo_svg_surface_create_for_stream(append_to_string, &content, W, H);
     cairo_t* cr = cairo_create(s);
-    cairo_set_font_face(cr, font.cairo);
+    cairo_set_font_face(cr, overlay_font_face());
     draw(cr, W, H);
     cairo_destroy(cr);
     cairo_surface_finish(s);
     const cairo_status_t st = cairo_surface_status(s);
     cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS) {
-      fs::remove(tmp);
-      throw InputError(svg.string() + ": cannot write (" + cairo_status_to_string(st) + ")");
-    }
+    if (st != CAIRO_STATUS_SUCCESS) throw InputError(svg.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
     // cairo numbers surfaces, images and gradients per process ("surface18432", "image57"): renumber
     // them in order of appearance, so the same figure gives the same bytes in any process.
-    const std::string content = read_text_file(tmp, "SVG");
     // Only ids and references to them (id="…", href="#…", url(#…)), never inside embedded image data.
     const std::regex counted("(id=\"|#)(surface|image|linear|radial|pattern|mask|clip)([0-9]+)");
     std::map<std::string, int> ids;
@@ -169,24 +153,20 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
       last = (*m)[0].second;
     }
     renumbered.append(last, content.cend());
-    std::ofstream(tmp, std::ios::trunc) << renumbered;
-    rename_into_place(tmp, svg.string());
+    write_text_file(svg.string(), renumbered);
   }
   {
-    const std::string tmp = temporary_path_for(png.string());
     cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(2 * W), static_cast<int>(2 * H));
     cairo_t* cr = cairo_create(s);
     cairo_scale(cr, 2, 2);  // 2× for print
-    cairo_set_font_face(cr, font.cairo);
+    cairo_set_font_face(cr, overlay_font_face());
     draw(cr, W, H);
     cairo_destroy(cr);
-    const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
+    std::string bytes;
+    const cairo_status_t st = cairo_surface_write_to_png_stream(s, append_to_string, &bytes);
     cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS) {
-      fs::remove(tmp);
-      throw InputError(png.string() + ": cannot write (" + cairo_status_to_string(st) + ")");
-    }
-    rename_into_place(tmp, png.string());
+    if (st != CAIRO_STATUS_SUCCESS) throw InputError(png.string() + ": cannot encode (" + cairo_status_to_string(st) + ")");
+    write_text_file(png.string(), bytes);
   }
   written.push_back(svg.string());
   written.push_back(png.string());
@@ -231,7 +211,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir_text + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
-  const Font font;
+  overlay_font_face();  // fails early when the font is missing
   std::vector<std::string> written, labels;
   for (const FigureSeries& s : series) labels.push_back(s.label);
   const std::vector<std::string> groups = figure_groups(series);
@@ -240,7 +220,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   for (std::size_t s = 0; s < series.size(); ++s)
     for (std::size_t g = 0; g < groups.size(); ++g)
       if (const auto it = series[s].results.groups.find(groups[g]); it != series[s].results.groups.end()) sds[s][g] = it->second.mpjve_cm_sd;
-  write_svg_and_png(dir, "accuracy_by_group", 900, 480, font, [&](cairo_t* cr, double W, double H) {
+  write_svg_and_png(dir, "accuracy_by_group", 900, 480, [&](cairo_t* cr, double W, double H) {
     bar_chart(cr, W, H, "Accuracy across device-location combinations", "MPJVE (cm)", groups, labels, values, sds);
   }, written);
   std::vector<std::vector<double>> region(kRegions.size(), std::vector<double>(groups.size(), NAN));
@@ -248,7 +228,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
     for (std::size_t g = 0; g < groups.size(); ++g)
       if (const auto it = series[0].results.groups.find(groups[g]); it != series[0].results.groups.end())
         if (const auto jt = it->second.region_mpjve_cm.find(kRegions[r]); jt != it->second.region_mpjve_cm.end()) region[r][g] = jt->second;
-  write_svg_and_png(dir, "accuracy_by_region", 900, 480, font, [&](cairo_t* cr, double W, double H) {
+  write_svg_and_png(dir, "accuracy_by_region", 900, 480, [&](cairo_t* cr, double W, double H) {
     bar_chart(cr, W, H, "Accuracy across body regions (" + series[0].label + ")", "MPJVE (cm)", groups, kRegions, region, {});
   }, written);
   // The comparison table: per series, the combinations (supported order) then the device means.
@@ -284,6 +264,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
 
 std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
                                          const std::vector<std::vector<std::string>>& images, ColourMap map, double max_m, const std::string& dir) {
+  overlay_font_face();  // fails early (before loading images) when the font is missing
   std::vector<cairo_surface_t*> loaded;
   double cell_w = 320, cell_h = 180;
   for (const auto& row : images)
@@ -298,13 +279,12 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
       cell_h = cairo_image_surface_get_height(img);
       loaded.push_back(img);
     }
-  const Font font;
   // The left margin fits the longest row label.
   double left = 40;
   {
     cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
     cairo_t* cr = cairo_create(scratch);
-    cairo_set_font_face(cr, font.cairo);
+    cairo_set_font_face(cr, overlay_font_face());
     cairo_set_font_size(cr, 13);
     for (const std::string& r : rows) {
       cairo_text_extents_t e;
@@ -318,7 +298,7 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
   const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
   std::vector<std::string> written;
   try {
-    write_svg_and_png(dir, "sample_meshes", W, H, font, [&](cairo_t* cr, double, double) {
+    write_svg_and_png(dir, "sample_meshes", W, H, [&](cairo_t* cr, double, double) {
       cairo_set_source_rgb(cr, 1, 1, 1);
       cairo_paint(cr);
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);

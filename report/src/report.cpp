@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -16,12 +17,14 @@
 #include "imuposer/model/pose_model.h"
 #include "imuposer/model/refinement.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/file_lock.h"
 #include "imuposer/pose/imu_synthesis.h"
 #include "imuposer/pose/keyframe_motion.h"
 #include "imuposer/pose/text_file.h"
 #include "imuposer/renderer/body_scene.h"
 #include "imuposer/renderer/image_io.h"
 #include "imuposer/report/figures.h"
+#include "imuposer/video/video_reader.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -52,6 +55,36 @@ void digest_motion(Digest& d, const Motion& m) {
     for (const Eigen::Matrix3d& r : p.rotations) d.bytes(r.data(), sizeof(double) * 9);
     d.bytes(p.translation.data(), sizeof(double) * 3);
   }
+}
+
+void digest_sparse(Digest& d, const SparseRows& m) {
+  SparseRows c = m;
+  c.makeCompressed();
+  const Eigen::Index dims[2] = {c.rows(), c.cols()};
+  d.bytes(dims, sizeof dims);
+  d.bytes(c.valuePtr(), sizeof(double) * c.nonZeros());
+  d.bytes(c.innerIndexPtr(), sizeof(int) * c.nonZeros());
+  d.bytes(c.outerIndexPtr(), sizeof(int) * (c.outerSize() + 1));
+}
+
+// Everything of the body that reaches an item's output: its IMU sites and skinning (the synthesized
+// IMUs, the meshes drawn, the vertex errors) and its joints (the metrics).
+std::string body_digest(const BodyModel& b) {
+  Digest d;
+  const Eigen::Index dims[4] = {b.v_template.rows(), b.faces.rows(), b.shape_dirs.cols(), b.pose_dirs.cols()};
+  d.bytes(dims, sizeof dims);
+  d.bytes(b.v_template.data(), sizeof(double) * b.v_template.size());
+  d.bytes(b.faces.data(), sizeof(int) * b.faces.size());
+  digest_sparse(d, b.joint_regressor);
+  digest_sparse(d, b.skinning_weights);
+  d.bytes(b.parents.data(), sizeof(int) * b.parents.size());
+  d.bytes(b.shape_dirs.data(), sizeof(double) * b.shape_dirs.size());
+  d.bytes(b.pose_dirs.data(), sizeof(double) * b.pose_dirs.size());
+  for (const auto& [site, vertex] : b.sites) {
+    d.text(site);
+    d.number(vertex);
+  }
+  return d.hex();
 }
 
 std::string model_digest(const PoseModel& model) {
@@ -91,6 +124,9 @@ struct Item {
   std::string stamp;
 };
 
+// The lock file claiming an item while a run renders it.
+fs::path claim_path(const Item& it) { return it.json.parent_path() / ("." + it.json.stem().string() + ".lock"); }
+
 // The item's recorded metrics when its files are complete and carry `stamp`.
 bool finished(const Item& it, PoseErrors* errors) {
   std::error_code ec;
@@ -100,6 +136,9 @@ bool finished(const Item& it, PoseErrors* errors) {
   try {
     const nlohmann::json j = nlohmann::json::parse(read_text_file(it.json.string(), "report item"));
     if (j.value("stamp", "") != it.stamp) return false;
+    // The video is the one recorded: same size in bytes, and it parses with the frames it should hold.
+    if (!j.contains("video_bytes") || fs::file_size(it.video) != j.at("video_bytes").get<std::uintmax_t>()) return false;
+    if (probe_video(it.video.string()).frames != j.at("frames").get<int>()) return false;
     if (errors) *errors = parse_pose_errors_json(j.at("errors").dump(), it.json.string());
     return true;
   } catch (const std::exception&) {
@@ -189,23 +228,35 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
 
 }  // namespace
 
+void check_sequence_name(const std::string& name, const std::string& what) {
+  static const std::regex safe("[A-Za-z0-9_.-]+");
+  if (!std::regex_match(name, safe) || name == "." || name == "..")
+    throw InputError(what + " '" + name + "': use letters, digits, _ . - (a plain file name, not . or ..)");
+}
+
 void parse_shard(const std::string& text, int& shard, int& shards) {
   const std::regex re(R"((\d+)/(\d+))");
   std::smatch m;
   if (!std::regex_match(text, m, re)) throw InputError("--shard '" + text + "': expected K/N, e.g. 2/8");
-  shard = std::stoi(m[1]);
-  shards = std::stoi(m[2]);
+  try {
+    shard = std::stoi(m[1]);
+    shards = std::stoi(m[2]);
+  } catch (const std::out_of_range&) {
+    throw InputError("--shard '" + text + "': K and N must be at most 1000000");
+  }
+  if (shards > 1000000) throw InputError("--shard '" + text + "': K and N must be at most 1000000");
   if (shards < 1 || shard < 1 || shard > shards) throw InputError("--shard '" + text + "': K must be 1 … N");
 }
 
 ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const std::function<void(int, int, long)>& progress) {
   if (o.sequences.empty()) throw InputError("the report has no sequences");
   if (o.combinations.empty()) throw InputError("the report has no combinations");
+  require_distinct(o.combinations, "the report");
   if (o.out_dir.empty()) throw InputError("the report needs an output folder (--out)");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) throw InputError("bad shard");
-  const std::regex safe("[A-Za-z0-9_.-]+");
+  check_video_options(o.video.video, "the report's video options");  // before any prediction
   for (std::size_t i = 0; i < o.sequences.size(); ++i) {
-    if (!std::regex_match(o.sequences[i].name, safe)) throw InputError("sequence name '" + o.sequences[i].name + "': use letters, digits, _ . -");
+    check_sequence_name(o.sequences[i].name, "sequence name");
     for (std::size_t k = 0; k < i; ++k)
       if (o.sequences[k].name == o.sequences[i].name) throw InputError("sequence name '" + o.sequences[i].name + "' appears twice");
     if (o.sequences[i].motion.frame_count() < 3) throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
@@ -215,14 +266,14 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
   fs::create_directories(out, ec);
   if (!fs::is_directory(out)) throw InputError(o.out_dir + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
   {
-    const fs::path probe = out / ".write_test";
+    const fs::path probe = temporary_path_for((out / "write_test").string());
     std::ofstream t(probe);
     if (!(t << "x" << std::flush)) throw InputError(o.out_dir + ": not writable");
     t.close();
     fs::remove(probe, ec);
   }
   const PoseModel model = PoseModel::load_or_default(o.model);
-  std::string common = model_digest(model) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+  std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
   std::vector<Item> items;
   for (const ReportSequence& s : o.sequences) {
@@ -261,6 +312,19 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
       if (progress) progress(++done, summary.items, frames);
       continue;
     }
+    // Claimed while it is rendered: a second run on this folder leaves it to the first.
+    fs::create_directories(it->json.parent_path());
+    const std::optional<FileLock> claim = FileLock::try_acquire(claim_path(*it).string());
+    if (!claim) {
+      ++summary.busy;
+      if (progress) progress(++done, summary.items, frames);
+      continue;
+    }
+    if (finished(*it, nullptr)) {  // finished by another run since the first look
+      ++summary.skipped;
+      if (progress) progress(++done, summary.items, frames);
+      continue;
+    }
     auto& prep = prepared[it->sequence];
     if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, it->sequence->motion, kModelFps), resample(it->sequence->motion, kModelFps)};
     const auto& [imu, truth] = prep;
@@ -288,13 +352,17 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     j["stamp"] = it->stamp;
     j["video"] = it->rel_video;
     j["thumbnail"] = it->rel_thumb;
+    j["frames"] = truth.frame_count();
+    j["video_bytes"] = fs::file_size(it->video);
     j["errors"] = nlohmann::ordered_json::parse(pose_errors_json(e));
     write_atomically(it->json, j.dump(2) + "\n");  // last: marks the item finished
     ++summary.rendered;
     frames += truth.frame_count();
     if (progress) progress(++done, summary.items, frames);
   }
-  // Summary files, when every item (of every shard) is finished.
+  // Summary files, when every item (of every shard) is finished: checked and written under one lock,
+  // so that of runs finishing together exactly one sees every item done and writes them.
+  const FileLock summary_lock = FileLock::acquire((out / ".summary.lock").string());
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   for (const Item& it : items) {
     PoseErrors e;
@@ -320,11 +388,10 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
 }
 
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
+  const std::string text = read_text_file(path, "report spec (JSON)", 64 << 20);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
@@ -347,8 +414,10 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
         o.grid_frames.push_back(v);
       }
     if (j.contains("grid_combinations"))
-      for (const auto& c : j["grid_combinations"]) o.grid_combinations.push_back(parse_location_set(c.get<std::string>()).name());
-    if (!j.contains("sequences") || !j["sequences"].is_array()) throw InputError(path + ":sequences: expected a list");
+      for (const LocationSet& c : parse_combination_list(j["grid_combinations"].get<std::vector<std::string>>(), path + ":grid_combinations"))
+        o.grid_combinations.push_back(c.name());
+    if (!j.contains("sequences") || !j["sequences"].is_array() || j["sequences"].empty())
+      throw InputError(path + ":sequences: expected a list of one or more motions");
     for (std::size_t i = 0; i < j["sequences"].size(); ++i) {
       const nlohmann::json& s = j["sequences"][i];
       const std::string where = path + ":sequences[" + std::to_string(i) + "]";
@@ -371,28 +440,32 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
       } else {
         throw InputError(where + ": expected a motion path or {\"name\", \"motion\" | \"keyframes\"}");
       }
+      check_sequence_name(seq.name, where + ": sequence name");
       o.sequences.push_back(std::move(seq));
     }
     if (j.contains("combinations") && !(j["combinations"].is_string() && j["combinations"] == "all")) {
-      o.combinations.clear();
       if (!j["combinations"].is_array()) throw InputError(path + ":combinations: expected \"all\" or a list");
-      for (const auto& c : j["combinations"]) {
-        const LocationSet set = parse_location_set(c.get<std::string>());
-        bool supported = false;
-        for (const LocationSet& s : supported_combinations()) supported = supported || s == set;
-        if (!supported) throw InputError(path + ":combinations: '" + c.get<std::string>() + "' is not one of the 24 (see `imuposer combos`)");
-        o.combinations.push_back(set);
-      }
+      o.combinations = parse_combination_list(j["combinations"].get<std::vector<std::string>>(), path + ":combinations");
+      const std::vector<LocationSet> supported = supported_combinations();
+      for (const LocationSet& set : o.combinations)
+        if (std::find(supported.begin(), supported.end(), set) == supported.end())
+          throw InputError(path + ":combinations: '" + set.name() + "' is not one of the 24 (see `imuposer combos`)");
     }
     if (j.contains("model")) o.model = resolve(j["model"].get<std::string>());
     o.refine = j.value("refine", true);
     if (j.contains("size")) {
       const std::string size = j["size"].get<std::string>();
-      if (std::sscanf(size.c_str(), "%dx%d", &o.video.width, &o.video.height) != 2) throw InputError(path + ":size: expected WIDTHxHEIGHT");
-      check_image_size(o.video.width, o.video.height);
+      parse_image_size(size, path + ":size", o.video.width, o.video.height);
     }
-    o.video.video.crf = j.value("crf", o.video.video.crf);
+    if (j.contains("crf")) {
+      const nlohmann::json& c = j["crf"];
+      if (!c.is_number_integer()) throw InputError(path + ":crf: expected a whole number 0–51 (got " + c.dump() + ")");
+      const long long v = c.get<long long>();
+      if (v < 0 || v > 51) throw InputError(path + ":crf: expected a whole number 0–51 (got " + c.dump() + ")");
+      o.video.video.crf = static_cast<int>(v);
+    }
     o.video.video.preset = j.value("preset", o.video.video.preset);
+    check_video_options(o.video.video, path);
     if (j.contains("view")) o.video.view = parse_view(j["view"].get<std::string>());
     if (j.contains("second_row")) o.video.second_row = parse_view(j["second_row"].get<std::string>());
     if (j.contains("out")) o.out_dir = resolve(j["out"].get<std::string>());

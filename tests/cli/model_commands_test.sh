@@ -85,7 +85,7 @@ expect_error "render: mismatched lengths" "not the same sequence?" "$bin" render
 expect_error "render: missing truth" "$tmp/none.npz" "$bin" render --truth "$tmp/none.npz" --pred "$tmp/p.npz" --out "$tmp/x.mp4"
 expect_error "render: no such folder" "no such folder" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/none/x.mp4"
 expect_error "render: bad combination" "unknown location" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lq --out "$tmp/x.mp4"
-expect_error "render: bad crf" "--crf must be 0–51" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --crf 99 --size 320x180 --out "$tmp/x.mp4"
+expect_error "render: bad crf" "crf must be 0–51" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --crf 99 --size 320x180 --out "$tmp/x.mp4"
 # The MP4 plays in a browser: headless Chromium (Debian's `chromium`, installed by setup.sh) loads it
 # in a <video> element over loopback HTTP and reports its duration and size.
 if command -v chromium >/dev/null && [ -x /usr/bin/python3 ]; then
@@ -141,6 +141,61 @@ if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
   umount "$tmp/full"
 else
   echo "SKIP: full-disk check (mounting a tmpfs needs root)"
+fi
+
+# Issue 11: runs sharing a folder, repeated combinations, things that are not files, exit codes.
+rep=("$bin" report --motions "$tmp/motions/a" --combos lw,rw,h,lw_rp_h --size 160x90 --model "$tmp/m.npz")
+# together NAME LOG1 LOG2 ARGS1 -- ARGS2: the report with each set of extra arguments, both at once; both must exit 0.
+together() {
+  local name=$1 log1=$2 log2=$3 a=() b=()
+  shift 3
+  while [ "$1" != -- ]; do a+=("$1"); shift; done
+  shift
+  b=("$@")
+  "${rep[@]}" "${a[@]}" >"$log1" 2>&1 &
+  local p1=$!
+  "${rep[@]}" "${b[@]}" >"$log2" 2>&1 &
+  local p2=$!
+  wait $p1; local r1=$?
+  wait $p2; local r2=$?
+  check "$name: both exit 0" test $r1 -eq 0 -a $r2 -eq 0
+  [ $r1 -eq 0 -a $r2 -eq 0 ] || cat "$log1" "$log2"
+}
+together "two runs on one folder" "$tmp/both1.out" "$tmp/both2.out" --out "$tmp/both" -- --out "$tmp/both"
+check "two runs on one folder: the summary is written" test -s "$tmp/both/index.html" -a -s "$tmp/both/results.json"
+"${rep[@]}" --out "$tmp/both" >"$tmp/both3.out" 2>&1
+check "two runs on one folder: every video parses (a rerun skips all 4)" grep -qF "0 rendered, 4 already done" "$tmp/both3.out"
+check "two runs on one folder: no temporary left" test -z "$(find "$tmp/both" -name '*.tmp*')"
+together "two shards finishing together" "$tmp/s1.out" "$tmp/s2.out" --out "$tmp/shards2" --shard 1/2 -- --out "$tmp/shards2" --shard 2/2
+check "two shards finishing together: figures and index written" test -s "$tmp/shards2/figures/accuracy_by_group.svg" -a -s "$tmp/shards2/index.html"
+check "two shards: the last to finish reports completion" grep -qF "complete — open" "$tmp/s1.out" "$tmp/s2.out"
+expect_exit "eval: a combination twice" 1 "--combos: combination 'lw' is listed twice" "$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --combos lw,lw --out "$tmp/r.json"
+expect_exit "report: the same combination in two spellings" 1 "combination 'h_lw' is listed twice (as lw_h)" "${rep[@]:0:4}" --combos lw_h,h_lw --out "$tmp/r3"
+expect_exit "unknown command" 2 "unknown command 'frobnicate'" "$bin" frobnicate
+expect_exit "unknown model command" 2 "unknown command 'frobnicate'" "$(dirname "$bin")/imuposer-model" frobnicate
+expect_exit "unknown flag" 2 "" "$bin" eval --no-such-flag
+expect_exit "train: negative learning rate" 1 "--lr must be a positive learning rate" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --lr -1
+expect_exit "report: shard beyond int" 1 "K and N must be at most" "${rep[@]}" --out "$tmp/r3" --shard 1/2147483648
+mkfifo "$tmp/fifo.bvh" "$tmp/fifo.json"
+expect_exit "motion import of a FIFO" 1 "fifo.bvh: a FIFO, not a regular file" timeout 20 "$bin" motion import "$tmp/fifo.bvh" --out "$tmp/x.npz"
+expect_exit "report spec that is a FIFO" 1 "fifo.json: a FIFO, not a regular file" timeout 20 "$bin" report "$tmp/fifo.json"
+expect_exit "figure of a FIFO" 1 "fifo.json: a FIFO, not a regular file" timeout 20 "$bin" figure "$tmp/fifo.json" --out "$tmp/figs3"
+expect_exit "noise model that is a FIFO" 1 "fifo.json: a FIFO, not a regular file" timeout 20 "$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --noise-model "$tmp/fifo.json" --out "$tmp/r.json"
+expect_exit "pose from /dev/zero" 1 "/dev/zero: a character device, not a regular file" timeout 20 "$bin" snapshot --pose /dev/zero --out "$tmp/x.png"
+expect_exit "report spec that is a folder" 1 "a folder, not a regular file" "$bin" report "$tmp/motions"
+if /usr/bin/python3 -c 'import numpy' 2>/dev/null; then
+  /usr/bin/python3 -c "import numpy as np; np.savez('$tmp/empty_imu.npz', acc=np.zeros((0, 5, 3), np.float32), ori=np.zeros((0, 5, 9), np.float32))"
+  expect_exit "predict on 0 IMU frames" 1 "no IMU frames" "$bin" predict --model "$tmp/m.npz" --imu "$tmp/empty_imu.npz" --combo h --out "$tmp/x.npz"
+else
+  echo "SKIP: 0-frame IMU check (needs Debian's python3-numpy; bash scripts/setup.sh installs it)"
+fi
+mkdir -p "$tmp/full"
+if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
+  "$bin" synth --motions "$tmp/motions" --out "$tmp/full/shards" --val-subjects b >/dev/null 2>"$tmp/synth_full.err"
+  check "synth: full disk exits 1" test $? -eq 1
+  check "synth: full disk says cannot write" grep -qF "cannot write" "$tmp/synth_full.err"
+  check "synth: full disk leaves no empty manifest" test ! -e "$tmp/full/shards/manifest.json" -o -s "$tmp/full/shards/manifest.json"
+  umount "$tmp/full"
 fi
 
 # Bad input.

@@ -7,6 +7,7 @@ target_link_libraries(npz_fuzz PRIVATE imuposer::pose)
 # Writes a small seed corpus of valid archives (the fuzzer mutates from there).
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
 target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::pose)
+target_include_directories(npz_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 
 # Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds: build/bin/write_test_motions).
 foreach(target bvh_fuzz asf_amc_fuzz)

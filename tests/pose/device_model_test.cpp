@@ -5,6 +5,7 @@
 #include <set>
 
 #include "imuposer/pose/error.h"
+#include "test_support.h"
 
 namespace imuposer {
 namespace {
@@ -59,6 +60,17 @@ TEST(DeviceModel, NamesParseBackAndBadNamesAreRejected) {
   EXPECT_THROW(parse_location_set("lw_xx"), InputError);
   EXPECT_THROW(parse_location_set("lw_lw"), InputError);
   EXPECT_THROW(parse_location_set(""), InputError);
+}
+
+TEST(DeviceModel, CombinationListsRefuseRepeatsInAnyOrder) {
+  EXPECT_EQ(parse_combination_list({"all"}, "x").size(), 24u);
+  const std::vector<LocationSet> l = parse_combination_list({"h_lw", "rp"}, "x");
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[0].name(), "lw_h");
+  EXPECT_NE(test::error_of([&] { parse_combination_list({"lw", "lw"}, "--combos"); }).find("--combos: combination 'lw' is listed twice"), std::string::npos);
+  EXPECT_NE(test::error_of([&] { parse_combination_list({"lw_h", "h_lw"}, "--combos"); }).find("'h_lw' is listed twice (as lw_h)"), std::string::npos);
+  EXPECT_NE(test::error_of([&] { require_distinct({parse_location_set("rp"), parse_location_set("rp")}, "eval"); }).find("eval: combination rp is listed twice"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -165,8 +165,17 @@ TEST(Motion, AmassRoundTripAndSlerpResampling) {
   NpzArchive bad = read_npz((dir / "m.npz").string());
   bad["mocap_framerate"] = NpyArray::from_doubles(std::vector<double>{0.0}, {});
   write_npz((dir / "zero.npz").string(), bad);
-  EXPECT_NE(test::error_of([&] { read_amass_motion((dir / "zero.npz").string()); }).find("mocap_framerate: frame rate must be positive"),
+  EXPECT_NE(test::error_of([&] { read_amass_motion((dir / "zero.npz").string()); }).find("mocap_framerate: frame rate 0 Hz is outside 1–1000 Hz"),
             std::string::npos);
+  // Implausible rates are refused by name, not run for minutes or blamed on the IMUs (issue 11).
+  for (const double fps : {0.001, 1e-6, 1e300, 1001.0}) {
+    bad["mocap_framerate"] = NpyArray::from_doubles(std::vector<double>{fps}, {});
+    write_npz((dir / "odd.npz").string(), bad);
+    EXPECT_NE(test::error_of([&] { read_amass_motion((dir / "odd.npz").string()); }).find("odd.npz:mocap_framerate: frame rate"), std::string::npos)
+        << fps;
+  }
+  EXPECT_NO_THROW(check_frame_rate(1.0, "x"));
+  EXPECT_NO_THROW(check_frame_rate(1000.0, "x"));
 }
 
 }  // namespace

@@ -98,6 +98,8 @@ TEST(BvhReader, RejectsBadFilesWithTheirLine) {
   bad.replace(bad.find("JOINT Head"), 10, "JOINT Neck");
   EXPECT_NE(error_of([&] { parse_bvh(bad, "t.bvh"); }).find("joint 'Neck' appears twice"), std::string::npos);
   EXPECT_NE(error_of([&] { parse_bvh(cmu_bvh(2, frame_rows(2), 0.0), "t.bvh"); }).find("Frame Time must be > 0"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_bvh(cmu_bvh(2, frame_rows(2), 1e6), "t.bvh"); }).find("Frame Time 1e+06 s: frame rate 1e-06 Hz is outside 1–1000 Hz"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { parse_bvh("", "e.bvh"); }).find("e.bvh: truncated"), std::string::npos);
   EXPECT_NE(error_of([&] { parse_bvh(std::string(2000, '{'), "b.bvh"); }).find("expected 'HIERARCHY'"), std::string::npos);
   // Deep nesting is refused, not a stack overflow.
@@ -239,7 +241,7 @@ TEST(AsfAmcReader, RejectsBadFiles) {
   // fps 0, no .asf beside an .amc.
   write(dir, "HDM_xx.asf", asf);
   const fs::path amc = write(dir, "HDM_xx_a_001_120.amc", good);
-  EXPECT_NE(error_of([&] { read_asf_amc((dir / "HDM_xx.asf").string(), amc.string(), 0); }).find("frame rate must be > 0"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_asf_amc((dir / "HDM_xx.asf").string(), amc.string(), 0); }).find("frame rate 0 Hz is outside 1–1000 Hz"), std::string::npos);
   const fs::path lone = test::scratch_dir() / "sub";
   fs::create_directories(lone);
   EXPECT_NE(error_of([&] { find_asf_for(write(lone, "x.amc", good).string()); }).find("pass --asf FILE"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include "imuposer/pose/error.h"
 #include "test_support.h"
+#include "zip_patch.h"
 
 namespace imuposer {
 namespace {
@@ -90,6 +91,36 @@ TEST(Npz, FailedWriteLeavesNothingBehind) {
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+NpzArchive one_member(std::size_t n) {
+  NpzArchive a;
+  a["z"] = NpyArray::from_doubles(std::vector<double>(n, 0.0), {static_cast<std::int64_t>(n)});
+  return a;
+}
+
+TEST(Npz, AFlippedDataByteFailsTheCrc) {
+  const auto path = test::scratch_dir() / "s.npz";
+  write_npz(path.string(), one_member(64), false);  // stored: the bytes are the data
+  const auto bytes = test::with_flipped_data_byte(read_all(path));
+  EXPECT_NE(test::error_of([&] { read_npz_bytes(bytes, "flipped.npz"); }).find("flipped.npz:z.npy: CRC mismatch"), std::string::npos);
+}
+
+TEST(Npz, DeclaredSizesAreBoundedBeforeAllocating) {
+  const auto dir = test::scratch_dir();
+  write_npz((dir / "c.npz").string(), one_member(8192), true);  // 64 KiB of zeros, deflated to a few hundred bytes
+  const auto good = read_all(dir / "c.npz");
+  // The entry claims 4 GB: more than its compressed bytes can expand to.
+  const auto bomb = test::with_declared_size(good, 0xfffffff0u);
+  EXPECT_NE(test::error_of([&] { read_npz_bytes(bomb, "bomb.npz"); }).find("bomb.npz:z.npy: declares 4294967280 bytes from"), std::string::npos);
+  EXPECT_NE(test::error_of([&] { read_npz_bytes(bomb, "bomb.npz"); }).find("more than compression can give"), std::string::npos);
+  // A size the compressed bytes could give, but not the one the npy header describes.
+  const auto wrong = test::with_declared_size(good, 65664 + 8);
+  EXPECT_NE(test::error_of([&] { read_npz_bytes(wrong, "wrong.npz"); }).find("declares 65672 bytes but its npy header describes 65664"),
+            std::string::npos);
+  // An empty file is named as such, not as a missing key.
+  std::ofstream(dir / "empty.npz").close();
+  EXPECT_NE(test::error_of([&] { read_npz((dir / "empty.npz").string()); }).find("empty.npz: empty file, not an .npz archive"), std::string::npos);
 }
 
 }  // namespace

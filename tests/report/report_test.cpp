@@ -11,6 +11,7 @@
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/report/figures.h"
 #include "imuposer/report/report.h"
+#include "imuposer/video/video_reader.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -159,6 +160,92 @@ TEST(Report, BadSpecsFoldersAndNames) {
   parse_shard("2/5", shard, shards);
   EXPECT_EQ(shard, 2);
   EXPECT_EQ(shards, 5);
+}
+
+// Issue 11: a report of all 24 combinations gives byte-identical videos run after run, and each
+// equals the video its item gives when rendered alone (garbled labels showed up in some items only).
+TEST(Report, TwentyFourItemsRepeatByteForByteAndMatchTheirItemsRenderedAlone) {
+  const fs::path dir = test::scratch_dir();
+  const auto report = [&](const fs::path& out, std::vector<LocationSet> combos) {
+    ReportOptions o;
+    o.sequences = {{"walk", test::walking_motion(12, 25, 0.3)}};
+    o.combinations = std::move(combos);
+    o.video.width = 192;
+    o.video.height = 108;
+    o.out_dir = out.string();
+    EXPECT_TRUE(run_report(body(), o).complete);
+  };
+  report(dir / "a", supported_combinations());
+  report(dir / "b", supported_combinations());
+  for (const LocationSet& c : supported_combinations()) {
+    const fs::path v = fs::path("videos") / "walk" / (c.name() + ".mp4");
+    EXPECT_EQ(slurp(dir / "a" / v), slurp(dir / "b" / v)) << c.name() << ": two runs differ";
+  }
+  for (const char* alone : {"lw_rw_rp", "h", "lw_rp_h"}) {
+    report(dir / alone, {parse_location_set(alone)});
+    const fs::path v = fs::path("videos") / "walk" / (std::string(alone) + ".mp4");
+    EXPECT_EQ(slurp(dir / "a" / v), slurp(dir / alone / v)) << alone << ": differs from the item rendered alone";
+  }
+}
+
+TEST(Report, ADamagedVideoIsRenderedAgainNotSkipped) {
+  const fs::path out = test::scratch_dir() / "r";
+  const ReportOptions o = small_report(out);
+  ASSERT_TRUE(run_report(body(), o).complete);
+  const fs::path cut = out / "videos" / "walk_a" / "lw.mp4", grown = out / "videos" / "walk_b" / "rp_h.mp4";
+  fs::resize_file(cut, fs::file_size(cut) / 2);                // a box overruns the file
+  std::ofstream(grown, std::ios::app) << "trailing bytes";     // the file is not the recorded one
+  const ReportSummary s = run_report(body(), o);
+  EXPECT_EQ(s.rendered, 2);
+  EXPECT_EQ(s.skipped, 4);
+  EXPECT_NO_THROW(probe_video(cut.string()));
+}
+
+TEST(Report, AnotherBodyMakesEveryItemStale) {
+  const fs::path out = test::scratch_dir() / "r";
+  const ReportOptions o = small_report(out);
+  run_report(body(), o);
+  BodyModel taller = body();
+  taller.v_template *= 1.05;
+  EXPECT_EQ(run_report(taller, o).rendered, 6);
+  EXPECT_EQ(run_report(taller, o).skipped, 6);
+}
+
+TEST(Report, RefusesRepeatedCombinationsDotNamesAndBadNumbersBeforeAnyWork) {
+  const fs::path dir = test::scratch_dir();
+  ReportOptions o = small_report(dir / "dup");
+  o.combinations = {parse_location_set("lw_h"), parse_location_set("h_lw")};
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("combination lw_h is listed twice"), std::string::npos);
+  for (const char* name : {".", ".."}) {
+    o = small_report(dir / "dots");
+    o.sequences[0].name = name;
+    EXPECT_NE(error_of([&] { run_report(body(), o); }).find("not . or .."), std::string::npos) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "dots" / "videos"));
+  EXPECT_FALSE(fs::exists(dir / "dots" / "lw.mp4"));
+  o = small_report(dir / "crf");
+  o.video.video.crf = 99;
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("crf must be 0–51 (got 99)"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "crf" / "videos"));
+  write_amass_motion(test::walking_motion(30, 30, 0), (dir / "m.npz").string());
+  const auto spec = [&](const std::string& text) {
+    std::ofstream(dir / "spec.json") << text;
+    return (dir / "spec.json").string();
+  };
+  const auto spec_error = [&](const std::string& text) { return error_of([&] { read_report_spec(spec(text), body()); }); };
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "combinations": ["lw_h", "h_lw"]})").find("combination 'h_lw' is listed twice (as lw_h)"),
+            std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 1e300})").find("spec.json:crf: expected a whole number 0–51"), std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 20.7})").find("spec.json:crf: expected a whole number 0–51"), std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 52})").find("spec.json:crf"), std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "preset": "warp"})").find("spec.json: unknown x264 preset 'warp'"), std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "size": "99999999999x2"})").find("spec.json:size '99999999999x2': expected WIDTHxHEIGHT"),
+            std::string::npos);
+  fs::create_directories(dir / "folder.json");
+  EXPECT_NE(error_of([&] { read_report_spec((dir / "folder.json").string(), body()); }).find("folder.json: a folder, not a regular file"),
+            std::string::npos);
+  int shard = 0, shards = 0;
+  EXPECT_NE(error_of([&] { parse_shard("1/2147483648", shard, shards); }).find("--shard '1/2147483648': K and N must be at most"), std::string::npos);
 }
 
 }  // namespace

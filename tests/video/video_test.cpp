@@ -61,7 +61,16 @@ TEST(Video, Mp4RoundTripKeepsFramesSizeTimestampsAndPixels) {
   EXPECT_TRUE(info.index_before_data);  // faststart
   ASSERT_EQ(decoded.size(), static_cast<std::size_t>(frames));
   for (int t : {0, 13, frames - 1}) EXPECT_LT(mean_abs_difference(decoded[t], test_frame(w, h, t)), 3.0) << t;
-  EXPECT_FALSE(fs::exists(dir / ".clip.mp4.tmp"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
+  // The header-only probe agrees with decoding, and refuses a cut file (a box overruns it).
+  const VideoInfo probed = probe_video(path);
+  EXPECT_EQ(probed.frames, frames);
+  EXPECT_EQ(probed.width, w);
+  EXPECT_EQ(probed.codec, "h264");
+  EXPECT_TRUE(probed.index_before_data);
+  fs::copy_file(path, dir / "cut.mp4");
+  fs::resize_file(dir / "cut.mp4", fs::file_size(path) - 100);
+  EXPECT_NE(error_of([&] { probe_video((dir / "cut.mp4").string()); }).find("cut.mp4: damaged MP4"), std::string::npos);
 }
 
 TEST(Video, OddSizesArePaddedToEven) {
@@ -97,7 +106,7 @@ TEST(Video, PngSequence) {
 TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {
   const fs::path dir = test::scratch_dir();
   const std::string path = (dir / "x.mp4").string();
-  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 60, "veryfast"}); }).find("--crf must be 0–51"), std::string::npos);
+  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 60, "veryfast"}); }).find("crf must be 0–51"), std::string::npos);
   EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 20, "warp"}); }).find("unknown x264 preset 'warp'"), std::string::npos);
   EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {0, 20, "veryfast"}); }).find("fps must be"), std::string::npos);
   EXPECT_NE(error_of([&] { VideoWriter((dir / "none" / "x.mp4").string(), 64, 64); }).find("no such folder"), std::string::npos);
@@ -107,7 +116,7 @@ TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {
     v.write(test_frame(64, 64, 0));
   }  // destroyed without finish: no output, no temporary
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(dir / ".x.mp4.tmp"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
   EXPECT_NE(error_of([&] { read_video((dir / "missing.mp4").string()); }).find("missing.mp4: cannot open as a video"), std::string::npos);
 }
 

@@ -16,29 +16,44 @@ extern "C" {
 namespace imuposer {
 namespace {
 
-// MP4/MOV: whether the top-level `moov` box comes before `mdat` (boxes: 32-bit big-endian size, type;
-// size 1 = a 64-bit size follows).
-bool moov_before_mdat(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+// MP4/MOV top-level boxes (32-bit big-endian size, type; size 1 = a 64-bit size follows; size 0 =
+// to the end of the file): whether `moov` comes before `mdat`, and whether the boxes tile the file
+// exactly (a box overrunning the file, or bytes after the last box, mean a damaged write).
+struct TopLevelBoxes {
+  bool moov_before_mdat = false, tile_file = false;
+};
+
+TopLevelBoxes walk_top_level_boxes(const std::string& path) {
+  TopLevelBoxes out;
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return out;
+  const auto file_size = static_cast<std::uint64_t>(in.tellg());
   std::uint64_t offset = 0;
-  for (int boxes = 0; boxes < 64 && in; ++boxes) {
+  bool seen_mdat = false, seen_moov = false;
+  while (offset < file_size) {
     unsigned char h[16];
     in.seekg(static_cast<std::streamoff>(offset));
-    if (!in.read(reinterpret_cast<char*>(h), 8)) return false;
+    if (!in.read(reinterpret_cast<char*>(h), 8)) return out;
     std::uint64_t size = (std::uint64_t{h[0]} << 24) | (h[1] << 16) | (h[2] << 8) | h[3];
     const std::string type(reinterpret_cast<char*>(h + 4), 4);
-    if (type == "moov") return true;
-    if (type == "mdat") return false;
+    if (type == "moov" && !seen_mdat) out.moov_before_mdat = true;
+    seen_moov = seen_moov || type == "moov";
+    seen_mdat = seen_mdat || type == "mdat";
     if (size == 1) {
-      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return false;
+      if (!in.read(reinterpret_cast<char*>(h + 8), 8)) return out;
       size = 0;
       for (int k = 8; k < 16; ++k) size = size << 8 | h[k];
+    } else if (size == 0) {
+      size = file_size - offset;
     }
-    if (size < 8) return false;
+    if (size < 8 || size > file_size - offset) return out;  // overruns the file
     offset += size;
   }
-  return false;
+  out.tile_file = offset == file_size && seen_moov && seen_mdat;
+  return out;
 }
+
+bool is_mp4_name(const std::string& path) { return path.size() > 4 && path.compare(path.size() - 4, 4, ".mp4") == 0; }
 
 struct Resources {
   AVFormatContext* fmt = nullptr;
@@ -78,7 +93,7 @@ VideoInfo read_video(const std::string& path, const std::function<void(const Ima
   info.pixel_format = pf ? pf : "";
   info.fps = stream->avg_frame_rate.den ? av_q2d(stream->avg_frame_rate) : 0;
   info.duration_s = r.fmt->duration > 0 ? static_cast<double>(r.fmt->duration) / AV_TIME_BASE : 0;
-  info.index_before_data = moov_before_mdat(path);
+  info.index_before_data = walk_top_level_boxes(path).moov_before_mdat;
   r.packet = av_packet_alloc();
   r.frame = av_frame_alloc();
   Image rgb;
@@ -117,6 +132,30 @@ VideoInfo read_video(const std::string& path, const std::function<void(const Ima
   }
   avcodec_send_packet(r.codec, nullptr);
   drain();
+  return info;
+}
+
+VideoInfo probe_video(const std::string& path) {
+  if (is_mp4_name(path) && !walk_top_level_boxes(path).tile_file) throw InputError(path + ": damaged MP4 (its boxes do not fill the file exactly)");
+  Resources r;
+  av_log_set_level(AV_LOG_QUIET);
+  if (const int e = avformat_open_input(&r.fmt, path.c_str(), nullptr, nullptr); e < 0)
+    throw InputError(path + ": cannot open as a video (" + av_error_text(e) + ")");
+  if (const int e = avformat_find_stream_info(r.fmt, nullptr); e < 0) throw InputError(path + ": unreadable video (" + av_error_text(e) + ")");
+  const int index = av_find_best_stream(r.fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (index < 0) throw InputError(path + ": no video stream");
+  const AVStream* stream = r.fmt->streams[index];
+  VideoInfo info;
+  const AVCodecDescriptor* d = avcodec_descriptor_get(stream->codecpar->codec_id);
+  info.codec = d ? d->name : "";
+  info.width = stream->codecpar->width;
+  info.height = stream->codecpar->height;
+  const char* pf = av_get_pix_fmt_name(static_cast<AVPixelFormat>(stream->codecpar->format));
+  info.pixel_format = pf ? pf : "";
+  info.frames = static_cast<int>(stream->nb_frames);
+  info.fps = stream->avg_frame_rate.den ? av_q2d(stream->avg_frame_rate) : 0;
+  info.duration_s = r.fmt->duration > 0 ? static_cast<double>(r.fmt->duration) / AV_TIME_BASE : 0;
+  if (is_mp4_name(path)) info.index_before_data = walk_top_level_boxes(path).moov_before_mdat;
   return info;
 }
 

@@ -133,6 +133,14 @@ struct VideoWriter::Impl {
   }
 };
 
+void check_video_options(const VideoOptions& options, const std::string& what) {
+  if (!(options.fps > 0 && options.fps <= 1000)) throw InputError(what + ": fps must be in (0, 1000]");
+  if (options.crf < 0 || options.crf > 51) throw InputError(what + ": crf must be 0–51 (got " + std::to_string(options.crf) + ")");
+  bool known = false;
+  for (const auto p : kPresets) known = known || p == options.preset;
+  if (!known) throw InputError(what + ": unknown x264 preset '" + options.preset + "' (ultrafast … veryslow)");
+}
+
 VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
@@ -141,11 +149,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   m.options = options;
   m.mp4 = is_mp4(path);
   if (width < 2 || height < 2) throw InputError(path + ": frames of " + std::to_string(width) + "×" + std::to_string(height) + " are too small");
-  if (!(options.fps > 0 && options.fps <= 1000)) throw InputError(path + ": fps must be in (0, 1000]");
-  if (options.crf < 0 || options.crf > 51) throw InputError(path + ": --crf must be 0–51 (got " + std::to_string(options.crf) + ")");
-  bool known = false;
-  for (const auto p : kPresets) known = known || p == options.preset;
-  if (!known) throw InputError(path + ": unknown x264 preset '" + options.preset + "' (ultrafast … veryslow)");
+  check_video_options(options, path);
   m.enc_w = m.mp4 ? (width + 1) / 2 * 2 : width;
   m.enc_h = m.mp4 ? (height + 1) / 2 * 2 : height;
   if (m.mp4) {

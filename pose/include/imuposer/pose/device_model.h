@@ -29,6 +29,14 @@ struct LocationSet {
 // "lw_rp_h" → set; throws InputError naming `name` for an unknown or repeated location.
 LocationSet parse_location_set(const std::string& name);
 
+// A list of combinations, each parsed by parse_location_set (any order of its locations), or the one
+// entry "all" (supported_combinations()). InputError "WHAT: combination 'h_lw' is listed twice (as
+// lw_h)" for a repeat, so no combination is counted twice; the order given is kept.
+std::vector<LocationSet> parse_combination_list(const std::vector<std::string>& names, const std::string& what);
+
+// InputError "WHAT: combination NAME is listed twice" when `sets` repeats one.
+void require_distinct(const std::vector<LocationSet>& sets, const std::string& what);
+
 enum class Phone : std::uint8_t { none, left_pocket, right_pocket, left_hand, right_hand, head };
 enum class Watch : std::uint8_t { none, left_wrist, right_wrist };
 enum class Earbuds : std::uint8_t { none, head, case_left_pocket, case_right_pocket };

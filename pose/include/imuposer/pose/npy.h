@@ -4,6 +4,7 @@
 // header (a Python dict literal) followed by raw little-endian data, documented in numpy's
 // `numpy.lib.format`. Supported dtypes: <f4 <f8 <i4 <i8 <u4 |u1 (and |b1 read as u1); C and Fortran order.
 #pragma once
+#include <optional>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -42,6 +43,11 @@ struct NpyArray {
 // Parses a complete .npy file held in memory. `what` names the source in errors
 // ("body.npz:v_template"). Throws InputError on a bad magic, header, dtype or truncated data.
 NpyArray parse_npy(std::span<const std::uint8_t> file, const std::string& what);
+
+// The size of the whole .npy file its header declares (header + shape × dtype size), from a prefix
+// of it; nullopt when the prefix is too short to hold the header. Throws as parse_npy does on a bad
+// header (UnsupportedDtypeError for an element type the project does not read).
+std::optional<std::uint64_t> npy_file_size(std::span<const std::uint8_t> prefix, const std::string& what);
 
 // Serializes `a` as a .npy file (version 1.0 header, or 2.0 when the header needs it; C order).
 // `fortran_order` writes the data column-major instead (used by tests of the reader).

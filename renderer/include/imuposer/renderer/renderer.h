@@ -45,5 +45,8 @@ class Renderer {
 
 // Throws InputError unless 16 ≤ width, height ≤ 8192.
 void check_image_size(int width, int height);
+// "WIDTHxHEIGHT" → width, height within check_image_size's range; InputError naming `what` otherwise
+// (also for numbers too large for an int).
+void parse_image_size(const std::string& text, const std::string& what, int& width, int& height);
 
 }  // namespace imuposer

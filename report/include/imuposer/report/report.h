@@ -6,7 +6,11 @@
 // Resumable: an item whose items/…json carries the stamp of its current inputs (motion, combination,
 // model weights, refinement, video options) and whose video and thumbnail exist is skipped; every file
 // is written to a temporary name and renamed when complete, and an item's json is written last, so an
-// interrupted run loses at most the items in progress. Sharding: item i (sequence-major order) belongs
+// interrupted run loses at most the items in progress; an item counts as finished only when its
+// video still has the recorded size and parses with the recorded frame count. Runs sharing OUT:
+// an item is claimed (items/SEQ/.COMBO.lock, flock) while rendered, so a second run leaves it to the
+// first; every temporary name is unique per process; the summary files are checked and written under
+// OUT/.summary.lock, so the last run to finish writes them exactly once. Sharding: item i (sequence-major order) belongs
 // to shard (i mod N) + 1; the run that finds every item finished writes the summary files, which
 // depend only on the item files — two shards together give exactly one unsharded run's outputs.
 #pragma once
@@ -44,6 +48,7 @@ struct ReportOptions {
 struct ReportSummary {
   int items = 0;        // in this shard
   int rendered = 0, skipped = 0;
+  int busy = 0;           // claimed by another run on the same folder (left to it)
   bool complete = false;  // every item of every shard finished, summary files written
 };
 
@@ -56,6 +61,10 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
 // "second_row", "out"}; paths relative to the spec's folder. InputError naming the spec and the field for
 // a missing file, an unknown combination or key, a bad name or value.
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
+
+// InputError "WHAT 'NAME': use letters, digits, _ . - …" unless `name` is a plain file-name component
+// ([A-Za-z0-9_.-]+, not "." or ".."): sequence names become folder names under OUT.
+void check_sequence_name(const std::string& name, const std::string& what);
 
 // "K/N" → shard K of N (1 ≤ K ≤ N); InputError otherwise.
 void parse_shard(const std::string& text, int& shard, int& shards);

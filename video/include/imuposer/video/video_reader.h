@@ -24,4 +24,10 @@ struct VideoInfo {
 // when it cannot be opened or decoded.
 VideoInfo read_video(const std::string& path, const std::function<void(const Image&)>& frame = {});
 
+// The container's and stream's headers only, no decoding (fast): codec, size, pixel format, the
+// frame count the container declares (`frames`), fps, duration, moov-before-mdat. For .mp4, first
+// checks that the top-level boxes fill the file exactly. InputError naming the file otherwise; what
+// `report` uses to tell a finished video from a damaged one.
+VideoInfo probe_video(const std::string& path);
+
 }  // namespace imuposer

@@ -21,6 +21,10 @@ struct VideoOptions {
   std::string preset = "veryfast";  // x264 preset: ultrafast … veryslow
 };
 
+// InputError "WHAT: crf must be 0–51 (got N)" / "WHAT: unknown x264 preset 'P' (ultrafast … veryslow)"
+// / "WHAT: fps must be in (0, 1000]": what the encoder accepts, checkable before any work is done.
+void check_video_options(const VideoOptions& options, const std::string& what);
+
 class VideoWriter {
  public:
   // `path` ending in .mp4: H.264/MP4; anything else is a folder for frame_000000.png, ….
