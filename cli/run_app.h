@@ -25,6 +25,8 @@ inline int run_app(CLI::App& app, int argc, char** argv) {
   if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own result code (imgdiff: 1 different, 2 unreadable)
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);  // prints the message (or the help)
     return rc == 0 ? 0 : 2;

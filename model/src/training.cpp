@@ -212,6 +212,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
   int stale = 0, start_epoch = 0;
 
   const fs::path ckpt = o.out + ".ckpt";
+  remove_temporaries_of(ckpt.string());  // half-written checkpoints of killed runs
   if (o.resume) {
     if (!fs::is_directory(ckpt) && fs::is_directory(o.out + ".ckpt.old")) fs::rename(o.out + ".ckpt.old", ckpt);  // killed mid-swap
     if (!fs::is_directory(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume from");
@@ -304,7 +305,7 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
 
     // Checkpoint (into a fresh folder, then swapped in), so an interrupted run resumes from the last epoch.
     const fs::path tmp = temporary_path_for(ckpt.string());
-    fs::create_directories(tmp);
+    ensure_directory(tmp.string());
     try {
       torch::save(net, (tmp / "network.pt").string());
       torch::save(optimizer, (tmp / "optimizer.pt").string());
@@ -324,10 +325,15 @@ TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o, cons
     }
     // Swapped in so that a kill at any point leaves a whole checkpoint under ckpt or ckpt.old.
     const fs::path old = o.out + ".ckpt.old";
-    fs::remove_all(old);
-    if (fs::exists(ckpt)) fs::rename(ckpt, old);
-    fs::rename(tmp, ckpt);
-    fs::remove_all(old);
+    std::error_code ec;
+    fs::remove_all(old, ec);
+    if (fs::exists(ckpt)) fs::rename(ckpt, old, ec);
+    if (!ec) fs::rename(tmp, ckpt, ec);
+    if (ec) {
+      fs::remove_all(tmp, ec);
+      throw InputError(ckpt.string() + ": cannot put the checkpoint in place (" + ec.message() + ")");
+    }
+    fs::remove_all(old, ec);
 
     if (stale >= o.patience) {
       summary.early_stopped = true;

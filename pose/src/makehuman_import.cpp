@@ -38,7 +38,8 @@ struct Obj {
 };
 
 std::ifstream open_or_fail(const fs::path& p) {
-  require_regular_file(p.string(), "MakeHuman data file");
+  std::error_code ec;
+  if (fs::exists(p, ec)) require_regular_file(p.string(), "MakeHuman data file");
   std::ifstream in(p);
   if (!in) throw InputError(p.string() + ": cannot open (is this a MakeHuman data folder?)");
   return in;

@@ -45,13 +45,15 @@ std::uint32_t crc32_of(const std::vector<std::uint8_t>& b) {
 }
 
 // A member's declared size must fit what the archive can hold: stored members are as large as their
-// bytes in the file; deflated ones expand at most kMaxDeflateRatio times.
+// bytes in the file; deflated ones (what numpy writes) expand at most kMaxDeflateRatio times; other
+// methods (bzip2, xz, zstd) are bounded by kMaxMemberBytes and the npy header only.
 void check_declared_size(const zip_stat_t& st, std::size_t archive_bytes, const std::string& member) {
   if (!(st.valid & ZIP_STAT_COMP_SIZE)) return;
   if (st.comp_size > archive_bytes) throw InputError(member + ": compressed size exceeds the archive (damaged file)");
   const bool stored = (st.valid & ZIP_STAT_COMP_METHOD) && st.comp_method == ZIP_CM_STORE;
   if (stored && st.size != st.comp_size) throw InputError(member + ": stored member's sizes disagree (damaged file)");
-  if (st.size > st.comp_size * kMaxDeflateRatio + 1024)
+  const bool deflated = (st.valid & ZIP_STAT_COMP_METHOD) && st.comp_method == ZIP_CM_DEFLATE;
+  if (deflated && st.size > st.comp_size * kMaxDeflateRatio + 1024)
     throw InputError(member + ": declares " + std::to_string(st.size) + " bytes from " + std::to_string(st.comp_size) +
                      " compressed bytes, more than compression can give (damaged or hostile file)");
 }

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
+#include <random>
+#include <regex>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -69,12 +72,47 @@ std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::s
 
 std::string temporary_path_for(const std::string& path) {
   static std::atomic<unsigned long> counter{0};
+  // A random token beside the PID: processes on other hosts or in other containers (the same small
+  // PIDs) writing into a shared folder must not meet on one temporary either.
+  static const std::string token = [] {
+    char b[16];
+    std::snprintf(b, sizeof b, "%08x", static_cast<unsigned>(std::random_device{}()));
+    return std::string(b);
+  }();
   const fs::path p(path);
-  const std::string suffix = "." + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
+  const std::string suffix = "." + std::to_string(::getpid()) + "-" + token + "-" + std::to_string(counter++) + ".tmp";
   std::string name = p.filename().string();
-  const std::size_t room = 255 - 1 - suffix.size();  // "." + NAME + suffix ≤ 255 bytes
-  if (name.size() > room) name.resize(room);
+  std::size_t room = 255 - 1 - suffix.size();  // "." + NAME + suffix ≤ 255 bytes
+  if (name.size() > room) {
+    while (room > 0 && (static_cast<unsigned char>(name[room]) & 0xC0) == 0x80) --room;  // not inside a UTF-8 character
+    name.resize(room);
+  }
   return (p.parent_path() / ("." + name + suffix)).string();
+}
+
+void remove_temporaries_of(const std::string& path) {
+  const fs::path p(path);
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  const std::string name = p.filename().string();
+  std::error_code ec;
+  static const std::regex pattern(R"(\.(.+)\.[0-9]+-[0-9a-f]{8}-[0-9]+\.tmp)");
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    std::smatch m;
+    if (!std::regex_match(f, m, pattern)) continue;
+    const std::string stem = m[1];
+    // NAME itself, or NAME shortened to fit 255 bytes (then the name is within 3 bytes of the limit).
+    if (stem == name || (name.compare(0, stem.size(), stem) == 0 && f.size() + 3 >= 255)) {
+      std::error_code ignored;
+      fs::remove_all(it->path(), ignored);
+    }
+  }
+}
+
+void ensure_directory(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(path, ec);
+  if (!fs::is_directory(path)) throw InputError(path + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
 }
 
 void rename_into_place(const std::string& temporary, const std::string& path) {

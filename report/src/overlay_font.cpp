@@ -29,7 +29,12 @@ cairo_font_face_t* overlay_font_face() {
     throw InputError(path + ": cannot load the font");
   }
   cairo_font_face_t* f = cairo_ft_font_face_create_for_ft_face(face, 0);
-  if (cairo_font_face_status(f) != CAIRO_STATUS_SUCCESS) throw InputError(path + ": cairo cannot use the font");
+  if (cairo_font_face_status(f) != CAIRO_STATUS_SUCCESS) {
+    cairo_font_face_destroy(f);
+    FT_Done_Face(face);
+    FT_Done_FreeType(ft);
+    throw InputError(path + ": cairo cannot use the font");
+  }
   font = f;  // process lifetime, with its FT_Face and FT_Library: see the header
   return font;
 }

@@ -124,6 +124,13 @@ struct Item {
   std::string stamp;
 };
 
+// Every file an item writes.
+std::vector<fs::path> item_files(const Item& it) {
+  std::vector<fs::path> files = {it.video, it.thumb, it.json};
+  files.insert(files.end(), it.grid_thumbs.begin(), it.grid_thumbs.end());
+  return files;
+}
+
 // The lock file claiming an item while a run renders it.
 fs::path claim_path(const Item& it) { return it.json.parent_path() / ("." + it.json.stem().string() + ".lock"); }
 
@@ -137,7 +144,7 @@ bool finished(const Item& it, PoseErrors* errors) {
     const nlohmann::json j = nlohmann::json::parse(read_text_file(it.json.string(), "report item"));
     if (j.value("stamp", "") != it.stamp) return false;
     // The video is the one recorded: same size in bytes, and it parses with the frames it should hold.
-    if (!j.contains("video_bytes") || fs::file_size(it.video) != j.at("video_bytes").get<std::uintmax_t>()) return false;
+    if (!j.contains("video_bytes") || fs::file_size(it.video, ec) != j.at("video_bytes").get<std::uintmax_t>()) return false;
     if (probe_video(it.video.string()).frames != j.at("frames").get<int>()) return false;
     if (errors) *errors = parse_pose_errors_json(j.at("errors").dump(), it.json.string());
     return true;
@@ -262,15 +269,15 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     if (o.sequences[i].motion.frame_count() < 3) throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
   }
   const fs::path out(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (!fs::is_directory(out)) throw InputError(o.out_dir + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
+  ensure_directory(o.out_dir);
   {
     const fs::path probe = temporary_path_for((out / "write_test").string());
     std::ofstream t(probe);
-    if (!(t << "x" << std::flush)) throw InputError(o.out_dir + ": not writable");
+    const bool ok = static_cast<bool>(t << "x" << std::flush);
     t.close();
+    std::error_code ec;
     fs::remove(probe, ec);
+    if (!ok) throw InputError(o.out_dir + ": not writable");
   }
   const PoseModel model = PoseModel::load_or_default(o.model);
   std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
@@ -313,7 +320,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
       continue;
     }
     // Claimed while it is rendered: a second run on this folder leaves it to the first.
-    fs::create_directories(it->json.parent_path());
+    ensure_directory(it->json.parent_path().string());
     const std::optional<FileLock> claim = FileLock::try_acquire(claim_path(*it).string());
     if (!claim) {
       ++summary.busy;
@@ -325,6 +332,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
       if (progress) progress(++done, summary.items, frames);
       continue;
     }
+    // Ours now: temporaries of this item's files can only be left by a killed run.
+    for (const fs::path& f : item_files(*it)) remove_temporaries_of(f.string());
     auto& prep = prepared[it->sequence];
     if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, it->sequence->motion, kModelFps), resample(it->sequence->motion, kModelFps)};
     const auto& [imu, truth] = prep;
@@ -332,8 +341,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     pred.fps = kModelFps;
     pred.frames = poses_from_model_output(model.predict_offline(model_input(imu, it->combination, model.acc_scale())));
     if (o.refine) refine_poses(pred.frames, imu, it->combination);
-    fs::create_directories(it->video.parent_path());
-    fs::create_directories(it->thumb.parent_path());
+    ensure_directory(it->video.parent_path().string());
+    ensure_directory(it->thumb.parent_path().string());
     ComparisonOptions vo = o.video;
     vo.combination = it->combination.name();
     const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
@@ -353,7 +362,9 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     j["video"] = it->rel_video;
     j["thumbnail"] = it->rel_thumb;
     j["frames"] = truth.frame_count();
-    j["video_bytes"] = fs::file_size(it->video);
+    std::error_code size_error;
+    j["video_bytes"] = fs::file_size(it->video, size_error);
+    if (size_error) throw InputError(it->video.string() + ": cannot read back (" + size_error.message() + ")");
     j["errors"] = nlohmann::ordered_json::parse(pose_errors_json(e));
     write_atomically(it->json, j.dump(2) + "\n");  // last: marks the item finished
     ++summary.rendered;
@@ -413,7 +424,7 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
         if (!(v >= 0 && v <= 1)) throw InputError(path + ":grid_frames: fractions of the sequence, 0 to 1");
         o.grid_frames.push_back(v);
       }
-    if (j.contains("grid_combinations"))
+    if (j.contains("grid_combinations") && !(j["grid_combinations"].is_array() && j["grid_combinations"].empty()))  // []: the default grid
       for (const LocationSet& c : parse_combination_list(j["grid_combinations"].get<std::vector<std::string>>(), path + ":grid_combinations"))
         o.grid_combinations.push_back(c.name());
     if (!j.contains("sequences") || !j["sequences"].is_array() || j["sequences"].empty())

@@ -7,6 +7,7 @@
 #include <sys/mount.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -45,6 +46,30 @@ TEST(TextFile, TemporariesAreUniqueAndFitTheNameLimit) {
   write_text_file((dir / long_name).string(), "ok\n");
   EXPECT_EQ(read_text_file((dir / long_name).string(), "x"), "ok\n");
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  // Shortened at a character boundary: a name of 2-byte characters keeps whole characters.
+  std::string umlauts;
+  for (int i = 0; i < 120; ++i) umlauts += "\xc3\xa4";  // ä × 120 = 240 bytes
+  const std::string t = fs::path(temporary_path_for((dir / umlauts).string())).filename().string();
+  EXPECT_LE(t.size(), 255u);
+  const std::string kept = t.substr(1, t.find('.', 1) - 1);  // the (shortened) name between the dots
+  EXPECT_LT(kept.size(), umlauts.size());
+  EXPECT_EQ(kept.size() % 2, 0u) << "cut inside a character";
+}
+
+TEST(TextFile, TemporariesOfAKilledRunAreSweptAndNoOthers) {
+  const fs::path dir = test::scratch_dir();
+  const std::string target = (dir / "clip.mp4").string();
+  std::ofstream(temporary_path_for(target)) << "half";
+  fs::create_directories(temporary_path_for(target));  // a half-written checkpoint folder
+  std::ofstream(temporary_path_for((dir / "other.mp4").string())) << "someone else's";
+  std::ofstream(dir / ".clip.mp4.notes") << "not a temporary";
+  remove_temporaries_of(target);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_EQ(left[0], ".clip.mp4.notes");
+  EXPECT_EQ(left[1].rfind(".other.mp4.", 0), 0u);
 }
 
 TEST(TextFile, AFullDiskLeavesNoPartialFileAndNoTemporary) {

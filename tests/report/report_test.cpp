@@ -10,6 +10,7 @@
 
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/report/figures.h"
+#include "imuposer/pose/text_file.h"
 #include "imuposer/report/report.h"
 #include "imuposer/video/video_reader.h"
 #include "test_support.h"
@@ -195,10 +196,12 @@ TEST(Report, ADamagedVideoIsRenderedAgainNotSkipped) {
   const fs::path cut = out / "videos" / "walk_a" / "lw.mp4", grown = out / "videos" / "walk_b" / "rp_h.mp4";
   fs::resize_file(cut, fs::file_size(cut) / 2);                // a box overruns the file
   std::ofstream(grown, std::ios::app) << "trailing bytes";     // the file is not the recorded one
+  std::ofstream(temporary_path_for(cut.string())) << "left by a killed run";
   const ReportSummary s = run_report(body(), o);
   EXPECT_EQ(s.rendered, 2);
   EXPECT_EQ(s.skipped, 4);
   EXPECT_NO_THROW(probe_video(cut.string()));
+  for (const auto& e : fs::directory_iterator(cut.parent_path())) EXPECT_NE(e.path().filename().string()[0], '.') << "left: " << e.path();
 }
 
 TEST(Report, AnotherBodyMakesEveryItemStale) {

@@ -12,6 +12,7 @@ extern "C" {
 
 #include "av_error.h"
 #include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
 
 namespace imuposer {
 namespace {
@@ -136,6 +137,7 @@ VideoInfo read_video(const std::string& path, const std::function<void(const Ima
 }
 
 VideoInfo probe_video(const std::string& path) {
+  require_regular_file(path, "video");
   if (is_mp4_name(path) && !walk_top_level_boxes(path).tile_file) throw InputError(path + ": damaged MP4 (its boxes do not fill the file exactly)");
   Resources r;
   av_log_set_level(AV_LOG_QUIET);

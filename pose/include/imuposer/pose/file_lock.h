@@ -1,6 +1,8 @@
 // Advisory locks between processes (flock(2) on a lock file): how runs that share an output folder
 // agree who renders an item and who writes the summary files. The lock is released when the FileLock
 // is destroyed or the process dies (the kernel drops it), so a killed run never leaves a stale lock.
+// Where the file system has no flock (ENOLCK: NFS without lockd) the lock is granted unlocked: runs
+// then do not coordinate, and each still writes only whole files under unique temporaries.
 #pragma once
 #include <optional>
 #include <string>

@@ -24,9 +24,18 @@ void require_regular_file(const std::string& path, const std::string& kind);
 std::string read_text_file(const std::string& path, const std::string& kind, std::uint64_t max_bytes = kMaxReadBytes);
 std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::string& kind, std::uint64_t max_bytes = kMaxReadBytes);
 
-// A fresh hidden temporary for writing `path`: DIR/.NAME.PID-N.tmp, with NAME shortened so the whole
-// name stays within the usual 255-byte file-name limit. Unique per process and per call.
+// A fresh hidden temporary for writing `path`: DIR/.NAME.PID-TOKEN-N.tmp (TOKEN random per process),
+// with NAME shortened (at a UTF-8 character boundary) so the whole name stays within the usual
+// 255-byte file-name limit. Unique per process and per call, also across hosts sharing a folder.
 std::string temporary_path_for(const std::string& path);
+
+// Removes every temporary (file or folder) temporary_path_for made for `path`, of any process: for a
+// caller that knows no one else writes `path` now (it holds the item's lock), so what is left is
+// from a killed run.
+void remove_temporaries_of(const std::string& path);
+
+// Creates `path` and its parents; InputError "PATH: cannot create the folder (reason)" otherwise.
+void ensure_directory(const std::string& path);
 
 // Writes `content` to `path` atomically (through temporary_path_for). InputError "PATH: cannot write"
 // (with the reason where known); the temporary is removed on failure.
