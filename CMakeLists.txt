@@ -59,6 +59,7 @@ set(IMUPOSER_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Open d
 include(${CMAKE_SOURCE_DIR}/cmake/EmbedFile.cmake)
 include(${CMAKE_SOURCE_DIR}/cmake/EmbedTexts.cmake)
 add_subdirectory(pose)
+add_subdirectory(pose/scoring)
 add_subdirectory(renderer)
 add_subdirectory(video)
 add_subdirectory(model)

@@ -10,8 +10,11 @@ add_executable(imuposer
   motion_info.cpp
   motion_import.cpp
   synth.cpp
+  render.cpp
+  figure.cpp
 )
-target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer CLI11::CLI11 nlohmann_json::nlohmann_json)
+# No libtorch here: `render` and `figure` score and draw through the torch-free libraries.
+target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer imuposer::figures CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The pose-model commands, linked with libtorch; `imuposer train|predict|eval|model` execs it.
 add_executable(imuposer-model
@@ -20,9 +23,7 @@ add_executable(imuposer-model
   predict.cpp
   eval.cpp
   model_convert.cpp
-  render.cpp
   report.cpp
-  figure.cpp
   demo.cpp
 )
 target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 // `imuposer body convert --rigged MESH --map MAP.json --out FILE`
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
@@ -11,7 +12,7 @@
 namespace imuposer::cli {
 
 void add_body_convert(CLI::App& body) {
-  auto* cmd = body.add_subcommand("convert", "Convert a MakeHuman folder or a rigged mesh (glTF/FBX/Collada) into a body model");
+  auto* cmd = add_command(body, "body convert");
   struct Args {
     std::string makehuman, rigged, map, out;
   };

@@ -2,7 +2,9 @@
 // `imuposer body export [--body FILE] --rigged --out BODY.(glb|dae)`
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/mesh_export.h"
@@ -12,13 +14,13 @@
 namespace imuposer::cli {
 
 void add_body_export(CLI::App& body) {
-  auto* cmd = body.add_subcommand("export", "Write a body (optionally posed) as a mesh with vertex colours, for MeshLab or Blender");
+  auto* cmd = add_command(body, "body export");
   struct Args {
     std::string body, pose, out, colour = "uniform";
     bool rigged = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--body", a->body, "Body model .npz (default: the embedded procedural body)");
+  add_body_option(*cmd, a->body);
   cmd->add_option("--pose", a->pose, "Pose JSON (see samples/poses/bent.json); default: rest pose");
   cmd->add_option("--colour", a->colour, "Vertex colours: uniform (mannequin grey) or joints (dominant skinning joint)")
       ->check(CLI::IsMember({"uniform", "joints"}))

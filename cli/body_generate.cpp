@@ -1,6 +1,7 @@
 // `imuposer body generate --out FILE`: regenerates the procedural default body (deterministic).
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/procedural_body.h"
@@ -8,7 +9,7 @@
 namespace imuposer::cli {
 
 void add_body_generate(CLI::App& body) {
-  auto* cmd = body.add_subcommand("generate", "Generate the procedural default body (assets/bodies/default_body.npz)");
+  auto* cmd = add_command(body, "body generate");
   auto out = std::make_shared<std::string>();
   cmd->add_option("--out", *out, "Output body model .npz")->required();
   cmd->callback([out] {

@@ -3,16 +3,18 @@
 
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/pose/body_model_io.h"
 
 namespace imuposer::cli {
 
 void add_body_info(CLI::App& body) {
-  auto* cmd = body.add_subcommand("info", "Print a body model's sizes, joints, height and IMU sites");
+  auto* cmd = add_command(body, "body info");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--body", *path, "Body model .npz (default: the embedded procedural body)");
+  add_body_option(*cmd, *path);
   cmd->add_flag("--json", *json, "Machine-readable output");
   cmd->callback([path, json] {
     const BodyModel b = load_body_or_default(*path);

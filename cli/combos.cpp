@@ -4,13 +4,14 @@
 
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/device_model.h"
 
 namespace imuposer::cli {
 
 void add_combos(CLI::App& app) {
-  auto* cmd = app.add_subcommand("combos", "List device arrangements, location combinations and groups");
+  auto* cmd = add_command(app, "combos");
   auto json = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "Machine-readable output");
   cmd->callback([json] {

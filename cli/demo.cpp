@@ -4,6 +4,7 @@
 // full report (report/report.h) to DIR (default out/demo). Resumable like `report`.
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "image_size.h"
 #include "imuposer/pose/body_model_io.h"
@@ -16,7 +17,7 @@ namespace imuposer::cli {
 void print_report_summary(const ReportSummary& s, const std::string& out);
 
 void add_demo(CLI::App& app) {
-  auto* cmd = app.add_subcommand("demo", "The full pipeline on the embedded defaults → a report (index.html)");
+  auto* cmd = add_command(app, "demo");
   auto out = std::make_shared<std::string>("out/demo");
   auto size = std::make_shared<std::string>("640x360");
   cmd->add_option("--out", *out, "Output folder")->default_val("out/demo");

@@ -4,7 +4,9 @@
 
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/model/evaluation.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
@@ -13,7 +15,7 @@
 namespace imuposer::cli {
 
 void add_eval(CLI::App& app) {
-  auto* cmd = app.add_subcommand("eval", "Score a pose model per location combination (MPJRE, MPJPE, MPJVE, jitter) → results.json");
+  auto* cmd = add_command(app, "eval");
   auto o = std::make_shared<EvalOptions>();
   auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
   auto combos = std::make_shared<std::vector<std::string>>();
@@ -29,7 +31,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--seed", o->seed, "Seed of the noise draws")->default_val(0);
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
-  cmd->add_option("--body", *body_path, "Body for IMU synthesis and vertex errors (default: embedded)");
+  add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
   cmd->callback([=] {
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/text_file.h"
@@ -13,7 +14,7 @@
 namespace imuposer::cli {
 
 void add_figure(CLI::App& app) {
-  auto* cmd = app.add_subcommand("figure", "The paper's figures and table from results.json files (SVG + PNG, Markdown/LaTeX/CSV)");
+  auto* cmd = add_command(app, "figure");
   auto results = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   auto labels = std::make_shared<std::vector<std::string>>();

@@ -3,6 +3,7 @@
 // 2: unreadable, or different sizes.
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/renderer/image_diff.h"
@@ -11,7 +12,7 @@
 namespace imuposer::cli {
 
 void add_imgdiff(CLI::App& app) {
-  auto* cmd = app.add_subcommand("imgdiff", "Compare two images within a tolerance (exit 0 same, 1 different, 2 unreadable)");
+  auto* cmd = add_command(app, "imgdiff");
   struct Args {
     std::string a, b, diff;
     ImageDiffTolerance tol;

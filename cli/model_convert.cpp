@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/pose/error.h"
@@ -14,7 +15,7 @@
 namespace imuposer::cli {
 
 void add_model_convert(CLI::App& model) {
-  auto* cmd = model.add_subcommand("convert", "Convert a model between the .npz model file and TorchScript (by --out's extension)");
+  auto* cmd = add_command(model, "model convert");
   auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
   cmd->add_option("--model", *in, "Model file or TorchScript module to read (default: the shipped model)");
   cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")->required();

@@ -1,5 +1,7 @@
-// `imuposer-model`: the pose-model commands (train, predict, eval, model …, render, report, figure, demo), linked with libtorch. Users call
-// them as `imuposer train|predict|eval …`, which execs this program with the same arguments.
+// `imuposer-model`: the commands that run the network (train, predict, eval, model …, report, demo),
+// linked with libtorch (command_table.h says which). Users call them as `imuposer train|predict|eval …`,
+// which execs this program with the same arguments.
+#include "command_table.h"
 #include "commands.h"
 #include "run_app.h"
 
@@ -10,11 +12,9 @@ int main(int argc, char** argv) {
   imuposer::cli::add_train(app);
   imuposer::cli::add_predict(app);
   imuposer::cli::add_eval(app);
-  imuposer::cli::add_render(app);
   imuposer::cli::add_report(app);
-  imuposer::cli::add_figure(app);
   imuposer::cli::add_demo(app);
-  CLI::App* model = app.add_subcommand("model", "Pose-model files: convert");
+  CLI::App* model = imuposer::cli::add_command(app, "model");
   model->require_subcommand(1);
   imuposer::cli::add_model_convert(*model);
   return imuposer::cli::run_app(app, argc, argv);

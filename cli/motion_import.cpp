@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/motion.h"
@@ -68,7 +70,7 @@ nlohmann::ordered_json describe(const std::string& in, const std::string& out, c
 }  // namespace
 
 void add_motion_import(CLI::App& motion) {
-  auto* cmd = motion.add_subcommand("import", "Import BVH, ASF/AMC or AMASS motion onto SMPL's 24 joints (AMASS-schema .npz)");
+  auto* cmd = add_command(motion, "motion import");
   auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
   auto body_path = std::make_shared<std::string>(), rest = std::make_shared<std::string>("auto");
   auto up = std::make_shared<std::string>(), units = std::make_shared<std::string>();
@@ -82,7 +84,7 @@ void add_motion_import(CLI::App& motion) {
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
   cmd->add_option("--up", *up, "Up axis of the source: y or z (default: detected)");
   cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)");
-  cmd->add_option("--body", *body_path, "Body model .npz whose rest pose and legs the motion is fitted to (default: embedded)");
+  add_body_option(*cmd, *body_path);
   cmd->add_flag("--json", *json, "Print what was imported as JSON");
   cmd->callback([=] {
     o->retarget.rest = parse_retarget_rest(*rest);

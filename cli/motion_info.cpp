@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
 #include "imuposer/pose/motion.h"
 #include "imuposer/pose/smpl_skeleton.h"
@@ -10,7 +11,7 @@
 namespace imuposer::cli {
 
 void add_motion_info(CLI::App& motion) {
-  auto* cmd = motion.add_subcommand("info", "Print a motion's frame count, rate and duration");
+  auto* cmd = add_command(motion, "motion info");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("MOTION", *path, "Motion .npz (AMASS schema)")->required();

@@ -5,9 +5,12 @@
 // Output: an AMASS-schema motion at 25 Hz (root translation zero: the model estimates pose only).
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/model/pose_model.h"
-#include "imuposer/model/refinement.h"
+#include "imuposer/scoring/model_input.h"
+#include "imuposer/model/motion_estimator.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/npz.h"
@@ -41,7 +44,7 @@ ImuSequence read_imu_file(const std::string& path) {
 }  // namespace
 
 void add_predict(CLI::App& app) {
-  auto* cmd = app.add_subcommand("predict", "Estimate full-body pose from IMUs at 1–3 (or more) of the 5 locations");
+  auto* cmd = add_command(app, "predict");
   auto imu_path = std::make_shared<std::string>(), motion_path = std::make_shared<std::string>(), combo = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
   auto online = std::make_shared<bool>(false), refine = std::make_shared<bool>(false);
@@ -54,7 +57,7 @@ void add_predict(CLI::App& app) {
   cmd->add_flag("--online", *online, "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
   cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64);
   cmd->add_flag("--refine", *refine, "Joint-rotation refinement: turn the chains above the devices to match their orientations");
-  cmd->add_option("--body", *body_path, "Body for --motion's IMU synthesis (default: embedded)");
+  add_body_option(*cmd, *body_path);
   cmd->callback([=] {
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
@@ -62,13 +65,7 @@ void add_predict(CLI::App& app) {
     ImuSequence imu;
     if (!imu_path->empty()) imu = read_imu_file(*imu_path);
     else imu = synthesize_imus(load_body_or_default(*body_path), read_amass_motion(*motion_path), kModelFps);
-    const ModelMatrix in = model_input(imu, present, model.acc_scale());
-    check_model_input(in, imu_path->empty() ? *motion_path : *imu_path);
-    const ModelMatrix y = *online ? model.predict_online(in, *batch) : model.predict_offline(in);
-    Motion m;
-    m.fps = kModelFps;
-    m.frames = poses_from_model_output(y);
-    if (*refine) refine_poses(m.frames, imu, present);
+    const Motion m = MotionEstimator(model, {*online, *refine, *batch}).estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
     write_amass_motion(m, *out);
     std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "
               << (*online ? "online" : "offline") << ")\n";

@@ -6,7 +6,9 @@
 // the same number of frames.
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "image_size.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/device_model.h"
@@ -20,7 +22,7 @@
 namespace imuposer::cli {
 
 void add_render(CLI::App& app) {
-  auto* cmd = app.add_subcommand("render", "Comparison video: ground truth beside the prediction coloured by per-vertex error");
+  auto* cmd = add_command(app, "render");
   struct Args {
     std::string truth, pred, out, body, combo, size = "1280x720", view = "front", second_row, colour_map = "white-red", gl = "auto", aa = "fxaa",
                                                    preset = "veryfast";
@@ -31,7 +33,7 @@ void add_render(CLI::App& app) {
   cmd->add_option("--truth", a->truth, "Ground-truth motion (AMASS-schema .npz, any rate)")->required();
   cmd->add_option("--pred", a->pred, "Predicted motion (`imuposer predict` output)")->required();
   cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
-  cmd->add_option("--body", a->body, "Body model (default: embedded)");
+  add_body_option(*cmd, a->body);
   cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h");
   cmd->add_option("--size", a->size, "WIDTHxHEIGHT")->default_val("1280x720");
   cmd->add_option("--view", a->view, "front | side | top")->default_val("front");

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "image_size.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
@@ -23,7 +25,7 @@ void print_report_summary(const ReportSummary& s, const std::string& out) {
 }
 
 void add_report(CLI::App& app) {
-  auto* cmd = app.add_subcommand("report", "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)");
+  auto* cmd = add_command(app, "report");
   struct Args {
     std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1", body;
     std::vector<std::string> motions;
@@ -42,7 +44,7 @@ void add_report(CLI::App& app) {
   cmd->add_option("--preset", a->preset, "x264 preset (with --motions)")->default_val("veryfast");
   cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)");
   cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")->default_val("1/1");
-  cmd->add_option("--body", a->body, "Body model (default: embedded)");
+  add_body_option(*cmd, a->body);
   cmd->callback([a] {
     const BodyModel body = load_body_or_default(a->body);
     ReportOptions o;
@@ -54,10 +56,7 @@ void add_report(CLI::App& app) {
       for (const std::string& m : a->motions) {
         std::vector<fs::path> files;
         if (fs::is_directory(m)) {
-          for (const auto& e : fs::recursive_directory_iterator(m))
-            if (e.is_regular_file() && e.path().extension() == ".npz") files.push_back(e.path());
-          std::sort(files.begin(), files.end());
-          if (files.empty()) throw InputError("--motions " + m + ": no .npz motions found");
+          for (const std::string& f : list_motions(m)) files.emplace_back(f);
         } else if (fs::is_regular_file(m)) {
           files.push_back(m);
         } else {

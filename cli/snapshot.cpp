@@ -3,7 +3,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "image_size.h"
 #include "imuposer/pose/amass_frame.h"
 #include "imuposer/pose/body_model_io.h"
@@ -91,9 +93,9 @@ void run(const Args& a) {
 }  // namespace
 
 void add_snapshot(CLI::App& app) {
-  auto* cmd = app.add_subcommand("snapshot", "Render a body (optionally beside the truth, coloured by error) to a PNG, headless");
+  auto* cmd = add_command(app, "snapshot");
   auto a = std::make_shared<Args>();
-  cmd->add_option("--body", a->body, "Body model .npz (default: the embedded procedural body)");
+  add_body_option(*cmd, a->body);
   cmd->add_option("--pose", a->pose, "Pose JSON (default: rest pose)");
   cmd->add_option("--motion", a->motion, "AMASS-layout motion .npz (poses, trans)");
   cmd->add_option("--frame", a->frame, "Frame of --motion (and of an .npz --compare)")->default_val(0);

@@ -2,7 +2,9 @@
 //                 [--no-random-heading] [--seed N] [--shard-frames N]`
 #include <iostream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "progress.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/training_data.h"
@@ -10,13 +12,13 @@
 namespace imuposer::cli {
 
 void add_synth(CLI::App& app) {
-  auto* cmd = app.add_subcommand("synth", "Synthesize IMU + pose training shards from AMASS-schema motions (split by subject)");
+  auto* cmd = add_command(app, "synth");
   auto o = std::make_shared<SynthOptions>();
   auto body_path = std::make_shared<std::string>();
   auto no_mirror = std::make_shared<bool>(false), no_heading = std::make_shared<bool>(false);
   cmd->add_option("--motions", o->motions_dir, "Folder of motions (.npz, AMASS schema; subject = parent folder)")->required();
   cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
-  cmd->add_option("--body", *body_path, "Body model .npz (default: the embedded procedural body)");
+  add_body_option(*cmd, *body_path);
   cmd->add_option("--val-fraction", o->val_fraction, "Share of subjects held out for validation")->default_val(0.1);
   cmd->add_option("--val-subjects", o->val_subjects, "Exactly these subjects (folder names) for validation, comma-separated")->delimiter(',');
   cmd->add_flag("--no-mirror", *no_mirror, "Do not add left-right mirrored copies");

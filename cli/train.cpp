@@ -8,7 +8,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/model/training.h"
 #include "imuposer/pose/body_model_io.h"
 #include "imuposer/pose/error.h"
@@ -17,7 +19,7 @@
 namespace imuposer::cli {
 
 void add_train(CLI::App& app) {
-  auto* cmd = app.add_subcommand("train", "Train the pose model (BiLSTM) on `imuposer synth` shards");
+  auto* cmd = add_command(app, "train");
   auto o = std::make_shared<TrainOptions>();
   auto body_path = std::make_shared<std::string>(), meta_path = std::make_shared<std::string>();
   cmd->add_option("--data", o->shards_dir, "Shard folder written by `imuposer synth`")->required();
@@ -35,7 +37,7 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
   cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
-  cmd->add_option("--body", *body_path, "Body whose rest skeleton the joint-position loss uses (default: embedded)");
+  add_body_option(*cmd, *body_path);
   cmd->callback([o, body_path, meta_path, noise_model] {
     if (!noise_model->empty()) {
       o->noise_model = NoiseModel::from_json_file(*noise_model);

@@ -1,6 +1,8 @@
 #include "imuposer/pose/motion.h"
 
 #include <cstdio>
+#include <filesystem>
+#include <algorithm>
 
 #include <cmath>
 
@@ -19,6 +21,19 @@ void check_frame_rate(double fps, const std::string& what) {
     throw InputError(what + ": frame rate " + b + " Hz is outside " + std::to_string(static_cast<int>(kMinFrameRate)) + "–" +
                      std::to_string(static_cast<int>(kMaxFrameRate)) + " Hz");
   }
+}
+
+std::vector<std::string> list_motions(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder");
+  std::vector<std::string> files;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec) && it->path().extension() == ".npz") files.push_back(it->path().string());
+  if (ec) throw InputError(dir + ": cannot list (" + ec.message() + ")");
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(dir + ": no .npz motions found");
+  return files;
 }
 
 Motion read_amass_motion(const std::string& path) {

@@ -139,12 +139,13 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
 
   // Up axis: the mean direction from the ankles' midpoint (or the pelvis) to the head (or neck,
   // spine3) over `frames`, turned onto +Y; no value when no axis dominates.
-  const int top = mapped[15] ? 15 : mapped[12] ? 12 : mapped[9] ? 9 : -1;
+  using namespace smpl;
+  const int top = mapped[head] ? head : mapped[neck] ? neck : mapped[spine3] ? spine3 : -1;
   auto detect_up = [&](const std::vector<const Vector3d*>& poses, char& axis_name) -> std::optional<Matrix3d> {
     if (top < 0) return std::nullopt;
     Vector3d sum = Vector3d::Zero();
     for (const Vector3d* p : poses) {
-      const Vector3d base = mapped[7] && mapped[8] ? Vector3d(0.5 * (p[7] + p[8])) : p[0];
+      const Vector3d base = mapped[left_ankle] && mapped[right_ankle] ? Vector3d(0.5 * (p[left_ankle] + p[right_ankle])) : p[pelvis];
       const Vector3d d = p[top] - base;
       if (d.norm() > kTiny) sum += d.normalized();
     }
@@ -181,8 +182,8 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
   // Candidate rest poses and the T-pose test (after the up turn and a heading turn to face +Z).
   auto facing_turn = [&](const Matrix3d& up_turn, const Vector3d* p) {
     Vector3d left = Vector3d::Zero();
-    if (mapped[1] && mapped[2]) left += up_turn * (p[1] - p[2]);
-    if (mapped[16] && mapped[17]) left += up_turn * (p[16] - p[17]);
+    if (mapped[left_hip] && mapped[right_hip]) left += up_turn * (p[left_hip] - p[right_hip]);
+    if (mapped[left_shoulder] && mapped[right_shoulder]) left += up_turn * (p[left_shoulder] - p[right_shoulder]);
     return Matrix3d(heading_to_face_z(left) * up_turn);
   };
   auto is_tpose = [&](const Matrix3d& up_turn, const Vector3d* p) {
@@ -306,11 +307,11 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
     return (jp.row(knee) - jp.row(hip)).norm() + (jp.row(ankle) - jp.row(knee)).norm();
   };
   double scale = 1;
-  if (mapped[1] && mapped[4] && mapped[7] && mapped[2] && mapped[5] && mapped[8]) {
+  if (mapped[left_hip] && mapped[left_knee] && mapped[left_ankle] && mapped[right_hip] && mapped[right_knee] && mapped[right_ankle]) {
     const int f = good_frames[0];
-    const double source_leg = 0.5 * ((wpos(f, 4) - wpos(f, 1)).norm() + (wpos(f, 7) - wpos(f, 4)).norm() +
-                                     (wpos(f, 5) - wpos(f, 2)).norm() + (wpos(f, 8) - wpos(f, 5)).norm());
-    const double body_leg = 0.5 * (leg(rest_joints, 1, 4, 7) + leg(rest_joints, 2, 5, 8));
+    const double source_leg = 0.5 * ((wpos(f, left_knee) - wpos(f, left_hip)).norm() + (wpos(f, left_ankle) - wpos(f, left_knee)).norm() +
+                                     (wpos(f, right_knee) - wpos(f, right_hip)).norm() + (wpos(f, right_ankle) - wpos(f, right_knee)).norm());
+    const double body_leg = 0.5 * (leg(rest_joints, left_hip, left_knee, left_ankle) + leg(rest_joints, right_hip, right_knee, right_ankle));
     if (source_leg > kTiny) scale = body_leg / source_leg;
   }
 
@@ -332,7 +333,7 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
     GlobalPose gp;
     for (const int f : good_frames) {
       forward_kinematics(body.parents, rest_joints, frames[f], gp);
-      for (const int k : {7, 8, 10, 11}) {
+      for (const int k : {left_ankle, right_ankle, left_foot, right_foot}) {
         if (!mapped[k]) continue;
         source_low = std::min(source_low, scale * wpos(f, k).y());
         smpl_low = std::min(smpl_low, gp.joints(k, 1));

@@ -115,10 +115,7 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o, co
   if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw InputError("--val-fraction must be in [0, 1)");
   if (o.shard_frames < 1) throw InputError("--shard-frames must be positive");
   std::vector<fs::path> clips;
-  for (const auto& e : fs::recursive_directory_iterator(o.motions_dir))
-    if (e.is_regular_file() && e.path().extension() == ".npz") clips.push_back(e.path());
-  std::sort(clips.begin(), clips.end());
-  if (clips.empty()) throw InputError(o.motions_dir + ": no .npz motions found");
+  for (const std::string& f : list_motions(o.motions_dir)) clips.emplace_back(f);
   auto subject_of = [&](const fs::path& p) {
     const fs::path rel = fs::relative(p.parent_path(), o.motions_dir);
     return rel.empty() || rel == "." ? std::string("(top)") : rel.string();

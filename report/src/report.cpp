@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "imuposer/model/evaluation.h"
-#include "imuposer/model/model_input.h"
+#include "imuposer/scoring/model_input.h"
 #include "imuposer/model/pose_model.h"
-#include "imuposer/model/refinement.h"
+#include "imuposer/model/motion_estimator.h"
 #include "imuposer/pose/error.h"
 #include "imuposer/pose/file_lock.h"
 #include "imuposer/pose/imu_synthesis.h"
@@ -280,6 +280,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     if (!ok) throw InputError(o.out_dir + ": not writable");
   }
   const PoseModel model = PoseModel::load_or_default(o.model);
+  const MotionEstimator estimator(model, {.online = false, .refine = o.refine});
   std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
   std::vector<Item> items;
@@ -337,10 +338,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
     auto& prep = prepared[it->sequence];
     if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, it->sequence->motion, kModelFps), resample(it->sequence->motion, kModelFps)};
     const auto& [imu, truth] = prep;
-    Motion pred;
-    pred.fps = kModelFps;
-    pred.frames = poses_from_model_output(model.predict_offline(model_input(imu, it->combination, model.acc_scale())));
-    if (o.refine) refine_poses(pred.frames, imu, it->combination);
+    const Motion pred = estimator.estimate(imu, it->combination, "sequence '" + it->sequence->name + "'");
     ensure_directory(it->video.parent_path().string());
     ensure_directory(it->thumb.parent_path().string());
     ComparisonOptions vo = o.video;

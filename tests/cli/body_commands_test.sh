@@ -59,5 +59,14 @@ expect_error "rigged without map" "--rigged needs --map" "$bin" body convert --r
 expect_error "missing makehuman folder" "$tmp/mh: no such folder" "$bin" body convert --makehuman "$tmp/mh" --out "$tmp/r.npz"
 check "failed convert wrote nothing" test ! -e "$tmp/r.npz"
 "$bin" body info --bogus >/dev/null 2>&1
-check "unknown flag is a usage error" test $? -ne 0
+check "unknown flag is a usage error (exit 2)" test $? -eq 2
+# One command table (cli/command_table.h): --help lists every top-level command, whichever program runs it.
+"$bin" --help >"$tmp/help.txt" 2>&1
+for c in body snapshot imgdiff combos motion synth train predict eval model render report figure demo; do
+  check "--help lists $c" grep -qE "^  $c( |$)" "$tmp/help.txt"
+done
+"$bin" predict --help >"$tmp/phelp.txt" 2>&1
+check "predict --help (from imuposer-model) has the table's description" grep -qF "Estimate full-body pose from IMUs" "$tmp/phelp.txt"
+check "--body reads the same everywhere" test "$( { "$bin" synth --help; "$bin" predict --help; "$bin" report --help; } 2>&1 | grep -- '--body' | sed 's/  */ /g' | sort -u | wc -l)" -eq 1
+
 finish

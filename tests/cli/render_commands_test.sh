@@ -53,4 +53,8 @@ expect_exit "unknown GL back end" 1 "unknown GL back end 'glx'" "$bin" snapshot 
 expect_exit "unknown colour map" 1 "unknown colour map 'jet'" "$bin" snapshot --colour-map jet --out "$tmp/x.png"
 expect_exit "motion frame out of range" 1 "no such file" "$bin" snapshot --motion "$tmp/none.npz" --out "$tmp/x.png"
 check "no output written on errors" test ! -e "$tmp/x.png"
+# render and figure run in `imuposer` itself, which must not load libtorch (issue 12: start-up).
+check "imuposer links no libtorch" test "$(ldd "$bin" | grep -c -E 'libtorch|libc10')" -eq 0
+check "imuposer-model does" test "$(ldd "$(dirname "$bin")/imuposer-model" | grep -c -E 'libtorch|libc10')" -gt 0
+
 finish

@@ -9,9 +9,9 @@
 #include <numbers>
 
 #include "imuposer/model/evaluation.h"
-#include "imuposer/model/metrics.h"
+#include "imuposer/scoring/metrics.h"
 #include "imuposer/model/pose_model.h"
-#include "imuposer/model/refinement.h"
+#include "imuposer/scoring/refinement.h"
 #include "imuposer/pose/forward_kinematics.h"
 #include "imuposer/pose/smpl_skeleton.h"
 #include "imuposer/model/training.h"

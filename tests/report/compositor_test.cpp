@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "imuposer/model/evaluation.h"
+#include "imuposer/scoring/results.h"
 #include "imuposer/report/compositor.h"
 #include "imuposer/report/figures.h"
 #include "test_support.h"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "imuposer/model/metrics.h"
+#include "imuposer/scoring/results.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/pose/device_model.h"
 #include "imuposer/pose/device_noise.h"
@@ -28,31 +28,8 @@ struct EvalOptions {
   unsigned long long seed = 0;
 };
 
-struct EvalResults {
-  std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
-  int sequences = 0;
-  long frames = 0;                  // per combination
-  bool online = false, refined = false, noise = false;
-};
-
 // `progress(done, total)` after each (sequence, combination). InputError for a missing folder or no motions.
 EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
                            const std::function<void(int, int)>& progress = {});
-
-// Fills `r`'s combinations (frame-weighted means over their sequences), groups and devices from
-// per-combination, per-sequence errors (what evaluate_model does after scoring; reports reuse it).
-void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
-                       EvalResults& r);
-
-// results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
-// "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
-// "sequences", "frames", "mode", "refined", "noise"}; keys stable. Written atomically.
-std::string results_json(const EvalResults& results);
-// results.json back (figures, reports); InputError naming `what` for missing keys.
-EvalResults parse_results_json(const std::string& text, const std::string& what);
-// One PoseErrors as results.json writes it (plus "frames"), and back.
-std::string pose_errors_json(const PoseErrors& errors);
-PoseErrors parse_pose_errors_json(const std::string& text, const std::string& what);
-void write_results_json(const EvalResults& results, const std::string& path);
 
 }  // namespace imuposer

@@ -19,7 +19,7 @@
 #include <span>
 #include <string>
 
-#include "imuposer/model/model_input.h"
+#include "imuposer/scoring/model_input.h"
 #include "imuposer/pose/npz.h"
 
 namespace imuposer {

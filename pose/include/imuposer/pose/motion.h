@@ -34,6 +34,10 @@ Motion read_amass_motion(const std::string& path);
 // Writes `poses` (N, 72), `trans`, `betas`, `mocap_framerate` atomically.
 void write_amass_motion(const Motion& motion, const std::string& path);
 
+// Every AMASS-schema motion (`.npz`) below `dir`, recursively, in sorted order (so runs are
+// reproducible). InputError "DIR: no such folder" / "DIR: no .npz motions found".
+std::vector<std::string> list_motions(const std::string& dir);
+
 // Resamples to `fps` by quaternion slerp of every joint rotation and linear interpolation of the
 // translation, over the same time span (the official code interpolates matrices element-wise,
 // which leaves non-rotations between samples). Throws InputError for fps ≤ 0.

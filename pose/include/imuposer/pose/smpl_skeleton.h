@@ -8,6 +8,16 @@ namespace imuposer {
 
 constexpr int kSmplJointCount = 24;
 
+// SMPL's joints by name, in SMPL order (the value is the joint index): `smpl::left_knee` = 4.
+namespace smpl {
+enum Joint : int {
+  pelvis, left_hip, right_hip, spine1, left_knee, right_knee, spine2, left_ankle, right_ankle, spine3, left_foot, right_foot,
+  neck, left_collar, right_collar, head, left_shoulder, right_shoulder, left_elbow, right_elbow, left_wrist, right_wrist,
+  left_hand, right_hand
+};
+static_assert(right_hand + 1 == 24);
+}  // namespace smpl
+
 // Parent of each joint (−1 for the pelvis), SMPL order.
 extern const std::array<int, kSmplJointCount> kSmplParents;
 // SMPL joint names as in the SMPL/SMPL-X code ("pelvis", "left_hip", ..., "right_hand").

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "imuposer/model/metrics.h"
+#include "imuposer/scoring/metrics.h"
 #include "imuposer/pose/body_model.h"
 #include "imuposer/pose/motion.h"
 #include "imuposer/renderer/camera.h"

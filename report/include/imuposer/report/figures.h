@@ -1,4 +1,4 @@
-// The paper's figures and table from results.json files (evaluation.h), one series per dataset:
+// The paper's figures and table from results.json files (scoring/results.h), one series per dataset:
 //   accuracy_by_group.svg/.png   MPJVE per device-location group (the 12, fewest devices first), bars
 //                                per series with ± one standard deviation (over the group's members)
 //   accuracy_by_region.svg/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "imuposer/model/evaluation.h"
+#include "imuposer/scoring/results.h"
 #include "imuposer/renderer/colour_map.h"
 
 namespace imuposer {

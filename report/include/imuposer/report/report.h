@@ -1,5 +1,5 @@
 // `imuposer report`: sequences × location combinations → for each item a comparison video
-// (comparison_video.h), a thumbnail and its metrics; then results.json (evaluation.h's schema), the
+// (comparison_video.h), a thumbnail and its metrics; then results.json (scoring/results.h's schema), the
 // figures and table (figures.h), a grid of sample meshes, and index.html. Layout under OUT:
 //   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png (+ COMBO@PERMILLE.png per grid frame)   items/SEQ/COMBO.json (metrics + input stamp)
 //   results.json   figures/…   index.html

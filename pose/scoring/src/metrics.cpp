@@ -1,4 +1,4 @@
-#include "imuposer/model/metrics.h"
+#include "imuposer/scoring/metrics.h"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "imuposer/model/refinement.h"
+#include "imuposer/scoring/refinement.h"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "imuposer/model/model_input.h"
+#include "imuposer/scoring/model_input.h"
 
 #include <cmath>
 

@@ -1,0 +1,37 @@
+// Scores as the paper reports them, and their file: per location combination, per the 12
+// left/right-agnostic groups, and as 1-, 2- and 3-device means; results.json read and written.
+// Torch-free, so `figure` and reports read results without the model library.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "imuposer/pose/device_model.h"
+#include "imuposer/scoring/metrics.h"
+
+namespace imuposer {
+
+struct EvalResults {
+  std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
+  int sequences = 0;
+  long frames = 0;                  // per combination
+  bool online = false, refined = false, noise = false;
+};
+
+// Fills `r`'s combinations (frame-weighted means over their sequences), groups and devices from
+// per-combination, per-sequence errors (what evaluate_model does after scoring; reports reuse it).
+void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
+                       EvalResults& r);
+
+// results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
+// "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
+// "sequences", "frames", "mode", "refined", "noise"}; keys stable. Written atomically.
+std::string results_json(const EvalResults& results);
+// results.json back (figures, reports); InputError naming `what` for missing keys.
+EvalResults parse_results_json(const std::string& text, const std::string& what);
+// One PoseErrors as results.json writes it (plus "frames"), and back.
+std::string pose_errors_json(const PoseErrors& errors);
+PoseErrors parse_pose_errors_json(const std::string& text, const std::string& what);
+void write_results_json(const EvalResults& results, const std::string& path);
+
+}  // namespace imuposer

@@ -1,0 +1,107 @@
+#include "imuposer/scoring/results.h"
+
+#include <nlohmann/json.hpp>
+
+#include "imuposer/pose/error.h"
+#include "imuposer/pose/text_file.h"
+
+namespace imuposer {
+
+void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
+                       EvalResults& r) {
+  std::map<int, std::vector<PoseErrors>> per_count;
+  for (const LocationSet& c : combinations) {
+    const auto it = per_combo.find(c.name());
+    r.combinations[c.name()] = mean_errors(it == per_combo.end() ? std::vector<PoseErrors>{} : it->second);
+    per_count[c.size()].push_back(r.combinations[c.name()]);
+  }
+  for (const CombinationGroup& g : combination_groups()) {
+    std::vector<PoseErrors> members;
+    for (const LocationSet& c : g.combinations)
+      if (r.combinations.count(c.name())) members.push_back(r.combinations[c.name()]);
+    if (!members.empty()) r.groups[g.name] = mean_errors(members);
+  }
+  for (const auto& [n, v] : per_count) r.devices[std::to_string(n)] = mean_errors(v);
+}
+
+namespace {
+nlohmann::ordered_json to_json(const PoseErrors& e) {
+  nlohmann::ordered_json j;
+  j["mpjre_deg"] = e.mpjre_deg;
+  j["mpjpe_cm"] = e.mpjpe_cm;
+  j["mpjve_cm"] = e.mpjve_cm;
+  j["jitter"] = e.jitter;
+  j["mpjve_cm_sd"] = e.mpjve_cm_sd;
+  j["frames"] = e.frames;
+  j["regions_mpjpe_cm"] = e.region_mpjpe_cm;
+  j["regions_mpjve_cm"] = e.region_mpjve_cm;
+  return j;
+}
+
+PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
+  PoseErrors e;
+  try {
+    e.mpjre_deg = j.at("mpjre_deg").get<double>();
+    e.mpjpe_cm = j.at("mpjpe_cm").get<double>();
+    e.mpjve_cm = j.at("mpjve_cm").get<double>();
+    e.jitter = j.at("jitter").get<double>();
+    e.mpjve_cm_sd = j.value("mpjve_cm_sd", 0.0);
+    e.frames = j.value("frames", 0L);
+    e.region_mpjpe_cm = j.value("regions_mpjpe_cm", std::map<std::string, double>{});
+    e.region_mpjve_cm = j.value("regions_mpjve_cm", std::map<std::string, double>{});
+  } catch (const nlohmann::json::exception& x) {
+    throw InputError(what + ": " + std::string(x.what()));
+  }
+  return e;
+}
+}  // namespace
+
+std::string pose_errors_json(const PoseErrors& e) { return to_json(e).dump(2); }
+
+PoseErrors parse_pose_errors_json(const std::string& text, const std::string& what) {
+  try {
+    return from_json(nlohmann::json::parse(text), what);
+  } catch (const nlohmann::json::parse_error& x) {
+    throw InputError(what + ": not valid JSON (" + std::string(x.what()) + ")");
+  }
+}
+
+EvalResults parse_results_json(const std::string& text, const std::string& what) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& x) {
+    throw InputError(what + ": not valid JSON (" + std::string(x.what()) + ")");
+  }
+  EvalResults r;
+  for (const char* key : {"combinations", "groups", "devices"})
+    if (!j.is_object() || !j.contains(key) || !j[key].is_object()) throw InputError(what + ": missing key '" + key + "' (not a results.json?)");
+  for (const auto& [k, v] : j["combinations"].items()) r.combinations[k] = from_json(v, what + ":combinations." + k);
+  for (const auto& [k, v] : j["groups"].items()) r.groups[k] = from_json(v, what + ":groups." + k);
+  for (const auto& [k, v] : j["devices"].items()) r.devices[k] = from_json(v, what + ":devices." + k);
+  r.sequences = j.value("sequences", 0);
+  r.frames = j.value("frames", 0L);
+  r.online = j.value("mode", std::string("offline")) == "online";
+  r.refined = j.value("refined", false);
+  r.noise = j.value("noise", false);
+  return r;
+}
+
+std::string results_json(const EvalResults& r) {
+  nlohmann::ordered_json j;
+  for (const char* key : {"combinations", "groups", "devices"}) j[key] = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : r.combinations) j["combinations"][k] = to_json(v);
+  for (const auto& [k, v] : r.groups) j["groups"][k] = to_json(v);
+  for (const auto& [k, v] : r.devices) j["devices"][k] = to_json(v);
+  j["sequences"] = r.sequences;
+  j["frames"] = r.frames;
+  j["mode"] = r.online ? "online" : "offline";
+  j["refined"] = r.refined;
+  j["noise"] = r.noise;
+  j["units"] = {{"mpjre_deg", "degrees"}, {"mpjpe_cm", "cm"}, {"mpjve_cm", "cm"}, {"jitter", "10^2 m/s^3"}};
+  return j.dump(2);
+}
+
+void write_results_json(const EvalResults& r, const std::string& path) { write_text_file(path, results_json(r) + "\n"); }
+
+}  // namespace imuposer
