@@ -28,6 +28,7 @@ add_executable(imuposer_tests
   report/composed_frame_test.cpp
   report/report_test.cpp
   report/compositor_test.cpp
+  report/figures_test.cpp
   pose/keyframe_motion_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
@@ -59,5 +60,11 @@ add_test(NAME cli.render_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.motion_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/motion_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+# The whole demo (96 items, ~75 s in a release build): not repeated under the sanitizers, where the
+# 24-item report test covers the same code (Report.TwentyFourItems…).
+if(NOT IMUPOSER_SANITIZE)
+  add_test(NAME cli.demo
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+endif()
 add_test(NAME cli.model_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})

@@ -119,7 +119,11 @@ void parse_image_size(const std::string& text, const std::string& what, int& w, 
   } catch (const std::exception&) {
     throw InputError(what + " '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720 (each side 16 to 8192 pixels)");
   }
-  check_image_size(w, h);
+  try {
+    check_image_size(w, h);
+  } catch (const InputError& e) {
+    throw InputError(what + " '" + text + "': " + e.what());
+  }
 }
 
 struct Renderer::Impl {

@@ -1,6 +1,5 @@
 // Golden-image tests: fixed scenes rendered headless and compared with tests/golden/NAME.png within
-// an explicit tolerance. On a mismatch the rendered image and a difference picture are written to
-// the build folder. IMUPOSER_UPDATE_GOLDENS=1 rewrites the goldens instead (review them in the diff).
+// an explicit tolerance (golden.h: update_or_compare; IMUPOSER_UPDATE_GOLDENS=1 rewrites them).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -14,14 +13,13 @@
 #include "imuposer/renderer/image_diff.h"
 #include "imuposer/renderer/image_io.h"
 #include "imuposer/renderer/renderer.h"
+#include "golden.h"
 
 namespace imuposer {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr int kWidth = 640, kHeight = 360;
-// Tolerance: a pixel differs when a channel is off by more than 24/255; at most 0.2 % may differ.
-const ImageDiffTolerance kTolerance{24, 0.002};
 
 const BodyModel& body() {
   static const BodyModel b = load_default_body();
@@ -52,37 +50,16 @@ const std::vector<GoldenScene>& golden_scenes() {
   return scenes;
 }
 
-fs::path golden_path(const std::string& name) { return fs::path(IMUPOSER_SOURCE_DIR) / "tests" / "golden" / (name + ".png"); }
-
 // Renders every golden scene with `backend` and compares (or, in update mode, rewrites).
 void check_goldens(GlBackend backend, bool allow_update) {
   RenderSettings settings;
   settings.width = kWidth;
   settings.height = kHeight;
   Renderer renderer(backend, settings);
-  const bool update = allow_update && std::getenv("IMUPOSER_UPDATE_GOLDENS") != nullptr;
-  const fs::path out_dir = fs::path(IMUPOSER_BINARY_DIR) / "golden-results";
-  fs::create_directories(out_dir);
   for (const GoldenScene& g : golden_scenes()) {
     Image image = renderer.render(g.make());
     if (std::string(g.name) != "transparent") image = image.with_channels(3);
-    if (update) {
-      write_png(image, golden_path(g.name).string());
-      continue;
-    }
-    ASSERT_TRUE(fs::exists(golden_path(g.name))) << golden_path(g.name) << " missing: run with IMUPOSER_UPDATE_GOLDENS=1";
-    const Image golden = read_png(golden_path(g.name).string());
-    ASSERT_EQ(golden.width, image.width);
-    ASSERT_EQ(golden.height, image.height);
-    ASSERT_EQ(golden.channels, image.channels) << g.name;
-    const ImageDiff d = compare_images(image, golden, kTolerance.threshold);
-    if (!d.within(kTolerance)) {
-      const std::string stem = (out_dir / (std::string(g.name) + "-" + to_string(backend))).string();
-      write_png(image, stem + ".png");
-      write_png(difference_image(image, golden, kTolerance.threshold), stem + ".diff.png");
-      ADD_FAILURE() << g.name << " (" << to_string(backend) << "): " << d.fraction * 100 << " % of pixels differ (largest "
-                    << d.largest << "); see " << stem << ".png and .diff.png";
-    }
+    test::update_or_compare(image, g.name, test::kGoldenTolerance, to_string(backend), allow_update);
   }
 }
 

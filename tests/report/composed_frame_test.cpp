@@ -14,13 +14,13 @@
 #include "imuposer/report/comparison_video.h"
 #include "imuposer/report/compositor.h"
 #include "imuposer/video/video_reader.h"
+#include "golden.h"
 #include "test_support.h"
 
 namespace imuposer {
 namespace {
 
 namespace fs = std::filesystem;
-const ImageDiffTolerance kTolerance{24, 0.002};
 
 const BodyModel& body() {
   static const BodyModel b = load_default_body();
@@ -46,21 +46,7 @@ TEST(ComposedFrame, MatchesTheGoldenImage) {
   Image image = renderer.render(compose_error_pair(body(), identity_pose(24), bent(), ColourMap::white_red, 0, 1, View::front, 1280.0 / 720));
   Compositor(1280, 720).draw(image, overlay());
   image = image.with_channels(3);
-  const fs::path golden = fs::path(IMUPOSER_SOURCE_DIR) / "tests" / "golden" / "composed_frame.png";
-  if (std::getenv("IMUPOSER_UPDATE_GOLDENS")) {
-    write_png(image, golden.string());
-    return;
-  }
-  ASSERT_TRUE(fs::exists(golden)) << golden << " missing: run with IMUPOSER_UPDATE_GOLDENS=1";
-  const Image want = read_png(golden.string());
-  const ImageDiff d = compare_images(image, want, kTolerance.threshold);
-  if (!d.within(kTolerance)) {
-    const fs::path out = fs::path(IMUPOSER_BINARY_DIR) / "golden-results";
-    fs::create_directories(out);
-    write_png(image, (out / "composed_frame.png").string());
-    write_png(difference_image(image, want, kTolerance.threshold), (out / "composed_frame.diff.png").string());
-    ADD_FAILURE() << d.fraction * 100 << " % of pixels differ; see " << (out / "composed_frame.png");
-  }
+  test::update_or_compare(image, "composed_frame");
 }
 
 TEST(ComposedFrame, PictogramLightsExactlyTheDeviceLocations) {
