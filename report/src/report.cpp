@@ -255,34 +255,39 @@ void parse_shard(const std::string& text, int& shard, int& shards) {
   if (shards < 1 || shard < 1 || shard > shards) throw InputError("--shard '" + text + "': K must be 1 … N");
 }
 
-ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const std::function<void(int, int, long)>& progress) {
+namespace {
+
+// Everything about the options that can be wrong, before any prediction or file is made.
+void check_report_options(const ReportOptions& o) {
   if (o.sequences.empty()) throw InputError("the report has no sequences");
   if (o.combinations.empty()) throw InputError("the report has no combinations");
   require_distinct(o.combinations, "the report");
   if (o.out_dir.empty()) throw InputError("the report needs an output folder (--out)");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) throw InputError("bad shard");
-  check_video_options(o.video.video, "the report's video options");  // before any prediction
+  check_video_options(o.video.video, "the report's video options");
   for (std::size_t i = 0; i < o.sequences.size(); ++i) {
     check_sequence_name(o.sequences[i].name, "sequence name");
     for (std::size_t k = 0; k < i; ++k)
       if (o.sequences[k].name == o.sequences[i].name) throw InputError("sequence name '" + o.sequences[i].name + "' appears twice");
     if (o.sequences[i].motion.frame_count() < 3) throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
   }
-  const fs::path out(o.out_dir);
-  ensure_directory(o.out_dir);
-  {
-    const fs::path probe = temporary_path_for((out / "write_test").string());
-    std::ofstream t(probe);
-    const bool ok = static_cast<bool>(t << "x" << std::flush);
-    t.close();
-    std::error_code ec;
-    fs::remove(probe, ec);
-    if (!ok) throw InputError(o.out_dir + ": not writable");
-  }
-  const PoseModel model = PoseModel::load_or_default(o.model);
-  const MotionEstimator estimator(model, {.online = false, .refine = o.refine});
-  std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
-  for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
+}
+
+// OUT exists and takes files.
+void prepare_output_folder(const fs::path& out) {
+  ensure_directory(out.string());
+  const fs::path probe = temporary_path_for((out / "write_test").string());
+  std::ofstream t(probe);
+  const bool ok = static_cast<bool>(t << "x" << std::flush);
+  t.close();
+  std::error_code ec;
+  fs::remove(probe, ec);
+  if (!ok) throw InputError(out.string() + ": not writable");
+}
+
+// Every item (sequence-major), with its paths under `out` and the stamp of its inputs; `common` is
+// the digest of what all items share (model, body, options).
+std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const std::string& common) {
   std::vector<Item> items;
   for (const ReportSequence& s : o.sequences) {
     Digest md;
@@ -305,77 +310,68 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
       items.push_back(std::move(it));
     }
   }
-  ReportSummary summary;
-  std::vector<const Item*> mine;
-  for (std::size_t i = 0; i < items.size(); ++i)
-    if (static_cast<int>(i % o.shards) == o.shard - 1) mine.push_back(&items[i]);
-  summary.items = static_cast<int>(mine.size());
+  return items;
+}
+
+// What rendering one item needs and keeps between items: the model, the thumbnail renderer, and each
+// sequence's IMUs and 25 Hz truth (made once per sequence).
+struct ItemRenderer {
+  const BodyModel& body;
+  const ReportOptions& o;
+  const MotionEstimator& estimator;
   std::unique_ptr<Renderer> thumbs;
-  std::map<const ReportSequence*, std::pair<ImuSequence, Motion>> prepared;  // IMUs and 25 Hz truth per sequence
-  long frames = 0;
-  int done = 0;
-  for (const Item* it : mine) {
-    if (finished(*it, nullptr)) {
-      ++summary.skipped;
-      if (progress) progress(++done, summary.items, frames);
-      continue;
-    }
-    // Claimed while it is rendered: a second run on this folder leaves it to the first.
-    ensure_directory(it->json.parent_path().string());
-    const std::optional<FileLock> claim = FileLock::try_acquire(claim_path(*it).string());
-    if (!claim) {
-      ++summary.busy;
-      if (progress) progress(++done, summary.items, frames);
-      continue;
-    }
-    if (finished(*it, nullptr)) {  // finished by another run since the first look
-      ++summary.skipped;
-      if (progress) progress(++done, summary.items, frames);
-      continue;
-    }
-    // Ours now: temporaries of this item's files can only be left by a killed run.
-    for (const fs::path& f : item_files(*it)) remove_temporaries_of(f.string());
-    auto& prep = prepared[it->sequence];
-    if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, it->sequence->motion, kModelFps), resample(it->sequence->motion, kModelFps)};
-    const auto& [imu, truth] = prep;
-    const Motion pred = estimator.estimate(imu, it->combination, "sequence '" + it->sequence->name + "'");
-    ensure_directory(it->video.parent_path().string());
-    ensure_directory(it->thumb.parent_path().string());
+  std::map<const ReportSequence*, std::pair<ImuSequence, Motion>> prepared;
+
+  const std::pair<ImuSequence, Motion>& inputs(const ReportSequence& s) {
+    auto& prep = prepared[&s];
+    if (prep.second.frame_count() == 0) prep = {synthesize_imus(body, s.motion, kModelFps), resample(s.motion, kModelFps)};
+    return prep;
+  }
+
+  // Predicts, writes the video, thumbnails and (last: it marks the item finished) the item's json.
+  // Returns the frames rendered.
+  int render(const Item& it) {
+    const auto& [imu, truth] = inputs(*it.sequence);
+    const Motion pred = estimator.estimate(imu, it.combination, "sequence '" + it.sequence->name + "'");
+    ensure_directory(it.video.parent_path().string());
+    ensure_directory(it.thumb.parent_path().string());
     ComparisonOptions vo = o.video;
-    vo.combination = it->combination.name();
-    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it->video.string());
+    vo.combination = it.combination.name();
+    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it.video.string());
     if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
     const auto thumbnail = [&](int f, const fs::path& path) {
       write_png(thumbs->render(comparison_scene(body, truth.frames[f], pred.frames[f], o.video, o.video.view, static_cast<double>(kThumbW) / kThumbH))
                     .with_channels(3),
                 path.string());
     };
-    thumbnail(frame_at(o.thumbnail_at, truth.frame_count()), it->thumb);
+    thumbnail(frame_at(o.thumbnail_at, truth.frame_count()), it.thumb);
     const std::vector<double> fractions = grid_fractions(o);
-    for (std::size_t g = 0; g < fractions.size(); ++g) thumbnail(frame_at(fractions[g], truth.frame_count()), it->grid_thumbs[g]);
+    for (std::size_t g = 0; g < fractions.size(); ++g) thumbnail(frame_at(fractions[g], truth.frame_count()), it.grid_thumbs[g]);
     nlohmann::ordered_json j;
-    j["sequence"] = it->sequence->name;
-    j["combination"] = it->combination.name();
-    j["stamp"] = it->stamp;
-    j["video"] = it->rel_video;
-    j["thumbnail"] = it->rel_thumb;
+    j["sequence"] = it.sequence->name;
+    j["combination"] = it.combination.name();
+    j["stamp"] = it.stamp;
+    j["video"] = it.rel_video;
+    j["thumbnail"] = it.rel_thumb;
     j["frames"] = truth.frame_count();
     std::error_code size_error;
-    j["video_bytes"] = fs::file_size(it->video, size_error);
-    if (size_error) throw InputError(it->video.string() + ": cannot read back (" + size_error.message() + ")");
+    j["video_bytes"] = fs::file_size(it.video, size_error);
+    if (size_error) throw InputError(it.video.string() + ": cannot read back (" + size_error.message() + ")");
     j["errors"] = nlohmann::ordered_json::parse(pose_errors_json(e));
-    write_atomically(it->json, j.dump(2) + "\n");  // last: marks the item finished
-    ++summary.rendered;
-    frames += truth.frame_count();
-    if (progress) progress(++done, summary.items, frames);
+    write_atomically(it.json, j.dump(2) + "\n");
+    return truth.frame_count();
   }
-  // Summary files, when every item (of every shard) is finished: checked and written under one lock,
-  // so that of runs finishing together exactly one sees every item done and writes them.
+};
+
+// results.json, figures, the mesh grid and index.html, when every item (of every shard) is finished:
+// checked and written under one lock, so that runs finishing together cannot interleave, and the last
+// to finish sees every item. Returns whether they were written.
+bool write_summary(const std::vector<Item>& items, const ReportOptions& o, ItemRenderer& renderer, const fs::path& out) {
   const FileLock summary_lock = FileLock::acquire((out / ".summary.lock").string());
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   for (const Item& it : items) {
     PoseErrors e;
-    if (!finished(it, &e)) return summary;
+    if (!finished(it, &e)) return false;
     per_combo[it.combination.name()].push_back(e);
   }
   EvalResults r;
@@ -383,8 +379,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
   r.refined = o.refine;
   std::vector<int> frames_25hz;
   for (const ReportSequence& s : o.sequences) {
-    const auto it = prepared.find(&s);
-    frames_25hz.push_back(it != prepared.end() ? it->second.second.frame_count() : resample(s.motion, kModelFps).frame_count());
+    const auto it = renderer.prepared.find(&s);
+    frames_25hz.push_back(it != renderer.prepared.end() ? it->second.second.frame_count() : resample(s.motion, kModelFps).frame_count());
     r.frames += frames_25hz.back();
   }
   aggregate_results(per_combo, o.combinations, r);
@@ -392,7 +388,49 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const st
   write_figures({{o.label, r}}, (out / "figures").string());
   write_sample_grid(items, o, frames_25hz, out / "figures");
   write_index(items, r, o, out);
-  summary.complete = true;
+  return true;
+}
+
+}  // namespace
+
+ReportSummary run_report(const BodyModel& body, const ReportOptions& o, const std::function<void(int, int, long)>& progress) {
+  check_report_options(o);
+  const fs::path out(o.out_dir);
+  prepare_output_folder(out);
+  const PoseModel model = PoseModel::load_or_default(o.model);
+  const MotionEstimator estimator(model, {.online = false, .refine = o.refine});
+  std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+  for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
+  const std::vector<Item> items = make_items(o, out, common);
+  ReportSummary summary;
+  std::vector<const Item*> mine;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (static_cast<int>(i % o.shards) == o.shard - 1) mine.push_back(&items[i]);
+  summary.items = static_cast<int>(mine.size());
+  ItemRenderer renderer{body, o, estimator, nullptr, {}};
+  long frames = 0;
+  int done = 0;
+  for (const Item* it : mine) {
+    if (finished(*it, nullptr)) {
+      ++summary.skipped;
+    } else {
+      // Claimed while it is rendered: a second run on this folder leaves it to the first.
+      ensure_directory(it->json.parent_path().string());
+      const std::optional<FileLock> claim = FileLock::try_acquire(claim_path(*it).string());
+      if (!claim) {
+        ++summary.busy;
+      } else if (finished(*it, nullptr)) {  // finished by another run since the first look
+        ++summary.skipped;
+      } else {
+        // Ours now: temporaries of this item's files can only be left by a killed run.
+        for (const fs::path& f : item_files(*it)) remove_temporaries_of(f.string());
+        frames += renderer.render(*it);
+        ++summary.rendered;
+      }
+    }
+    if (progress) progress(++done, summary.items, frames);
+  }
+  summary.complete = write_summary(items, o, renderer, out);
   return summary;
 }
 

@@ -10,7 +10,8 @@
 // video still has the recorded size and parses with the recorded frame count. Runs sharing OUT:
 // an item is claimed (items/SEQ/.COMBO.lock, flock) while rendered, so a second run leaves it to the
 // first; every temporary name is unique per process; the summary files are checked and written under
-// OUT/.summary.lock, so the last run to finish writes them exactly once. Sharding: item i (sequence-major order) belongs
+// OUT/.summary.lock, so runs finishing together never interleave and the last to finish writes them
+// (an earlier one that also finds every item done writes the same bytes). Sharding: item i (sequence-major order) belongs
 // to shard (i mod N) + 1; the run that finds every item finished writes the summary files, which
 // depend only on the item files — two shards together give exactly one unsharded run's outputs.
 #pragma once
