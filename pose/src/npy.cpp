@@ -235,30 +235,31 @@ struct Preamble {
   std::size_t data_at = 0, data_bytes = 0;
 };
 
-Preamble parse_preamble(std::span<const std::uint8_t> f, const std::string& what) {
+// Where the header dict lies: bytes [offset, offset + length). Checks the magic and version only.
+struct HeaderExtent {
+  std::size_t offset = 0, length = 0;
+};
+
+HeaderExtent header_extent(std::span<const std::uint8_t> f, const std::string& what) {
   if (f.size() < kMagicLen + 4 || std::memcmp(f.data(), kMagic, kMagicLen) != 0)
     fail(what, "not an npy array (bad magic)");
   const int major = f[6];
-  std::size_t header_len = 0;
-  std::size_t offset = 0;
-  if (major == 1) {
-    header_len = f[8] | (std::size_t(f[9]) << 8);
-    offset = 10;
-  } else if (major == 2 || major == 3) {
-    if (f.size() < 12) fail(what, "truncated npy header");
-    header_len = f[8] | (std::size_t(f[9]) << 8) | (std::size_t(f[10]) << 16) | (std::size_t(f[11]) << 24);
-    offset = 12;
-  } else {
-    fail(what, "unsupported npy format version " + std::to_string(major) + " (expected 1, 2 or 3)");
-  }
-  if (header_len > f.size() - offset) fail(what, "truncated npy header");
-  const std::string_view header(reinterpret_cast<const char*>(f.data() + offset), header_len);
+  if (major == 1) return {10, f[8] | (std::size_t(f[9]) << 8)};
+  if (major != 2 && major != 3) fail(what, "unsupported npy format version " + std::to_string(major) + " (expected 1, 2 or 3)");
+  if (f.size() < 12) fail(what, "truncated npy header");
+  return {12, f[8] | (std::size_t(f[9]) << 8) | (std::size_t(f[10]) << 16) | (std::size_t(f[11]) << 24)};
+}
+
+Preamble parse_preamble(std::span<const std::uint8_t> f, const std::string& what) {
+  const HeaderExtent e = header_extent(f, what);
+  if (e.length > f.size() - e.offset) fail(what, "truncated npy header");
+  const std::string_view header(reinterpret_cast<const char*>(f.data() + e.offset), e.length);
   Preamble p;
   p.header = parse_header(header, what);
   std::int64_t n = 1;
   for (const std::int64_t d : p.header.shape) n *= d;  // bounded by parse_header
   p.data_bytes = static_cast<std::size_t>(n) * dtype_size(p.header.dtype);
-  p.data_at = offset + header_len;
+  p.data_at = e.offset + e.length;
   return p;
 }
 
@@ -266,11 +267,8 @@ Preamble parse_preamble(std::span<const std::uint8_t> f, const std::string& what
 
 std::optional<std::uint64_t> npy_file_size(std::span<const std::uint8_t> prefix, const std::string& what) {
   if (prefix.size() < 12) return std::nullopt;
-  const int major = prefix[6];
-  const std::size_t header_end = major == 1 ? 10 + (prefix[8] | (std::size_t(prefix[9]) << 8))
-                                            : 12 + (prefix[8] | (std::size_t(prefix[9]) << 8) | (std::size_t(prefix[10]) << 16) |
-                                                    (std::size_t(prefix[11]) << 24));
-  if (std::memcmp(prefix.data(), kMagic, kMagicLen) == 0 && (major >= 1 && major <= 3) && header_end > prefix.size()) return std::nullopt;
+  const HeaderExtent e = header_extent(prefix, what);
+  if (e.length > prefix.size() - e.offset) return std::nullopt;  // the header goes on past the prefix
   const Preamble p = parse_preamble(prefix, what);
   return static_cast<std::uint64_t>(p.data_at) + p.data_bytes;
 }

@@ -88,9 +88,10 @@ NpzArchive read_npz_bytes(std::span<const std::uint8_t> data, const std::string&
     zip_stat_init(&st);
     if (zip_stat_index(z.get(), i, 0, &st) != 0 || !(st.valid & ZIP_STAT_NAME) || !(st.valid & ZIP_STAT_SIZE))
       throw InputError(what + ": unreadable zip entry " + std::to_string(i));
-    std::string name = st.name;
+    const std::string name = st.name;
     if (!name.empty() && name.back() == '/') continue;  // folder entry
     const std::string member = what + ":" + name;
+    const std::string key = is_npy_name(name) ? name.substr(0, name.size() - 4) : name;  // "poses.npy" → "poses"
     if (st.size > kMaxMemberBytes) throw InputError(member + ": member too large");
     check_declared_size(st, data.size(), member);
     std::unique_ptr<zip_file_t, ZipFileCloser> f(zip_fopen_index(z.get(), i, 0));
@@ -113,18 +114,16 @@ NpzArchive read_npz_bytes(std::span<const std::uint8_t> data, const std::string&
           throw InputError(member + ": the zip entry declares " + std::to_string(st.size) + " bytes but its npy header describes " +
                            std::to_string(*implied));
       } catch (const UnsupportedDtypeError& e) {
-        if (is_npy_name(name)) name.resize(name.size() - 4);
-        out[name].unsupported = e.what();  // not read: fails only if someone asks for this key
+        out[key].unsupported = e.what();  // not read: fails only if someone asks for this key
         continue;
       }
     }
     read_to(st.size);
     if ((st.valid & ZIP_STAT_CRC) && crc32_of(buf) != st.crc) throw InputError(member + ": CRC mismatch (the file is damaged)");
-    if (is_npy_name(name)) name.resize(name.size() - 4);
     try {
-      out[name] = parse_npy(buf, what + ":" + name);
+      out[key] = parse_npy(buf, what + ":" + key);
     } catch (const UnsupportedDtypeError& e) {
-      out[name].unsupported = e.what();  // fails only if someone asks for this key
+      out[key].unsupported = e.what();  // fails only if someone asks for this key
     }
   }
   return out;

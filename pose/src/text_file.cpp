@@ -28,20 +28,11 @@ std::string what_it_is(const struct stat& st) {
   return "not a plain file";
 }
 
-// Opens `path` for reading after the checks; returns its size.
-std::uint64_t checked_size(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
-  require_regular_file(path, kind);
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": cannot open " + kind + " (" + std::strerror(errno) + ")");
-  const auto size = static_cast<std::uint64_t>(st.st_size);
-  if (size > max_bytes)
-    throw InputError(path + ": " + kind + " of " + std::to_string(size) + " bytes is larger than the " + std::to_string(max_bytes) + " bytes read at most");
-  return size;
-}
-
 template <typename Bytes>
 Bytes read_whole(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
-  const std::uint64_t size = checked_size(path, kind, max_bytes);
+  const std::uint64_t size = regular_file_size(path, kind);
+  if (size > max_bytes)
+    throw InputError(path + ": " + kind + " of " + std::to_string(size) + " bytes is larger than the " + std::to_string(max_bytes) + " bytes read at most");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open " + kind);
   Bytes out;
@@ -53,14 +44,17 @@ Bytes read_whole(const std::string& path, const std::string& kind, std::uint64_t
 
 }  // namespace
 
-void require_regular_file(const std::string& path, const std::string& kind) {
+std::uint64_t regular_file_size(const std::string& path, const std::string& kind) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) throw InputError(path + ": no such file");
     throw InputError(path + ": cannot open " + kind + " (" + std::strerror(errno) + ")");
   }
   if (!S_ISREG(st.st_mode)) throw InputError(path + ": " + what_it_is(st) + ", not a regular file; expected " + kind);
+  return static_cast<std::uint64_t>(st.st_size);
 }
+
+void require_regular_file(const std::string& path, const std::string& kind) { regular_file_size(path, kind); }
 
 std::string read_text_file(const std::string& path, const std::string& kind, std::uint64_t max_bytes) {
   return read_whole<std::string>(path, kind, max_bytes);

@@ -111,7 +111,7 @@ std::string video_digest(const ComparisonOptions& o) {
 }
 
 void write_atomically(const fs::path& path, const std::string& content) {
-  fs::create_directories(path.parent_path());
+  ensure_directory(path.parent_path().string());
   write_text_file(path.string(), content);
 }
 

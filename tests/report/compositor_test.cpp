@@ -9,6 +9,7 @@
 #include "imuposer/scoring/results.h"
 #include "imuposer/report/compositor.h"
 #include "imuposer/report/figures.h"
+#include "fixed_results.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -30,26 +31,12 @@ Image labelled(const std::string& combo, int w, int h) {
   return im;
 }
 
-EvalResults some_results() {
-  EvalResults r;
-  std::map<std::string, std::vector<PoseErrors>> per_combo;
-  for (const LocationSet& c : supported_combinations()) {
-    PoseErrors e;
-    e.mpjve_cm = 10 + c.size();
-    e.mpjpe_cm = 8 + c.size();
-    e.frames = 10;
-    per_combo[c.name()] = {e};
-  }
-  aggregate_results(per_combo, supported_combinations(), r);
-  return r;
-}
-
 TEST(Compositor, LabelsStayTheSameAcrossManyCompositorsFiguresAndThreads) {
   const std::vector<std::string> combos = {"lw_rw_rp", "h", "lw", "lp_rp", "rw_h"};
   std::vector<Image> first;
   for (const std::string& c : combos) first.push_back(labelled(c, 640, 360));
   const fs::path dir = test::scratch_dir() / "figures";
-  const EvalResults results = some_results();
+  const EvalResults results = test::fixed_results();
   const auto check_round = [&](int round) {
     for (std::size_t k = 0; k < combos.size(); ++k) {
       labelled(combos[k], 320 + 16 * (round % 5), 180 + 8 * (round % 3));  // other sizes between

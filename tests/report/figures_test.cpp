@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "fixed_results.h"
 #include "golden.h"
 #include "imuposer/renderer/image_io.h"
 #include "imuposer/report/figures.h"
@@ -15,32 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Errors that grow with fewer devices and differ by region, identical on every run.
-EvalResults fixed_results() {
-  std::map<std::string, std::vector<PoseErrors>> per_combo;
-  for (const LocationSet& c : supported_combinations()) {
-    PoseErrors e;
-    e.mpjve_cm = 20.0 - 2.5 * c.size() + 0.1 * c.bits;
-    e.mpjpe_cm = 0.8 * e.mpjve_cm;
-    e.mpjre_deg = 1.5 * e.mpjve_cm;
-    e.jitter = 0.3 * c.size();
-    e.region_mpjve_cm = {{"arms", 1.4 * e.mpjve_cm}, {"legs", 1.1 * e.mpjve_cm}, {"torso", 0.4 * e.mpjve_cm}, {"head", 0.6 * e.mpjve_cm}};
-    e.region_mpjpe_cm = e.region_mpjve_cm;
-    e.frames = 100;
-    per_combo[c.name()] = {e};
-  }
-  EvalResults r;
-  r.sequences = 1;
-  r.frames = 100;
-  aggregate_results(per_combo, supported_combinations(), r);
-  return r;
-}
-
 TEST(Figures, ChartsMatchTheirGoldenImages) {
   const fs::path dir = test::scratch_dir();
-  EvalResults other = fixed_results();
+  EvalResults other = test::fixed_results();
   for (auto& [name, e] : other.groups) e.mpjve_cm *= 0.8;
-  write_figures({{"ours", fixed_results()}, {"baseline", other}}, dir.string());
+  write_figures({{"ours", test::fixed_results()}, {"baseline", other}}, dir.string());
   test::update_or_compare(read_png((dir / "accuracy_by_group.png").string()), "figure_accuracy_by_group");
   test::update_or_compare(read_png((dir / "accuracy_by_region.png").string()), "figure_accuracy_by_region");
 }

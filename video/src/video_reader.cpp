@@ -138,7 +138,9 @@ VideoInfo read_video(const std::string& path, const std::function<void(const Ima
 
 VideoInfo probe_video(const std::string& path) {
   require_regular_file(path, "video");
-  if (is_mp4_name(path) && !walk_top_level_boxes(path).tile_file) throw InputError(path + ": damaged MP4 (its boxes do not fill the file exactly)");
+  const bool mp4 = is_mp4_name(path);
+  const TopLevelBoxes boxes = mp4 ? walk_top_level_boxes(path) : TopLevelBoxes{};
+  if (mp4 && !boxes.tile_file) throw InputError(path + ": damaged MP4 (its boxes do not fill the file exactly)");
   Resources r;
   av_log_set_level(AV_LOG_QUIET);
   if (const int e = avformat_open_input(&r.fmt, path.c_str(), nullptr, nullptr); e < 0)
@@ -157,7 +159,7 @@ VideoInfo probe_video(const std::string& path) {
   info.frames = static_cast<int>(stream->nb_frames);
   info.fps = stream->avg_frame_rate.den ? av_q2d(stream->avg_frame_rate) : 0;
   info.duration_s = r.fmt->duration > 0 ? static_cast<double>(r.fmt->duration) / AV_TIME_BASE : 0;
-  if (is_mp4_name(path)) info.index_before_data = walk_top_level_boxes(path).moov_before_mdat;
+  info.index_before_data = boxes.moov_before_mdat;
   return info;
 }
 

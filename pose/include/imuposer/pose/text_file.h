@@ -18,6 +18,8 @@ constexpr std::uint64_t kMaxReadBytes = 1ull << 30;
 // InputError "PATH: no such file" / "PATH: not a regular file (a folder|a FIFO|a device …); expected KIND"
 // unless `path` names a regular file (symlinks followed).
 void require_regular_file(const std::string& path, const std::string& kind);
+// The same check, giving the file's size in bytes.
+std::uint64_t regular_file_size(const std::string& path, const std::string& kind);
 
 // The file's bytes. InputError "PATH: cannot open KIND" (or "cannot read", or "larger than … bytes")
 // otherwise; refuses what require_regular_file refuses.
