@@ -50,21 +50,29 @@ Models& models(int hidden) {
 int main(int argc, char** argv) {
   const int shipped = shipped_hidden();
   for (const int h : {512, shipped}) {
-    benchmark::RegisterBenchmark(("LibtorchWindow_H" + std::to_string(h)).c_str(), [h](benchmark::State& state) {
-      Models& m = models(h);
-      for (auto _ : state) benchmark::DoNotOptimize(m.torch->predict_offline(window()));
-    })->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark(("EigenOnlineFrame_H" + std::to_string(h)).c_str(), [h](benchmark::State& state) {
-      Models& m = models(h);
-      for (auto _ : state) benchmark::DoNotOptimize(m.eigen->last_frame(window()));
-    })->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(("LibtorchWindow_H" + std::to_string(h)).c_str(),
+                                 [h](benchmark::State& state) {
+                                   Models& m = models(h);
+                                   for (auto _ : state) benchmark::DoNotOptimize(m.torch->predict_offline(window()));
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("EigenOnlineFrame_H" + std::to_string(h)).c_str(),
+                                 [h](benchmark::State& state) {
+                                   Models& m = models(h);
+                                   for (auto _ : state) benchmark::DoNotOptimize(m.eigen->last_frame(window()));
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
   }
   return imuposer::bench::run_with_summary(argc, argv, [shipped](imuposer::bench::Results& r) {
     std::printf("\nsummary (online, batch 1, one 125-frame window per frame)\n");
     for (const auto& [h, target] : {std::pair{512, 20.0}, std::pair{shipped, 5.0}}) {
-      const double torch = r["LibtorchWindow_H" + std::to_string(h)].real_time, eigen = r["EigenOnlineFrame_H" + std::to_string(h)].real_time;
-      std::printf("  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h, eigen,
-                  eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
+      const double torch = r["LibtorchWindow_H" + std::to_string(h)].real_time,
+                   eigen = r["EigenOnlineFrame_H" + std::to_string(h)].real_time;
+      std::printf(
+          "  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h,
+          eigen, eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
     }
   });
 }

@@ -5,17 +5,16 @@
 // the baseline. Run: build/bin/render_bench
 #include <benchmark/benchmark.h>
 
-#include "summary_reporter.h"
-
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/pose_file.h"
-#include "imuposer/pose/rotation.h"
-#include "imuposer/renderer/body_scene.h"
-#include "imuposer/renderer/renderer.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/pose_file.h"
+#include "imuposer/core/rotation.h"
+#include "imuposer/gl/body_scene.h"
+#include "imuposer/gl/renderer.h"
+#include "summary_reporter.h"
 
 namespace {
 
@@ -34,8 +33,8 @@ struct Config {
 
 const std::vector<Config>& configs() {
   static const std::vector<Config> c = {
-      {"default", AntiAliasing::fxaa, false, true, true},  {"raw_baseline", AntiAliasing::fxaa, true, false, false},
-      {"aa_none", AntiAliasing::none, false, true, true},  {"aa_msaa4", AntiAliasing::msaa4, false, true, true},
+      {"default", AntiAliasing::fxaa, false, true, true},   {"raw_baseline", AntiAliasing::fxaa, true, false, false},
+      {"aa_none", AntiAliasing::none, false, true, true},   {"aa_msaa4", AntiAliasing::msaa4, false, true, true},
       {"aa_ssaa2", AntiAliasing::ssaa2, false, true, true}, {"no_shadows", AntiAliasing::fxaa, false, false, true},
       {"no_floor", AntiAliasing::fxaa, false, true, false}};
   return c;
@@ -72,7 +71,8 @@ void BM_Render(benchmark::State& state, Config config, int width, int height) {
 int main(int argc, char** argv) {
   for (const Config& c : configs())
     for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}})
-      benchmark::RegisterBenchmark(("BM_Render/" + c.name + "/" + std::to_string(w) + "x" + std::to_string(h)).c_str(), BM_Render, c, w, h)
+      benchmark::RegisterBenchmark(("BM_Render/" + c.name + "/" + std::to_string(w) + "x" + std::to_string(h)).c_str(),
+                                   BM_Render, c, w, h)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
           ->MinTime(1.0);
@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
     for (const char* size : {"1280x720", "1920x1080"}) {
       if (!r.count(std::string("BM_Render/raw_baseline/") + size)) continue;  // filtered out
       const double base = fps(std::string("BM_Render/raw_baseline/") + size);
-      std::printf("\n%s (two bodies, %d vertices each, read back): raw baseline %.1f frames/s\n", size, body().vertex_count(), base);
+      std::printf("\n%s (two bodies, %d vertices each, read back): raw baseline %.1f frames/s\n", size,
+                  body().vertex_count(), base);
       for (const Config& c : configs()) {
         if (c.raw || !r.count("BM_Render/" + c.name + "/" + size)) continue;
         const double f = fps("BM_Render/" + c.name + "/" + size);

@@ -4,13 +4,12 @@
 // and sites-only ≤ 5 µs per frame. Run: build/bin/skinning_bench
 #include <benchmark/benchmark.h>
 
-#include "summary_reporter.h"
-
 #include <cstdio>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/rotation.h"
-#include "imuposer/pose/skinning.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/skinning.h"
+#include "imuposer/core/rotation.h"
+#include "summary_reporter.h"
 
 namespace {
 
@@ -25,7 +24,8 @@ const BodyModel& body() {
 Pose pose_for(int frame) {
   Pose p = identity_pose(body().joint_count());
   for (int j = 0; j < body().joint_count(); ++j)
-    p.rotations[j] = axis_angle_to_matrix(Eigen::Vector3d(0.3 * std::sin(0.1 * frame + j), 0.2 * std::cos(0.07 * frame + 2 * j), 0.1));
+    p.rotations[j] = axis_angle_to_matrix(
+        Eigen::Vector3d(0.3 * std::sin(0.1 * frame + j), 0.2 * std::cos(0.07 * frame + 2 * j), 0.1));
   p.translation = Eigen::Vector3d(0.01 * frame, 0, 0);
   return p;
 }
@@ -60,7 +60,9 @@ void run_skinning(benchmark::State& state, const SkinnerT& skinner) {
   state.counters["vertices"] = static_cast<double>(out.rows());
 }
 
-void BM_FullSkinning(benchmark::State& state) { run_skinning(state, Skinner(body())); }
+void BM_FullSkinning(benchmark::State& state) {
+  run_skinning(state, Skinner(body()));
+}
 
 void BM_SitesOnlySkinning(benchmark::State& state) {
   std::vector<int> ids;
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
     std::printf("\nsummary (one core, %d-vertex default body)\n", body().vertex_count());
     std::printf("  full skinning      %8.1f us/frame  = %.2f x rigid baseline (%.1f us)   target <= 200 us: %s\n", full,
                 full / base, base, full <= 200 ? "met" : "MISSED");
-    std::printf("  sites-only (6)     %8.2f us/frame  = %.4f x full skinning                target <= 5 us: %s\n", sites,
-                sites / full, sites <= 5 ? "met" : "MISSED");
+    std::printf("  sites-only (6)     %8.2f us/frame  = %.4f x full skinning                target <= 5 us: %s\n",
+                sites, sites / full, sites <= 5 ? "met" : "MISSED");
   });
 }

@@ -4,14 +4,13 @@
 // Run: taskset -c 0 build/bin/synthesis_bench
 #include <benchmark/benchmark.h>
 
-#include "summary_reporter.h"
-
 #include <cstdio>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/imu_synthesis.h"
-#include "imuposer/pose/rotation.h"
-#include "imuposer/pose/skinning.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/skinning.h"
+#include "imuposer/core/rotation.h"
+#include "imuposer/imu/imu_synthesis.h"
+#include "summary_reporter.h"
 
 namespace {
 
@@ -30,7 +29,8 @@ const Motion& motion() {
     for (int f = 0; f < 1200; ++f) {
       Pose p = identity_pose(24);
       for (int j = 0; j < 24; ++j)
-        p.rotations[j] = axis_angle_to_matrix(Eigen::Vector3d(0.4 * std::sin(0.05 * f + j), 0.3 * std::cos(0.03 * f + 2 * j), 0.1));
+        p.rotations[j] =
+            axis_angle_to_matrix(Eigen::Vector3d(0.4 * std::sin(0.05 * f + j), 0.3 * std::cos(0.03 * f + 2 * j), 0.1));
       p.translation = Eigen::Vector3d(0.01 * f, 0, 0);
       out.frames.push_back(p);
     }
@@ -71,8 +71,10 @@ BENCHMARK(BM_FullMeshSitePositions)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
-    const double s = r["BM_SynthesizeImus"].counters["items_per_second"], f = r["BM_FullMeshSitePositions"].counters["items_per_second"];
-    std::printf("\nsynthesis: %.2f M source frames/s (sites-only) vs %.3f M (full mesh) = %.0f x; target >= 1 M/s: %s\n", s / 1e6,
-                f / 1e6, s / f, s >= 1e6 ? "met" : "MISSED");
+    const double s = r["BM_SynthesizeImus"].counters["items_per_second"],
+                 f = r["BM_FullMeshSitePositions"].counters["items_per_second"];
+    std::printf(
+        "\nsynthesis: %.2f M source frames/s (sites-only) vs %.3f M (full mesh) = %.0f x; target >= 1 M/s: %s\n",
+        s / 1e6, f / 1e6, s / f, s >= 1e6 ? "met" : "MISSED");
   });
 }

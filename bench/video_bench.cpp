@@ -3,14 +3,15 @@
 // alone (the same pair scenes) and the encoder alone (the same composed frame over and over), in the
 // same run. Target on 2 cores: ≥ 40 frames/s end to end.
 #include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/renderer/body_scene.h"
-#include "imuposer/report/comparison_video.h"
-#include "imuposer/report/compositor.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/figures/comparison_video.h"
+#include "imuposer/figures/compositor.h"
+#include "imuposer/gl/body_scene.h"
 #include "summary_reporter.h"
 
 namespace {
@@ -42,69 +43,91 @@ std::pair<Motion, Motion> motions() {
   return {truth, pred};
 }
 
-std::string out_path() { return (std::filesystem::temp_directory_path() / "imuposer_video_bench.mp4").string(); }
+std::string out_path() {
+  return (std::filesystem::temp_directory_path() / "imuposer_video_bench.mp4").string();
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::RegisterBenchmark("RenderOnly", [](benchmark::State& state) {
-    const auto [truth, pred] = motions();
-    Renderer renderer(GlBackend::automatic, {kW, kH, AntiAliasing::fxaa});
-    Image frame;
-    long n = 0;
-    for (auto _ : state) {
-      const int f = static_cast<int>(n++ % kFrames);
-      renderer.render(compose_error_pair(body(), pred.frames[f], truth.frames[f], ColourMap::white_red, 0, 1, View::front, double(kW) / kH), frame);
-    }
-    state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
-  })->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("EncodeOnly", [](benchmark::State& state) {
-    const auto [truth, pred] = motions();
-    Renderer renderer(GlBackend::automatic, {kW, kH, AntiAliasing::fxaa});
-    Image frame = renderer.render(compose_error_pair(body(), pred.frames[10], truth.frames[10], ColourMap::white_red, 0, 1, View::front, double(kW) / kH));
-    long n = 0;
-    for (auto _ : state) {
-      VideoWriter w(out_path(), kW, kH);
-      for (int f = 0; f < kFrames; ++f) w.write(frame);
-      w.finish();
-      n += kFrames;
-    }
-    state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
-  })->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("ComposeOnly", [](benchmark::State& state) {
-    Image frame(kW, kH, 4);
-    Compositor c(kW, kH);
-    FrameOverlay o;
-    o.combination = "lw_rp_h";
-    o.devices = parse_location_set("lw_rp_h");
-    o.mpjve_cm = 12.3;
-    o.mpjpe_cm = 10.1;
-    long n = 0;
-    for (auto _ : state) {
-      o.frame = static_cast<int>(n++);
-      c.draw(frame, o);
-    }
-    state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
-  })->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("EndToEnd", [](benchmark::State& state) {
-    const auto [truth, pred] = motions();
-    ComparisonOptions o;
-    o.combination = "lw_rp_h";
-    long n = 0;
-    for (auto _ : state) {
-      write_comparison_video(body(), truth, pred, o, out_path());
-      n += kFrames;
-    }
-    state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
-  })->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark(
+      "RenderOnly",
+      [](benchmark::State& state) {
+        const auto [truth, pred] = motions();
+        Renderer renderer(GlBackend::automatic, {kW, kH, AntiAliasing::fxaa});
+        Image frame;
+        long n = 0;
+        for (auto _ : state) {
+          const int f = static_cast<int>(n++ % kFrames);
+          renderer.render(compose_error_pair(body(), pred.frames[f], truth.frames[f], ColourMap::white_red, 0, 1,
+                                             View::front, double(kW) / kH),
+                          frame);
+        }
+        state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+      })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(
+      "EncodeOnly",
+      [](benchmark::State& state) {
+        const auto [truth, pred] = motions();
+        Renderer renderer(GlBackend::automatic, {kW, kH, AntiAliasing::fxaa});
+        Image frame = renderer.render(compose_error_pair(body(), pred.frames[10], truth.frames[10],
+                                                         ColourMap::white_red, 0, 1, View::front, double(kW) / kH));
+        long n = 0;
+        for (auto _ : state) {
+          VideoWriter w(out_path(), kW, kH);
+          for (int f = 0; f < kFrames; ++f) w.write(frame);
+          w.finish();
+          n += kFrames;
+        }
+        state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+      })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("ComposeOnly",
+                               [](benchmark::State& state) {
+                                 Image frame(kW, kH, 4);
+                                 Compositor c(kW, kH);
+                                 FrameOverlay o;
+                                 o.combination = "lw_rp_h";
+                                 o.devices = parse_location_set("lw_rp_h");
+                                 o.mpjve_cm = 12.3;
+                                 o.mpjpe_cm = 10.1;
+                                 long n = 0;
+                                 for (auto _ : state) {
+                                   o.frame = static_cast<int>(n++);
+                                   c.draw(frame, o);
+                                 }
+                                 state.counters["frames_per_second"] =
+                                     benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("EndToEnd",
+                               [](benchmark::State& state) {
+                                 const auto [truth, pred] = motions();
+                                 ComparisonOptions o;
+                                 o.combination = "lw_rp_h";
+                                 long n = 0;
+                                 for (auto _ : state) {
+                                   write_comparison_video(body(), truth, pred, o, out_path());
+                                   n += kFrames;
+                                 }
+                                 state.counters["frames_per_second"] =
+                                     benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
     std::filesystem::remove(out_path());
     const auto fps = [&](const char* name) { return r[name].counters["frames_per_second"]; };
     std::printf("\nsummary (1280x720, two panels, H.264 veryfast crf 20)\n");
-    std::printf("  renderer alone  %6.1f frames/s\n  compositor alone %6.1f frames/s\n  encoder alone   %6.1f frames/s\n", fps("RenderOnly"),
-                fps("ComposeOnly"), fps("EncodeOnly"));
+    std::printf(
+        "  renderer alone  %6.1f frames/s\n  compositor alone %6.1f frames/s\n  encoder alone   %6.1f frames/s\n",
+        fps("RenderOnly"), fps("ComposeOnly"), fps("EncodeOnly"));
     const double e2e = fps("EndToEnd");
-    std::printf("  end to end      %6.1f frames/s = %.2f x the renderer alone   target >= 40: %s\n", e2e, e2e / fps("RenderOnly"),
-                e2e >= 40 ? "met" : "MISSED");
+    std::printf("  end to end      %6.1f frames/s = %.2f x the renderer alone   target >= 40: %s\n", e2e,
+                e2e / fps("RenderOnly"), e2e >= 40 ? "met" : "MISSED");
   });
 }

@@ -14,7 +14,7 @@ add_executable(imuposer
   figure.cpp
 )
 # No libtorch here: `render` and `figure` score and draw through the torch-free libraries.
-target_link_libraries(imuposer PRIVATE imuposer::pose imuposer::renderer imuposer::figures CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imuposer PRIVATE imuposer::figures CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The pose-model commands, linked with libtorch; `imuposer train|predict|eval|model` execs it.
 add_executable(imuposer-model
@@ -26,5 +26,5 @@ add_executable(imuposer-model
   report.cpp
   demo.cpp
 )
-target_link_libraries(imuposer-model PRIVATE imuposer::pose imuposer::model imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imuposer-model PRIVATE imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

@@ -4,10 +4,10 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/makehuman_import.h"
-#include "imuposer/pose/rigged_mesh_import.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/makehuman_import.h"
+#include "imuposer/body/rigged_mesh_import.h"
+#include "imuposer/core/error.h"
 
 namespace imuposer::cli {
 
@@ -17,9 +17,11 @@ void add_body_convert(CLI::App& body) {
     std::string makehuman, rigged, map, out;
   };
   auto a = std::make_shared<Args>();
-  auto* mh = cmd->add_option("--makehuman", a->makehuman, "MakeHuman data folder (base.obj, default.mhskel, default_weights.mhw, targets/)");
+  auto* mh = cmd->add_option("--makehuman", a->makehuman,
+                             "MakeHuman data folder (base.obj, default.mhskel, default_weights.mhw, targets/)");
   auto* rg = cmd->add_option("--rigged", a->rigged, "Rigged mesh readable by assimp (.glb/.gltf/.fbx/.dae)");
-  cmd->add_option("--map", a->map, "JSON joint-name map for --rigged (SMPL joint → source bone; see docs/body-models.md)");
+  cmd->add_option("--map", a->map,
+                  "JSON joint-name map for --rigged (SMPL joint → source bone; see docs/body-models.md)");
   cmd->add_option("--out", a->out, "Output body model .npz")->required();
   mh->excludes(rg);
   cmd->callback([a] {

@@ -5,11 +5,11 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/mesh_export.h"
-#include "imuposer/pose/pose_file.h"
-#include "imuposer/pose/skinning.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/mesh_export.h"
+#include "imuposer/body/pose_file.h"
+#include "imuposer/body/skinning.h"
+#include "imuposer/core/error.h"
 
 namespace imuposer::cli {
 
@@ -25,14 +25,17 @@ void add_body_export(CLI::App& body) {
   cmd->add_option("--colour", a->colour, "Vertex colours: uniform (mannequin grey) or joints (dominant skinning joint)")
       ->check(CLI::IsMember({"uniform", "joints"}))
       ->default_str("uniform");
-  cmd->add_flag("--rigged", a->rigged, "Write the rest-pose body with its skeleton and skinning weights (.glb or .dae)");
+  cmd->add_flag("--rigged", a->rigged,
+                "Write the rest-pose body with its skeleton and skinning weights (.glb or .dae)");
   cmd->add_option("--out", a->out, "Output mesh: .ply, .obj or .glb (with --rigged: .glb or .dae)")->required();
   cmd->callback([a] {
     if (a->rigged) {
-      if (!a->pose.empty()) throw InputError("--rigged writes the rest pose with its skeleton; pose it in your tool instead of --pose");
+      if (!a->pose.empty())
+        throw InputError("--rigged writes the rest pose with its skeleton; pose it in your tool instead of --pose");
       const BodyModel b = load_body_or_default(a->body);
       export_rigged_body(b, a->out);
-      std::cout << "wrote " << a->out << " (rigged: " << b.joint_count() << " joints, " << b.vertex_count() << " vertices)\n";
+      std::cout << "wrote " << a->out << " (rigged: " << b.joint_count() << " joints, " << b.vertex_count()
+                << " vertices)\n";
       return;
     }
     const MeshFormat format = mesh_format_for_path(a->out);  // checks the extension before any work

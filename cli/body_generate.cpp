@@ -3,8 +3,8 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/procedural_body.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/procedural_body.h"
 
 namespace imuposer::cli {
 

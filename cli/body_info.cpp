@@ -6,7 +6,7 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
-#include "imuposer/pose/body_model_io.h"
+#include "imuposer/body/body_model_io.h"
 
 namespace imuposer::cli {
 
@@ -35,8 +35,8 @@ void add_body_info(CLI::App& body) {
       return;
     }
     std::cout << "body      " << b.name << "\n"
-              << "vertices  " << b.vertex_count() << "\nfaces     " << b.faces.rows() << "\njoints    " << b.joint_count()
-              << "\nheight    " << j["height_m"].get<double>() << " m\nshapes    " << b.shape_count()
+              << "vertices  " << b.vertex_count() << "\nfaces     " << b.faces.rows() << "\njoints    "
+              << b.joint_count() << "\nheight    " << j["height_m"].get<double>() << " m\nshapes    " << b.shape_count()
               << "\npose blend shapes " << (b.has_pose_dirs() ? "yes" : "no") << "\nsites    ";
     for (const auto& [k, v] : b.sites) std::cout << " " << k << "=" << v;
     std::cout << "\nlicence   " << b.licence << "\n";

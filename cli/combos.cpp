@@ -6,7 +6,7 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/device_model.h"
+#include "imuposer/imu/device_model.h"
 
 namespace imuposer::cli {
 
@@ -17,7 +17,8 @@ void add_combos(CLI::App& app) {
   cmd->callback([json] {
     nlohmann::ordered_json j;
     j["arrangements"] = nlohmann::ordered_json::array();
-    for (const Arrangement& a : valid_arrangements()) j["arrangements"].push_back({{"devices", a.name()}, {"locations", a.locations().name()}});
+    for (const Arrangement& a : valid_arrangements())
+      j["arrangements"].push_back({{"devices", a.name()}, {"locations", a.locations().name()}});
     j["combinations"] = nlohmann::ordered_json::array();
     for (const LocationSet& s : supported_combinations()) j["combinations"].push_back(s.name());
     j["groups"] = nlohmann::ordered_json::array();
@@ -30,8 +31,8 @@ void add_combos(CLI::App& app) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::cout << valid_arrangements().size() << " arrangements → " << supported_combinations().size() << " combinations → "
-              << combination_groups().size() << " groups\n";
+    std::cout << valid_arrangements().size() << " arrangements → " << supported_combinations().size()
+              << " combinations → " << combination_groups().size() << " groups\n";
     for (const CombinationGroup& g : combination_groups()) {
       std::cout << "  " << g.name << ":";
       for (const LocationSet& s : g.combinations) std::cout << " " << s.name();

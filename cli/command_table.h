@@ -13,7 +13,7 @@ namespace imuposer::cli {
 enum class Program { core, model };  // `imuposer` itself, or `imuposer-model`
 
 struct Command {
-  std::string_view path;         // "snapshot", "body info"
+  std::string_view path;  // "snapshot", "body info"
   std::string_view description;
   Program program;
 };
@@ -22,23 +22,34 @@ inline constexpr std::array kCommands = {
     Command{"body", "Body models: inspect, generate, convert, export", Program::core},
     Command{"body info", "Print a body model's sizes, joints, height and IMU sites", Program::core},
     Command{"body generate", "Generate the procedural default body (assets/bodies/default_body.npz)", Program::core},
-    Command{"body convert", "Convert a MakeHuman folder or a rigged mesh (glTF/FBX/Collada) into a body model", Program::core},
-    Command{"body export", "Write a body (optionally posed) as a mesh with vertex colours, for MeshLab or Blender", Program::core},
-    Command{"snapshot", "Render a body (optionally beside the truth, coloured by error) to a PNG, headless", Program::core},
+    Command{"body convert", "Convert a MakeHuman folder or a rigged mesh (glTF/FBX/Collada) into a body model",
+            Program::core},
+    Command{"body export", "Write a body (optionally posed) as a mesh with vertex colours, for MeshLab or Blender",
+            Program::core},
+    Command{"snapshot", "Render a body (optionally beside the truth, coloured by error) to a PNG, headless",
+            Program::core},
     Command{"imgdiff", "Compare two images within a tolerance (exit 0 same, 1 different, 2 unreadable)", Program::core},
     Command{"combos", "List device arrangements, location combinations and groups", Program::core},
     Command{"motion", "Motions: import, inspect", Program::core},
     Command{"motion info", "Print a motion's frame count, rate and duration", Program::core},
-    Command{"motion import", "Import BVH, ASF/AMC or AMASS motion onto SMPL's 24 joints (AMASS-schema .npz)", Program::core},
-    Command{"synth", "Synthesize IMU + pose training shards from AMASS-schema motions (split by subject)", Program::core},
+    Command{"motion import", "Import BVH, ASF/AMC or AMASS motion onto SMPL's 24 joints (AMASS-schema .npz)",
+            Program::core},
+    Command{"synth", "Synthesize IMU + pose training shards from AMASS-schema motions (split by subject)",
+            Program::core},
     Command{"train", "Train the pose model (BiLSTM) on `imuposer synth` shards", Program::model},
     Command{"predict", "Estimate full-body pose from IMUs at 1–3 (or more) of the 5 locations", Program::model},
-    Command{"eval", "Score a pose model per location combination (MPJRE, MPJPE, MPJVE, jitter) → results.json", Program::model},
+    Command{"eval", "Score a pose model per location combination (MPJRE, MPJPE, MPJVE, jitter) → results.json",
+            Program::model},
     Command{"model", "Pose-model files: convert between .npz and TorchScript", Program::model},
-    Command{"model convert", "Convert a model between the .npz model file and TorchScript (by --out's extension)", Program::model},
-    Command{"render", "Comparison video: ground truth beside the prediction coloured by per-vertex error", Program::core},
-    Command{"report", "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)", Program::model},
-    Command{"figure", "The paper's figures and table from results.json files (SVG + PNG, Markdown/LaTeX/CSV)", Program::core},
+    Command{"model convert", "Convert a model between the .npz model file and TorchScript (by --out's extension)",
+            Program::model},
+    Command{"render", "Comparison video: ground truth beside the prediction coloured by per-vertex error",
+            Program::core},
+    Command{"report",
+            "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)",
+            Program::model},
+    Command{"figure", "The paper's figures and table from results.json files (SVG + PNG, Markdown/LaTeX/CSV)",
+            Program::core},
     Command{"demo", "The full pipeline on the embedded defaults → a report (index.html)", Program::model},
 };
 

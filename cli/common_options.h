@@ -8,7 +8,46 @@ namespace imuposer::cli {
 
 // --body FILE: the body model (SMPL/SMPL-H .npz or one `body convert` wrote); empty = embedded.
 inline CLI::Option* add_body_option(CLI::App& cmd, std::string& path) {
-  return cmd.add_option("--body", path, "Body model .npz (SMPL, SMPL-H or `body convert` output; default: the embedded procedural body)");
+  return cmd.add_option(
+      "--body", path, "Body model .npz (SMPL, SMPL-H or `body convert` output; default: the embedded procedural body)");
+}
+
+// --model FILE: a model file (or, where `torchscript`, a TorchScript module too); empty = the shipped model.
+inline CLI::Option* add_model_option(CLI::App& cmd, std::string& path, bool torchscript = false) {
+  return cmd.add_option("--model", path,
+                        torchscript ? "Model file or TorchScript module (default: the shipped model)"
+                                    : "Model file (default: the shipped model)");
+}
+
+// --size WIDTHxHEIGHT (16–8192 each; parsed by renderer parse_image_size). `note` is appended in brackets.
+inline CLI::Option* add_size_option(CLI::App& cmd, std::string& size, const std::string& default_size,
+                                    const std::string& note = "") {
+  return cmd.add_option("--size", size, "Image size WIDTHxHEIGHT, 16–8192 each" + (note.empty() ? "" : " (" + note + ")"))
+      ->default_val(default_size);
+}
+
+// --crf N: the H.264 quality of MP4 output.
+inline CLI::Option* add_crf_option(CLI::App& cmd, int& crf, const std::string& note = "") {
+  return cmd.add_option("--crf", crf, "x264 quality, 0–51, lower is better" + (note.empty() ? "" : " (" + note + ")"))
+      ->default_val(20);
+}
+
+// The renderer's options that `render` and `snapshot` share, with one wording each.
+inline void add_view_option(CLI::App& cmd, std::string& view) {
+  cmd.add_option("--view", view, "Camera: front | side | top")->default_val("front");
+}
+inline void add_gl_option(CLI::App& cmd, std::string& gl) {
+  cmd.add_option("--gl", gl, "GL context: auto | osmesa | egl")->default_val("auto");
+}
+inline void add_aa_option(CLI::App& cmd, std::string& aa) {
+  cmd.add_option("--aa", aa, "Anti-aliasing: fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+}
+inline void add_colour_map_option(CLI::App& cmd, std::string& colour_map) {
+  cmd.add_option("--colour-map", colour_map, "Error colours: white-red (the paper's) | viridis | turbo")
+      ->default_val("white-red");
+}
+inline void add_error_max_option(CLI::App& cmd, double& error_max) {
+  cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")->default_val(1.0);
 }
 
 }  // namespace imuposer::cli

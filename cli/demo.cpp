@@ -1,14 +1,15 @@
 // `imuposer demo [--out DIR] [--size WxH]`: the main job on the embedded defaults — the procedural
 // body, the keyframed sample motions of samples/motions (walking, arm raises, squats, jumping jacks)
 // and the shipped model: synthesize IMUs, predict every combination, refine, score, and write the
-// full report (report/report.h) to DIR (default out/demo). Resumable like `report`.
+// full report (renderer/report/include/imuposer/report/report.h) to DIR (default out/demo). Resumable like `report`.
 #include <iostream>
 
 #include "command_table.h"
+#include "common_options.h"
 #include "commands.h"
 #include "image_size.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/keyframe_motion.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/motion/keyframe_motion.h"
 #include "imuposer/report/report.h"
 #include "progress.h"
 
@@ -21,17 +22,19 @@ void add_demo(CLI::App& app) {
   auto out = std::make_shared<std::string>("out/demo");
   auto size = std::make_shared<std::string>("640x360");
   cmd->add_option("--out", *out, "Output folder")->default_val("out/demo");
-  cmd->add_option("--size", *size, "Video size WIDTHxHEIGHT")->default_val("640x360");
+  add_size_option(*cmd, *size, "640x360");
   cmd->callback([out, size] {
     const BodyModel body = load_default_body();
     ReportOptions o;
     o.title = "imuposer demo: sample motions × 24 device-location combinations (shipped model, refined)";
     o.label = "sample motions";
-    for (const auto& [name, text] : sample_motion_texts()) o.sequences.push_back({name, parse_keyframe_motion(text, body, "samples/motions/" + name + ".json")});
+    for (const auto& [name, text] : sample_motion_texts())
+      o.sequences.push_back({name, parse_keyframe_motion(text, body, "samples/motions/" + name + ".json")});
     parse_size(*size, o.video.width, o.video.height);
     o.out_dir = *out;
     const Progress progress("demo", "items");
-    const ReportSummary s = run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
+    const ReportSummary s =
+        run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
     print_report_summary(s, o.out_dir);
   });
 }

@@ -7,9 +7,9 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
 #include "imuposer/model/evaluation.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -17,22 +17,25 @@ namespace imuposer::cli {
 void add_eval(CLI::App& app) {
   auto* cmd = add_command(app, "eval");
   auto o = std::make_shared<EvalOptions>();
-  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(),
+       body_path = std::make_shared<std::string>();
   auto combos = std::make_shared<std::vector<std::string>>();
   auto record = std::make_shared<std::string>();
   cmd->add_option("--motions", o->motions_dir, "Test motions (.npz, AMASS schema) below this folder")->required();
   cmd->add_option("--out", *out, "results.json to write")->required();
-  cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
+  add_model_option(*cmd, *model_path);
   cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
   cmd->add_flag("--online", o->online, "Rolling-window inference (slower; what a live system does)");
   cmd->add_flag("--refine", o->refine, "Joint-rotation refinement towards the IMU orientations");
   auto noise_model = std::make_shared<std::string>();
   cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
-  cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
+  cmd->add_option("--noise-model", *noise_model,
+                  "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--seed", o->seed, "Seed of the noise draws")->default_val(0);
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
   add_body_option(*cmd, *body_path);
-  cmd->add_option("--record", *record, "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
+  cmd->add_option("--record", *record,
+                  "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
   cmd->callback([=] {
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
       o->combinations = parse_combination_list(*combos, "--combos");

@@ -7,9 +7,9 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/text_file.h"
-#include "imuposer/report/figures.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+#include "imuposer/figures/figures.h"
 
 namespace imuposer::cli {
 
@@ -20,10 +20,12 @@ void add_figure(CLI::App& app) {
   auto labels = std::make_shared<std::vector<std::string>>();
   cmd->add_option("results", *results, "results.json files (`imuposer eval` or `report`), one series each")->required();
   cmd->add_option("--out", *out, "Folder for the figures")->required();
-  cmd->add_option("--labels", *labels, "Series names, comma-separated (default: the files' parent folder names)")->delimiter(',');
+  cmd->add_option("--labels", *labels, "Series names, comma-separated (default: the files' parent folder names)")
+      ->delimiter(',');
   cmd->callback([=] {
     if (!labels->empty() && labels->size() != results->size())
-      throw InputError("--labels: " + std::to_string(labels->size()) + " names for " + std::to_string(results->size()) + " results files");
+      throw InputError("--labels: " + std::to_string(labels->size()) + " names for " + std::to_string(results->size()) +
+                       " results files");
     std::vector<FigureSeries> series;
     for (std::size_t i = 0; i < results->size(); ++i) {
       const std::string& path = (*results)[i];

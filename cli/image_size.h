@@ -3,12 +3,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "imuposer/pose/error.h"
-#include "imuposer/renderer/renderer.h"
+#include "imuposer/core/error.h"
+#include "imuposer/gl/renderer.h"
 
 namespace imuposer::cli {
 
 // Throws InputError naming the flag for anything but WIDTHxHEIGHT within check_image_size's range.
-inline void parse_size(const std::string& text, int& w, int& h) { parse_image_size(text, "--size", w, h); }
+inline void parse_size(const std::string& text, int& w, int& h) {
+  parse_image_size(text, "--size", w, h);
+}
 
 }  // namespace imuposer::cli

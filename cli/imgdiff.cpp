@@ -5,9 +5,9 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/renderer/image_diff.h"
-#include "imuposer/renderer/image_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/image_diff.h"
+#include "imuposer/core/image_io.h"
 
 namespace imuposer::cli {
 
@@ -33,15 +33,15 @@ void add_imgdiff(CLI::App& app) {
       ia = read_png(a->a);
       ib = read_png(a->b);
       if (ia.width != ib.width || ia.height != ib.height)
-        throw InputError("sizes differ: " + a->a + " is " + std::to_string(ia.width) + "×" + std::to_string(ia.height) + ", " + a->b +
-                         " is " + std::to_string(ib.width) + "×" + std::to_string(ib.height));
+        throw InputError("sizes differ: " + a->a + " is " + std::to_string(ia.width) + "×" + std::to_string(ia.height) +
+                         ", " + a->b + " is " + std::to_string(ib.width) + "×" + std::to_string(ib.height));
     } catch (const InputError& e) {
       std::cerr << "imuposer: error: " << e.what() << "\n";
       throw CLI::RuntimeError(2);
     }
     const ImageDiff d = compare_images(ia, ib, a->tol.threshold);
-    std::cout << "differing " << d.fraction * 100 << "% of pixels (" << d.differing << "), largest difference " << d.largest
-              << " (threshold " << a->tol.threshold << ", max " << a->tol.max_fraction * 100 << "%)\n";
+    std::cout << "differing " << d.fraction * 100 << "% of pixels (" << d.differing << "), largest difference "
+              << d.largest << " (threshold " << a->tol.threshold << ", max " << a->tol.max_fraction * 100 << "%)\n";
     if (d.within(a->tol)) return;
     if (!a->diff.empty()) write_png(difference_image(ia, ib, a->tol.threshold), a->diff);
     throw CLI::RuntimeError(1);

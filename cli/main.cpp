@@ -19,9 +19,11 @@ namespace {
 int exec_model_program(char** argv) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::filesystem::path program = (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "imuposer-model";
+  const std::filesystem::path program =
+      (ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) / "imuposer-model";
   ::execv(program.c_str(), argv);
-  std::cerr << "imuposer: error: cannot run " << program.string() << " (" << std::strerror(errno) << "); build it with scripts/setup.sh\n";
+  std::cerr << "imuposer: error: cannot run " << program.string() << " (" << std::strerror(errno)
+            << "); build it with scripts/setup.sh\n";
   return 1;
 }
 
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   imuposer::cli::add_figure(app);
   // Listed for --help; handled by imuposer-model before parsing.
   for (const imuposer::cli::Command& c : imuposer::cli::kCommands)
-    if (c.program == imuposer::cli::Program::model && c.path.find(' ') == std::string_view::npos) add_command(app, c.path);
+    if (c.program == imuposer::cli::Program::model && c.path.find(' ') == std::string_view::npos)
+      add_command(app, c.path);
   return imuposer::cli::run_app(app, argc, argv);
 }

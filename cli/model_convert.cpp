@@ -8,17 +8,19 @@
 #include <iostream>
 
 #include "command_table.h"
+#include "common_options.h"
 #include "commands.h"
+#include "imuposer/core/error.h"
 #include "imuposer/model/pose_model.h"
-#include "imuposer/pose/error.h"
 
 namespace imuposer::cli {
 
 void add_model_convert(CLI::App& model) {
   auto* cmd = add_command(model, "model convert");
   auto in = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-  cmd->add_option("--model", *in, "Model file or TorchScript module to read (default: the shipped model)");
-  cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")->required();
+  add_model_option(*cmd, *in, /*torchscript=*/true);
+  cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")
+      ->required();
   cmd->callback([in, out] {
     const PoseModel m = PoseModel::load_or_default(*in);
     const std::string ext = std::filesystem::path(*out).extension().string();
@@ -31,7 +33,8 @@ void add_model_convert(CLI::App& model) {
     } else {
       throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");
     }
-    std::cout << "wrote " << *out << " (H = " << m.architecture().hidden << ", " << m.parameter_count() << " parameters)\n";
+    std::cout << "wrote " << *out << " (H = " << m.architecture().hidden << ", " << m.parameter_count()
+              << " parameters)\n";
   });
 }
 

@@ -3,6 +3,8 @@
 // IN a file (.bvh, .amc, .npz) → OUT an AMASS-schema .npz. IN a folder → every motion file below it
 // (sorted) → OUT/SUBJECT/NAME.npz, so that `imuposer synth --motions OUT` splits by subject; a file
 // that fails is reported in one line and skipped, and the command exits 1 after the rest are done.
+#include "imuposer/motion/motion_import.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -12,11 +14,11 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "flag_names.h"
 #include "common_options.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/motion.h"
-#include "imuposer/pose/motion_import.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/motion/motion.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -46,7 +48,8 @@ bool is_motion_file(const fs::path& p) {
   return e == ".bvh" || e == ".amc" || e == ".npz";
 }
 
-nlohmann::ordered_json describe(const std::string& in, const std::string& out, const Motion& m, const MotionImportReport& r) {
+nlohmann::ordered_json describe(const std::string& in, const std::string& out, const Motion& m,
+                                const MotionImportReport& r) {
   nlohmann::ordered_json j;
   j["input"] = in;
   j["output"] = out;
@@ -78,7 +81,9 @@ void add_motion_import(CLI::App& motion) {
   auto json = std::make_shared<bool>(false);
   cmd->add_option("IN", *in, "Motion file (.bvh, .amc, .npz) or a folder of them")->required();
   cmd->add_option("--out", *out, "Output .npz (a folder when IN is a folder)")->required();
-  cmd->add_option("--map", o->map, "Joint map: a shipped name (cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic) or a JSON file; default: detected");
+  cmd->add_option("--map", o->map,
+                  "Joint map: a shipped name (cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic) "
+                  "or a JSON file; default: detected");
   cmd->add_option("--asf", o->asf, "ASF skeleton of an .amc (default: found beside it)");
   auto* fps = cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
@@ -102,9 +107,12 @@ void add_motion_import(CLI::App& motion) {
         throw InputError("--out " + *out + ": folder " + fs::path(*out).parent_path().string() + " does not exist");
       write_amass_motion(m, *out);
       const auto j = describe(*in, *out, m, report);
-      if (*json) std::cout << j.dump(2) << "\n";
-      else std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at " << m.fps << " fps (" << report.format
-                     << (report.format == "amass" ? "" : ", map " + report.retarget.map + ", rest " + report.retarget.rest) << ")\n";
+      if (*json)
+        std::cout << j.dump(2) << "\n";
+      else
+        std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at " << m.fps << " fps (" << report.format
+                  << (report.format == "amass" ? "" : ", map " + report.retarget.map + ", rest " + report.retarget.rest)
+                  << ")\n";
       return;
     }
 
@@ -132,14 +140,18 @@ void add_motion_import(CLI::App& motion) {
         all.push_back(describe(path, target.string(), m, report));
         frames += m.frame_count();
       } catch (const InputError& e) {
-        std::cerr << "error: " << e.what() << " (skipped)\n";
+        std::cerr << "error: " << user_message(e) << " (skipped)\n";
         ++failed;
       }
       progress(static_cast<int>(i + 1), static_cast<int>(files.size()), frames);
     }
-    if (*json) std::cout << all.dump(2) << "\n";
-    else std::cout << "imported " << files.size() - failed << " of " << files.size() << " files into " << *out << "\n";
-    if (failed) throw InputError(std::to_string(failed) + " of " + std::to_string(files.size()) + " files could not be imported (see above)");
+    if (*json)
+      std::cout << all.dump(2) << "\n";
+    else
+      std::cout << "imported " << files.size() - failed << " of " << files.size() << " files into " << *out << "\n";
+    if (failed)
+      throw InputError(std::to_string(failed) + " of " + std::to_string(files.size()) +
+                       " files could not be imported (see above)");
   });
 }
 

@@ -5,8 +5,8 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "imuposer/pose/motion.h"
-#include "imuposer/pose/smpl_skeleton.h"
+#include "imuposer/body/smpl_skeleton.h"
+#include "imuposer/motion/motion.h"
 
 namespace imuposer::cli {
 
@@ -23,8 +23,11 @@ void add_motion_info(CLI::App& motion) {
     j["fps"] = m.fps;
     j["seconds"] = m.seconds();
     j["joints"] = kSmplJointCount;
-    if (*json) std::cout << j.dump(2) << "\n";
-    else std::cout << m.frame_count() << " frames at " << m.fps << " fps (" << m.seconds() << " s), " << kSmplJointCount << " joints\n";
+    if (*json)
+      std::cout << j.dump(2) << "\n";
+    else
+      std::cout << m.frame_count() << " frames at " << m.fps << " fps (" << m.seconds() << " s), " << kSmplJointCount
+                << " joints\n";
   });
 }
 

@@ -8,12 +8,12 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/npz.h"
+#include "imuposer/model/motion_estimator.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/scoring/model_input.h"
-#include "imuposer/model/motion_estimator.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/npz.h"
 
 namespace imuposer::cli {
 
@@ -25,8 +25,10 @@ ImuSequence read_imu_file(const std::string& path) {
   if (acc.shape.size() != 3 || acc.shape[1] != kLocationCount || acc.shape[2] != 3)
     throw InputError(path + ":acc: expected shape (N, 5, 3)");
   const std::int64_t n = acc.shape[0];
-  const bool ori_ok = (ori.shape.size() == 3 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 9) ||
-                      (ori.shape.size() == 4 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 3 && ori.shape[3] == 3);
+  const bool ori_ok =
+      (ori.shape.size() == 3 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 9) ||
+      (ori.shape.size() == 4 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 3 &&
+       ori.shape[3] == 3);
   if (!ori_ok) throw InputError(path + ":ori: expected shape (N, 5, 9) or (N, 5, 3, 3) with N = " + std::to_string(n));
   const std::vector<double> av = acc.to_doubles(), ov = ori.to_doubles();
   ImuSequence imu;
@@ -45,27 +47,34 @@ ImuSequence read_imu_file(const std::string& path) {
 
 void add_predict(CLI::App& app) {
   auto* cmd = add_command(app, "predict");
-  auto imu_path = std::make_shared<std::string>(), motion_path = std::make_shared<std::string>(), combo = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(), body_path = std::make_shared<std::string>();
+  auto imu_path = std::make_shared<std::string>(), motion_path = std::make_shared<std::string>(),
+       combo = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>(), model_path = std::make_shared<std::string>(),
+       body_path = std::make_shared<std::string>();
   auto online = std::make_shared<bool>(false), refine = std::make_shared<bool>(false);
   auto batch = std::make_shared<int>(64);
   auto* imu_opt = cmd->add_option("--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9) at 25 Hz");
   cmd->add_option("--motion", *motion_path, "Or a motion .npz: its virtual IMUs are synthesized")->excludes(imu_opt);
   cmd->add_option("--combo", *combo, "Locations that carry a device, e.g. lw_rp_h (others are masked)")->required();
   cmd->add_option("--out", *out, "Predicted motion .npz (AMASS schema, 25 Hz)")->required();
-  cmd->add_option("--model", *model_path, "Model file (default: the shipped model)");
-  cmd->add_flag("--online", *online, "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
+  add_model_option(*cmd, *model_path);
+  cmd->add_flag("--online", *online,
+                "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
   cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64);
-  cmd->add_flag("--refine", *refine, "Joint-rotation refinement: turn the chains above the devices to match their orientations");
+  cmd->add_flag("--refine", *refine,
+                "Joint-rotation refinement: turn the chains above the devices to match their orientations");
   add_body_option(*cmd, *body_path);
   cmd->callback([=] {
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);
     ImuSequence imu;
-    if (!imu_path->empty()) imu = read_imu_file(*imu_path);
-    else imu = synthesize_imus(load_body_or_default(*body_path), read_amass_motion(*motion_path), kModelFps);
-    const Motion m = MotionEstimator(model, {*online, *refine, *batch}).estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
+    if (!imu_path->empty())
+      imu = read_imu_file(*imu_path);
+    else
+      imu = synthesize_imus(load_body_or_default(*body_path), read_amass_motion(*motion_path), kModelFps);
+    const Motion m = MotionEstimator(model, {*online, *refine, *batch})
+                         .estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
     write_amass_motion(m, *out);
     std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "
               << (*online ? "online" : "offline") << ")\n";

@@ -23,12 +23,12 @@ class Progress {
     const char* unit = items_only ? items_.c_str() : "frames";
     if (tty_) {
       const int width = 30, fill = total > 0 ? width * done / total : width;
-      std::fprintf(stderr, "\r[%.*s%*s] %d/%d %s, %.0f %s/s, %.0f s left ", fill, "##############################", width - fill, "",
-                   done, total, items_.c_str(), rate, unit, left);
+      std::fprintf(stderr, "\r[%.*s%*s] %d/%d %s, %.0f %s/s, %.0f s left ", fill, "##############################",
+                   width - fill, "", done, total, items_.c_str(), rate, unit, left);
       if (done == total) std::fprintf(stderr, "\n");
     } else if (done == total || done % 10 == 0) {
-      std::fprintf(stderr, "%s: %d/%d %s, %ld %s, %.0f %s/s, %.0f s left\n", command_.c_str(), done, total, items_.c_str(), frames, unit, rate, unit,
-                   left);
+      std::fprintf(stderr, "%s: %d/%d %s, %ld %s, %.0f %s/s, %.0f s left\n", command_.c_str(), done, total,
+                   items_.c_str(), frames, unit, rate, unit, left);
     }
   }
 

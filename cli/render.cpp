@@ -10,13 +10,13 @@
 #include "commands.h"
 #include "common_options.h"
 #include "image_size.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/device_model.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/motion.h"
-#include "imuposer/renderer/camera.h"
-#include "imuposer/renderer/colour_map.h"
-#include "imuposer/report/comparison_video.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/figures/comparison_video.h"
+#include "imuposer/gl/camera.h"
+#include "imuposer/gl/colour_map.h"
+#include "imuposer/imu/device_model.h"
+#include "imuposer/motion/motion.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -24,8 +24,8 @@ namespace imuposer::cli {
 void add_render(CLI::App& app) {
   auto* cmd = add_command(app, "render");
   struct Args {
-    std::string truth, pred, out, body, combo, size = "1280x720", view = "front", second_row, colour_map = "white-red", gl = "auto", aa = "fxaa",
-                                                   preset = "veryfast";
+    std::string truth, pred, out, body, combo, size = "1280x720", view = "front", second_row, colour_map = "white-red",
+                                               gl = "auto", aa = "fxaa", preset = "veryfast";
     int crf = 20;
     double error_max = 1.0;
   };
@@ -35,15 +35,15 @@ void add_render(CLI::App& app) {
   cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
   add_body_option(*cmd, a->body);
   cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h");
-  cmd->add_option("--size", a->size, "WIDTHxHEIGHT")->default_val("1280x720");
-  cmd->add_option("--view", a->view, "front | side | top")->default_val("front");
+  add_size_option(*cmd, a->size, "1280x720");
+  add_view_option(*cmd, a->view);
   cmd->add_option("--second-row", a->second_row, "A second row from another view (front | side | top)");
-  cmd->add_option("--crf", a->crf, "x264 quality, 0–51 (lower is better)")->default_val(20);
+  add_crf_option(*cmd, a->crf);
   cmd->add_option("--preset", a->preset, "x264 preset, ultrafast … veryslow")->default_val("veryfast");
-  cmd->add_option("--colour-map", a->colour_map, "white-red | viridis | turbo")->default_val("white-red");
-  cmd->add_option("--error-max", a->error_max, "Error (m) at the top of the colour map")->default_val(1.0);
-  cmd->add_option("--gl", a->gl, "auto | osmesa | egl")->default_val("auto");
-  cmd->add_option("--aa", a->aa, "fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+  add_colour_map_option(*cmd, a->colour_map);
+  add_error_max_option(*cmd, a->error_max);
+  add_gl_option(*cmd, a->gl);
+  add_aa_option(*cmd, a->aa);
   cmd->callback([a] {
     ComparisonOptions o;
     parse_size(a->size, o.width, o.height);
@@ -62,12 +62,14 @@ void add_render(CLI::App& app) {
     const Motion pred = read_amass_motion(a->pred);
     const Motion truth = resample(read_amass_motion(a->truth), pred.fps);
     if (truth.frame_count() != pred.frame_count())
-      throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " + std::to_string(pred.fps) + " fps, " + a->pred +
-                       " " + std::to_string(pred.frame_count()) + ": not the same sequence?");
+      throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " +
+                       std::to_string(pred.fps) + " fps, " + a->pred + " " + std::to_string(pred.frame_count()) +
+                       ": not the same sequence?");
     const Progress progress("render", "frames");
-    const PoseErrors e = write_comparison_video(body, truth, pred, o, a->out, [&](int done, int total) { progress(done, total, done); });
-    std::cout << "wrote " << a->out << ": " << truth.frame_count() << " frames at " << pred.fps << " fps; MPJVE " << e.mpjve_cm << " cm, MPJPE "
-              << e.mpjpe_cm << " cm\n";
+    const PoseErrors e =
+        write_comparison_video(body, truth, pred, o, a->out, [&](int done, int total) { progress(done, total, done); });
+    std::cout << "wrote " << a->out << ": " << truth.frame_count() << " frames at " << pred.fps << " fps; MPJVE "
+              << e.mpjve_cm << " cm, MPJPE " << e.mpjpe_cm << " cm\n";
   });
 }
 

@@ -1,7 +1,9 @@
 // `imuposer report SPEC.json [--out DIR] [--shard K/N]`, or flags for the common case:
 // `imuposer report --motions DIR|FILE... --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
 //                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
-// See report/report.h for the outputs, resuming and sharding.
+// See imuposer/report/report.h for the outputs, resuming and sharding.
+#include "imuposer/report/report.h"
+
 #include <filesystem>
 #include <iostream>
 
@@ -9,9 +11,8 @@
 #include "commands.h"
 #include "common_options.h"
 #include "image_size.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/report/report.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -19,15 +20,20 @@ namespace imuposer::cli {
 namespace fs = std::filesystem;
 
 void print_report_summary(const ReportSummary& s, const std::string& out) {
-  std::cout << "report " << out << ": " << s.items << " items in this run, " << s.rendered << " rendered, " << s.skipped << " already done"
+  std::cout << "report " << out << ": " << s.items << " items in this run, " << s.rendered << " rendered, " << s.skipped
+            << " already done"
             << (s.busy ? ", " + std::to_string(s.busy) + " being rendered by another run" : std::string()) << "; "
-            << (s.complete ? "complete — open " + (fs::path(out) / "index.html").string() : std::string(s.busy ? "the other run writes the summary when it finishes" : "other shards still to finish")) << "\n";
+            << (s.complete ? "complete — open " + (fs::path(out) / "index.html").string()
+                           : std::string(s.busy ? "the other run writes the summary when it finishes"
+                                                : "other shards still to finish"))
+            << "\n";
 }
 
 void add_report(CLI::App& app) {
   auto* cmd = add_command(app, "report");
   struct Args {
-    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1", body;
+    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1",
+                                  body;
     std::vector<std::string> motions;
     int crf = 20;
     bool no_refine = false;
@@ -37,10 +43,10 @@ void add_report(CLI::App& app) {
   cmd->add_option("--motions", a->motions, "Ground-truth motions (.npz files or folders of them), instead of a spec");
   cmd->add_option("--out", a->out, "Output folder (overrides the spec's)");
   cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (with --motions)")->default_val("all");
-  cmd->add_option("--model", a->model, "Model file or TorchScript module (default: the shipped model)");
+  add_model_option(*cmd, a->model, /*torchscript=*/true);
   cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement (with --motions)");
-  cmd->add_option("--size", a->size, "Video size WIDTHxHEIGHT (with --motions)")->default_val("1280x720");
-  cmd->add_option("--crf", a->crf, "x264 quality 0–51 (with --motions)")->default_val(20);
+  add_size_option(*cmd, a->size, "1280x720", "with --motions");
+  add_crf_option(*cmd, a->crf, "with --motions");
   cmd->add_option("--preset", a->preset, "x264 preset (with --motions)")->default_val("veryfast");
   cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)");
   cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")->default_val("1/1");
@@ -81,7 +87,8 @@ void add_report(CLI::App& app) {
     if (!a->model.empty()) o.model = a->model;
     parse_shard(a->shard, o.shard, o.shards);
     const Progress progress("report", "items");
-    const ReportSummary s = run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
+    const ReportSummary s =
+        run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
     print_report_summary(s, o.out_dir);
   });
 }

@@ -1,13 +1,14 @@
 // Parses and runs a CLI11 app with the project's exit codes: 0 success; 1 bad input or failed
 // processing (one line on stderr naming the input); 2 usage errors (unknown command or flag, a
-// missing or malformed argument: CLI11's parse errors).
+// missing or malformed argument: CLI11's parse errors). Library errors about an option name the flag.
 #pragma once
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <string>
 
-#include "imuposer/pose/error.h"
+#include "flag_names.h"
+#include "imuposer/core/error.h"
 
 namespace imuposer::cli {
 
@@ -31,7 +32,7 @@ inline int run_app(CLI::App& app, int argc, char** argv) {
     const int rc = app.exit(e);  // prints the message (or the help)
     return rc == 0 ? 0 : 2;
   } catch (const imuposer::InputError& e) {
-    std::cerr << "imuposer: error: " << e.what() << "\n";
+    std::cerr << "imuposer: error: " << user_message(e) << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "imuposer: internal error: " << e.what() << "\n";

@@ -7,13 +7,13 @@
 #include "commands.h"
 #include "common_options.h"
 #include "image_size.h"
-#include "imuposer/pose/amass_frame.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/pose_file.h"
-#include "imuposer/renderer/body_scene.h"
-#include "imuposer/renderer/image_io.h"
-#include "imuposer/renderer/renderer.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/pose_file.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/image_io.h"
+#include "imuposer/gl/body_scene.h"
+#include "imuposer/gl/renderer.h"
+#include "imuposer/motion/amass_frame.h"
 
 namespace imuposer::cli {
 namespace {
@@ -25,7 +25,6 @@ struct Args {
   double error_max = 1.0;
   bool no_floor = false, no_shadows = false;
 };
-
 
 // "white", "black", "transparent" or "#rrggbb".
 Eigen::Vector4f parse_background(const std::string& t) {
@@ -68,10 +67,12 @@ void run(const Args& a) {
   const std::string pose_source = !a.motion.empty() ? a.motion : a.pose;
   const Pose pose = pose_source.empty() ? identity_pose(body.joint_count()) : load_pose(pose_source, a.frame, body);
   if (pose.rotations.size() != static_cast<std::size_t>(body.joint_count()))
-    throw InputError("the pose has " + std::to_string(pose.rotations.size()) + " joints but the body " + std::to_string(body.joint_count()));
+    throw InputError("the pose has " + std::to_string(pose.rotations.size()) + " joints but the body " +
+                     std::to_string(body.joint_count()));
   const double aspect = static_cast<double>(w) / h;
   Scene scene = a.compare.empty() ? compose_bodies(body, {pose}, {}, view, aspect)
-                                  : compose_error_pair(body, pose, load_pose(a.compare, a.frame, body), map, 0.0, a.error_max, view, aspect);
+                                  : compose_error_pair(body, pose, load_pose(a.compare, a.frame, body), map, 0.0,
+                                                       a.error_max, view, aspect);
   if (!a.eye.empty()) scene.camera.eye = parse_point(a.eye, "--eye");
   if (!a.target.empty()) scene.camera.target = parse_point(a.target, "--target");
   if ((scene.camera.eye - scene.camera.target).norm() < 1e-6) throw InputError("--eye and --target must differ");
@@ -99,18 +100,19 @@ void add_snapshot(CLI::App& app) {
   cmd->add_option("--pose", a->pose, "Pose JSON (default: rest pose)");
   cmd->add_option("--motion", a->motion, "AMASS-layout motion .npz (poses, trans)");
   cmd->add_option("--frame", a->frame, "Frame of --motion (and of an .npz --compare)")->default_val(0);
-  cmd->add_option("--compare", a->compare, "Ground truth (pose JSON or motion .npz): draws it beside the body, which is coloured by its error");
-  cmd->add_option("--view", a->view, "front | side | top")->default_val("front");
+  cmd->add_option("--compare", a->compare,
+                  "Ground truth (pose JSON or motion .npz): draws it beside the body, which is coloured by its error");
+  add_view_option(*cmd, a->view);
   cmd->add_option("--eye", a->eye, "Explicit camera position x,y,z (metres; overrides the view's)");
   cmd->add_option("--target", a->target, "Explicit point the camera looks at, x,y,z (metres)");
-  cmd->add_option("--size", a->size, "WIDTHxHEIGHT, 16–8192 each")->default_val("1280x720");
-  cmd->add_option("--gl", a->gl, "auto | osmesa | egl")->default_val("auto");
-  cmd->add_option("--colour-map", a->colour_map, "Error colours: white-red (the paper's) | viridis | turbo")->default_val("white-red");
-  cmd->add_option("--error-max", a->error_max, "Error at the top of the colour map, metres")->default_val(1.0);
+  add_size_option(*cmd, a->size, "1280x720");
+  add_gl_option(*cmd, a->gl);
+  add_colour_map_option(*cmd, a->colour_map);
+  add_error_max_option(*cmd, a->error_max);
   cmd->add_option("--shading", a->shading, "lit (brightness only, hue kept) | unlit (exact colours)")
       ->check(CLI::IsMember({"lit", "unlit"}))
       ->default_val("lit");
-  cmd->add_option("--aa", a->aa, "Anti-aliasing: fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+  add_aa_option(*cmd, a->aa);
   cmd->add_option("--background", a->background, "white | black | transparent | #rrggbb")->default_val("white");
   cmd->add_flag("--no-floor", a->no_floor, "Leave out the ground plane");
   cmd->add_flag("--no-shadows", a->no_shadows, "Leave out shadows");

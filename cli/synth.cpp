@@ -5,9 +5,9 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/imu/training_data.h"
 #include "progress.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/training_data.h"
 
 namespace imuposer::cli {
 
@@ -16,11 +16,14 @@ void add_synth(CLI::App& app) {
   auto o = std::make_shared<SynthOptions>();
   auto body_path = std::make_shared<std::string>();
   auto no_mirror = std::make_shared<bool>(false), no_heading = std::make_shared<bool>(false);
-  cmd->add_option("--motions", o->motions_dir, "Folder of motions (.npz, AMASS schema; subject = parent folder)")->required();
+  cmd->add_option("--motions", o->motions_dir, "Folder of motions (.npz, AMASS schema; subject = parent folder)")
+      ->required();
   cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
   add_body_option(*cmd, *body_path);
   cmd->add_option("--val-fraction", o->val_fraction, "Share of subjects held out for validation")->default_val(0.1);
-  cmd->add_option("--val-subjects", o->val_subjects, "Exactly these subjects (folder names) for validation, comma-separated")->delimiter(',');
+  cmd->add_option("--val-subjects", o->val_subjects,
+                  "Exactly these subjects (folder names) for validation, comma-separated")
+      ->delimiter(',');
   cmd->add_flag("--no-mirror", *no_mirror, "Do not add left-right mirrored copies");
   cmd->add_flag("--no-random-heading", *no_heading, "Do not rotate sequences about the vertical");
   cmd->add_option("--seed", o->seed, "Seed of the split and the headings")->default_val(0);
@@ -31,10 +34,12 @@ void add_synth(CLI::App& app) {
     const BodyModel body = load_body_or_default(*body_path);
     const Progress progress("synth", "clips");
     const SynthSummary s = synthesize_dataset(body, *o, progress);
-    std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences << " sequences, "
-              << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size() << ", val " << s.val_subjects.size() << "\n";
+    std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences
+              << " sequences, " << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size()
+              << ", val " << s.val_subjects.size() << "\n";
     if (!s.skipped.empty())
-      std::cerr << "synth: skipped " << s.skipped.size() << " clip(s) with fewer than 3 frames (listed in manifest.json), e.g. " << s.skipped[0] << "\n";
+      std::cerr << "synth: skipped " << s.skipped.size()
+                << " clip(s) with fewer than 3 frames (listed in manifest.json), e.g. " << s.skipped[0] << "\n";
   });
 }
 

@@ -11,10 +11,10 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 #include "imuposer/model/training.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/text_file.h"
 
 namespace imuposer::cli {
 
@@ -27,15 +27,19 @@ void add_train(CLI::App& app) {
   cmd->add_option("--hidden", o->architecture.hidden, "LSTM hidden size H (the paper's 512)")->default_val(512);
   cmd->add_option("--batch-size", o->batch_size, "Windows per step")->default_val(256);
   cmd->add_option("--epochs", o->max_epochs, "Most epochs")->default_val(100);
-  cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")->default_val(10);
+  cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")
+      ->default_val(10);
   cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4);
   cmd->add_option("--seed", o->seed, "Seed of initialization, shuffling, combinations and dropout")->default_val(0);
   cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
   cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
-  cmd->add_option("--max-seconds", o->max_seconds, "Stop after this much training time, with a checkpoint (0: no limit)")->default_val(0);
+  cmd->add_option("--max-seconds", o->max_seconds,
+                  "Stop after this much training time, with a checkpoint (0: no limit)")
+      ->default_val(0);
   auto noise_model = std::make_shared<std::string>();
   cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
-  cmd->add_option("--noise-model", *noise_model, "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
+  cmd->add_option("--noise-model", *noise_model,
+                  "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
   cmd->callback([o, body_path, meta_path, noise_model] {
@@ -50,10 +54,11 @@ void add_train(CLI::App& app) {
     const bool tty = ::isatty(STDERR_FILENO);
     auto progress = [tty](const TrainProgress& p) {
       if (p.epoch_done) {
-        std::fprintf(stderr, "%sepoch %d: train loss %.5f, val loss %.5f (best %.5f), %.0f windows/s\n", tty ? "\r\033[K" : "", p.epoch,
-                     p.train_loss, p.val_loss, p.best_val_loss, p.windows_per_second);
+        std::fprintf(stderr, "%sepoch %d: train loss %.5f, val loss %.5f (best %.5f), %.0f windows/s\n",
+                     tty ? "\r\033[K" : "", p.epoch, p.train_loss, p.val_loss, p.best_val_loss, p.windows_per_second);
       } else if (tty) {
-        std::fprintf(stderr, "\r\033[Kepoch %d [%d/%d] loss %.5f, %.0f windows/s", p.epoch, p.batch, p.batches, p.train_loss, p.windows_per_second);
+        std::fprintf(stderr, "\r\033[Kepoch %d [%d/%d] loss %.5f, %.0f windows/s", p.epoch, p.batch, p.batches,
+                     p.train_loss, p.windows_per_second);
       }
     };
     const TrainSummary s = train_pose_model(body, *o, progress);

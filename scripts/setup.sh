@@ -40,6 +40,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Bandai-Namco dataset-2 (../shared/data, when present) is read unpacked, under build/data/ (never the repository).
+bandai=../shared/data/mocap/bandai-namco-2/bandai-namco-2.tar.xz
+bandai_dir=build/data/dataset/Bandai-Namco-Research-Motiondataset-2/data
+if [ -f "$bandai" ] && [ ! -f "$bandai_dir/.unpacked" ]; then
+  echo "setup: unpacking $bandai into build/data/"
+  mkdir -p build/data
+  tar -xJf "$bandai" -C build/data/ && touch "$bandai_dir/.unpacked"
+fi
+
 jobs=$(nproc)
 case "$mode" in
   release)

@@ -2,34 +2,40 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(imuposer_tests
-  pose/npy_test.cpp
-  pose/npz_test.cpp
-  pose/text_file_test.cpp
-  pose/rotation_test.cpp
-  pose/forward_kinematics_test.cpp
-  pose/skinning_test.cpp
-  pose/body_model_io_test.cpp
-  pose/pose_file_test.cpp
-  pose/procedural_body_test.cpp
-  pose/makehuman_import_test.cpp
-  pose/rigged_mesh_import_test.cpp
-  pose/mesh_export_test.cpp
-  pose/device_model_test.cpp
-  pose/imu_synthesis_test.cpp
-  pose/device_noise_test.cpp
-  pose/training_data_test.cpp
-  pose/motion_import_test.cpp
-  model/pose_model_test.cpp
+  core/image_test.cpp
+  core/npy_test.cpp
+  core/option_error_test.cpp
+  core/npz_test.cpp
+  core/rotation_test.cpp
+  core/text_file_test.cpp
+  body/body_model_io_test.cpp
+  body/forward_kinematics_test.cpp
+  body/makehuman_import_test.cpp
+  body/mesh_export_test.cpp
+  body/pose_file_test.cpp
+  body/procedural_body_test.cpp
+  body/rigged_mesh_import_test.cpp
+  body/skinning_test.cpp
+  motion/keyframe_motion_test.cpp
+  motion/motion_import_test.cpp
+  imu/device_model_test.cpp
+  imu/device_noise_test.cpp
+  imu/imu_synthesis_test.cpp
+  imu/training_data_test.cpp
+  scoring/metrics_test.cpp
+  scoring/model_input_test.cpp
+  scoring/refinement_test.cpp
   model/eigen_pose_network_test.cpp
-  renderer/golden_test.cpp
-  renderer/shading_test.cpp
-  renderer/image_test.cpp
+  model/evaluation_test.cpp
+  model/pose_model_test.cpp
+  model/training_test.cpp
+  gl/renderer_test.cpp
+  gl/shading_test.cpp
   video/video_test.cpp
-  report/composed_frame_test.cpp
+  figures/comparison_video_test.cpp
+  figures/compositor_test.cpp
+  figures/figures_test.cpp
   report/report_test.cpp
-  report/compositor_test.cpp
-  report/figures_test.cpp
-  pose/keyframe_motion_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile
@@ -42,7 +48,7 @@ target_sources(imuposer_tests PRIVATE $<TARGET_OBJECTS:imuposer_torchscript_test
 set(torch_link_only ${TORCH_LIBRARIES})
 list(TRANSFORM torch_link_only REPLACE "^(.+)$" "$<LINK_ONLY:\\1>")
 target_link_libraries(imuposer_tests PRIVATE ${torch_link_only})
-target_link_libraries(imuposer_tests PRIVATE imuposer::pose imuposer::model imuposer::renderer imuposer::video imuposer::report GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
+target_link_libraries(imuposer_tests PRIVATE imuposer::report GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 set(test_definitions
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -52,6 +58,7 @@ target_compile_definitions(imuposer_torchscript_test PRIVATE ${test_definitions}
 gtest_discover_tests(imuposer_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(write_test_motions write_test_motions.cpp)
+target_link_libraries(write_test_motions PRIVATE Eigen3::Eigen)
 add_dependencies(imuposer_tests write_test_motions)
 
 add_test(NAME cli.body_commands
@@ -68,3 +75,15 @@ if(NOT IMUPOSER_SANITIZE)
 endif()
 add_test(NAME cli.model_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+
+# cmake/Parts.cmake refuses a link against the data flow: a downward link configures, an upward one
+# fails with a message naming both parts (a fresh configure of tests/cmake/part_dependencies each).
+set(part_dependencies_dir ${CMAKE_CURRENT_SOURCE_DIR}/cmake/part_dependencies)
+add_test(NAME cmake.part_dependencies_down_configure
+  COMMAND ${CMAKE_COMMAND} -S ${part_dependencies_dir} -B ${CMAKE_CURRENT_BINARY_DIR}/part_dependencies_down
+          -DIMUPOSER_SOURCE_DIR=${CMAKE_SOURCE_DIR} -DLINK_UPWARD=OFF)
+add_test(NAME cmake.part_dependencies_up_refused
+  COMMAND ${CMAKE_COMMAND} -S ${part_dependencies_dir} -B ${CMAKE_CURRENT_BINARY_DIR}/part_dependencies_up
+          -DIMUPOSER_SOURCE_DIR=${CMAKE_SOURCE_DIR} -DLINK_UPWARD=ON)
+set_tests_properties(cmake.part_dependencies_up_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "imuposer_core \\(level 0\\) links imuposer_body \\(level 1\\)")

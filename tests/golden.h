@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "imuposer/renderer/image_diff.h"
-#include "imuposer/renderer/image_io.h"
+#include "imuposer/core/image_diff.h"
+#include "imuposer/core/image_io.h"
 
 namespace imuposer::test {
 
@@ -23,8 +23,9 @@ inline std::filesystem::path golden_path(const std::string& name) {
 
 // `variant` only names the failure files (e.g. the GL back end); `allow_update`: false for a second
 // renderer that must match the same golden rather than rewrite it.
-inline void update_or_compare(const Image& image, const std::string& name, const ImageDiffTolerance& tolerance = kGoldenTolerance,
-                              const std::string& variant = "", bool allow_update = true) {
+inline void update_or_compare(const Image& image, const std::string& name,
+                              const ImageDiffTolerance& tolerance = kGoldenTolerance, const std::string& variant = "",
+                              bool allow_update = true) {
   namespace fs = std::filesystem;
   const fs::path golden = golden_path(name);
   if (allow_update && std::getenv("IMUPOSER_UPDATE_GOLDENS") != nullptr) {
@@ -43,8 +44,8 @@ inline void update_or_compare(const Image& image, const std::string& name, const
   const std::string stem = (out / (variant.empty() ? name : name + "-" + variant)).string();
   write_png(image, stem + ".png");
   write_png(difference_image(image, want, tolerance.threshold), stem + ".diff.png");
-  ADD_FAILURE() << name << (variant.empty() ? "" : " (" + variant + ")") << ": " << d.fraction * 100 << " % of pixels differ (largest " << d.largest
-                << "); see " << stem << ".png and .diff.png";
+  ADD_FAILURE() << name << (variant.empty() ? "" : " (" + variant + ")") << ": " << d.fraction * 100
+                << " % of pixels differ (largest " << d.largest << "); see " << stem << ".png and .diff.png";
 }
 
 }  // namespace imuposer::test

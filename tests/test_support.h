@@ -7,10 +7,12 @@
 #include <functional>
 #include <string>
 
-#include "imuposer/pose/body_model.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/motion.h"
-#include "imuposer/pose/rotation.h"
+#include "imuposer/body/body_model.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/rotation.h"
+#include "imuposer/motion/motion.h"
+#include "imuposer/scoring/model_input.h"
 
 namespace imuposer::test {
 
@@ -19,6 +21,18 @@ inline std::string shared_data_dir() {
   const std::filesystem::path p(IMUPOSER_SHARED_DATA_DIR);
   std::error_code ec;
   return std::filesystem::is_directory(p, ec) ? p.string() : std::string();
+}
+
+// The embedded default body, loaded once.
+inline const BodyModel& default_body() {
+  static const BodyModel b = load_body_or_default("");
+  return b;
+}
+
+// Frames × 60 uniform values in [−1, 1] (std::rand seeded with `seed`): a model input of no meaning.
+inline ModelMatrix random_model_input(int frames, unsigned seed) {
+  std::srand(seed);
+  return ModelMatrix::Random(frames, kModelInputWidth);
 }
 
 // A fresh, empty folder for the running test, under the system temp folder.
@@ -69,7 +83,8 @@ inline BodyModel chain_body() {
   b.faces << 0, 1, 3, 1, 2, 3;
   b.parents = {-1, 0, 1};
   b.joint_names = {"root", "middle", "tip"};
-  std::vector<Eigen::Triplet<double>> r = {{0, 0, 1.5}, {0, 1, -0.5}, {1, 0, 0.5}, {1, 1, 0.5}, {2, 1, 0.5}, {2, 2, 0.5}};
+  std::vector<Eigen::Triplet<double>> r = {{0, 0, 1.5}, {0, 1, -0.5}, {1, 0, 0.5},
+                                           {1, 1, 0.5}, {2, 1, 0.5},  {2, 2, 0.5}};
   b.joint_regressor.resize(3, 4);
   b.joint_regressor.setFromTriplets(r.begin(), r.end());
   std::vector<Eigen::Triplet<double>> w = {{0, 0, 1.0}, {1, 1, 1.0}, {2, 2, 1.0}, {3, 0, 0.5}, {3, 1, 0.5}};

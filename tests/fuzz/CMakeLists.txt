@@ -2,11 +2,11 @@
 add_executable(npz_fuzz npz_fuzz.cpp)
 target_compile_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(npz_fuzz PRIVATE imuposer::pose)
+target_link_libraries(npz_fuzz PRIVATE imuposer::core)
 
 # Writes a small seed corpus of valid archives (the fuzzer mutates from there).
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
-target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::pose)
+target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::core)
 target_include_directories(npz_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 
 # Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds: build/bin/write_test_motions).
@@ -14,5 +14,5 @@ foreach(target bvh_fuzz asf_amc_fuzz)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${target} PRIVATE imuposer::pose)
+  target_link_libraries(${target} PRIVATE imuposer::motion)
 endforeach()

@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "imuposer/pose/asf_amc_reader.h"
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/retarget.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/motion/asf_amc_reader.h"
+#include "imuposer/motion/retarget.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const imuposer::BodyModel body = imuposer::load_body_or_default("");

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <span>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/error.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -5,9 +5,9 @@
 #include <iostream>
 #include <vector>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/pose/npz.h"
-#include "imuposer/pose/error.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/npz.h"
 #include "zip_patch.h"
 
 int main(int argc, char** argv) {
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   };
   const auto write_bytes = [&](const std::string& name, const std::vector<std::uint8_t>& b) {
-    std::ofstream(dir / name, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    std::ofstream(dir / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
   };
   write_npz((dir / "zeros_stored.npz").string(), zeros, false);
   write_npz((dir / "zeros_deflated.npz").string(), zeros, true);

@@ -18,11 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::error_of;
 
-ModelMatrix random_input(int frames, unsigned seed) {
-  std::srand(seed);
-  return ModelMatrix::Random(frames, kModelInputWidth);
-}
-
 TEST(TorchScript, ExportedModelRunsAndKeepsItsWeights) {
   const fs::path dir = test::scratch_dir();
   const PoseModel model({24, 2, 0.2}, 5);
@@ -33,14 +28,18 @@ TEST(TorchScript, ExportedModelRunsAndKeepsItsWeights) {
   EXPECT_EQ(script.architecture().hidden, 24);
   EXPECT_EQ(script.architecture().layers, 2);
   EXPECT_EQ(script.parameter_count(), model.parameter_count());
-  const ModelMatrix in = random_input(kModelWindowFrames + 10, 3);
+  const ModelMatrix in = test::random_model_input(kModelWindowFrames + 10, 3);
   EXPECT_LT((script.predict_offline(in) - model.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-5);
-  EXPECT_LT((script.predict_online(in).bottomRows(3) - model.predict_online(in).bottomRows(3)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((script.predict_online(in).bottomRows(3) - model.predict_online(in).bottomRows(3)).cwiseAbs().maxCoeff(),
+            1e-5);
   // Its weights (prefix "net.") feed the Eigen path and convert to a model file.
   const EigenPoseNetwork eigen(script);
   EXPECT_LT((eigen.forward(in) - model.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4);
   script.save((dir / "converted.npz").string());
-  EXPECT_LT((PoseModel::load((dir / "converted.npz").string()).predict_offline(in) - model.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((PoseModel::load((dir / "converted.npz").string()).predict_offline(in) - model.predict_offline(in))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-6);
 }
 
 void save_module(const std::string& path, const std::string& source, int hidden_rows) {
@@ -56,7 +55,7 @@ TEST(TorchScript, OtherModulesRunOrAreRefusedClearly) {
   const std::string odd = (dir / "odd.pt").string();
   save_module(odd, "def forward(self, x):\n    return (torch.matmul(x, self.weight.t()), x)\n", kModelOutputWidth);
   const PoseModel m = PoseModel::load(odd);
-  const ModelMatrix in = random_input(7, 1);
+  const ModelMatrix in = test::random_model_input(7, 1);
   const ModelMatrix out = m.predict_offline(in);
   ASSERT_EQ(out.rows(), 7);
   EXPECT_NEAR(out(2, 5), in.row(2).sum() * 0.01f, 1e-5);
@@ -65,12 +64,16 @@ TEST(TorchScript, OtherModulesRunOrAreRefusedClearly) {
   // The wrong output width.
   const std::string narrow = (dir / "narrow.pt").string();
   save_module(narrow, "def forward(self, x):\n    return torch.matmul(x, self.weight.t())\n", 72);
-  EXPECT_NE(error_of([&] { PoseModel::load(narrow); }).find("narrow.pt: forward(x) with x of shape (1, 3, 60) gave (1, 3, 72); the pose model gives (1, 3, 144)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] {
+        PoseModel::load(narrow);
+      }).find("narrow.pt: forward(x) with x of shape (1, 3, 60) gave (1, 3, 72); the pose model gives (1, 3, 144)"),
+      std::string::npos);
   // A forward that fails, and a file that is not TorchScript.
   const std::string broken = (dir / "broken.pt").string();
   save_module(broken, "def forward(self, x):\n    return torch.matmul(x, self.weight)\n", kModelOutputWidth);
-  EXPECT_NE(error_of([&] { PoseModel::load(broken); }).find("broken.pt: forward(x) with x of shape (1, 3, 60) failed"), std::string::npos);
+  EXPECT_NE(error_of([&] { PoseModel::load(broken); }).find("broken.pt: forward(x) with x of shape (1, 3, 60) failed"),
+            std::string::npos);
   const std::string junk = (dir / "junk.pt").string();
   std::ofstream(junk) << "not a module";
   EXPECT_NE(error_of([&] { PoseModel::load(junk); }).find("junk.pt: not a TorchScript module"), std::string::npos);

@@ -1,6 +1,8 @@
 // Reports: outputs and their agreement with results.json (figure values, table), resuming an
 // interrupted run without redoing finished items, shards adding up to one unsharded run, and bad
 // specs, folders and names.
+#include "imuposer/report/report.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -8,10 +10,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "imuposer/pose/body_model_io.h"
-#include "imuposer/report/figures.h"
-#include "imuposer/pose/text_file.h"
-#include "imuposer/report/report.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/text_file.h"
+#include "imuposer/figures/figures.h"
 #include "imuposer/video/video_reader.h"
 #include "test_support.h"
 
@@ -51,10 +52,11 @@ TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
   EXPECT_EQ(s.items, 6);
   EXPECT_EQ(s.rendered, 6);
   EXPECT_TRUE(s.complete);
-  for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png", "figures/accuracy_by_region.svg",
-                        "figures/accuracy_by_region.png", "figures/sample_meshes.png", "figures/sample_meshes.svg", "figures/table.md", "figures/table.tex", "figures/table.csv",
-                        "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "thumbs/walk_a/lw@200.png", "thumbs/walk_b/rp_h@800.png",
-                        "items/walk_a/lw_rp_h.json"})
+  for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png",
+                        "figures/accuracy_by_region.svg", "figures/accuracy_by_region.png", "figures/sample_meshes.png",
+                        "figures/sample_meshes.svg", "figures/table.md", "figures/table.tex", "figures/table.csv",
+                        "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "thumbs/walk_a/lw@200.png",
+                        "thumbs/walk_b/rp_h@800.png", "items/walk_a/lw_rp_h.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   const EvalResults r = parse_results_json(slurp(out / "results.json"), "results.json");
   ASSERT_EQ(r.combinations.size(), 3u);
@@ -88,16 +90,21 @@ TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
   EXPECT_EQ(rows, 3 + 3);  // the combinations, then 1/2/3-device means
   // index.html plays every video in place.
   const std::string html = slurp(out / "index.html");
-  EXPECT_NE(html.find("<video controls preload=\"none\" poster=\"thumbs/walk_b/lw_rp_h.png\" src=\"videos/walk_b/lw_rp_h.mp4\">"), std::string::npos);
+  EXPECT_NE(
+      html.find(
+          "<video controls preload=\"none\" poster=\"thumbs/walk_b/lw_rp_h.png\" src=\"videos/walk_b/lw_rp_h.mp4\">"),
+      std::string::npos);
 }
 
 TEST(Report, AnInterruptedRunResumesWithoutRedoingFinishedItems) {
   const fs::path out = test::scratch_dir() / "r";
   const ReportOptions o = small_report(out);
   // Interrupt after the second finished item (an exception out of the progress callback).
-  EXPECT_THROW(run_report(body(), o, [](int done, int, long) {
-    if (done == 2) throw std::runtime_error("interrupted");
-  }), std::runtime_error);
+  EXPECT_THROW(run_report(body(), o,
+                          [](int done, int, long) {
+                            if (done == 2) throw std::runtime_error("interrupted");
+                          }),
+               std::runtime_error);
   EXPECT_FALSE(fs::exists(out / "results.json"));
   const auto before = fs::last_write_time(out / "videos" / "walk_a" / "lw.mp4");
   const ReportSummary s = run_report(body(), o);
@@ -124,8 +131,10 @@ TEST(Report, TwoShardsGiveExactlyTheUnshardedOutputs) {
   const ReportSummary sb = run_report(body(), b);
   EXPECT_TRUE(sb.complete);
   std::vector<std::string> whole, sharded;
-  for (const auto& e : fs::recursive_directory_iterator(dir / "whole")) if (e.is_regular_file()) whole.push_back(fs::relative(e.path(), dir / "whole").string());
-  for (const auto& e : fs::recursive_directory_iterator(dir / "sharded")) if (e.is_regular_file()) sharded.push_back(fs::relative(e.path(), dir / "sharded").string());
+  for (const auto& e : fs::recursive_directory_iterator(dir / "whole"))
+    if (e.is_regular_file()) whole.push_back(fs::relative(e.path(), dir / "whole").string());
+  for (const auto& e : fs::recursive_directory_iterator(dir / "sharded"))
+    if (e.is_regular_file()) sharded.push_back(fs::relative(e.path(), dir / "sharded").string());
   std::sort(whole.begin(), whole.end());
   std::sort(sharded.begin(), sharded.end());
   EXPECT_EQ(whole, sharded);
@@ -139,15 +148,26 @@ TEST(Report, BadSpecsFoldersAndNames) {
     std::ofstream(dir / "spec.json") << text;
     return (dir / "spec.json").string();
   };
-  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "combinations": ["lw_rw_lp_rp_h"]})"), body()); })
-                .find("'lw_rw_lp_rp_h' is not one of the 24"),
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["m.npz"], "combinations": ["lw_rw_lp_rp_h"]})"), body());
+            }).find("'lw_rw_lp_rp_h' is not one of the 24"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["gone.npz"]})"), body()); }).find("gone.npz: no such file"), std::string::npos);
-  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "colour": "red"})"), body()); }).find("unknown key 'colour'"),
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["gone.npz"]})"), body());
+            }).find("gone.npz: no such file"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { read_report_spec(spec(R"({"sequences": ["m.npz"], "grid_frames": [1.5]})"), body()); }).find("grid_frames: fractions"),
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["m.npz"], "colour": "red"})"), body());
+            }).find("unknown key 'colour'"),
             std::string::npos);
-  const ReportOptions ok = read_report_spec(spec(R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90"})"), body());
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["m.npz"], "grid_frames": [1.5]})"), body());
+            }).find("grid_frames: fractions"),
+            std::string::npos);
+  const ReportOptions ok = read_report_spec(
+      spec(
+          R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90"})"),
+      body());
   EXPECT_EQ(ok.sequences.size(), 2u);
   EXPECT_EQ(ok.sequences[0].name, "m");
   EXPECT_EQ(ok.video.width, 160);
@@ -155,7 +175,8 @@ TEST(Report, BadSpecsFoldersAndNames) {
   o.sequences[1].name = "bad name";
   EXPECT_NE(error_of([&] { run_report(body(), o); }).find("sequence name 'bad name'"), std::string::npos);
   o = small_report("/proc/imuposer_report");
-  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("/proc/imuposer_report: cannot create the folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("/proc/imuposer_report: cannot create the folder"),
+            std::string::npos);
   int shard = 0, shards = 0;
   EXPECT_NE(error_of([&] { parse_shard("3/2", shard, shards); }).find("K must be 1 … N"), std::string::npos);
   parse_shard("2/5", shard, shards);
@@ -194,14 +215,15 @@ TEST(Report, ADamagedVideoIsRenderedAgainNotSkipped) {
   const ReportOptions o = small_report(out);
   ASSERT_TRUE(run_report(body(), o).complete);
   const fs::path cut = out / "videos" / "walk_a" / "lw.mp4", grown = out / "videos" / "walk_b" / "rp_h.mp4";
-  fs::resize_file(cut, fs::file_size(cut) / 2);                // a box overruns the file
-  std::ofstream(grown, std::ios::app) << "trailing bytes";     // the file is not the recorded one
+  fs::resize_file(cut, fs::file_size(cut) / 2);             // a box overruns the file
+  std::ofstream(grown, std::ios::app) << "trailing bytes";  // the file is not the recorded one
   std::ofstream(temporary_path_for(cut.string())) << "left by a killed run";
   const ReportSummary s = run_report(body(), o);
   EXPECT_EQ(s.rendered, 2);
   EXPECT_EQ(s.skipped, 4);
   EXPECT_NO_THROW(probe_video(cut.string()));
-  for (const auto& e : fs::directory_iterator(cut.parent_path())) EXPECT_NE(e.path().filename().string()[0], '.') << "left: " << e.path();
+  for (const auto& e : fs::directory_iterator(cut.parent_path()))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "left: " << e.path();
 }
 
 TEST(Report, AnotherBodyMakesEveryItemStale) {
@@ -235,20 +257,32 @@ TEST(Report, RefusesRepeatedCombinationsDotNamesAndBadNumbersBeforeAnyWork) {
     std::ofstream(dir / "spec.json") << text;
     return (dir / "spec.json").string();
   };
-  const auto spec_error = [&](const std::string& text) { return error_of([&] { read_report_spec(spec(text), body()); }); };
-  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "combinations": ["lw_h", "h_lw"]})").find("combination 'h_lw' is listed twice (as lw_h)"),
+  const auto spec_error = [&](const std::string& text) {
+    return error_of([&] { read_report_spec(spec(text), body()); });
+  };
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "combinations": ["lw_h", "h_lw"]})")
+                .find("combination 'h_lw' is listed twice (as lw_h)"),
             std::string::npos);
-  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 1e300})").find("spec.json:crf: expected a whole number 0–51"), std::string::npos);
-  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 20.7})").find("spec.json:crf: expected a whole number 0–51"), std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 1e300})").find("spec.json:crf: expected a whole number 0–51"),
+            std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 20.7})").find("spec.json:crf: expected a whole number 0–51"),
+            std::string::npos);
   EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "crf": 52})").find("spec.json:crf"), std::string::npos);
-  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "preset": "warp"})").find("spec.json: unknown x264 preset 'warp'"), std::string::npos);
-  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "size": "99999999999x2"})").find("spec.json:size '99999999999x2': expected WIDTHxHEIGHT"),
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "preset": "warp"})").find("spec.json: unknown x264 preset 'warp'"),
+            std::string::npos);
+  EXPECT_NE(spec_error(R"({"sequences": ["m.npz"], "size": "99999999999x2"})")
+                .find("spec.json:size '99999999999x2': expected WIDTHxHEIGHT"),
             std::string::npos);
   fs::create_directories(dir / "folder.json");
-  EXPECT_NE(error_of([&] { read_report_spec((dir / "folder.json").string(), body()); }).find("folder.json: a folder, not a regular file"),
+  EXPECT_NE(error_of([&] {
+              read_report_spec((dir / "folder.json").string(), body());
+            }).find("folder.json: a folder, not a regular file"),
             std::string::npos);
   int shard = 0, shards = 0;
-  EXPECT_NE(error_of([&] { parse_shard("1/2147483648", shard, shards); }).find("--shard '1/2147483648': K and N must be at most"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              parse_shard("1/2147483648", shard, shards);
+            }).find("shard '1/2147483648': K and N must be at most"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "imuposer/renderer/image_io.h"
+#include "imuposer/core/image_io.h"
 #include "imuposer/video/video_reader.h"
 #include "imuposer/video/video_writer.h"
 #include "test_support.h"
@@ -61,7 +61,8 @@ TEST(Video, Mp4RoundTripKeepsFramesSizeTimestampsAndPixels) {
   EXPECT_TRUE(info.index_before_data);  // faststart
   ASSERT_EQ(decoded.size(), static_cast<std::size_t>(frames));
   for (int t : {0, 13, frames - 1}) EXPECT_LT(mean_abs_difference(decoded[t], test_frame(w, h, t)), 3.0) << t;
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
   // The header-only probe agrees with decoding, and refuses a cut file (a box overruns it).
   const VideoInfo probed = probe_video(path);
   EXPECT_EQ(probed.frames, frames);
@@ -106,18 +107,28 @@ TEST(Video, PngSequence) {
 TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {
   const fs::path dir = test::scratch_dir();
   const std::string path = (dir / "x.mp4").string();
-  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 60, "veryfast"}); }).find("crf must be 0–51"), std::string::npos);
-  EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {25, 20, "warp"}); }).find("unknown x264 preset 'warp'"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              VideoWriter(path, 64, 64, {25, 60, "veryfast"});
+            }).find("crf must be 0–51"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              VideoWriter(path, 64, 64, {25, 20, "warp"});
+            }).find("unknown x264 preset 'warp'"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { VideoWriter(path, 64, 64, {0, 20, "veryfast"}); }).find("fps must be"), std::string::npos);
-  EXPECT_NE(error_of([&] { VideoWriter((dir / "none" / "x.mp4").string(), 64, 64); }).find("no such folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { VideoWriter((dir / "none" / "x.mp4").string(), 64, 64); }).find("no such folder"),
+            std::string::npos);
   {
     VideoWriter v(path, 64, 64);
-    EXPECT_NE(error_of([&] { v.write(test_frame(32, 64, 0)); }).find("frame 0 is 32×64×3, the video is 64×64"), std::string::npos);
+    EXPECT_NE(error_of([&] { v.write(test_frame(32, 64, 0)); }).find("frame 0 is 32×64×3, the video is 64×64"),
+              std::string::npos);
     v.write(test_frame(64, 64, 0));
   }  // destroyed without finish: no output, no temporary
   EXPECT_FALSE(fs::exists(path));
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
-  EXPECT_NE(error_of([&] { read_video((dir / "missing.mp4").string()); }).find("missing.mp4: cannot open as a video"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
+  EXPECT_NE(error_of([&] { read_video((dir / "missing.mp4").string()); }).find("missing.mp4: cannot open as a video"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
 #include "imuposer/scoring/metrics.h"
 
 #include <Eigen/Geometry>
+
 #include <cmath>
 #include <numbers>
 
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/forward_kinematics.h"
-#include "imuposer/pose/skinning.h"
-#include "imuposer/pose/smpl_skeleton.h"
+#include "imuposer/body/forward_kinematics.h"
+#include "imuposer/body/skinning.h"
+#include "imuposer/body/smpl_skeleton.h"
+#include "imuposer/core/error.h"
 
 namespace imuposer {
 
@@ -19,13 +20,34 @@ constexpr int J = kSmplJointCount;
 
 std::string region_of_joint(int j) {
   switch (j) {
-    case 1: case 2: case 4: case 5: case 7: case 8: case 10: case 11: return "legs";
-    case 16: case 17: case 18: case 19: case 20: case 21: case 22: case 23: return "arms";
-    case 12: case 15: return "head";
-    default: return "torso";
+    case 1:
+    case 2:
+    case 4:
+    case 5:
+    case 7:
+    case 8:
+    case 10:
+    case 11:
+      return "legs";
+    case 16:
+    case 17:
+    case 18:
+    case 19:
+    case 20:
+    case 21:
+    case 22:
+    case 23:
+      return "arms";
+    case 12:
+    case 15:
+      return "head";
+    default:
+      return "torso";
   }
 }
-bool end_effector(int j) { return j == 7 || j == 8 || j == 20 || j == 21; }
+bool end_effector(int j) {
+  return j == 7 || j == 8 || j == 20 || j == 21;
+}
 
 Pose scoring_pose(const Pose& p) {
   Pose q = p;
@@ -38,7 +60,8 @@ Pose scoring_pose(const Pose& p) {
 
 PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Motion& truth) {
   if (predicted.frame_count() != truth.frame_count())
-    throw InputError("prediction has " + std::to_string(predicted.frame_count()) + " frames, the truth " + std::to_string(truth.frame_count()));
+    throw InputError("prediction has " + std::to_string(predicted.frame_count()) + " frames, the truth " +
+                     std::to_string(truth.frame_count()));
   if (body.joint_count() != J) throw InputError("metrics need a 24-joint SMPL-layout body");
   PoseErrors e;
   const int n = truth.frame_count();
@@ -50,7 +73,10 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
     std::vector<double> best(body.vertex_count(), -1);
     for (int k = 0; k < body.skinning_weights.outerSize(); ++k)
       for (SparseRows::InnerIterator it(body.skinning_weights, k); it; ++it)
-        if (it.value() > best[it.row()]) { best[it.row()] = it.value(); vertex_joint[it.row()] = static_cast<int>(it.col()); }
+        if (it.value() > best[it.row()]) {
+          best[it.row()] = it.value();
+          vertex_joint[it.row()] = static_cast<int>(it.col());
+        }
   }
   const Skinner skinner(body);
   const Vertices rest = body.rest_joints();
@@ -72,7 +98,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
       rot += Eigen::AngleAxisd(gp.rotations[j].transpose() * gt.rotations[j]).angle();
       const double d = (gp.joints.row(j) - gt.joints.row(j)).norm();
       jpe += d;
-      for (const std::string& r : {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+      for (const std::string& r :
+           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
         jsum[r] += d;
         ++jcount[r];
       }
@@ -81,7 +108,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
       const double d = (vp.row(v) - vt.row(v)).norm();
       vpe += d;
       const int j = vertex_joint[v];
-      for (const std::string& r : {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+      for (const std::string& r :
+           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
         vsum[r] += d;
         ++vcount[r];
       }
@@ -99,7 +127,9 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
     double jit = 0;
     for (int f = 3; f < n; ++f)
       for (int j = 0; j < J; ++j)
-        jit += (pred_joints[f].row(j) - 3 * pred_joints[f - 1].row(j) + 3 * pred_joints[f - 2].row(j) - pred_joints[f - 3].row(j)).norm();
+        jit += (pred_joints[f].row(j) - 3 * pred_joints[f - 1].row(j) + 3 * pred_joints[f - 2].row(j) -
+                pred_joints[f - 3].row(j))
+                   .norm();
     e.jitter = jit / ((n - 3) * J) * fps3 / 100.0;
   }
   return e;
@@ -119,7 +149,9 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
     for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v;
   }
   double var = 0;
-  for (const PoseErrors& p : parts) var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) * (p.mpjve_cm - m.mpjve_cm);
+  for (const PoseErrors& p : parts)
+    var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) *
+           (p.mpjve_cm - m.mpjve_cm);
   m.mpjve_cm_sd = std::sqrt(var);
   return m;
 }

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/rotation.h"
-#include "imuposer/pose/smpl_skeleton.h"
+#include "imuposer/body/smpl_skeleton.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/rotation.h"
 
 namespace imuposer {
 
@@ -48,7 +48,8 @@ void check_model_input(const ModelMatrix& input, const std::string& what) {
                      std::to_string(kModelInputWidth));
   if (input.rows() == 0) throw InputError(what + ": no IMU frames");
   for (Eigen::Index f = 0; f < input.rows(); ++f)
-    if (!input.row(f).allFinite()) throw InputError(what + ": frame " + std::to_string(f) + " has a NaN or infinite IMU value");
+    if (!input.row(f).allFinite())
+      throw InputError(what + ": frame " + std::to_string(f) + " has a NaN or infinite IMU value");
 }
 
 std::vector<Pose> poses_from_model_output(const ModelMatrix& output) {

@@ -3,9 +3,9 @@
 #include <array>
 #include <cmath>
 
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/rotation.h"
-#include "imuposer/pose/smpl_skeleton.h"
+#include "imuposer/body/smpl_skeleton.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/rotation.h"
 
 namespace imuposer {
 namespace {
@@ -14,11 +14,16 @@ namespace {
 // first), ending with the site joint itself.
 std::vector<int> chain_of(Location l) {
   switch (l) {
-    case Location::lw: return {16, 18};
-    case Location::rw: return {17, 19};
-    case Location::lp: return {1};
-    case Location::rp: return {2};
-    case Location::h: return {12, 15};
+    case Location::lw:
+      return {16, 18};
+    case Location::rw:
+      return {17, 19};
+    case Location::lp:
+      return {1};
+    case Location::rp:
+      return {2};
+    case Location::h:
+      return {12, 15};
   }
   return {};
 }
@@ -33,7 +38,8 @@ Eigen::Matrix3d global_rotation(const Pose& p, int joint) {
 
 void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet present, const RefineOptions& o) {
   if (static_cast<int>(poses.size()) != imu.frame_count())
-    throw InputError("refinement: " + std::to_string(poses.size()) + " poses but " + std::to_string(imu.frame_count()) + " IMU frames");
+    throw InputError("refinement: " + std::to_string(poses.size()) + " poses but " + std::to_string(imu.frame_count()) +
+                     " IMU frames");
   constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8, kStep = 1e-5;
   for (std::size_t f = 0; f < poses.size(); ++f) {
     Pose& pose = poses[f];
@@ -52,7 +58,8 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
       Eigen::VectorXd x = Eigen::VectorXd::Zero(n), m = Eigen::VectorXd::Zero(n), v = Eigen::VectorXd::Zero(n);
       auto loss = [&](const Eigen::VectorXd& d) {
         Pose p = pose;
-        for (std::size_t k = 0; k < chain.size(); ++k) p.rotations[chain[k]] = base[k] * axis_angle_to_matrix(d.segment<3>(3 * k));
+        for (std::size_t k = 0; k < chain.size(); ++k)
+          p.rotations[chain[k]] = base[k] * axis_angle_to_matrix(d.segment<3>(3 * k));
         return (global_rotation(p, site) - target).squaredNorm() + o.prior_weight * d.squaredNorm();
       };
       for (int it = 1; it <= o.iterations; ++it) {
@@ -68,7 +75,8 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
         const Eigen::VectorXd mh = m / (1 - std::pow(kBeta1, it)), vh = v / (1 - std::pow(kBeta2, it));
         x -= o.learning_rate * mh.cwiseQuotient((vh.array().sqrt() + kEps).matrix());
       }
-      for (std::size_t k = 0; k < chain.size(); ++k) pose.rotations[chain[k]] = base[k] * axis_angle_to_matrix(x.segment<3>(3 * k));
+      for (std::size_t k = 0; k < chain.size(); ++k)
+        pose.rotations[chain[k]] = base[k] * axis_angle_to_matrix(x.segment<3>(3 * k));
     }
   }
 }

@@ -2,13 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "imuposer/pose/error.h"
-#include "imuposer/pose/text_file.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 
 namespace imuposer {
 
-void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
-                       EvalResults& r) {
+void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo,
+                       const std::vector<LocationSet>& combinations, EvalResults& r) {
   std::map<int, std::vector<PoseErrors>> per_count;
   for (const LocationSet& c : combinations) {
     const auto it = per_combo.find(c.name());
@@ -56,7 +56,9 @@ PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
 }
 }  // namespace
 
-std::string pose_errors_json(const PoseErrors& e) { return to_json(e).dump(2); }
+std::string pose_errors_json(const PoseErrors& e) {
+  return to_json(e).dump(2);
+}
 
 PoseErrors parse_pose_errors_json(const std::string& text, const std::string& what) {
   try {
@@ -75,7 +77,8 @@ EvalResults parse_results_json(const std::string& text, const std::string& what)
   }
   EvalResults r;
   for (const char* key : {"combinations", "groups", "devices"})
-    if (!j.is_object() || !j.contains(key) || !j[key].is_object()) throw InputError(what + ": missing key '" + key + "' (not a results.json?)");
+    if (!j.is_object() || !j.contains(key) || !j[key].is_object())
+      throw InputError(what + ": missing key '" + key + "' (not a results.json?)");
   for (const auto& [k, v] : j["combinations"].items()) r.combinations[k] = from_json(v, what + ":combinations." + k);
   for (const auto& [k, v] : j["groups"].items()) r.groups[k] = from_json(v, what + ":groups." + k);
   for (const auto& [k, v] : j["devices"].items()) r.devices[k] = from_json(v, what + ":devices." + k);
@@ -102,6 +105,8 @@ std::string results_json(const EvalResults& r) {
   return j.dump(2);
 }
 
-void write_results_json(const EvalResults& r, const std::string& path) { write_text_file(path, results_json(r) + "\n"); }
+void write_results_json(const EvalResults& r, const std::string& path) {
+  write_text_file(path, results_json(r) + "\n");
+}
 
 }  // namespace imuposer

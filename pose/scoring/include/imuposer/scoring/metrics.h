@@ -13,14 +13,15 @@
 #include <string>
 #include <vector>
 
-#include "imuposer/pose/body_model.h"
-#include "imuposer/pose/motion.h"
+#include "imuposer/body/body_model.h"
+#include "imuposer/motion/motion.h"
 
 namespace imuposer {
 
 struct PoseErrors {
   double mpjre_deg = 0, mpjpe_cm = 0, mpjve_cm = 0, jitter = 0;
-  std::map<std::string, double> region_mpjpe_cm, region_mpjve_cm;  // "arms" "legs" "torso" "head" "end_effectors" "other_joints"
+  std::map<std::string, double> region_mpjpe_cm,
+      region_mpjve_cm;  // "arms" "legs" "torso" "head" "end_effectors" "other_joints"
   long frames = 0;
   double mpjve_cm_sd = 0;  // mean_errors: frame-weighted standard deviation of the parts' MPJVE (0 for one part)
   std::vector<double> frame_mpjpe_cm, frame_mpjve_cm;  // per frame (pose_errors only; mean_errors leaves them empty)

@@ -7,17 +7,18 @@
 // rotation matrix, column after column), SMPL joint order.
 #pragma once
 #include <Eigen/Core>
+
 #include <vector>
 
-#include "imuposer/pose/device_model.h"
-#include "imuposer/pose/imu_synthesis.h"
-#include "imuposer/pose/pose.h"
+#include "imuposer/body/pose.h"
+#include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_synthesis.h"
 
 namespace imuposer {
 
 constexpr int kModelInputWidth = 60;
 constexpr int kModelOutputWidth = 144;
-constexpr int kModelWindowFrames = 125;   // 5 s at 25 Hz: training windows and the online window
+constexpr int kModelWindowFrames = 125;  // 5 s at 25 Hz: training windows and the online window
 constexpr double kModelFps = 25.0;
 constexpr double kDefaultAccScale = 30.0;
 

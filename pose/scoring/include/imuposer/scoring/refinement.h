@@ -7,19 +7,20 @@
 #pragma once
 #include <vector>
 
-#include "imuposer/pose/device_model.h"
-#include "imuposer/pose/imu_synthesis.h"
-#include "imuposer/pose/pose.h"
+#include "imuposer/body/pose.h"
+#include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_synthesis.h"
 
 namespace imuposer {
 
 struct RefineOptions {
-  int iterations = 10;          // Adam steps per frame and location
-  double learning_rate = 0.1;   // radians per step, Adam's scale
-  double prior_weight = 0.1;    // weight of |correction|² against the orientation mismatch
+  int iterations = 10;         // Adam steps per frame and location
+  double learning_rate = 0.1;  // radians per step, Adam's scale
+  double prior_weight = 0.1;   // weight of |correction|² against the orientation mismatch
 };
 
 // `poses` (24 SMPL local rotations each) and `imu` frame by frame (same count: InputError otherwise).
-void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet present, const RefineOptions& options = {});
+void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet present,
+                  const RefineOptions& options = {});
 
 }  // namespace imuposer

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "imuposer/pose/device_model.h"
+#include "imuposer/imu/device_model.h"
 #include "imuposer/scoring/metrics.h"
 
 namespace imuposer {
@@ -14,14 +14,14 @@ namespace imuposer {
 struct EvalResults {
   std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
   int sequences = 0;
-  long frames = 0;                  // per combination
+  long frames = 0;  // per combination
   bool online = false, refined = false, noise = false;
 };
 
 // Fills `r`'s combinations (frame-weighted means over their sequences), groups and devices from
 // per-combination, per-sequence errors (what evaluate_model does after scoring; reports reuse it).
-void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo, const std::vector<LocationSet>& combinations,
-                       EvalResults& r);
+void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo,
+                       const std::vector<LocationSet>& combinations, EvalResults& r);
 
 // results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},

@@ -1,0 +1,52 @@
+// Training data: motions → virtual IMUs + 25 Hz pose targets, in shards, split by subject.
+//
+// Input: every AMASS-schema `.npz` below a folder (sorted by path); a clip's subject is its parent
+// folder (AMASS's DATASET/SUBJECT/clip.npz). Subjects, not clips, are split into train and val, so no
+// subject is in both. Each clip is processed and written as it comes (shards of bounded size), so
+// AMASS-scale input never has to fit in memory.
+//
+// Shard `OUT/{train,val}_NNNN.npz`: acc (N,5,3) m/s² and ori (N,5,9) row-major rotations, in the
+// location order lw rw lp rp h; pose (N,72) axis-angle and trans (N,3) at 25 Hz; starts (S+1,) the
+// first frame of each sequence; meta (uint8 JSON: fps and per-sequence source, subject, mirrored,
+// heading_deg). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
+// for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
+// still counts in the split).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "imuposer/body/body_model.h"
+#include "imuposer/motion/motion.h"
+
+namespace imuposer {
+
+struct SynthOptions {
+  std::string motions_dir, out_dir;
+  double val_fraction = 0.1;  // share of subjects, rounded (at least one when > 0 and there are two or more)
+  std::vector<std::string> val_subjects;  // when not empty: exactly these subjects are validation (val_fraction unused)
+  bool mirror = true;                     // also write each clip mirrored left ↔ right
+  bool random_heading = true;             // rotate each sequence about the vertical by a random angle
+  unsigned long long seed = 0;            // split and headings are drawn from it: same seed, same bytes
+  long shard_frames = 100000;             // a shard is written once it holds this many frames
+};
+
+struct SynthSummary {
+  int clips = 0, sequences = 0, shards = 0;
+  long frames = 0;  // output frames (25 Hz), all sequences
+  std::vector<std::string> train_subjects, val_subjects;
+  std::vector<std::string> skipped;  // clips (relative paths) with fewer than 3 frames, left out
+};
+
+// Mirrors a motion left ↔ right (x → −x): left/right joints swap, rotations reflect.
+Motion mirror_motion(const Motion& motion);
+// Turns a motion about the vertical (Y) axis through the origin by `radians`.
+Motion rotate_heading(const Motion& motion, double radians);
+
+// Runs the pipeline. `progress(clips_done, clips_total, frames_done)` is called after each clip.
+// Throws InputError for a missing or empty folder, an unreadable clip (naming it), or an existing
+// non-folder at out_dir.
+SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& options,
+                                const std::function<void(int, int, long)>& progress = {});
+
+}  // namespace imuposer

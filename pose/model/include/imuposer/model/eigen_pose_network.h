@@ -1,0 +1,56 @@
+// A hand-written inference path over a PoseModel's weights (float32): the same network, for the
+// online case where only a window's last frame is needed. For that frame the second layer's
+// backward direction has seen one step, so it runs one cell instead of 125; the first layer's two
+// directions run on two threads, the second layer's forward direction is split between them. The
+// LSTM arithmetic is hand-vectorized (AVX-512 or AVX2 + FMA, chosen at run time; portable C++ otherwise);
+// the small Linear layers are Eigen products.
+// Held equal to libtorch within 1e-4 by tests/model/eigen_pose_network_test.cpp.
+#pragma once
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "imuposer/model/pose_model.h"
+
+namespace imuposer {
+
+namespace lstm {
+struct Kernels;
+}
+
+class EigenPoseNetwork {
+ public:
+  // `kernel`: "" for the fastest this CPU runs, or one of available_kernels() (tests hold all equal).
+  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "");
+  ~EigenPoseNetwork();
+
+  // The whole sequence (frames × 60 → frames × 144), as PoseModel::predict_offline.
+  ModelMatrix forward(const ModelMatrix& input) const;
+  // Output (144) of the last frame of `window` (frames × 60, at most a window's length): one online
+  // step, as PoseModel::predict_online's row for that frame.
+  Eigen::VectorXf last_frame(const ModelMatrix& window) const;
+
+  const char* kernel_name() const;  // "avx512", "avx2+fma" or "portable"
+  static std::vector<std::string> available_kernels();
+
+ private:
+  using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  struct Direction;
+  // Hidden states (frames × H) of one direction over `x` (frames × in); reverse runs from the end.
+  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads) const;
+  // Layer `layer`'s output (frames × 2H: forward, backward) for its input `x`, directions in parallel.
+  Matrix both_directions(int layer, const Matrix& x) const;
+  Matrix first_layer_input(const ModelMatrix& input) const;
+
+  const lstm::Kernels* kernels_;
+  int hidden_ = 0, layers_ = 0;
+  Matrix w1_;  // H × 60
+  Eigen::VectorXf b1_;
+  std::vector<std::shared_ptr<const Direction>> forward_, backward_;  // per layer
+  Matrix w2_;                                                         // 144 × 2H
+  Eigen::VectorXf b2_;
+};
+
+}  // namespace imuposer

@@ -1,0 +1,35 @@
+// Evaluation of a pose model the way the paper reports it: test motions → virtual IMUs (as `synth`
+// makes them, 25 Hz, no augmentation) → for each location combination, the model's prediction →
+// metrics.h against the motion resampled to 25 Hz; optionally with consumer-device noise. Results per combination, per
+// the 12 left/right-agnostic groups, and as 1-, 2- and 3-device means.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "imuposer/imu/device_model.h"
+#include "imuposer/imu/device_noise.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/scoring/results.h"
+
+namespace imuposer {
+
+struct EvalOptions {
+  std::string motions_dir;  // AMASS-schema .npz below it (sorted)
+  std::vector<LocationSet> combinations = supported_combinations();
+  bool online = false;  // rolling-window inference (pose_model.h; the Eigen path runs it where it can); else offline
+  int batch = 64;       // online windows per forward
+  bool refine = false;  // joint-rotation refinement (refinement.h) on the predictions
+  // Consumer-device noise (device_noise.h) on the synthesized IMUs: for sequence i and combination
+  // k, an arrangement giving k and its noise drawn from a generator seeded by (seed, i, k).
+  bool noise = false;
+  NoiseModel noise_model = NoiseModel::defaults();
+  unsigned long long seed = 0;
+};
+
+// `progress(done, total)` after each (sequence, combination). InputError for a missing folder or no motions.
+EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
+                           const std::function<void(int, int)>& progress = {});
+
+}  // namespace imuposer

@@ -1,0 +1,45 @@
+// The one inference pipeline that `predict`, `eval` and `report` share: IMUs → model input masked to
+// the locations present (model_input.h) → its check (frames, width, finite values) → the network,
+// offline or online → 25 Hz poses → optional joint-rotation refinement towards the IMU orientations.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/motion/motion.h"
+
+namespace imuposer {
+
+class EigenPoseNetwork;
+
+struct EstimateOptions {
+  bool online = false;  // each frame from its 125-frame window's last frame (what a live system does); else the whole
+                        // sequence at once
+  bool refine = false;  // refinement.h on the predicted poses
+  int batch = 64;       // online windows per libtorch forward (TorchScript modules without official names only)
+};
+
+class MotionEstimator {
+ public:
+  // Keeps a reference to `model` (it must outlive the estimator). Online inference runs the
+  // hand-written path (eigen_pose_network.h: equal to libtorch within 1e-4, ~10× faster per window)
+  // where the weights are known, libtorch's batched windows for other TorchScript modules.
+  MotionEstimator(const PoseModel& model, const EstimateOptions& options);
+  ~MotionEstimator();
+  MotionEstimator(const MotionEstimator&) = delete;
+  MotionEstimator& operator=(const MotionEstimator&) = delete;
+
+  // The predicted motion (25 Hz, one frame per IMU frame). `present`: the locations carrying a
+  // device (others masked). InputError naming `what` (the IMU's source) for no frames, a wrong
+  // width or a NaN/infinite value.
+  Motion estimate(const ImuSequence& imu, LocationSet present, const std::string& what) const;
+
+ private:
+  const PoseModel& model_;
+  EstimateOptions options_;
+  std::unique_ptr<EigenPoseNetwork> eigen_;
+};
+
+}  // namespace imuposer

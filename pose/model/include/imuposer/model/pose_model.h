@@ -1,0 +1,81 @@
+// The IMUPoser pose network and its model file. Network, exactly as the paper and the official code:
+// dropout 0.2 on the input → Linear(60 → H) + ReLU → 2-layer bidirectional LSTM (hidden H) →
+// Linear(2H → 144). libtorch (CPU) runs it; its headers stay out of this one.
+//
+// Model file (.npz): the weights under PyTorch's state-dict names of the official `RNN` module
+// (`linear1.weight` (H, 60), `linear1.bias`, `rnn.weight_ih_l0` (4H, H), `rnn.weight_hh_l0`,
+// `rnn.bias_ih_l0`, `rnn.bias_hh_l0`, the same with `_reverse`, layer 1 with input 2H, `linear2.weight`
+// (144, 2H), `linear2.bias`; float32) and `meta` (uint8 JSON: see docs/pose-model.md — architecture,
+// input layout, acc_scale, fps, window, training data and licence, evaluation results).
+//
+// TorchScript: `load` also takes a TorchScript module (.pt, .pth, .ts, .torchscript; e.g. the official
+// PyTorch model exported with torch.jit.trace, docs/pose-model.md) whose forward maps B × T × 60 to
+// B × T × 144 (or a tuple whose first element does). That module runs inference as it is; when its
+// parameters carry the official names (under any common prefix, e.g. "net.linear1.weight") their
+// values are also taken over, so the Eigen path, refinement and `save` work on it.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "imuposer/core/npz.h"
+#include "imuposer/scoring/model_input.h"
+
+namespace imuposer {
+
+struct ModelArchitecture {
+  int hidden = 512;  // H (the paper's 512: 10.7 M parameters)
+  int layers = 2;
+  double dropout = 0.2;
+};
+
+// The embedded shipped model file's bytes (empty when the build has none).
+std::span<const std::uint8_t> embedded_default_model_bytes();
+
+class PoseModel {
+ public:
+  // A fresh network, initialized as PyTorch does, from `seed`.
+  PoseModel(const ModelArchitecture& architecture, unsigned long long seed);
+  // A model file (.npz, as above). Throws InputError naming the file for a missing metadata key,
+  // a missing weight, or a weight of the wrong shape.
+  static PoseModel load(const std::string& path);
+  // The shipped model (assets/models/imuposer_default.npz, embedded at build time); InputError when
+  // the build has none. `load_or_default("")` is the shipped one.
+  static PoseModel load_default();
+  static PoseModel load_or_default(const std::string& path);
+  static PoseModel from_archive(const NpzArchive& archive, const std::string& what);
+  // Writes the network as a TorchScript module (a module `Export` with the official `RNN` as its
+  // submodule `net`, as docs/pose-model.md's export makes), loadable here and by torch.jit.load.
+  void save_torchscript(const std::string& path) const;
+  // Writes the model file atomically, with `metadata_json` (an object; architecture, input layout,
+  // acc_scale, fps and window are filled in).
+  void save(const std::string& path, const std::string& metadata_json = "{}") const;
+
+  const ModelArchitecture& architecture() const;
+  const std::string& metadata_json() const;  // as loaded or last saved
+  double acc_scale() const;
+  long parameter_count() const;
+
+  // Offline: the whole sequence in one pass (frames × 60 → frames × 144).
+  ModelMatrix predict_offline(const ModelMatrix& input) const;
+  // Online: frame t's output is the last frame of the network run on the window of the
+  // kModelWindowFrames frames ending at t (fewer at the start) — what a live system can compute.
+  // Windows are batched `batch` at a time.
+  ModelMatrix predict_online(const ModelMatrix& input, int batch = 64) const;
+
+  // The weights as float32 arrays under their state-dict names. InputError for a TorchScript module
+  // whose parameters do not carry the official names.
+  NpzArchive weights() const;
+  bool is_torchscript() const;
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+  static PoseModel from_impl(std::shared_ptr<Impl> impl) { return PoseModel(std::move(impl)); }
+
+ private:
+  explicit PoseModel(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace imuposer

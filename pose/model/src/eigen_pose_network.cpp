@@ -1,0 +1,158 @@
+#include "imuposer/model/eigen_pose_network.h"
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "imuposer/core/error.h"
+#include "lstm_step.h"
+
+namespace imuposer {
+namespace {
+
+using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+Matrix weight(const NpzArchive& a, const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+  const NpyArray& w = npz_get(a, key, "model");
+  const std::vector<double> v = w.to_doubles();
+  if (static_cast<Eigen::Index>(v.size()) != rows * cols) throw InputError("model:" + key + ": unexpected size");
+  Matrix m(rows, cols);
+  for (Eigen::Index k = 0; k < rows * cols; ++k) m.data()[k] = static_cast<float>(v[static_cast<std::size_t>(k)]);
+  return m;
+}
+
+Eigen::VectorXf vector(const NpzArchive& a, const std::string& key, Eigen::Index n) {
+  const Matrix m = weight(a, key, n, 1);
+  return Eigen::Map<const Eigen::VectorXf>(m.data(), n);
+}
+
+// Two threads meeting after every recurrent step (each has written its units of h(t), which both
+// read at t + 1). Spins briefly — a step takes tens of µs — then sleeps on the counter.
+class StepBarrier {
+ public:
+  void arrive_and_wait(int me, int step) {
+    arrived_[me].store(step + 1, std::memory_order_release);
+    arrived_[me].notify_one();
+    std::atomic<int>& other = arrived_[1 - me];
+    for (int spin = 0;; ++spin) {
+      const int seen = other.load(std::memory_order_acquire);
+      if (seen > step) return;
+      if (spin > 4000) other.wait(seen, std::memory_order_acquire);
+    }
+  }
+
+ private:
+  std::atomic<int> arrived_[2] = {0, 0};
+};
+
+}  // namespace
+
+struct EigenPoseNetwork::Direction {
+  lstm::PackedGates w_ih, w_hh;
+  std::vector<float> bias;  // b_ih + b_hh (4H)
+};
+
+EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& kernel)
+    : kernels_(&lstm::kernels(kernel)) {
+  const NpzArchive a = model.weights();
+  hidden_ = model.architecture().hidden;
+  layers_ = model.architecture().layers;
+  const Eigen::Index H = hidden_;
+  w1_ = weight(a, "linear1.weight", H, kModelInputWidth);
+  b1_ = vector(a, "linear1.bias", H);
+  for (int l = 0; l < layers_; ++l) {
+    const int in = l == 0 ? hidden_ : 2 * hidden_;
+    for (const bool reverse : {false, true}) {
+      const std::string suffix = "_l" + std::to_string(l) + (reverse ? "_reverse" : "");
+      auto d = std::make_shared<Direction>();
+      d->w_ih = lstm::pack_gates(weight(a, "rnn.weight_ih" + suffix, 4 * H, in).data(), hidden_, in);
+      d->w_hh = lstm::pack_gates(weight(a, "rnn.weight_hh" + suffix, 4 * H, H).data(), hidden_, hidden_);
+      const Eigen::VectorXf bias = vector(a, "rnn.bias_ih" + suffix, 4 * H) + vector(a, "rnn.bias_hh" + suffix, 4 * H);
+      d->bias.assign(bias.data(), bias.data() + bias.size());
+      (reverse ? backward_ : forward_).push_back(std::move(d));
+    }
+  }
+  w2_ = weight(a, "linear2.weight", kModelOutputWidth, 2 * H);
+  b2_ = vector(a, "linear2.bias", kModelOutputWidth);
+}
+
+EigenPoseNetwork::~EigenPoseNetwork() = default;
+
+const char* EigenPoseNetwork::kernel_name() const {
+  return kernels_->name;
+}
+
+std::vector<std::string> EigenPoseNetwork::available_kernels() {
+  return lstm::available_kernels();
+}
+
+Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, bool two_threads) const {
+  const int T = static_cast<int>(x.rows()), H = hidden_, panels = d.w_hh.panels;
+  Matrix gates(T, 4 * H), h_out(T, H);
+  std::vector<float> c(static_cast<std::size_t>(H), 0.0f);
+  const std::vector<float> zeros(static_cast<std::size_t>(H), 0.0f);
+  StepBarrier barrier;
+  // Panels [begin, end): their gate rows of every frame, then their units of every step.
+  const auto work = [&](int begin, int end, int me) {
+    kernels_->project(d.w_ih, d.bias.data(), x.data(), static_cast<int>(x.cols()), T, gates.data(), begin, end);
+    for (int s = 0; s < T; ++s) {
+      const int t = reverse ? T - 1 - s : s;
+      const float* prev = s == 0 ? zeros.data() : h_out.row(reverse ? t + 1 : t - 1).data();
+      kernels_->step(d.w_hh, gates.row(t).data(), prev, h_out.row(t).data(), c.data(), begin, end);
+      if (me >= 0) barrier.arrive_and_wait(me, s);
+    }
+  };
+  if (!two_threads || panels < 2) {
+    work(0, panels, -1);
+  } else {
+    const int mid = panels / 2;
+    std::thread other([&] { work(mid, panels, 1); });
+    work(0, mid, 0);
+    other.join();
+  }
+  return h_out;
+}
+
+Matrix EigenPoseNetwork::first_layer_input(const ModelMatrix& input) const {
+  Matrix x = input * w1_.transpose();
+  x.rowwise() += b1_.transpose();
+  return x.cwiseMax(0.0f);
+}
+
+Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x) const {
+  Matrix f, b;
+  std::thread other([&] { b = run(*backward_[layer], x, true, false); });
+  f = run(*forward_[layer], x, false, false);
+  other.join();
+  Matrix next(x.rows(), 2 * hidden_);
+  next << f, b;
+  return next;
+}
+
+ModelMatrix EigenPoseNetwork::forward(const ModelMatrix& input) const {
+  check_model_input(input, "predict");
+  Matrix x = first_layer_input(input);
+  for (int l = 0; l < layers_; ++l) x = both_directions(l, x);
+  Matrix y = x * w2_.transpose();
+  y.rowwise() += b2_.transpose();
+  return y;
+}
+
+Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window) const {
+  check_model_input(window, "predict");
+  if (window.rows() == 0 || window.rows() > kModelWindowFrames)
+    throw InputError("an online window has 1 to 125 frames");
+  Matrix x = first_layer_input(window);
+  for (int l = 0; l + 1 < layers_; ++l) x = both_directions(l, x);
+  // Last layer: for the last frame the backward direction has seen that frame alone (one cell from a
+  // zero state); the forward direction runs over the window, its panels split between two threads.
+  const int l = layers_ - 1;
+  const Matrix x_last = x.bottomRows(1);
+  const Matrix b_last = run(*backward_[l], x_last, true, false);
+  const Matrix f_last = run(*forward_[l], x, false, true).bottomRows(1);
+  Eigen::VectorXf last(2 * hidden_);
+  last << f_last.transpose(), b_last.transpose();
+  return w2_ * last + b2_;
+}
+
+}  // namespace imuposer

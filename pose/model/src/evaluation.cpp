@@ -1,0 +1,57 @@
+#include "imuposer/model/evaluation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+#include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/model/motion_estimator.h"
+
+namespace imuposer {
+namespace fs = std::filesystem;
+
+EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
+                           const std::function<void(int, int)>& progress) {
+  const std::vector<std::string> clips = list_motions(o.motions_dir);
+  if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
+  require_distinct(o.combinations, "evaluation");
+  std::map<std::string, std::vector<PoseErrors>> per_combo;
+  const MotionEstimator estimator(model, {o.online, o.refine, o.batch});
+  EvalResults r;
+  r.online = o.online;
+  r.refined = o.refine;
+  r.noise = o.noise;
+  int clip_index = -1;
+  const int total = static_cast<int>(clips.size() * o.combinations.size());
+  int done = 0;
+  for (const std::string& clip : clips) {
+    ++clip_index;
+    const Motion m = read_amass_motion(clip);
+    if (m.frame_count() < 3) {
+      done += static_cast<int>(o.combinations.size());
+      continue;  // too short for IMU synthesis (as in `synth`)
+    }
+    const ImuSequence imu = synthesize_imus(body, m, kModelFps);
+    const Motion truth = resample(m, kModelFps);
+    ++r.sequences;
+    r.frames += truth.frame_count();
+    for (std::size_t k = 0; k < o.combinations.size(); ++k) {
+      const LocationSet& c = o.combinations[k];
+      ImuSequence seen = imu;
+      if (o.noise) {
+        std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(clip_index) * 1009ULL + k);
+        apply_device_noise(seen, draw_arrangement(c, rng), o.noise_model, rng);
+      }
+      per_combo[c.name()].push_back(pose_errors(body, estimator.estimate(seen, c, clip), truth));
+      if (progress) progress(++done, total);
+    }
+  }
+  aggregate_results(per_combo, o.combinations, r);
+  return r;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,42 @@
+// The libtorch module behind PoseModel (internal to the model library; the only header that
+// includes torch, so that only a few translation units pay for it).
+#pragma once
+#include <torch/script.h>
+#include <torch/torch.h>
+
+#include <optional>
+#include <string>
+
+#include "imuposer/model/pose_model.h"
+
+namespace imuposer {
+
+struct PoseNetworkImpl : torch::nn::Module {
+  PoseNetworkImpl(int hidden, int layers, double dropout);
+  // x: B × T × 60 → B × T × 144 (every sequence T frames long).
+  torch::Tensor forward(const torch::Tensor& x);
+
+  torch::nn::Dropout dropout{nullptr};
+  torch::nn::Linear linear1{nullptr}, linear2{nullptr};
+  torch::nn::LSTM rnn{nullptr};
+};
+TORCH_MODULE(PoseNetwork);
+
+struct PoseModel::Impl {
+  ModelArchitecture architecture;
+  PoseNetwork network{nullptr};
+  std::string metadata = "{}";
+  double acc_scale = kDefaultAccScale;
+  // A loaded TorchScript module (pose_model.h): it runs inference instead of `network`, whose
+  // weights are valid only when `weights_known`.
+  std::optional<torch::jit::Module> script;
+  bool weights_known = true;
+  // B × T × 60 → B × T × 144 through the script module or the network.
+  torch::Tensor forward(const torch::Tensor& x);
+};
+
+// Rows × cols float tensor ↔ ModelMatrix (copies).
+torch::Tensor to_tensor(const ModelMatrix& m);
+ModelMatrix to_matrix(const torch::Tensor& t);
+
+}  // namespace imuposer

@@ -1,0 +1,46 @@
+// A comparison video of one (sequence, combination): per frame the ground truth beside the
+// prediction coloured by per-vertex error (renderer), optionally a second row from another view,
+// the overlay of compositor.h, encoded by video_writer.h (MP4 or a PNG folder). The camera is fixed
+// for the whole sequence (framed on the union of sampled frames), so the framing does not breathe.
+#pragma once
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "imuposer/body/body_model.h"
+#include "imuposer/gl/camera.h"
+#include "imuposer/gl/colour_map.h"
+#include "imuposer/gl/gl_context.h"
+#include "imuposer/gl/renderer.h"
+#include "imuposer/gl/scene.h"
+#include "imuposer/motion/motion.h"
+#include "imuposer/scoring/metrics.h"
+#include "imuposer/video/video_writer.h"
+
+namespace imuposer {
+
+struct ComparisonOptions {
+  int width = 1280, height = 720;
+  GlBackend gl = GlBackend::automatic;
+  AntiAliasing anti_aliasing = AntiAliasing::fxaa;
+  View view = View::front;
+  std::optional<View> second_row;  // another view below (each row half the height)
+  ColourMap colour_map = ColourMap::white_red;
+  double error_max_m = 1.0;
+  std::string combination;  // shown with its pictogram when it names a location set
+  VideoOptions video;       // fps is taken from the motions
+};
+
+// One comparison frame's scene from `view`: the truth beside the prediction coloured by its
+// root-aligned vertex error, the prediction placed on the truth's root translation (it has none of its
+// own), so a crouching prediction stands on the floor as the truth does. Framed for that frame alone.
+Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted,
+                       const ComparisonOptions& options, View view, double aspect);
+
+// `truth` and `predicted` must have the same frame count and fps (InputError otherwise, naming both
+// counts). Returns the sequence's metrics (metrics.h). `progress(done, total)` after each frame.
+PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted,
+                                  const ComparisonOptions& options, const std::string& out,
+                                  const std::function<void(int, int)>& progress = {});
+
+}  // namespace imuposer

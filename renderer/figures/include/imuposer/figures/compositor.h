@@ -1,0 +1,48 @@
+// The overlay of a comparison frame, drawn with cairo in DejaVu Sans (FreeType, anti-aliased) over a
+// rendered image: a label over each panel column, the combination's name with a body pictogram
+// marking which of the 5 locations carry a device, time and frame, this frame's MPJVE and MPJPE, and
+// a colour bar of the error map with its units. Sizes scale with the image height (legible at 720p).
+#pragma once
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "imuposer/core/image.h"
+#include "imuposer/gl/colour_map.h"
+#include "imuposer/imu/device_model.h"
+
+namespace imuposer {
+
+struct FrameOverlay {
+  std::vector<std::string> panel_labels = {"Ground truth",
+                                           "Prediction (vertex error)"};  // one per column, left to right
+  std::string combination;                                                // e.g. "lw_rp_h"; empty: no name or pictogram
+  LocationSet devices;                                                    // lit in the pictogram
+  int frame = 0, frames = 0;                                              // 0-based frame of `frames`
+  double time_s = 0;
+  double mpjve_cm = NAN, mpjpe_cm = NAN;  // NaN: not shown
+  ColourMap colour_map = ColourMap::white_red;
+  double error_max_m = 1.0;  // the colour bar spans 0 … this
+};
+
+class Compositor {
+ public:
+  // For images of width × height. Throws InputError when the font (fonts-dejavu-core) is missing.
+  Compositor(int width, int height);
+  ~Compositor();
+  Compositor(const Compositor&) = delete;
+  Compositor& operator=(const Compositor&) = delete;
+
+  // Draws `overlay` onto `image` (RGB or RGBA, width × height) in place.
+  void draw(Image& image, const FrameOverlay& overlay);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The font file the overlay uses (DejaVu Sans from fonts-dejavu-core).
+const char* overlay_font_path();
+
+}  // namespace imuposer

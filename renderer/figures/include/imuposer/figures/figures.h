@@ -1,0 +1,37 @@
+// The paper's figures and table from results.json files (scoring/results.h), one series per dataset:
+//   accuracy_by_group.svg/.png   MPJVE per device-location group (the 12, fewest devices first), bars
+//                                per series with ± one standard deviation (over the group's members)
+//   accuracy_by_region.svg/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
+//   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination and 1/2/3-device means
+//   sample_meshes.svg/.png       (write_mesh_grid) meshes coloured by error, frames × combinations, with the colour bar
+// Drawn with cairo (SVG and PNG from the same drawing), DejaVu Sans. Every file is written to a
+// temporary name and renamed. The numbers drawn are exactly those of the results (tests read them back).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "imuposer/gl/colour_map.h"
+#include "imuposer/scoring/results.h"
+
+namespace imuposer {
+
+struct FigureSeries {
+  std::string label;  // e.g. the dataset's name
+  EvalResults results;
+};
+
+// The bar values of accuracy_by_group in drawing order: [series][group] MPJVE (NaN where a group is absent).
+std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSeries>& series);
+// The group names along its x axis (those present in any series, combination_groups() order).
+std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
+
+// Writes the files above into `dir` (created); returns their paths. InputError for an unwritable folder.
+std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir);
+
+// sample_meshes.svg/.png in `dir`: images[row][column] (PNG files, all one size) under column labels
+// and beside row labels, with the colour bar of `map` over 0 … max_m metres. Returns the paths.
+std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
+                                         const std::vector<std::vector<std::string>>& images, ColourMap map,
+                                         double max_m, const std::string& dir);
+
+}  // namespace imuposer

@@ -1,0 +1,164 @@
+#include "imuposer/figures/comparison_video.h"
+
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+#include "imuposer/core/error.h"
+#include "imuposer/figures/compositor.h"
+#include "imuposer/gl/body_scene.h"
+
+namespace imuposer {
+namespace {
+
+// A camera for the whole sequence: `view`'s framing of the union of the pair's bounds over up to 32
+// evenly spaced frames.
+Camera sequence_camera(const BodyModel& body, const Motion& truth, const Motion& predicted, const ComparisonOptions& o,
+                       View view, double aspect) {
+  const int n = truth.frame_count(), samples = std::min(n, 32);
+  Bounds all{Eigen::Vector3d::Constant(HUGE_VAL), Eigen::Vector3d::Constant(-HUGE_VAL)};
+  for (int k = 0; k < samples; ++k) {
+    const int f = samples == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (samples - 1)));
+    const Bounds b = comparison_scene(body, truth.frames[f], predicted.frames[f], o, view, aspect).bounds();
+    all.lo = all.lo.cwiseMin(b.lo);
+    all.hi = all.hi.cwiseMax(b.hi);
+  }
+  return frame_view(view, all, aspect);
+}
+
+// Frames handed from the drawing thread to an encoding thread (at most `capacity` waiting), so that
+// rendering the next frame overlaps encoding this one. The first encoder error is kept and rethrown.
+class EncodeQueue {
+ public:
+  EncodeQueue(VideoWriter& writer, std::size_t capacity)
+      : writer_(writer), capacity_(capacity), thread_([this] { run(); }) {}
+  ~EncodeQueue() { close(); }
+
+  void push(Image frame) {
+    std::unique_lock lock(m_);
+    space_.wait(lock, [&] { return queue_.size() < capacity_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back(std::move(frame));
+    ready_.notify_one();
+  }
+  // Waits for every frame to be encoded; rethrows the encoder's error.
+  void close() {
+    {
+      std::lock_guard lock(m_);
+      closed_ = true;
+      ready_.notify_one();
+    }
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      Image frame;
+      {
+        std::unique_lock lock(m_);
+        ready_.wait(lock, [&] { return !queue_.empty() || closed_; });
+        if (queue_.empty()) return;
+        frame = std::move(queue_.front());
+        queue_.pop_front();
+        space_.notify_one();
+      }
+      try {
+        writer_.write(frame);
+      } catch (...) {
+        std::lock_guard lock(m_);
+        error_ = std::current_exception();
+        space_.notify_one();
+        return;
+      }
+    }
+  }
+
+  VideoWriter& writer_;
+  std::size_t capacity_;
+  std::mutex m_;
+  std::condition_variable ready_, space_;
+  std::deque<Image> queue_;
+  bool closed_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+bool parse_devices(const std::string& name, LocationSet& out) {
+  try {
+    out = parse_location_set(name);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted, const ComparisonOptions& o,
+                       View view, double aspect) {
+  Pose shown = predicted;
+  shown.translation = truth.translation;
+  return compose_error_pair(body, shown, truth, o.colour_map, 0, o.error_max_m, view, aspect);
+}
+
+PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted,
+                                  const ComparisonOptions& o, const std::string& out,
+                                  const std::function<void(int, int)>& progress) {
+  if (truth.frame_count() != predicted.frame_count())
+    throw InputError("the truth has " + std::to_string(truth.frame_count()) + " frames, the prediction " +
+                     std::to_string(predicted.frame_count()) + " (same length and rate needed)");
+  if (std::abs(truth.fps - predicted.fps) > 1e-6)
+    throw InputError("the truth is at " + std::to_string(truth.fps) + " fps, the prediction at " +
+                     std::to_string(predicted.fps));
+  if (truth.frame_count() == 0) throw InputError("no frames to render");
+  check_image_size(o.width, o.height);
+  const PoseErrors errors = pose_errors(body, predicted, truth);
+  const int rows = o.second_row ? 2 : 1;
+  const int row_h = o.height / rows;
+  std::vector<View> views{o.view};
+  if (o.second_row) views.push_back(*o.second_row);
+  Renderer renderer(o.gl, {o.width, row_h, o.anti_aliasing});
+  const double aspect = static_cast<double>(o.width) / row_h;
+  std::vector<Camera> cameras;
+  for (const View v : views) cameras.push_back(sequence_camera(body, truth, predicted, o, v, aspect));
+  VideoOptions vo = o.video;
+  vo.fps = truth.fps;
+  VideoWriter writer(out, o.width, o.height, vo);
+  Compositor compositor(o.width, o.height);
+  FrameOverlay overlay;
+  overlay.combination = o.combination;
+  if (!parse_devices(o.combination, overlay.devices)) overlay.devices = {};
+  overlay.colour_map = o.colour_map;
+  overlay.error_max_m = o.error_max_m;
+  overlay.frames = truth.frame_count();
+  Image frame(o.width, o.height, 4), row;
+  EncodeQueue queue(writer, 2);
+  for (int f = 0; f < truth.frame_count(); ++f) {
+    for (int r = 0; r < rows; ++r) {
+      Scene scene = comparison_scene(body, truth.frames[f], predicted.frames[f], o, views[r], aspect);
+      scene.camera = cameras[r];
+      renderer.render(scene, rows == 1 ? frame : row);
+      if (rows > 1)
+        std::copy(row.pixels.begin(), row.pixels.end(),
+                  frame.pixels.begin() + static_cast<std::ptrdiff_t>(r) * row.pixels.size());
+    }
+    overlay.frame = f;
+    overlay.time_s = f / truth.fps;
+    overlay.mpjve_cm = errors.frame_mpjve_cm[f];
+    overlay.mpjpe_cm = errors.frame_mpjpe_cm[f];
+    compositor.draw(frame, overlay);
+    queue.push(frame);
+    if (progress) progress(f + 1, truth.frame_count());
+  }
+  queue.close();
+  writer.finish();
+  return errors;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,174 @@
+#include "imuposer/figures/compositor.h"
+
+#include <cairo.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "imuposer/core/error.h"
+#include "overlay_font.h"
+
+namespace imuposer {
+
+const char* overlay_font_path() {
+  return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+}
+
+struct Compositor::Impl {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> bgra;  // cairo's ARGB32 (B, G, R, A bytes on little-endian)
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
+
+  ~Impl() {
+    if (cr) cairo_destroy(cr);
+    if (surface) cairo_surface_destroy(surface);
+  }
+
+  double unit() const { return height / 720.0; }  // 1 at 720p
+
+  void text(const std::string& s, double x, double y, double size, double r, double g, double b, double align = 0.0) {
+    cairo_set_font_size(cr, size * unit());
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    cairo_move_to(cr, x - align * e.x_advance, y);
+    cairo_set_source_rgb(cr, r, g, b);
+    cairo_show_text(cr, s.c_str());
+  }
+
+  // A stick figure facing the viewer (its left on the right), dots at the 5 locations.
+  void pictogram(double x, double y, double s, LocationSet devices) {
+    cairo_set_line_width(cr, 2.0 * unit());
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, x, y + 0.12 * s, 0.09 * s, 0, 2 * M_PI);  // head
+    cairo_move_to(cr, x, y + 0.21 * s);
+    cairo_line_to(cr, x, y + 0.55 * s);  // spine
+    cairo_move_to(cr, x - 0.25 * s, y + 0.50 * s);
+    cairo_line_to(cr, x - 0.18 * s, y + 0.27 * s);
+    cairo_line_to(cr, x + 0.18 * s, y + 0.27 * s);
+    cairo_line_to(cr, x + 0.25 * s, y + 0.50 * s);  // arms
+    cairo_move_to(cr, x - 0.12 * s, y + 0.95 * s);
+    cairo_line_to(cr, x - 0.08 * s, y + 0.55 * s);
+    cairo_line_to(cr, x + 0.08 * s, y + 0.55 * s);
+    cairo_line_to(cr, x + 0.12 * s, y + 0.95 * s);  // legs
+    cairo_stroke(cr);
+    struct Dot {
+      Location l;
+      double dx, dy;
+    };
+    // The body's left (lw, lp) is on the viewer's right.
+    const Dot dots[] = {{Location::lw, 0.25, 0.50},
+                        {Location::rw, -0.25, 0.50},
+                        {Location::lp, 0.10, 0.62},
+                        {Location::rp, -0.10, 0.62},
+                        {Location::h, 0.0, 0.12}};
+    for (const Dot& d : dots) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, x + d.dx * s, y + d.dy * s, 0.055 * s, 0, 2 * M_PI);
+      if (devices.has(d.l)) {
+        cairo_set_source_rgb(cr, 0.85, 0.10, 0.10);
+        cairo_fill_preserve(cr);
+      } else {
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_fill_preserve(cr);
+      }
+      cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+      cairo_set_line_width(cr, 1.5 * unit());
+      cairo_stroke(cr);
+    }
+  }
+
+  void colour_bar(ColourMap map, double max_m) {
+    const double u = unit(), bar_w = 16 * u, bar_h = 0.45 * height, x = width - 70 * u, y = 0.28 * height;
+    cairo_pattern_t* grad = cairo_pattern_create_linear(0, y + bar_h, 0, y);
+    for (int k = 0; k <= 16; ++k) {
+      const Eigen::Vector3f c = map_colour(map, k / 16.0, 0.0, 1.0);
+      cairo_pattern_add_color_stop_rgb(grad, k / 16.0, c.x(), c.y(), c.z());
+    }
+    cairo_rectangle(cr, x, y, bar_w, bar_h);
+    cairo_set_source(cr, grad);
+    cairo_fill_preserve(cr);
+    cairo_pattern_destroy(grad);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    cairo_set_line_width(cr, 1.0 * u);
+    cairo_stroke(cr);
+    for (int k = 0; k <= 4; ++k) {
+      const double v = max_m * k / 4.0, ty = y + bar_h * (1 - k / 4.0);
+      char label[32];
+      std::snprintf(label, sizeof label, "%.2g", v);
+      cairo_move_to(cr, x + bar_w, ty);
+      cairo_line_to(cr, x + bar_w + 4 * u, ty);
+      cairo_stroke(cr);
+      text(label, x + bar_w + 7 * u, ty + 5 * u, 14, 0.2, 0.2, 0.22);
+    }
+    text("error (m)", x + bar_w / 2, y - 12 * u, 14, 0.2, 0.2, 0.22, 0.5);
+  }
+};
+
+Compositor::Compositor(int width, int height) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.width = width;
+  m.height = height;
+  cairo_font_face_t* font = overlay_font_face();
+  m.bgra.assign(static_cast<std::size_t>(width) * height * 4, 0);
+  const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, width);
+  if (stride != 4 * width) throw std::invalid_argument("Compositor: unexpected cairo stride");
+  m.surface = cairo_image_surface_create_for_data(m.bgra.data(), CAIRO_FORMAT_ARGB32, width, height, stride);
+  m.cr = cairo_create(m.surface);
+  cairo_set_font_face(m.cr, font);
+  cairo_font_options_t* fo = cairo_font_options_create();
+  cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+  cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_SLIGHT);
+  cairo_set_font_options(m.cr, fo);
+  cairo_font_options_destroy(fo);
+}
+
+Compositor::~Compositor() = default;
+
+void Compositor::draw(Image& image, const FrameOverlay& o) {
+  Impl& m = *impl_;
+  if (image.width != m.width || image.height != m.height || (image.channels != 3 && image.channels != 4))
+    throw std::invalid_argument("Compositor::draw: image size differs");
+  // In: RGB(A) → cairo's premultiplied BGRA, opaque (the frame is opaque in the video).
+  const std::size_t n = static_cast<std::size_t>(m.width) * m.height;
+  const int ch = image.channels;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* s = image.pixels.data() + i * ch;
+    std::uint8_t* d = m.bgra.data() + i * 4;
+    d[0] = s[2];
+    d[1] = s[1];
+    d[2] = s[0];
+    d[3] = 255;
+  }
+  cairo_surface_mark_dirty(m.surface);
+  const double u = m.unit();
+  const int columns = static_cast<int>(o.panel_labels.size());
+  for (int c = 0; c < columns; ++c)
+    m.text(o.panel_labels[c], (c + 0.5) * m.width / columns, 40 * u, 24, 0.12, 0.12, 0.14, 0.5);
+  if (!o.combination.empty()) {
+    m.pictogram(22 * u + 30 * u, 62 * u, 90 * u, o.devices);
+    m.text(o.combination, 110 * u, 100 * u, 22, 0.12, 0.12, 0.14);
+    m.text(std::to_string(o.devices.size()) + (o.devices.size() == 1 ? " device location" : " device locations"),
+           110 * u, 126 * u, 15, 0.35, 0.35, 0.38);
+  }
+  char line[128];
+  std::snprintf(line, sizeof line, "t = %.2f s   frame %d / %d", o.time_s, o.frame + 1, o.frames);
+  m.text(line, 22 * u, m.height - 24 * u, 18, 0.2, 0.2, 0.22);
+  if (!std::isnan(o.mpjve_cm)) {
+    std::snprintf(line, sizeof line, "MPJVE %.1f cm   MPJPE %.1f cm", o.mpjve_cm, o.mpjpe_cm);
+    m.text(line, m.width - 22 * u, m.height - 24 * u, 18, 0.2, 0.2, 0.22, 1.0);
+  }
+  m.colour_bar(o.colour_map, o.error_max_m);
+  cairo_surface_flush(m.surface);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* s = m.bgra.data() + i * 4;
+    std::uint8_t* d = image.pixels.data() + i * ch;
+    d[0] = s[2];
+    d[1] = s[1];
+    d[2] = s[0];
+    if (ch == 4) d[3] = 255;
+  }
+}
+
+}  // namespace imuposer

@@ -1,0 +1,363 @@
+#include "imuposer/figures/figures.h"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+#include "imuposer/figures/compositor.h"
+#include "overlay_font.h"
+
+namespace imuposer {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kRegions = {"arms", "legs", "torso", "head"};
+
+// Series colours (colour-blind-safe Okabe–Ito).
+const double kColours[][3] = {{0.0, 0.45, 0.70}, {0.90, 0.62, 0.0},  {0.0, 0.62, 0.45},
+                              {0.80, 0.40, 0.0}, {0.80, 0.60, 0.70}, {0.34, 0.71, 0.91}};
+
+// Collects cairo's stream output (SVG, PNG) in memory, to be written through the atomic writer.
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+void text(cairo_t* cr, const std::string& s, double x, double y, double size, double align = 0.0, double angle = 0.0) {
+  cairo_save(cr);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_translate(cr, x, y);
+  cairo_rotate(cr, angle);
+  cairo_move_to(cr, -align * e.x_advance, 0);
+  cairo_show_text(cr, s.c_str());
+  cairo_restore(cr);
+}
+
+// A bar chart: categories along x, `values[series][category]` (NaN: no bar), optional error bars.
+void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const std::string& y_label,
+               const std::vector<std::string>& categories, const std::vector<std::string>& series_labels,
+               const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& errors) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const double left = 70, right = 20, top = 50, bottom = 150;
+  const double pw = W - left - right, ph = H - top - bottom;
+  double vmax = 0;
+  for (std::size_t s = 0; s < values.size(); ++s)
+    for (std::size_t c = 0; c < values[s].size(); ++c)
+      if (!std::isnan(values[s][c])) vmax = std::max(vmax, values[s][c] + (errors.empty() ? 0.0 : errors[s][c]));
+  const double step = vmax > 20 ? 5 : vmax > 8 ? 2 : 1;
+  const double ymax = std::max(step, std::ceil(vmax / step) * step);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  text(cr, title, W / 2, 28, 16, 0.5);
+  text(cr, y_label, 20, top + ph / 2, 13, 0.5, -M_PI / 2);
+  cairo_set_line_width(cr, 1);
+  for (double v = 0; v <= ymax + 1e-9; v += step) {
+    const double y = top + ph * (1 - v / ymax);
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.9);
+    cairo_move_to(cr, left, y);
+    cairo_line_to(cr, left + pw, y);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
+    char label[16];
+    std::snprintf(label, sizeof label, "%g", v);
+    text(cr, label, left - 6, y + 4, 11, 1.0);
+  }
+  const double cw = pw / std::max<std::size_t>(1, categories.size());
+  const std::size_t ns = std::max<std::size_t>(1, values.size());
+  const double bw = cw * 0.8 / static_cast<double>(ns);
+  for (std::size_t c = 0; c < categories.size(); ++c) {
+    for (std::size_t s = 0; s < values.size(); ++s) {
+      const double v = values[s][c];
+      if (std::isnan(v)) continue;
+      const double x = left + c * cw + cw * 0.1 + s * bw, y = top + ph * (1 - v / ymax);
+      const double* col = kColours[s % 6];
+      cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+      cairo_rectangle(cr, x, y, bw * 0.92, top + ph - y);
+      cairo_fill(cr);
+      if (!errors.empty() && errors[s][c] > 0) {
+        const double e = errors[s][c], xc = x + bw * 0.46;
+        const double y0 = top + ph * (1 - (v - e) / ymax), y1 = top + ph * (1 - (v + e) / ymax);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+        cairo_move_to(cr, xc, y0);
+        cairo_line_to(cr, xc, y1);
+        cairo_move_to(cr, xc - bw * 0.2, y1);
+        cairo_line_to(cr, xc + bw * 0.2, y1);
+        cairo_stroke(cr);
+      }
+    }
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
+    text(cr, categories[c], left + (c + 0.5) * cw + 4, top + ph + 12, 11, 1.0, -M_PI / 4);
+  }
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
+  cairo_move_to(cr, left, top);
+  cairo_line_to(cr, left, top + ph);
+  cairo_line_to(cr, left + pw, top + ph);
+  cairo_stroke(cr);
+  // Legend, top right, as wide as its longest label.
+  double widest = 0;
+  cairo_set_font_size(cr, 12);
+  for (const std::string& l : series_labels) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, l.c_str(), &e);
+    widest = std::max(widest, e.x_advance);
+  }
+  for (std::size_t s = 0; s < series_labels.size(); ++s) {
+    const double* col = kColours[s % 6];
+    const double y = top + 8 + 18 * s, x = left + pw - widest - 24;
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_rectangle(cr, x, y - 10, 12, 12);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+    text(cr, series_labels[s], x + 18, y, 12);
+  }
+}
+
+// Draws with `draw(cr, W, H)` into DIR/NAME.svg and DIR/NAME.png.
+void write_svg_and_png(const fs::path& dir, const std::string& name, double W, double H,
+                       const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
+  const fs::path svg = dir / (name + ".svg"), png = dir / (name + ".png");
+  {
+    std::string content;
+    cairo_surface_t* s = cairo_svg_surface_create_for_stream(append_to_string, &content, W, H);
+    cairo_t* cr = cairo_create(s);
+    cairo_set_font_face(cr, overlay_font_face());
+    draw(cr, W, H);
+    cairo_destroy(cr);
+    cairo_surface_finish(s);
+    const cairo_status_t st = cairo_surface_status(s);
+    cairo_surface_destroy(s);
+    if (st != CAIRO_STATUS_SUCCESS)
+      throw InputError(svg.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
+    // cairo numbers surfaces, images and gradients per process ("surface18432", "image57"): renumber
+    // them in order of appearance, so the same figure gives the same bytes in any process.
+    // Only ids and references to them (id="…", href="#…", url(#…)), never inside embedded image data.
+    const std::regex counted("(id=\"|#)(surface|image|linear|radial|pattern|mask|clip)([0-9]+)");
+    std::map<std::string, int> ids;
+    std::string renumbered;
+    auto last = content.cbegin();
+    for (std::sregex_iterator m(content.begin(), content.end(), counted), end; m != end; ++m) {
+      renumbered.append(last, (*m)[0].first);
+      const auto [it, added] = ids.try_emplace((*m)[2].str() + (*m)[3].str(), static_cast<int>(ids.size()) + 1);
+      renumbered += (*m)[1].str() + (*m)[2].str() + std::to_string(it->second);
+      last = (*m)[0].second;
+    }
+    renumbered.append(last, content.cend());
+    write_text_file(svg.string(), renumbered);
+  }
+  {
+    cairo_surface_t* s =
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(2 * W), static_cast<int>(2 * H));
+    cairo_t* cr = cairo_create(s);
+    cairo_scale(cr, 2, 2);  // 2× for print
+    cairo_set_font_face(cr, overlay_font_face());
+    draw(cr, W, H);
+    cairo_destroy(cr);
+    std::string bytes;
+    const cairo_status_t st = cairo_surface_write_to_png_stream(s, append_to_string, &bytes);
+    cairo_surface_destroy(s);
+    if (st != CAIRO_STATUS_SUCCESS)
+      throw InputError(png.string() + ": cannot encode (" + cairo_status_to_string(st) + ")");
+    write_text_file(png.string(), bytes);
+  }
+  written.push_back(svg.string());
+  written.push_back(png.string());
+}
+
+void write_text(const fs::path& path, const std::string& content, std::vector<std::string>& written) {
+  write_text_file(path.string(), content);
+  written.push_back(path.string());
+}
+
+std::string fixed(double v, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+}  // namespace
+
+std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series) {
+  std::vector<std::string> names;
+  for (const CombinationGroup& g : combination_groups())
+    for (const FigureSeries& s : series)
+      if (s.results.groups.count(g.name)) {
+        names.push_back(g.name);
+        break;
+      }
+  return names;
+}
+
+std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSeries>& series) {
+  const std::vector<std::string> groups = figure_groups(series);
+  std::vector<std::vector<double>> v(series.size(), std::vector<double>(groups.size(), NAN));
+  for (std::size_t s = 0; s < series.size(); ++s)
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (const auto it = series[s].results.groups.find(groups[g]); it != series[s].results.groups.end())
+        v[s][g] = it->second.mpjve_cm;
+  return v;
+}
+
+std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir_text) {
+  if (series.empty()) throw InputError("no results to draw");
+  const fs::path dir(dir_text);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir))
+    throw InputError(dir_text + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
+  overlay_font_face();  // fails early when the font is missing
+  std::vector<std::string> written, labels;
+  for (const FigureSeries& s : series) labels.push_back(s.label);
+  const std::vector<std::string> groups = figure_groups(series);
+  const std::vector<std::vector<double>> values = group_figure_values(series);
+  std::vector<std::vector<double>> sds(series.size(), std::vector<double>(groups.size(), 0.0));
+  for (std::size_t s = 0; s < series.size(); ++s)
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (const auto it = series[s].results.groups.find(groups[g]); it != series[s].results.groups.end())
+        sds[s][g] = it->second.mpjve_cm_sd;
+  write_svg_and_png(
+      dir, "accuracy_by_group", 900, 480,
+      [&](cairo_t* cr, double W, double H) {
+        bar_chart(cr, W, H, "Accuracy across device-location combinations", "MPJVE (cm)", groups, labels, values, sds);
+      },
+      written);
+  std::vector<std::vector<double>> region(kRegions.size(), std::vector<double>(groups.size(), NAN));
+  for (std::size_t r = 0; r < kRegions.size(); ++r)
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (const auto it = series[0].results.groups.find(groups[g]); it != series[0].results.groups.end())
+        if (const auto jt = it->second.region_mpjve_cm.find(kRegions[r]); jt != it->second.region_mpjve_cm.end())
+          region[r][g] = jt->second;
+  write_svg_and_png(
+      dir, "accuracy_by_region", 900, 480,
+      [&](cairo_t* cr, double W, double H) {
+        bar_chart(cr, W, H, "Accuracy across body regions (" + series[0].label + ")", "MPJVE (cm)", groups, kRegions,
+                  region, {});
+      },
+      written);
+  // The comparison table: per series, the combinations (supported order) then the device means.
+  std::ostringstream md, tex, csv;
+  csv << "series,combination,mpjre_deg,mpjpe_cm,mpjve_cm,jitter\n";
+  tex << "\\begin{tabular}{llrrrr}\n\\toprule\nSeries & Combination & MPJRE (\\si{\\degree}) & MPJPE (cm) & MPJVE (cm) "
+         "& Jitter ($10^2$\\,m/s$^3$) \\\\\n\\midrule\n";
+  md << "| series | combination | MPJRE ° | MPJPE cm | MPJVE cm | jitter 10² m/s³ |\n|---|---|---|---|---|---|\n";
+  for (const FigureSeries& s : series) {
+    std::vector<std::pair<std::string, const PoseErrors*>> rows;
+    for (const LocationSet& c : supported_combinations())
+      if (const auto it = s.results.combinations.find(c.name()); it != s.results.combinations.end())
+        rows.emplace_back(c.name(), &it->second);
+    for (const auto& [n, e] : s.results.devices) rows.emplace_back(n + (n == "1" ? " device" : " devices"), &e);
+    for (const auto& [name, e] : rows) {
+      const std::string tex_name = [&] {
+        std::string t;
+        for (char ch : name) t += ch == '_' ? std::string("\\_") : std::string(1, ch);
+        return t;
+      }();
+      md << "| " << s.label << " | " << name << " | " << fixed(e->mpjre_deg, 1) << " | " << fixed(e->mpjpe_cm, 1)
+         << " | " << fixed(e->mpjve_cm, 1) << " | " << fixed(e->jitter, 2) << " |\n";
+      tex << s.label << " & " << tex_name << " & " << fixed(e->mpjre_deg, 1) << " & " << fixed(e->mpjpe_cm, 1) << " & "
+          << fixed(e->mpjve_cm, 1) << " & " << fixed(e->jitter, 2) << " \\\\\n";
+      csv << s.label << "," << name << "," << fixed(e->mpjre_deg, 4) << "," << fixed(e->mpjpe_cm, 4) << ","
+          << fixed(e->mpjve_cm, 4) << "," << fixed(e->jitter, 4) << "\n";
+    }
+  }
+  tex << "\\bottomrule\n\\end{tabular}\n";
+  write_text(dir / "table.md", md.str(), written);
+  write_text(dir / "table.tex", tex.str(), written);
+  write_text(dir / "table.csv", csv.str(), written);
+  return written;
+}
+
+std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
+                                         const std::vector<std::vector<std::string>>& images, ColourMap map,
+                                         double max_m, const std::string& dir) {
+  overlay_font_face();  // fails early (before loading images) when the font is missing
+  std::vector<cairo_surface_t*> loaded;
+  double cell_w = 320, cell_h = 180;
+  for (const auto& row : images)
+    for (const std::string& f : row) {
+      cairo_surface_t* img = cairo_image_surface_create_from_png(f.c_str());
+      if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+        for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+        cairo_surface_destroy(img);
+        throw InputError(f + ": cannot read the image");
+      }
+      cell_w = cairo_image_surface_get_width(img);
+      cell_h = cairo_image_surface_get_height(img);
+      loaded.push_back(img);
+    }
+  // The left margin fits the longest row label.
+  double left = 40;
+  {
+    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+    cairo_t* cr = cairo_create(scratch);
+    cairo_set_font_face(cr, overlay_font_face());
+    cairo_set_font_size(cr, 13);
+    for (const std::string& r : rows) {
+      cairo_text_extents_t e;
+      cairo_text_extents(cr, r.c_str(), &e);
+      left = std::max(left, e.x_advance + 20);
+    }
+    cairo_destroy(cr);
+    cairo_surface_destroy(scratch);
+  }
+  const double top = 40, bar = 80;
+  const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
+  std::vector<std::string> written;
+  try {
+    write_svg_and_png(
+        dir, "sample_meshes", W, H,
+        [&](cairo_t* cr, double, double) {
+          cairo_set_source_rgb(cr, 1, 1, 1);
+          cairo_paint(cr);
+          cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+          for (std::size_t c = 0; c < columns.size(); ++c)
+            text(cr, columns[c], left + (c + 0.5) * cell_w, top - 12, 13, 0.5);
+          std::size_t k = 0;
+          for (std::size_t r = 0; r < rows.size(); ++r) {
+            cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+            text(cr, rows[r], 8, top + r * cell_h + cell_h / 2, 13);
+            for (std::size_t c = 0; c < images[r].size(); ++c) {
+              cairo_set_source_surface(cr, loaded[k++], left + c * cell_w, top + r * cell_h);
+              cairo_paint(cr);
+            }
+          }
+          const double bx = left + columns.size() * cell_w + 20, by = top,
+                       bh = std::max(40.0, rows.size() * cell_h - 20);
+          cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
+          for (int s = 0; s <= 16; ++s) {
+            const Eigen::Vector3f col = map_colour(map, s / 16.0, 0.0, 1.0);
+            cairo_pattern_add_color_stop_rgb(grad, s / 16.0, col.x(), col.y(), col.z());
+          }
+          cairo_rectangle(cr, bx, by, 14, bh);
+          cairo_set_source(cr, grad);
+          cairo_fill(cr);
+          cairo_pattern_destroy(grad);
+          cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+          for (int s = 0; s <= 2; ++s) {
+            char label[32];
+            std::snprintf(label, sizeof label, "%.2g m", max_m * s / 2.0);
+            text(cr, label, bx + 18, by + bh * (1 - s / 2.0) + 4, 11);
+          }
+        },
+        written);
+  } catch (...) {
+    for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+    throw;
+  }
+  for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+  return written;
+}
+
+}  // namespace imuposer

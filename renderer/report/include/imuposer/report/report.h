@@ -1,0 +1,73 @@
+// `imuposer report`: sequences × location combinations → for each item a comparison video
+// (comparison_video.h), a thumbnail and its metrics; then results.json (scoring/results.h's schema), the
+// figures and table (figures.h), a grid of sample meshes, and index.html. Layout under OUT:
+//   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png (+ COMBO@PERMILLE.png per grid frame)   items/SEQ/COMBO.json (metrics +
+//   input stamp) results.json   figures/…   index.html
+// Resumable: an item whose items/…json carries the stamp of its current inputs (motion, combination,
+// model weights, refinement, video options) and whose video and thumbnail exist is skipped; every file
+// is written to a temporary name and renamed when complete, and an item's json is written last, so an
+// interrupted run loses at most the items in progress; an item counts as finished only when its
+// video still has the recorded size and parses with the recorded frame count. Runs sharing OUT:
+// an item is claimed (items/SEQ/.COMBO.lock, flock) while rendered, so a second run leaves it to the
+// first; every temporary name is unique per process; the summary files are checked and written under
+// OUT/.summary.lock, so runs finishing together never interleave and the last to finish writes them
+// (an earlier one that also finds every item done writes the same bytes). Sharding: item i (sequence-major order)
+// belongs to shard (i mod N) + 1; the run that finds every item finished writes the summary files, which depend only on
+// the item files — two shards together give exactly one unsharded run's outputs.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "imuposer/body/body_model.h"
+#include "imuposer/figures/comparison_video.h"
+#include "imuposer/imu/device_model.h"
+#include "imuposer/motion/motion.h"
+
+namespace imuposer {
+
+struct ReportSequence {
+  std::string name;  // [A-Za-z0-9_.-]+, unique: the folder name of its outputs
+  Motion motion;     // ground truth, any rate (resampled to 25 Hz)
+};
+
+struct ReportOptions {
+  std::string title = "imuposer report";
+  std::string label = "report";                // the series name in the figures and table
+  double thumbnail_at = 0.375;                 // the frame (fraction of each sequence) of thumbnails and the mesh grid
+  std::vector<std::string> grid_combinations;  // the mesh grid's columns (default lw rp h lw_rp lw_h lw_rp_h)
+  std::vector<double> grid_frames;  // the mesh grid's frames per sequence, as fractions (default: thumbnail_at)
+  std::vector<ReportSequence> sequences;
+  std::vector<LocationSet> combinations = supported_combinations();
+  std::string model;   // model file or TorchScript module; "" = the shipped model
+  bool refine = true;  // joint-rotation refinement on the predictions
+  ComparisonOptions video;
+  std::string out_dir;
+  int shard = 1, shards = 1;  // this run's part: 1 … shards
+};
+
+struct ReportSummary {
+  int items = 0;  // in this shard
+  int rendered = 0, skipped = 0;
+  int busy = 0;           // claimed by another run on the same folder (left to it)
+  bool complete = false;  // every item of every shard finished, summary files written
+};
+
+// `progress(done, total, frames)`: items of this shard and frames rendered so far.
+ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
+                         const std::function<void(int, int, long)>& progress = {});
+
+// A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" |
+// {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}], "combinations": "all" | ["lw_rp_h", …], "model",
+// "refine", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths relative to the spec's folder.
+// InputError naming the spec and the field for a missing file, an unknown combination or key, a bad name or value.
+ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
+
+// InputError "WHAT 'NAME': use letters, digits, _ . - …" unless `name` is a plain file-name component
+// ([A-Za-z0-9_.-]+, not "." or ".."): sequence names become folder names under OUT.
+void check_sequence_name(const std::string& name, const std::string& what);
+
+// "K/N" → shard K of N (1 ≤ K ≤ N); InputError otherwise.
+void parse_shard(const std::string& text, int& shard, int& shards);
+
+}  // namespace imuposer

@@ -1,0 +1,111 @@
+// Whole-file reading and atomic writing (issue 11): only regular files are read (FIFOs, devices and
+// folders refused at once, never blocking), temporaries are unique per process and call and fit
+// the file-name limit, and a write that fails leaves neither a partial target nor a temporary.
+#include "imuposer/core/text_file.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sys/mount.h>
+#include <sys/stat.h>
+
+#include "imuposer/body/pose_file.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/file_lock.h"
+#include "imuposer/core/npz.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::error_of;
+
+TEST(TextFile, RefusesFifosDevicesAndFoldersWithoutBlocking) {
+  const fs::path dir = test::scratch_dir();
+  const std::string fifo = (dir / "pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(
+      error_of([&] { read_text_file(fifo, "BVH file"); }).find("pipe: a FIFO, not a regular file; expected BVH file"),
+      std::string::npos);
+  EXPECT_NE(error_of([&] { read_npz(fifo); }).find("pipe: a FIFO, not a regular file"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_npz(dir.string()); }).find("a folder, not a regular file"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_text_file("/dev/zero", "pose file");
+            }).find("/dev/zero: a character device, not a regular file"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_text_file((dir / "none").string(), "x"); }).find("none: no such file"),
+            std::string::npos);
+  std::ofstream(dir / "big") << std::string(100, 'x');
+  EXPECT_NE(error_of([&] { read_text_file((dir / "big").string(), "spec", 10); }).find("larger than the 10 bytes"),
+            std::string::npos);
+  EXPECT_EQ(read_text_file((dir / "big").string(), "spec").size(), 100u);
+}
+
+TEST(TextFile, TemporariesAreUniqueAndFitTheNameLimit) {
+  const fs::path dir = test::scratch_dir();
+  const std::string target = (dir / "out.json").string();
+  EXPECT_NE(temporary_path_for(target), temporary_path_for(target));
+  const std::string long_name(245, 'n');  // legal; its temporary must be too
+  EXPECT_LE(fs::path(temporary_path_for((dir / long_name).string())).filename().string().size(), 255u);
+  write_text_file((dir / long_name).string(), "ok\n");
+  EXPECT_EQ(read_text_file((dir / long_name).string(), "x"), "ok\n");
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  // Shortened at a character boundary: a name of 2-byte characters keeps whole characters.
+  std::string umlauts;
+  for (int i = 0; i < 120; ++i) umlauts += "\xc3\xa4";  // ä × 120 = 240 bytes
+  const std::string t = fs::path(temporary_path_for((dir / umlauts).string())).filename().string();
+  EXPECT_LE(t.size(), 255u);
+  const std::string kept = t.substr(1, t.find('.', 1) - 1);  // the (shortened) name between the dots
+  EXPECT_LT(kept.size(), umlauts.size());
+  EXPECT_EQ(kept.size() % 2, 0u) << "cut inside a character";
+}
+
+TEST(TextFile, TemporariesOfAKilledRunAreSweptAndNoOthers) {
+  const fs::path dir = test::scratch_dir();
+  const std::string target = (dir / "clip.mp4").string();
+  std::ofstream(temporary_path_for(target)) << "half";
+  fs::create_directories(temporary_path_for(target));  // a half-written checkpoint folder
+  std::ofstream(temporary_path_for((dir / "other.mp4").string())) << "someone else's";
+  std::ofstream(dir / ".clip.mp4.notes") << "not a temporary";
+  remove_temporaries_of(target);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_EQ(left[0], ".clip.mp4.notes");
+  EXPECT_EQ(left[1].rfind(".other.mp4.", 0), 0u);
+}
+
+TEST(TextFile, AFullDiskLeavesNoPartialFileAndNoTemporary) {
+  const fs::path dir = test::scratch_dir() / "full";
+  fs::create_directories(dir);
+  if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=64k") != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  write_text_file((dir / "keep.txt").string(), "kept\n");
+  const std::string big(1 << 20, 'x');
+  EXPECT_NE(error_of([&] { write_text_file((dir / "big.txt").string(), big); }).find("big.txt: cannot write"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              write_file_atomically((dir / "s.txt").string(), [&](std::ostream& o) { o << big; });
+            }).find("s.txt: cannot write"),
+            std::string::npos);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"keep.txt"});
+  EXPECT_EQ(read_text_file((dir / "keep.txt").string(), "x"), "kept\n");
+  ::umount(dir.c_str());
+}
+
+TEST(FileLock, OneHolderAtATime) {
+  const std::string path = (test::scratch_dir() / "x.lock").string();
+  std::optional<FileLock> a = FileLock::try_acquire(path);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_FALSE(FileLock::try_acquire(path).has_value());
+  a.reset();
+  EXPECT_TRUE(FileLock::try_acquire(path).has_value());
+}
+
+}  // namespace
+}  // namespace imuposer

@@ -1,0 +1,144 @@
+#include "imuposer/imu/training_data.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/body/skinning.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/npz.h"
+#include "imuposer/core/rotation.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+
+Motion walkish(int frames, double fps, double phase) {
+  return test::walking_motion(frames, fps, phase);
+}
+
+// Three subjects, four clips, in AMASS's DATASET/SUBJECT/clip.npz layout.
+fs::path make_motions(const fs::path& dir) {
+  const fs::path root = dir / "motions";
+  int k = 0;
+  for (const char* s : {"s1", "s2", "s3"}) {
+    fs::create_directories(root / "ds" / s);
+    write_amass_motion(walkish(120, 60, k), (root / "ds" / s / "a.npz").string());
+    ++k;
+  }
+  write_amass_motion(walkish(50, 100, 9), (root / "ds" / "s1" / "b.npz").string());
+  return root;
+}
+
+TEST(TrainingData, ShardsSplitBySubjectWithMirrorsAndManifest) {
+  const auto dir = test::scratch_dir();
+  SynthOptions o;
+  o.motions_dir = make_motions(dir).string();
+  o.out_dir = (dir / "out").string();
+  o.val_fraction = 0.34;  // one of three subjects
+  o.shard_frames = 60;    // several shards
+  const BodyModel body = load_default_body();
+  const SynthSummary s = synthesize_dataset(body, o);
+  EXPECT_EQ(s.clips, 4);
+  EXPECT_EQ(s.sequences, 8);  // each clip and its mirror
+  EXPECT_EQ(s.val_subjects.size(), 1u);
+  EXPECT_EQ(s.train_subjects.size(), 2u);
+  for (const auto& v : s.val_subjects) EXPECT_EQ(std::count(s.train_subjects.begin(), s.train_subjects.end(), v), 0);
+  std::ifstream in(dir / "out" / "manifest.json");
+  const nlohmann::json m = nlohmann::json::parse(in);
+  long frames = 0;
+  int shards = 0;
+  for (const char* split : {"train", "val"})
+    for (const auto& name : m[split]["shards"]) {
+      ++shards;
+      const NpzArchive a = read_npz((dir / "out" / name.get<std::string>()).string());
+      const auto starts = a.at("starts").to_int64();
+      const long n = static_cast<long>(starts.back());
+      frames += n;
+      EXPECT_EQ(a.at("acc").shape, (std::vector<std::int64_t>{n, 5, 3}));
+      EXPECT_EQ(a.at("ori").shape, (std::vector<std::int64_t>{n, 5, 9}));
+      EXPECT_EQ(a.at("pose").shape, (std::vector<std::int64_t>{n, 72}));
+      const auto meta_bytes = a.at("meta").to_int64();
+      const nlohmann::json meta = nlohmann::json::parse(std::string(meta_bytes.begin(), meta_bytes.end()));
+      for (const auto& seq : meta["sequences"]) {
+        const std::string subject = seq["subject"];
+        const bool in_val = std::find(s.val_subjects.begin(), s.val_subjects.end(), subject) != s.val_subjects.end();
+        EXPECT_EQ(in_val, std::string(split) == "val") << subject;
+      }
+    }
+  EXPECT_EQ(shards, s.shards);
+  EXPECT_EQ(frames, s.frames);
+  // 120 frames at 60 Hz → 2 s → 50 frames at 25 Hz; 50 at 100 Hz → 0.49 s → 13 frames; × 2 mirrors.
+  EXPECT_EQ(s.frames, 2 * (3 * 50 + 13));
+}
+
+TEST(TrainingData, SameSeedSameBytes) {
+  const auto dir = test::scratch_dir();
+  const fs::path motions = make_motions(dir);
+  const BodyModel body = load_default_body();
+  for (const char* out : {"a", "b"}) {
+    SynthOptions o;
+    o.motions_dir = motions.string();
+    o.out_dir = (dir / out).string();
+    o.seed = 42;
+    synthesize_dataset(body, o);
+  }
+  for (const auto& e : fs::directory_iterator(dir / "a")) {
+    std::ifstream x(e.path(), std::ios::binary), y(dir / "b" / e.path().filename(), std::ios::binary);
+    const std::string a((std::istreambuf_iterator<char>(x)), {}), b((std::istreambuf_iterator<char>(y)), {});
+    EXPECT_EQ(a, b) << e.path().filename();
+  }
+}
+
+TEST(TrainingData, MirrorAndHeadingAreRigidAndReversible) {
+  const BodyModel body = load_default_body();
+  const Motion m = walkish(10, 30, 0.3);
+  const Motion back = mirror_motion(mirror_motion(m));
+  for (int f = 0; f < 10; ++f)
+    for (int j = 0; j < 24; ++j) EXPECT_TRUE(back.frames[f].rotations[j].isApprox(m.frames[f].rotations[j], 1e-12));
+  // The mirrored left wrist moves like the original right wrist reflected in x (the body is near-symmetric).
+  const Skinner sk(body);
+  const Vertices v = sk.skin(m.frames[5]), vm = sk.skin(mirror_motion(m).frames[5]);
+  const Vertices J = body.rest_joints();
+  EXPECT_NEAR(v(body.sites.at("lw"), 0), -vm(body.sites.at("rw"), 0), 0.02);
+  EXPECT_NEAR(v(body.sites.at("lw"), 1), vm(body.sites.at("rw"), 1), 0.02);
+  // Heading: distances between sites are unchanged.
+  const Vertices vr = sk.skin(rotate_heading(m, 1.1).frames[5]);
+  EXPECT_NEAR((v.row(body.sites.at("lw")) - v.row(body.sites.at("rp"))).norm(),
+              (vr.row(body.sites.at("lw")) - vr.row(body.sites.at("rp"))).norm(), 1e-9);
+}
+
+TEST(TrainingData, BadInputIsNamed) {
+  const auto dir = test::scratch_dir();
+  const BodyModel body = load_default_body();
+  SynthOptions o;
+  o.motions_dir = (dir / "none").string();
+  o.out_dir = (dir / "out").string();
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("none: no such folder"), std::string::npos);
+  fs::create_directories(dir / "empty");
+  o.motions_dir = (dir / "empty").string();
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("no .npz motions found"), std::string::npos);
+  fs::create_directories(dir / "m" / "s");
+  std::ofstream(dir / "m" / "s" / "broken.npz") << "garbage";
+  o.motions_dir = (dir / "m").string();
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("broken.npz"), std::string::npos);
+  Motion one = walkish(1, 30, 0);
+  fs::remove(dir / "m" / "s" / "broken.npz");
+  write_amass_motion(one, (dir / "m" / "s" / "one.npz").string());
+  // A clip too short for a second difference is skipped and listed, not fatal.
+  write_amass_motion(walkish(40, 60, 1), (dir / "m" / "s" / "two.npz").string());
+  const SynthSummary s = synthesize_dataset(body, o);
+  EXPECT_EQ(s.clips, 1);
+  ASSERT_EQ(s.skipped.size(), 1u);
+  EXPECT_EQ(s.skipped[0], "s/one.npz");
+  std::ifstream manifest(dir / "out" / "manifest.json");
+  const std::string text((std::istreambuf_iterator<char>(manifest)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"skipped_short_clips\": [\n    \"s/one.npz\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imuposer

@@ -1,0 +1,53 @@
+// Tests: joint-rotation refinement.
+#include "imuposer/scoring/model_input.h"
+#include "imuposer/scoring/refinement.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "imuposer/body/forward_kinematics.h"
+#include "imuposer/body/smpl_skeleton.h"
+#include "imuposer/core/rotation.h"
+#include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_synthesis.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+using test::error_of;
+
+TEST(Refinement, TurnsTheChainTowardsTheImuOrientation) {
+  const Motion truth = test::walking_motion(30, 25, 0.0);
+  const ImuSequence imu = synthesize_imus(test::default_body(), truth, kModelFps);
+  const Motion truth25 = resample(truth, kModelFps);
+  // A prediction with the left elbow and the neck 25° off.
+  std::vector<Pose> pred = truth25.frames;
+  for (Pose& p : pred) {
+    p.rotations[18] = p.rotations[18] * axis_angle_to_matrix(Eigen::Vector3d(0.44, 0, 0));
+    p.rotations[12] = p.rotations[12] * axis_angle_to_matrix(Eigen::Vector3d(0, 0, 0.44));
+  }
+  auto site_error = [&](const std::vector<Pose>& poses, int frame, int location) {
+    GlobalPose g;
+    forward_kinematics(test::default_body().parents, test::default_body().rest_joints(), poses[frame], g);
+    return Eigen::AngleAxisd(g.rotations[kSiteOrientationJoints[location]].transpose() *
+                             imu.orientation[frame][location])
+        .angle();
+  };
+  const double before = site_error(pred, 10, 0), head_before = site_error(pred, 10, 4);
+  std::vector<Pose> refined = pred;
+  refine_poses(refined, imu, parse_location_set("lw_h"));
+  EXPECT_NEAR(before, 0.44, 1e-6);
+  EXPECT_LT(site_error(refined, 10, 0), 0.45 * before);  // 0.44 → ~0.17 rad in 10 steps
+  EXPECT_LT(site_error(refined, 10, 4), 0.45 * head_before);
+  // Locations without a device are left alone.
+  std::vector<Pose> only_head = pred;
+  refine_poses(only_head, imu, parse_location_set("h"));
+  EXPECT_EQ(only_head[10].rotations[18], pred[10].rotations[18]);
+  std::vector<Pose> shorter(pred.begin(), pred.end() - 1);
+  EXPECT_NE(error_of([&] { refine_poses(shorter, imu, parse_location_set("h")); }).find("poses but"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace imuposer
