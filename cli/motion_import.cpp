@@ -14,11 +14,12 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "flag_names.h"
 #include "common_options.h"
+#include "flag_names.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
 #include "imuposer/motion/motion.h"
+#include "imuposer/motion/retarget_map.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -81,9 +82,9 @@ void add_motion_import(CLI::App& motion) {
   auto json = std::make_shared<bool>(false);
   cmd->add_option("IN", *in, "Motion file (.bvh, .amc, .npz) or a folder of them")->required();
   cmd->add_option("--out", *out, "Output .npz (a folder when IN is a folder)")->required();
-  cmd->add_option("--map", o->map,
-                  "Joint map: a shipped name (cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic) "
-                  "or a JSON file; default: detected");
+  std::string shipped;
+  for (const std::string& name : shipped_retarget_map_names()) shipped += (shipped.empty() ? "" : ", ") + name;
+  cmd->add_option("--map", o->map, "Joint map: a shipped name (" + shipped + ") or a JSON file; default: detected");
   cmd->add_option("--asf", o->asf, "ASF skeleton of an .amc (default: found beside it)");
   auto* fps = cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");

@@ -33,6 +33,9 @@ void add_train(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of initialization, shuffling, combinations and dropout")->default_val(0);
   cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
   cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
+  auto fixed_windows = std::make_shared<bool>(false);
+  cmd->add_flag("--fixed-windows", *fixed_windows,
+                "Cut the training windows at the same frames every epoch (default: from a random offset per sequence)");
   cmd->add_option("--max-seconds", o->max_seconds,
                   "Stop after this much training time, with a checkpoint (0: no limit)")
       ->default_val(0);
@@ -42,7 +45,8 @@ void add_train(CLI::App& app) {
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
-  cmd->callback([o, body_path, meta_path, noise_model] {
+  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows] {
+    o->random_offsets = !*fixed_windows;
     if (!noise_model->empty()) {
       o->noise_model = NoiseModel::from_json_file(*noise_model);
       o->noise = true;

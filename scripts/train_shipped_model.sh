@@ -2,14 +2,33 @@
 # Reproduces the shipped model assets/models/imuposer_default.npz from ../shared/data/mocap:
 # import every clip onto SMPL, split by actor (train: HDM05 bd bk dg + CMU subjects 1 2 3 5 6, with
 # subject 6 as validation for early stopping; test: HDM05 mm tr + CMU subject 7, never trained on),
-# synthesize IMUs, train. Resumable: rerun with --resume after an interruption.
-# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume]   (WORKDIR keeps motions, shards, checkpoints)
+# and, unless --open-data-only, every Bandai-Namco dataset-2 clip (unpacked by scripts/setup.sh into
+# build/data/; clips numbered 001–003 of each content and style held out for validation), then
+# synthesize IMUs and train. Resumable: rerun with --resume after an interruption.
+# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only]
+#   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), EPOCHS (300), THREADS (2),
+#   MAX_SECONDS (none), BATCH (64), NOISE (1: consumer-device noise augmentation).
+# --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-work=${1:?usage: train_shipped_model.sh WORKDIR [--resume]}
-resume=${2:-}
+work=${1:?usage: train_shipped_model.sh WORKDIR [--resume] [--open-data-only]}
+shift
+resume=""
+open_only=""
+for a in "$@"; do
+  case "$a" in
+    --resume) resume=1 ;;
+    --open-data-only) open_only=1 ;;
+    *) echo "train_shipped_model.sh: unknown option '$a' (expected --resume or --open-data-only)" >&2; exit 2 ;;
+  esac
+done
 bin=build/bin/imuposer
 data=../shared/data/mocap
+bandai=build/data/dataset/Bandai-Namco-Research-Motiondataset-2/data
+if [ -z "$open_only" ] && [ ! -d "$bandai" ]; then
+  echo "train_shipped_model.sh: $bandai is missing (scripts/setup.sh unpacks it; or pass --open-data-only)" >&2
+  exit 1
+fi
 mkdir -p "$work"
 if [ ! -f "$work/shards_train/manifest.json" ]; then
   "$bin" motion import "$data" --out "$work/motions_all" >/dev/null
@@ -17,21 +36,45 @@ if [ ! -f "$work/shards_train/manifest.json" ]; then
   mkdir -p "$work/motions_train" "$work/motions_test"
   for s in bd bk dg 001 002 003 005 006; do mv "$work/motions_all/$s" "$work/motions_train/"; done
   for s in mm tr 007; do mv "$work/motions_all/$s" "$work/motions_test/"; done
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects 006
+  val=006
+  if [ -z "$open_only" ]; then
+    "$bin" motion import "$bandai" --out "$work/bandai_all" >/dev/null
+    mkdir -p "$work/motions_train/bandai" "$work/motions_train/bandai_val"
+    find "$work/bandai_all" -name '*_00[123].npz' -exec mv -t "$work/motions_train/bandai_val/" {} +
+    find "$work/bandai_all" -name '*.npz' -exec mv -t "$work/motions_train/bandai/" {} +
+    val=006,bandai_val
+  fi
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val"
   "$bin" synth --motions "$work/motions_test" --out "$work/shards_test" --val-fraction 0 --no-mirror --no-random-heading
 fi
-cat >"$work/meta.json" <<'JSON'
+hdm05='HDM05: CC BY-SA 3.0 (M. Mueller et al., Documentation Mocap Database HDM05, Tech. Report CG-2007-2, Universitaet Bonn, 2007)'
+cmu='CMU: free for all uses (mocap.cs.cmu.edu, NSF EIA-0196217)'
+bn='Bandai-Namco Research Motiondataset-2: CC BY-NC 4.0 (M. Kobayashi et al., Motion Capture Dataset for Practical Use of AI-based Motion Editing and Stylization, arXiv:2306.08861, 2023)'
+if [ -n "$open_only" ]; then
+  train_desc="HDM05 actors bd, bk, dg (ASF/AMC); CMU subjects 1, 2, 3, 5 (iClone BVH)"
+  val_desc="CMU subject 6 (early stopping)"
+  data_licence="$hdm05; $cmu"
+  licence="CC BY-SA 3.0 (the weights derive from HDM05, which is share-alike)"
+else
+  train_desc="HDM05 actors bd, bk, dg (ASF/AMC); CMU subjects 1, 2, 3, 5 (iClone BVH); Bandai-Namco dataset-2 clips 004 and up of every content and style (BVH)"
+  val_desc="CMU subject 6 and Bandai-Namco dataset-2 clips 001-003 of every content and style (early stopping)"
+  data_licence="$hdm05; $cmu; $bn"
+  licence="CC BY-NC 4.0 and CC BY-SA 3.0: non-commercial use only, with attribution, share-alike (the weights derive from Bandai-Namco dataset-2 and HDM05); train with --open-data-only for weights without the non-commercial term"
+fi
+cat >"$work/meta.json" <<JSON
 {
   "training_data": {
-    "source": "../shared/data/mocap imported with `imuposer motion import`, virtual IMUs from `imuposer synth` on the embedded procedural body (mirrored, random heading)",
-    "train": "HDM05 actors bd, bk, dg (ASF/AMC); CMU subjects 1, 2, 3, 5 (iClone BVH)",
-    "validation": "CMU subject 6 (early stopping)",
+    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored, random heading)",
+    "train": "$train_desc",
+    "validation": "$val_desc",
     "test": "HDM05 actors mm, tr; CMU subject 7 (never trained on)",
-    "licence_of_data": "HDM05: CC BY-SA 3.0 (M. Mueller et al., Documentation Mocap Database HDM05, Tech. Report CG-2007-2, Universitaet Bonn, 2007); CMU: free for all uses (mocap.cs.cmu.edu, NSF EIA-0196217)"
+    "licence_of_data": "$data_licence"
   },
-  "licence": "CC BY-SA 3.0 (the weights derive from HDM05, which is share-alike)"
+  "licence": "$licence"
 }
 JSON
+noise=()
+[ "${NOISE:-1}" = 1 ] && noise=(--noise)
 OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_train" --out "$work/imuposer_default.npz" --hidden "${HIDDEN:-128}" \
-  --batch-size 64 --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0 --meta "$work/meta.json" ${resume:+--resume} \
-  ${MAX_SECONDS:+--max-seconds "$MAX_SECONDS"}
+  --batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0 --meta "$work/meta.json" \
+  "${noise[@]}" ${resume:+--resume} ${MAX_SECONDS:+--max-seconds "$MAX_SECONDS"}

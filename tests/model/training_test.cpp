@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <random>
 
 #include "imuposer/imu/training_data.h"
 #include "imuposer/model/pose_model.h"
@@ -96,6 +98,36 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
   resume.resume = true;
   EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
             std::string::npos);
+}
+
+TEST(Training, WindowOffsetsAreRandomPerSequenceCoverEveryFrameAndRepeatPerSeed) {
+  const std::vector<std::pair<long, long>> sequences = {{0, 100}, {100, 400}, {400, 650}, {650, 900}};
+  // Without an rng: the fixed tiling (full windows from each start, one ending at each end).
+  const auto fixed = training_windows(sequences, nullptr);
+  const std::vector<std::pair<long, int>> expected = {{0, 100}, {100, 125}, {225, 125}, {275, 125},
+                                                      {400, 125}, {525, 125}, {650, 125}, {775, 125}};
+  EXPECT_EQ(fixed, expected);
+  std::mt19937_64 a(7), b(7), c(8);
+  const auto wa = training_windows(sequences, &a), wb = training_windows(sequences, &b),
+             wc = training_windows(sequences, &c);
+  EXPECT_EQ(wa, wb);  // same seed, same windows
+  EXPECT_NE(wa, wc);
+  EXPECT_NE(wa, fixed);
+  // Every frame of every sequence is in a window; every window lies inside one sequence, full length
+  // unless its sequence is shorter than a window.
+  std::mt19937_64 r(1);
+  for (int epoch = 0; epoch < 20; ++epoch) {
+    std::vector<int> covered(900, 0);
+    for (const auto& [start, len] : training_windows(sequences, &r)) {
+      const auto s = std::find_if(sequences.begin(), sequences.end(),
+                                  [&](const auto& q) { return start >= q.first && start < q.second; });
+      ASSERT_NE(s, sequences.end());
+      EXPECT_LE(start + len, s->second);
+      EXPECT_EQ(len, std::min<long>(kModelWindowFrames, s->second - s->first));
+      for (long f = start; f < start + len; ++f) covered[f] = 1;
+    }
+    EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 900) << "epoch " << epoch;
+  }
 }
 
 }  // namespace

@@ -5,14 +5,15 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 
 #include "imuposer/body/forward_kinematics.h"
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
-#include "imuposer/core/option_error.h"
 #include "imuposer/core/npz.h"
+#include "imuposer/core/option_error.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/device_model.h"
@@ -26,10 +27,11 @@ constexpr int J = kSmplJointCount;
 
 // One split's frames, all locations present, and its windows.
 struct Split {
-  std::vector<float> input;                   // frames × 60
-  std::vector<float> sixd;                    // frames × 144
-  std::vector<float> joints;                  // frames × 24 × 3, root-relative FK positions (metres)
-  std::vector<std::pair<long, int>> windows;  // (first frame, length)
+  std::vector<float> input;                      // frames × 60
+  std::vector<float> sixd;                       // frames × 144
+  std::vector<float> joints;                     // frames × 24 × 3, root-relative FK positions (metres)
+  std::vector<std::pair<long, long>> sequences;  // [first, end) frames of each sequence
+  std::vector<std::pair<long, int>> windows;     // (first frame, length), tiled by training_windows
   long frames() const { return static_cast<long>(input.size() / kModelInputWidth); }
 };
 
@@ -64,19 +66,10 @@ void load_split(const fs::path& dir, const nlohmann::json& names, const BodyMode
       for (int j = 0; j < J; ++j)
         for (int c = 0; c < 3; ++c) split.joints.push_back(static_cast<float>(g.joints(j, c) - g.joints(0, c)));
     }
-    // Full windows tile each sequence; the last one overlaps its predecessor instead of being short.
-    for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
-      const std::int64_t a = starts[s], b = starts[s + 1];
-      if (b - a < kModelWindowFrames) {
-        if (b > a) split.windows.emplace_back(base + a, static_cast<int>(b - a));
-        continue;
-      }
-      for (std::int64_t f = a; f + kModelWindowFrames <= b; f += kModelWindowFrames)
-        split.windows.emplace_back(base + f, kModelWindowFrames);
-      if ((b - a) % kModelWindowFrames != 0)
-        split.windows.emplace_back(base + b - kModelWindowFrames, kModelWindowFrames);
-    }
+    for (std::size_t s = 0; s + 1 < starts.size(); ++s)
+      split.sequences.emplace_back(base + starts[s], base + starts[s + 1]);
   }
+  split.windows = training_windows(split.sequences, nullptr);
 }
 
 // 6D (… × 6) → rotation matrices (… × 3 × 3), columns from Gram–Schmidt (rotation.h's convention).
@@ -176,193 +169,267 @@ std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
     << "/" << o.learning_rate << "/" << o.seed << "/" << (o.noise ? "noise/" : "")
-    << fs::absolute(o.shards_dir).lexically_normal().string();
+    << (o.random_offsets ? "offsets/" : "") << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
 }
 
-}  // namespace
+// train_pose_model's state and its steps (see training.h).
+class Trainer {
+ public:
+  Trainer(const BodyModel& body, const TrainOptions& o, const std::function<void(const TrainProgress&)>& progress)
+      : body_(body), o_(o), progress_(progress), model_(o.architecture, o.seed), rng_(o.seed) {}
 
-TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& o,
-                              const std::function<void(const TrainProgress&)>& progress) {
-  const fs::path dir(o.shards_dir);
-  const fs::path manifest_path = dir / "manifest.json";
-  if (!fs::is_regular_file(manifest_path))
-    throw InputError(o.shards_dir + ": no manifest.json (run `imuposer synth` first)");
-  if (o.out.empty()) throw OptionError("out", "{}: a model file name is needed");
-  if (o.batch_size < 1) throw OptionError("batch_size", "{} must be positive");
-  if (o.max_epochs < 1) throw OptionError("max_epochs", "{} must be positive");
-  if (!(o.learning_rate > 0 && o.learning_rate < 1e3))
-    throw OptionError("lr", "{} must be a positive learning rate (e.g. 1e-3)");
-  if (body.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
-  nlohmann::json manifest;
-  try {
-    manifest = nlohmann::json::parse(read_text_file(manifest_path.string(), "synth manifest"));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
+  TrainSummary run() {
+    check_options();
+    load_data();
+    optimizer_ = std::make_unique<torch::optim::Adam>(net()->parameters(), torch::optim::AdamOptions(o_.learning_rate));
+    remove_temporaries_of(ckpt().string());  // half-written checkpoints of killed runs
+    if (o_.resume) resume();
+    const auto t0 = std::chrono::steady_clock::now();
+    elapsed_ = [t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    summary_.epochs = start_epoch_;
+    for (int epoch = start_epoch_; epoch < o_.max_epochs; ++epoch) {
+      TrainProgress p = train_epoch(epoch);
+      p.val_loss = validation_loss(p.train_loss);
+      summary_.epochs = epoch + 1;
+      keep_if_best(p);
+      p.best_val_loss = summary_.best_val_loss;
+      p.epoch_done = true;
+      if (progress_) progress_(p);
+      write_checkpoint(epoch + 1);
+      if (stale_ >= o_.patience) {
+        summary_.early_stopped = true;
+        break;
+      }
+      if (o_.max_seconds > 0 && elapsed_() > o_.max_seconds) break;
+    }
+    return summary_;
   }
-  torch::set_num_threads(std::max(1, o.threads));
-  PoseModel model(o.architecture, o.seed);
-  const double acc_scale = model.acc_scale();
-  Split train, val;
-  try {
-    load_split(dir, manifest.at("train").at("shards"), body, acc_scale, train);
-    load_split(dir, manifest.at("val").at("shards"), body, acc_scale, val);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path.string() + ": expected train.shards and val.shards (" + std::string(e.what()) + ")");
+
+ private:
+  PoseNetwork& net() { return model_.impl().network; }
+  fs::path ckpt() const { return o_.out + ".ckpt"; }
+
+  void check_options() const {
+    if (o_.out.empty()) throw OptionError("out", "{}: a model file name is needed");
+    if (o_.batch_size < 1) throw OptionError("batch_size", "{} must be positive");
+    if (o_.max_epochs < 1) throw OptionError("max_epochs", "{} must be positive");
+    if (!(o_.learning_rate > 0 && o_.learning_rate < 1e3))
+      throw OptionError("lr", "{} must be a positive learning rate (e.g. 1e-3)");
+    if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
   }
-  if (train.windows.empty()) throw InputError(o.shards_dir + ": no training frames");
 
-  const Vertices rest = body.rest_joints();
-  torch::Tensor offsets = torch::zeros({J, 3});
-  for (int j = 1; j < J; ++j)
-    for (int c = 0; c < 3; ++c) offsets[j][c] = static_cast<float>(rest(j, c) - rest(kSmplParents[j], c));
-  const std::vector<LocationSet> combos = supported_combinations();
-  const NoiseModel* noise = o.noise ? &o.noise_model : nullptr;
+  // The manifest's train and val shards, the body's bone offsets, the combinations and noise.
+  void load_data() {
+    const fs::path dir(o_.shards_dir);
+    const fs::path manifest_path = dir / "manifest.json";
+    if (!fs::is_regular_file(manifest_path))
+      throw InputError(o_.shards_dir + ": no manifest.json (run `imuposer synth` first)");
+    nlohmann::json manifest;
+    try {
+      manifest = nlohmann::json::parse(read_text_file(manifest_path.string(), "synth manifest"));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(manifest_path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+    torch::set_num_threads(std::max(1, o_.threads));
+    acc_scale_ = model_.acc_scale();
+    try {
+      load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, train_);
+      load_split(dir, manifest.at("val").at("shards"), body_, acc_scale_, val_);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(manifest_path.string() + ": expected train.shards and val.shards (" + std::string(e.what()) +
+                       ")");
+    }
+    if (train_.windows.empty()) throw InputError(o_.shards_dir + ": no training frames");
+    const Vertices rest = body_.rest_joints();
+    offsets_ = torch::zeros({J, 3});
+    for (int j = 1; j < J; ++j)
+      for (int c = 0; c < 3; ++c) offsets_[j][c] = static_cast<float>(rest(j, c) - rest(kSmplParents[j], c));
+    combos_ = supported_combinations();
+    noise_ = o_.noise ? &o_.noise_model : nullptr;
+    summary_.train_windows = static_cast<long>(train_.windows.size());
+    summary_.val_windows = static_cast<long>(val_.windows.size());
+    summary_.best_val_loss = HUGE_VAL;
+  }
 
-  PoseNetwork& net = model.impl().network;
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
-  std::mt19937_64 rng(o.seed);
-  TrainSummary summary;
-  summary.train_windows = static_cast<long>(train.windows.size());
-  summary.val_windows = static_cast<long>(val.windows.size());
-  summary.best_val_loss = HUGE_VAL;
-  int stale = 0, start_epoch = 0;
-
-  const fs::path ckpt = o.out + ".ckpt";
-  remove_temporaries_of(ckpt.string());  // half-written checkpoints of killed runs
-  if (o.resume) {
-    if (!fs::is_directory(ckpt) && fs::is_directory(o.out + ".ckpt.old"))
-      fs::rename(o.out + ".ckpt.old", ckpt);  // killed mid-swap
-    if (!fs::is_directory(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume from");
+  void resume() {
+    if (!fs::is_directory(ckpt()) && fs::is_directory(o_.out + ".ckpt.old"))
+      fs::rename(o_.out + ".ckpt.old", ckpt());  // killed mid-swap
+    if (!fs::is_directory(ckpt())) throw InputError(ckpt().string() + ": no checkpoint to resume from");
     nlohmann::json state;
     try {
-      state = nlohmann::json::parse(read_text_file((ckpt / "state.json").string(), "checkpoint state"));
+      state = nlohmann::json::parse(read_text_file((ckpt() / "state.json").string(), "checkpoint state"));
     } catch (const nlohmann::json::exception& e) {
-      throw InputError((ckpt / "state.json").string() + ": unreadable (" + std::string(e.what()) + ")");
+      throw InputError((ckpt() / "state.json").string() + ": unreadable (" + std::string(e.what()) + ")");
     }
-    if (state.value("options", "") != options_digest(o))
-      throw InputError(ckpt.string() + ": was written with other options (" + state.value("options", "") +
+    if (state.value("options", "") != options_digest(o_))
+      throw InputError(ckpt().string() + ": was written with other options (" + state.value("options", "") +
                        "); resume with the same ones");
-    torch::load(net, (ckpt / "network.pt").string());
-    torch::load(optimizer, (ckpt / "optimizer.pt").string());
-    std::istringstream(state.at("rng").get<std::string>()) >> rng;
-    start_epoch = state.at("epoch").get<int>();
-    summary.best_epoch = state.at("best_epoch").get<int>();
-    summary.best_val_loss = state.at("best_val_loss").get<double>();
-    stale = state.at("stale").get<int>();
+    torch::load(net(), (ckpt() / "network.pt").string());
+    torch::load(*optimizer_, (ckpt() / "optimizer.pt").string());
+    std::istringstream(state.at("rng").get<std::string>()) >> rng_;
+    start_epoch_ = state.at("epoch").get<int>();
+    summary_.best_epoch = state.at("best_epoch").get<int>();
+    summary_.best_val_loss = state.at("best_val_loss").get<double>();
+    stale_ = state.at("stale").get<int>();
+    resumed_seconds_ = state.value("seconds", 0.0);
   }
 
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  summary.epochs = start_epoch;
-  for (int epoch = start_epoch; epoch < o.max_epochs; ++epoch) {
-    torch::manual_seed(o.seed * 1000003ULL +
-                       static_cast<unsigned long long>(epoch));  // dropout: same per epoch on resume
-    std::vector<std::size_t> order(train.windows.size());
+  // One pass over the training windows (tiled from a random offset per sequence when random_offsets),
+  // shuffled, in batches with freshly drawn combinations (and noise).
+  TrainProgress train_epoch(int epoch) {
+    torch::manual_seed(o_.seed * 1000003ULL + static_cast<unsigned long long>(epoch));  // dropout: same on resume
+    if (o_.random_offsets) train_.windows = training_windows(train_.sequences, &rng_);
+    std::vector<std::size_t> order(train_.windows.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::shuffle(order.begin(), order.end(), rng);
-    net->train();
+    std::shuffle(order.begin(), order.end(), rng_);
+    net()->train();
     TrainProgress p;
     p.epoch = epoch + 1;
-    p.batches = static_cast<int>((order.size() + o.batch_size - 1) / o.batch_size);
-    p.best_val_loss = summary.best_val_loss;
+    p.batches = static_cast<int>((order.size() + o_.batch_size - 1) / o_.batch_size);
+    p.best_val_loss = summary_.best_val_loss;
     double loss_sum = 0;
     long windows_done = 0;
-    const double epoch_start = elapsed();
-    for (std::size_t first = 0; first < order.size(); first += static_cast<std::size_t>(o.batch_size)) {
-      const std::size_t count = std::min<std::size_t>(o.batch_size, order.size() - first);
-      const Batch b = make_batch(train, order, first, count, combos, &rng, noise, acc_scale, o.seed);
-      optimizer.zero_grad();
-      const torch::Tensor loss = batch_loss(net, b, offsets);
+    const double epoch_start = elapsed_();
+    for (std::size_t first = 0; first < order.size(); first += static_cast<std::size_t>(o_.batch_size)) {
+      const std::size_t count = std::min<std::size_t>(o_.batch_size, order.size() - first);
+      const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed);
+      optimizer_->zero_grad();
+      const torch::Tensor loss = batch_loss(net(), b, offsets_);
       loss.backward();
-      optimizer.step();
+      optimizer_->step();
       loss_sum += loss.item<double>() * static_cast<double>(count);
       windows_done += static_cast<long>(count);
-      p.batch = static_cast<int>(first / o.batch_size) + 1;
+      p.batch = static_cast<int>(first / o_.batch_size) + 1;
       p.train_loss = loss_sum / static_cast<double>(windows_done);
-      p.windows_per_second = static_cast<double>(windows_done) / std::max(1e-9, elapsed() - epoch_start);
-      if (progress) progress(p);
+      p.windows_per_second = static_cast<double>(windows_done) / std::max(1e-9, elapsed_() - epoch_start);
+      if (progress_) progress_(p);
     }
-    // Validation: each window with a fixed combination (cycling through the 24).
-    net->eval();
+    return p;
+  }
+
+  // Loss over the validation windows, each with a fixed combination (cycling through the 24); the
+  // training loss when there is no validation split.
+  double validation_loss(double train_loss) {
+    net()->eval();
     double val_sum = 0;
     long val_frames = 0;
-    {
-      torch::NoGradGuard no_grad;
-      std::vector<std::size_t> vorder(val.windows.size());
-      for (std::size_t i = 0; i < vorder.size(); ++i) vorder[i] = i;
-      for (std::size_t first = 0; first < vorder.size(); first += 256) {
-        const std::size_t count = std::min<std::size_t>(256, vorder.size() - first);
-        const Batch b = make_batch(val, vorder, first, count, combos, nullptr, noise, acc_scale, o.seed);
-        const double frames = b.mask.sum().item<double>();
-        val_sum += batch_loss(net, b, offsets).item<double>() * frames;
-        val_frames += static_cast<long>(frames);
-      }
+    torch::NoGradGuard no_grad;
+    std::vector<std::size_t> order(val_.windows.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    for (std::size_t first = 0; first < order.size(); first += 256) {
+      const std::size_t count = std::min<std::size_t>(256, order.size() - first);
+      const Batch b = make_batch(val_, order, first, count, combos_, nullptr, noise_, acc_scale_, o_.seed);
+      const double frames = b.mask.sum().item<double>();
+      val_sum += batch_loss(net(), b, offsets_).item<double>() * frames;
+      val_frames += static_cast<long>(frames);
     }
-    p.val_loss = val_frames > 0 ? val_sum / static_cast<double>(val_frames) : p.train_loss;
-    summary.epochs = epoch + 1;
-    if (p.val_loss < summary.best_val_loss) {
-      summary.best_val_loss = p.val_loss;
-      summary.best_epoch = epoch + 1;
-      stale = 0;
-      nlohmann::ordered_json meta = nlohmann::ordered_json::parse(o.metadata_json);
-      meta["training"]["epoch"] = summary.best_epoch;
-      meta["training"]["val_loss"] = summary.best_val_loss;
-      meta["training"]["train_loss"] = p.train_loss;
-      meta["training"]["train_windows"] = summary.train_windows;
-      meta["training"]["val_windows"] = summary.val_windows;
-      meta["training"]["batch_size"] = o.batch_size;
-      meta["training"]["learning_rate"] = o.learning_rate;
-      meta["training"]["seed"] = o.seed;
-      meta["training"]["noise_augmentation"] = o.noise;
-      model.save(o.out, meta.dump());
-    } else {
-      ++stale;
-    }
-    p.best_val_loss = summary.best_val_loss;
-    p.epoch_done = true;
-    if (progress) progress(p);
+    return val_frames > 0 ? val_sum / static_cast<double>(val_frames) : train_loss;
+  }
 
-    // Checkpoint (into a fresh folder, then swapped in), so an interrupted run resumes from the last epoch.
-    const fs::path tmp = temporary_path_for(ckpt.string());
+  // Writes the model to OUT when its validation loss is the best so far.
+  void keep_if_best(const TrainProgress& p) {
+    if (!(p.val_loss < summary_.best_val_loss)) {
+      ++stale_;
+      return;
+    }
+    summary_.best_val_loss = p.val_loss;
+    summary_.best_epoch = p.epoch;
+    stale_ = 0;
+    nlohmann::ordered_json meta = nlohmann::ordered_json::parse(o_.metadata_json);
+    meta["training"]["epoch"] = summary_.best_epoch;
+    meta["training"]["val_loss"] = summary_.best_val_loss;
+    meta["training"]["train_loss"] = p.train_loss;
+    meta["training"]["train_windows"] = summary_.train_windows;
+    meta["training"]["val_windows"] = summary_.val_windows;
+    meta["training"]["batch_size"] = o_.batch_size;
+    meta["training"]["learning_rate"] = o_.learning_rate;
+    meta["training"]["seed"] = o_.seed;
+    meta["training"]["noise_augmentation"] = o_.noise;
+    meta["training"]["random_window_offsets"] = o_.random_offsets;
+    meta["training"]["seconds"] = elapsed_() + resumed_seconds_;
+    model_.save(o_.out, meta.dump());
+  }
+
+  // The checkpoint goes into a fresh folder, then is swapped in, so that a kill at any point leaves a
+  // whole checkpoint under OUT.ckpt or OUT.ckpt.old and an interrupted run resumes from the last epoch.
+  void write_checkpoint(int epochs_done) {
+    const fs::path tmp = temporary_path_for(ckpt().string());
     ensure_directory(tmp.string());
     try {
-      torch::save(net, (tmp / "network.pt").string());
-      torch::save(optimizer, (tmp / "optimizer.pt").string());
+      torch::save(net(), (tmp / "network.pt").string());
+      torch::save(*optimizer_, (tmp / "optimizer.pt").string());
     } catch (const c10::Error&) {
       fs::remove_all(tmp);
-      throw InputError(ckpt.string() + ": cannot write the checkpoint (disk full or not writable?)");
+      throw InputError(ckpt().string() + ": cannot write the checkpoint (disk full or not writable?)");
     }
     std::ostringstream rng_state;
-    rng_state << rng;
-    const nlohmann::json state = {
-        {"epoch", epoch + 1}, {"best_epoch", summary.best_epoch}, {"best_val_loss", summary.best_val_loss},
-        {"stale", stale},     {"rng", rng_state.str()},           {"options", options_digest(o)}};
+    rng_state << rng_;
+    const nlohmann::json state = {{"epoch", epochs_done},
+                                  {"best_epoch", summary_.best_epoch},
+                                  {"best_val_loss", summary_.best_val_loss},
+                                  {"stale", stale_},
+                                  {"rng", rng_state.str()},
+                                  {"seconds", elapsed_() + resumed_seconds_},
+                                  {"options", options_digest(o_)}};
     try {
       write_text_file((tmp / "state.json").string(), state.dump(2) + "\n");
     } catch (const InputError&) {
       fs::remove_all(tmp);
       throw;
     }
-    // Swapped in so that a kill at any point leaves a whole checkpoint under ckpt or ckpt.old.
-    const fs::path old = o.out + ".ckpt.old";
+    const fs::path old = o_.out + ".ckpt.old";
     std::error_code ec;
     fs::remove_all(old, ec);
-    if (fs::exists(ckpt)) fs::rename(ckpt, old, ec);
-    if (!ec) fs::rename(tmp, ckpt, ec);
+    if (fs::exists(ckpt())) fs::rename(ckpt(), old, ec);
+    if (!ec) fs::rename(tmp, ckpt(), ec);
     if (ec) {
       fs::remove_all(tmp, ec);
-      throw InputError(ckpt.string() + ": cannot put the checkpoint in place (" + ec.message() + ")");
+      throw InputError(ckpt().string() + ": cannot put the checkpoint in place (" + ec.message() + ")");
     }
     fs::remove_all(old, ec);
-
-    if (stale >= o.patience) {
-      summary.early_stopped = true;
-      break;
-    }
-    if (o.max_seconds > 0 && elapsed() > o.max_seconds) break;
   }
-  return summary;
+
+  const BodyModel& body_;
+  const TrainOptions& o_;
+  const std::function<void(const TrainProgress&)>& progress_;
+  PoseModel model_;
+  std::mt19937_64 rng_;
+  std::unique_ptr<torch::optim::Adam> optimizer_;
+  double acc_scale_ = 1;
+  Split train_, val_;
+  torch::Tensor offsets_;
+  std::vector<LocationSet> combos_;
+  const NoiseModel* noise_ = nullptr;
+  TrainSummary summary_;
+  int stale_ = 0, start_epoch_ = 0;
+  double resumed_seconds_ = 0;
+  std::function<double()> elapsed_;
+};
+
+}  // namespace
+
+std::vector<std::pair<long, int>> training_windows(const std::vector<std::pair<long, long>>& sequences,
+                                                   std::mt19937_64* rng) {
+  constexpr long W = kModelWindowFrames;
+  std::vector<std::pair<long, int>> windows;
+  for (const auto& [a, b] : sequences) {
+    if (b - a < W) {
+      if (b > a) windows.emplace_back(a, static_cast<int>(b - a));
+      continue;
+    }
+    const long offset = rng ? std::uniform_int_distribution<long>(0, std::min(W, b - a - W + 1) - 1)(*rng) : 0;
+    if (offset > 0) windows.emplace_back(a, static_cast<int>(W));
+    long f = a + offset;
+    for (; f + W <= b; f += W) windows.emplace_back(f, static_cast<int>(W));
+    if (f != b) windows.emplace_back(b - W, static_cast<int>(W));
+  }
+  return windows;
+}
+
+TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& options,
+                              const std::function<void(const TrainProgress&)>& progress) {
+  return Trainer(body, options, progress).run();
 }
 
 }  // namespace imuposer

@@ -56,20 +56,97 @@ Eigen::Vector3d read_vector(const TokenLine& line, std::size_t first, const std:
   return v;
 }
 
-}  // namespace
-
-SkeletonClip parse_asf(std::string_view text, const std::string& source) {
-  const std::vector<TokenLine> lines = split_token_lines(text, '#');
+// What an ASF file says, before it becomes a joint tree.
+struct AsfSkeleton {
   double length_unit = 1.0;
   bool degrees = true;
   Bone root;
-  root.name = "root";
-  root.dof_axes = {3, 4, 5, 0, 1, 2};
   std::vector<Bone> bones;
   std::map<std::string, std::size_t> bone_index;
-  std::map<std::string, std::vector<std::string>> hierarchy;
-  bool have_bonedata = false, have_hierarchy = false;
+  std::map<std::string, std::vector<std::string>> hierarchy;  // bone → children, as listed
+};
 
+void read_units_line(const std::vector<std::string_view>& t, std::size_t k0, const std::string& where,
+                     AsfSkeleton& asf) {
+  const std::string key = lower(t[k0]);
+  if (key == "length" && t.size() > k0 + 1) {
+    asf.length_unit = parse_finite(t[k0 + 1], where + ": units length");
+    if (!(asf.length_unit > 0)) throw InputError(where + ": units length must be > 0");
+  } else if (key == "angle" && t.size() > k0 + 1) {
+    const std::string a = lower(t[k0 + 1]);
+    if (a != "deg" && a != "rad")
+      throw InputError(where + ": units angle must be deg or rad, found '" + std::string(t[k0 + 1]) + "'");
+    asf.degrees = a == "deg";
+  }
+}
+
+void read_root_line(const TokenLine& line, std::size_t k0, const std::string& where, Bone& root) {
+  const std::vector<std::string_view>& t = line.tokens;
+  const std::string key = lower(t[k0]);
+  if (key == "order") {
+    root.dof_axes.clear();
+    for (std::size_t k = k0 + 1; k < t.size(); ++k) {
+      const int a = dof_axis(t[k], where + ": root order");
+      if (a >= 0) root.dof_axes.push_back(a);
+    }
+  } else if (key == "axis" && t.size() > k0 + 1) {
+    root.axis_order = std::string(t[k0 + 1]);
+  } else if (key == "position") {
+    root.direction = read_vector(line, k0 + 1, where + ": root position");  // kept in `direction`: the root's offset
+  } else if (key == "orientation") {
+    root.axis_angles = read_vector(line, k0 + 1, where + ": root orientation");
+  }
+}
+
+// The bone block that starts after `lines[i]` ("begin"); leaves `i` on its "end" line.
+void read_bone_block(const std::vector<TokenLine>& lines, std::size_t& i, const std::string& source, AsfSkeleton& asf) {
+  Bone bone;
+  const int line_of_begin = lines[i].number;
+  const std::string at = source + ":" + std::to_string(line_of_begin);
+  bool ended = false;
+  while (++i < lines.size()) {
+    const TokenLine& b = lines[i];
+    const std::string bw = source + ":" + std::to_string(b.number);
+    const std::string bk = lower(b.tokens[0]);
+    if (bk == "end") {
+      ended = true;
+      break;
+    }
+    if (bk == "name" && b.tokens.size() > 1)
+      bone.name = std::string(b.tokens[1]);
+    else if (bk == "direction")
+      bone.direction = read_vector(b, 1, bw + ": direction");
+    else if (bk == "length" && b.tokens.size() > 1)
+      bone.length = parse_finite(b.tokens[1], bw + ": length");
+    else if (bk == "axis") {
+      bone.axis_angles = read_vector(b, 1, bw + ": axis");
+      if (b.tokens.size() > 4) bone.axis_order = std::string(b.tokens[4]);
+    } else if (bk == "dof") {
+      for (std::size_t k = 1; k < b.tokens.size(); ++k) bone.dof_axes.push_back(dof_axis(b.tokens[k], bw));
+    } else if (bk[0] == ':' || bk == "begin") {
+      break;
+    }
+    // id, limits (and their continuation lines), bodymass, cofmass: not needed
+  }
+  if (!ended) throw InputError(at + ": bone block without 'end' (truncated?)");
+  if (bone.name.empty()) throw InputError(at + ": bone without a name");
+  if (bone.name == "root" || asf.bone_index.count(bone.name))
+    throw InputError(at + ": bone '" + bone.name + "' defined twice");
+  if (!(bone.length >= 0)) throw InputError(at + ": bone '" + bone.name + "' has a negative length");
+  const double n = bone.direction.norm();
+  if (n > 0) bone.direction /= n;
+  if (asf.bones.size() >= kMaxBones) throw InputError(source + ": more than " + std::to_string(kMaxBones) + " bones");
+  asf.bone_index[bone.name] = asf.bones.size();
+  asf.bones.push_back(std::move(bone));
+}
+
+// The sections :units, :root, :bonedata and :hierarchy (the others are not needed).
+AsfSkeleton read_asf_sections(std::string_view text, const std::string& source) {
+  const std::vector<TokenLine> lines = split_token_lines(text, '#');
+  AsfSkeleton asf;
+  asf.root.name = "root";
+  asf.root.dof_axes = {3, 4, 5, 0, 1, 2};
+  bool have_bonedata = false, have_hierarchy = false;
   std::string section;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const TokenLine& line = lines[i];
@@ -86,135 +163,78 @@ SkeletonClip parse_asf(std::string_view text, const std::string& source) {
     if (k0 >= t.size()) continue;
     const std::string key = lower(t[k0]);
     if (section == ":units") {
-      if (key == "length" && t.size() > k0 + 1) {
-        length_unit = parse_finite(t[k0 + 1], where + ": units length");
-        if (!(length_unit > 0)) throw InputError(where + ": units length must be > 0");
-      } else if (key == "angle" && t.size() > k0 + 1) {
-        const std::string a = lower(t[k0 + 1]);
-        if (a != "deg" && a != "rad")
-          throw InputError(where + ": units angle must be deg or rad, found '" + std::string(t[k0 + 1]) + "'");
-        degrees = a == "deg";
-      }
+      read_units_line(t, k0, where, asf);
     } else if (section == ":root") {
-      if (key == "order") {
-        root.dof_axes.clear();
-        for (std::size_t k = k0 + 1; k < t.size(); ++k) {
-          const int a = dof_axis(t[k], where + ": root order");
-          if (a >= 0) root.dof_axes.push_back(a);
-        }
-      } else if (key == "axis" && t.size() > k0 + 1) {
-        root.axis_order = std::string(t[k0 + 1]);
-      } else if (key == "position") {
-        root.direction =
-            read_vector(line, k0 + 1, where + ": root position");  // kept in `direction`: the root's offset
-      } else if (key == "orientation") {
-        root.axis_angles = read_vector(line, k0 + 1, where + ": root orientation");
-      }
+      read_root_line(line, k0, where, asf.root);
     } else if (section == ":bonedata") {
-      if (key == "begin") {
-        Bone bone;
-        int line_of_begin = line.number;
-        bool ended = false;
-        while (++i < lines.size()) {
-          const TokenLine& b = lines[i];
-          const std::string bw = source + ":" + std::to_string(b.number);
-          const std::string bk = lower(b.tokens[0]);
-          if (bk == "end") {
-            ended = true;
-            break;
-          }
-          if (bk == "name" && b.tokens.size() > 1)
-            bone.name = std::string(b.tokens[1]);
-          else if (bk == "direction")
-            bone.direction = read_vector(b, 1, bw + ": direction");
-          else if (bk == "length" && b.tokens.size() > 1)
-            bone.length = parse_finite(b.tokens[1], bw + ": length");
-          else if (bk == "axis") {
-            bone.axis_angles = read_vector(b, 1, bw + ": axis");
-            if (b.tokens.size() > 4) bone.axis_order = std::string(b.tokens[4]);
-          } else if (bk == "dof") {
-            for (std::size_t k = 1; k < b.tokens.size(); ++k) bone.dof_axes.push_back(dof_axis(b.tokens[k], bw));
-          } else if (bk[0] == ':' || bk == "begin") {
-            break;
-          }
-          // id, limits (and their continuation lines), bodymass, cofmass: not needed
-        }
-        if (!ended)
-          throw InputError(source + ":" + std::to_string(line_of_begin) + ": bone block without 'end' (truncated?)");
-        if (bone.name.empty()) throw InputError(source + ":" + std::to_string(line_of_begin) + ": bone without a name");
-        if (bone.name == "root" || bone_index.count(bone.name))
-          throw InputError(source + ":" + std::to_string(line_of_begin) + ": bone '" + bone.name + "' defined twice");
-        if (!(bone.length >= 0))
-          throw InputError(source + ":" + std::to_string(line_of_begin) + ": bone '" + bone.name +
-                           "' has a negative length");
-        const double n = bone.direction.norm();
-        if (n > 0) bone.direction /= n;
-        if (bones.size() >= kMaxBones) throw InputError(source + ": more than " + std::to_string(kMaxBones) + " bones");
-        bone_index[bone.name] = bones.size();
-        bones.push_back(std::move(bone));
-      }
+      if (key == "begin") read_bone_block(lines, i, source, asf);
     } else if (section == ":hierarchy") {
       if (key == "begin" || key == "end") continue;
-      auto& kids = hierarchy[std::string(t[k0])];
+      auto& kids = asf.hierarchy[std::string(t[k0])];
       for (std::size_t k = k0 + 1; k < t.size(); ++k) kids.emplace_back(t[k]);
     }
   }
   if (!have_bonedata) throw InputError(source + ": no ':bonedata' section (not an ASF file?)");
   if (!have_hierarchy) throw InputError(source + ": no ':hierarchy' section (truncated?)");
+  return asf;
+}
 
-  const double metres = 0.0254 / length_unit;
-  const double angle = degrees ? std::numbers::pi / 180.0 : 1.0;
+// Appends `bone` as a joint; its dof values take the clip's next channel slots in the order ASF lists
+// them (AMC lines follow the same order).
+int add_joint(SkeletonClip& clip, const Bone& bone, int parent, const Eigen::Vector3d& offset) {
+  SkeletonJoint j;
+  j.name = bone.name;
+  j.parent = parent;
+  j.offset = offset;
+  j.axis = euler_fixed(bone.axis_angles * clip.radians_per_unit, bone.axis_order,
+                       clip.source + ": axis of '" + bone.name + "'");
+  // AMC's dof values are applied in their listed order about the bone's axes: M = R_last ⋯ R_first.
+  std::vector<std::pair<int, int>> product;
+  for (const int a : bone.dof_axes) {
+    if (a >= 3)
+      j.translation_values[a - 3] = clip.channel_count;
+    else
+      product.emplace_back(a, clip.channel_count);
+    ++clip.channel_count;
+  }
+  j.rotation_product.assign(product.rbegin(), product.rend());
+  clip.joints.push_back(std::move(j));
+  return static_cast<int>(clip.joints.size()) - 1;
+}
+
+// Joints in depth-first order from the root, a bone's joint at the end of its parent bone, an end
+// joint after each leaf bone.
+SkeletonClip build_joint_tree(AsfSkeleton& asf, const std::string& source) {
   SkeletonClip clip;
   clip.source = source;
-  clip.metres_per_unit = metres;
-  clip.radians_per_unit = angle;
-
-  // Joints in depth-first order from the root; each bone's dof values take consecutive slots in
-  // the order ASF lists them (AMC lines follow the same order).
-  auto add_joint = [&](const Bone& bone, int parent, const Eigen::Vector3d& offset) {
-    SkeletonJoint j;
-    j.name = bone.name;
-    j.parent = parent;
-    j.offset = offset;
-    j.axis = euler_fixed(bone.axis_angles * angle, bone.axis_order, source + ": axis of '" + bone.name + "'");
-    // AMC's dof values are applied in their listed order about the bone's axes: M = R_last ⋯ R_first.
-    std::vector<std::pair<int, int>> product;
-    for (const int a : bone.dof_axes) {
-      if (a >= 3)
-        j.translation_values[a - 3] = clip.channel_count;
-      else
-        product.emplace_back(a, clip.channel_count);
-      ++clip.channel_count;
-    }
-    j.rotation_product.assign(product.rbegin(), product.rend());
-    clip.joints.push_back(std::move(j));
-    return static_cast<int>(clip.joints.size()) - 1;
-  };
-  add_joint(root, -1, root.direction);
+  clip.metres_per_unit = 0.0254 / asf.length_unit;
+  clip.radians_per_unit = asf.degrees ? std::numbers::pi / 180.0 : 1.0;
+  add_joint(clip, asf.root, -1, asf.root.direction);
   struct Item {
     std::string name;
     int parent_joint;
     const Bone* parent_bone;
   };
   std::vector<Item> todo;
-  for (auto it = hierarchy["root"].rbegin(); it != hierarchy["root"].rend(); ++it) todo.push_back({*it, 0, nullptr});
+  for (auto it = asf.hierarchy["root"].rbegin(); it != asf.hierarchy["root"].rend(); ++it)
+    todo.push_back({*it, 0, nullptr});
   std::map<std::string, bool> placed;
   while (!todo.empty()) {
     Item item = todo.back();
     todo.pop_back();
-    const auto found = bone_index.find(item.name);
-    if (found == bone_index.end())
+    const auto found = asf.bone_index.find(item.name);
+    if (found == asf.bone_index.end())
       throw InputError(source + ": hierarchy names bone '" + item.name + "', which ':bonedata' does not define");
     if (placed[item.name])
       throw InputError(source + ": bone '" + item.name + "' appears twice in the hierarchy (or in a cycle)");
     placed[item.name] = true;
-    const Bone& bone = bones[found->second];
+    const Bone& bone = asf.bones[found->second];
     const Eigen::Vector3d offset = item.parent_bone
                                        ? Eigen::Vector3d(item.parent_bone->direction * item.parent_bone->length)
                                        : Eigen::Vector3d::Zero();
-    const int j = add_joint(bone, item.parent_joint, offset);
-    const auto kids = hierarchy.find(bone.name);
-    if (kids == hierarchy.end() || kids->second.empty()) {
+    const int j = add_joint(clip, bone, item.parent_joint, offset);
+    const auto kids = asf.hierarchy.find(bone.name);
+    if (kids == asf.hierarchy.end() || kids->second.empty()) {
       SkeletonJoint end;
       end.name = bone.name + "/end";
       end.parent = j;
@@ -225,6 +245,13 @@ SkeletonClip parse_asf(std::string_view text, const std::string& source) {
     }
   }
   return clip;
+}
+
+}  // namespace
+
+SkeletonClip parse_asf(std::string_view text, const std::string& source) {
+  AsfSkeleton asf = read_asf_sections(text, source);
+  return build_joint_tree(asf, source);
 }
 
 void parse_amc(std::string_view text, const std::string& source, SkeletonClip& clip) {

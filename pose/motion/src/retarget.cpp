@@ -110,51 +110,82 @@ RetargetRest parse_retarget_rest(const std::string& text) {
   throw OptionError("rest", "{} " + text + ": expected auto, first-frame, zero-pose or none");
 }
 
-Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const BodyModel& body,
-                        const RetargetOptions& options, RetargetReport* report) {
-  if (body.joint_count() != J) throw InputError("retargeting needs a 24-joint SMPL-layout body");
-  validate_retarget_map(map, clip);
-  const int F = clip.frame_count();
-  if (F == 0) throw InputError(clip.source + ": no frames");
-  check_frame_rate(clip.fps, clip.source);
-  std::array<int, J> src{};
-  std::array<bool, J> mapped{};
-  for (int s = 0; s < J; ++s) {
-    src[s] = map.joints[s].empty() ? -1 : clip.joint_index(map.joints[s]);
-    mapped[s] = src[s] >= 0;
+namespace {
+
+// retarget_to_smpl's state and its steps, in the order run() takes them (see retarget.h).
+class Retargeter {
+ public:
+  Retargeter(const SkeletonClip& clip, const RetargetMap& map, const BodyModel& body, const RetargetOptions& options)
+      : clip_(clip), map_(map), options_(options), rest_joints_(body.rest_joints()), body_(body) {}
+
+  Motion run(RetargetReport* report) {
+    check_inputs();
+    evaluate_source();
+    read_up_option();
+    detect_unit();
+    choose_rest_and_world();
+    to_world();
+    smpl_global_rotations();
+    detect_translation_scale();
+    Motion motion = smpl_motion();
+    if (report) fill_report(*report);
+    return motion;
   }
-  const auto children = smpl_children();
 
-  std::vector<char> good(F);
-  std::vector<int> good_frames;
-  for (int f = 0; f < F; ++f)
-    if ((good[f] = clip.frame_is_finite(f))) good_frames.push_back(f);
-  if (good_frames.empty()) throw InputError(clip.source + ": no frame has finite values");
+ private:
+  // Which source joint stands for each SMPL joint, and which frames hold only finite values.
+  void check_inputs() {
+    if (body_.joint_count() != J) throw InputError("retargeting needs a 24-joint SMPL-layout body");
+    validate_retarget_map(map_, clip_);
+    frames_ = clip_.frame_count();
+    if (frames_ == 0) throw InputError(clip_.source + ": no frames");
+    check_frame_rate(clip_.fps, clip_.source);
+    for (int s = 0; s < J; ++s) {
+      src_[s] = map_.joints[s].empty() ? -1 : clip_.joint_index(map_.joints[s]);
+      mapped_[s] = src_[s] >= 0;
+    }
+    good_.resize(frames_);
+    for (int f = 0; f < frames_; ++f)
+      if ((good_[f] = clip_.frame_is_finite(f))) good_frames_.push_back(f);
+    if (good_frames_.empty()) throw InputError(clip_.source + ": no frame has finite values");
+  }
 
-  Mapped m;
-  m.rotations.resize(static_cast<std::size_t>(F) * J);
-  m.positions.resize(static_cast<std::size_t>(F) * J);
-  for (const int f : good_frames) evaluate(clip, src, f, &m.rotations[f * J], &m.positions[f * J]);
-  std::array<Matrix3d, J> zero_rot;
-  std::array<Vector3d, J> zero_pos;
-  evaluate(clip, src, -1, zero_rot.data(), zero_pos.data());
-  const auto pos = [&](int f, int s) -> const Vector3d& { return m.positions[static_cast<std::size_t>(f) * J + s]; };
+  // The mapped joints' global rotations and positions at every good frame and at the zero pose (file
+  // units and axes), and the frames sampled for detection (at most ~64, evenly).
+  void evaluate_source() {
+    m_.rotations.resize(static_cast<std::size_t>(frames_) * J);
+    m_.positions.resize(static_cast<std::size_t>(frames_) * J);
+    for (const int f : good_frames_) evaluate(clip_, src_, f, &m_.rotations[f * J], &m_.positions[f * J]);
+    evaluate(clip_, src_, -1, zero_rot_.data(), zero_pos_.data());
+    for (std::size_t k = 0; k < good_frames_.size(); k += std::max<std::size_t>(1, good_frames_.size() / 64))
+      sample_.push_back(good_frames_[k]);
+  }
 
-  // Frames sampled for detection (at most ~64, evenly).
-  std::vector<int> sample;
-  for (std::size_t k = 0; k < good_frames.size(); k += std::max<std::size_t>(1, good_frames.size() / 64))
-    sample.push_back(good_frames[k]);
+  const Vector3d& pos(int f, int s) const { return m_.positions[static_cast<std::size_t>(f) * J + s]; }
+  const Matrix3d& grot(int f, int s) const { return m_.rotations[static_cast<std::size_t>(f) * J + s]; }
+  Matrix3d& sg(int f, int j) { return smpl_[static_cast<std::size_t>(f) * J + j]; }
+  Vector3d smpl_bone(int j, int c) const { return Vector3d(rest_joints_.row(c) - rest_joints_.row(j)); }
+
+  void read_up_option() {
+    if (options_.up == 'y')
+      given_up_ = Matrix3d::Identity();
+    else if (options_.up == 'z')
+      given_up_ = Eigen::AngleAxisd(-std::numbers::pi / 2, Vector3d::UnitX()).toRotationMatrix();
+    else if (options_.up != 0)
+      throw OptionError("up", std::string("{} ") + options_.up + ": expected y or z");
+    up_ = options_.up;
+  }
 
   // Up axis: the mean direction from the ankles' midpoint (or the pelvis) to the head (or neck,
-  // spine3) over `frames`, turned onto +Y; no value when no axis dominates.
-  using namespace smpl;
-  const int top = mapped[head] ? head : mapped[neck] ? neck : mapped[spine3] ? spine3 : -1;
-  auto detect_up = [&](const std::vector<const Vector3d*>& poses, char& axis_name) -> std::optional<Matrix3d> {
+  // spine3) over `poses`, turned onto +Y; no value when no axis dominates.
+  std::optional<Matrix3d> detect_up(const std::vector<const Vector3d*>& poses, char& axis_name) const {
+    using namespace smpl;
+    const int top = mapped_[head] ? head : mapped_[neck] ? neck : mapped_[spine3] ? spine3 : -1;
     if (top < 0) return std::nullopt;
     Vector3d sum = Vector3d::Zero();
     for (const Vector3d* p : poses) {
       const Vector3d base =
-          mapped[left_ankle] && mapped[right_ankle] ? Vector3d(0.5 * (p[left_ankle] + p[right_ankle])) : p[pelvis];
+          mapped_[left_ankle] && mapped_[right_ankle] ? Vector3d(0.5 * (p[left_ankle] + p[right_ankle])) : p[pelvis];
       const Vector3d d = p[top] - base;
       if (d.norm() > kTiny) sum += d.normalized();
     }
@@ -163,244 +194,281 @@ Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const 
     if (sum.norm() < kTiny || std::abs(sum[axis]) < 0.6 * sum.norm()) return std::nullopt;
     axis_name = "xyz"[axis];
     return rotation_between_directions(Vector3d::Unit(axis) * (sum[axis] > 0 ? 1.0 : -1.0), Vector3d::UnitY());
-  };
-  std::optional<Matrix3d> given_up;
-  if (options.up == 'y')
-    given_up = Matrix3d::Identity();
-  else if (options.up == 'z')
-    given_up = Eigen::AngleAxisd(-std::numbers::pi / 2, Vector3d::UnitX()).toRotationMatrix();
-  else if (options.up != 0)
-    throw OptionError("up", std::string("{} ") + options.up + ": expected y or z");
-  char up = options.up;
-
-  // Unit: the clip's, the option's, or from the largest joint spread (a person spans 0.5–3 m).
-  double unit = options.metres_per_unit > 0 ? options.metres_per_unit : clip.metres_per_unit;
-  if (!(unit > 0)) {
-    double spread = 0;
-    for (const int f : sample)
-      for (int a = 0; a < J; ++a)
-        for (int b = a + 1; b < J; ++b)
-          if (mapped[a] && mapped[b]) spread = std::max(spread, (pos(f, a) - pos(f, b)).norm());
-    for (const double u : {1.0, 0.1, 0.01, 0.001})
-      if (spread * u >= 0.5 && spread * u < 3.0) {
-        unit = u;
-        break;
-      }
-    if (!(unit > 0))
-      throw OptionError("metres_per_unit", clip.source + ": cannot tell the length unit (skeleton spans " + std::to_string(spread) +
-                       " file units); give the unit ({} m|dm|cm|mm|in or metres per unit)");
   }
 
-  const Vertices rest_joints = body.rest_joints();
-  auto smpl_bone = [&](int j, int c) { return Vector3d(rest_joints.row(c) - rest_joints.row(j)); };
+  // Unit: the clip's, the option's, or from the largest joint spread (a person spans 0.5–3 m).
+  void detect_unit() {
+    unit_ = options_.metres_per_unit > 0 ? options_.metres_per_unit : clip_.metres_per_unit;
+    if (unit_ > 0) return;
+    double spread = 0;
+    for (const int f : sample_)
+      for (int a = 0; a < J; ++a)
+        for (int b = a + 1; b < J; ++b)
+          if (mapped_[a] && mapped_[b]) spread = std::max(spread, (pos(f, a) - pos(f, b)).norm());
+    for (const double u : {1.0, 0.1, 0.01, 0.001})
+      if (spread * u >= 0.5 && spread * u < 3.0) {
+        unit_ = u;
+        return;
+      }
+    throw OptionError("metres_per_unit", clip_.source + ": cannot tell the length unit (skeleton spans " +
+                                             std::to_string(spread) +
+                                             " file units); give the unit ({} m|dm|cm|mm|in or metres per unit)");
+  }
 
-  // Candidate rest poses and the T-pose test (after the up turn and a heading turn to face +Z).
-  auto facing_turn = [&](const Matrix3d& up_turn, const Vector3d* p) {
+  // The up turn followed by the heading turn that faces the pose `p` to +Z.
+  Matrix3d facing_turn(const Matrix3d& up_turn, const Vector3d* p) const {
+    using namespace smpl;
     Vector3d left = Vector3d::Zero();
-    if (mapped[left_hip] && mapped[right_hip]) left += up_turn * (p[left_hip] - p[right_hip]);
-    if (mapped[left_shoulder] && mapped[right_shoulder]) left += up_turn * (p[left_shoulder] - p[right_shoulder]);
+    if (mapped_[left_hip] && mapped_[right_hip]) left += up_turn * (p[left_hip] - p[right_hip]);
+    if (mapped_[left_shoulder] && mapped_[right_shoulder]) left += up_turn * (p[left_shoulder] - p[right_shoulder]);
     return Matrix3d(heading_to_face_z(left) * up_turn);
-  };
-  auto is_tpose = [&](const Matrix3d& up_turn, const Vector3d* p) {
+  }
+
+  // Every mapped limb and spine bone of `p`, turned up and to face +Z, within 30° of SMPL's rest direction.
+  bool is_tpose(const Matrix3d& up_turn, const Vector3d* p) const {
     const Matrix3d w = facing_turn(up_turn, p);
     int bones = 0;
     for (int c = 1; c < J; ++c) {
       const int j = kSmplParents[c];
       // Limb and spine bones only: branch offsets (pelvis → hips, spine3 → collars) differ by design
       // between skeletons.
-      if (!mapped[j] || !mapped[c] || children[j].size() != 1) continue;
+      if (!mapped_[j] || !mapped_[c] || children_[j].size() != 1) continue;
       const Vector3d v = w * (p[c] - p[j]);
       if (v.norm() < kTiny || smpl_bone(j, c).norm() < kTiny) continue;
       if (angle_deg(v, smpl_bone(j, c)) > kTposeToleranceDeg) return false;
       ++bones;
     }
     return bones > 0;
-  };
-  // The rest reference and the world turn (up, and for a rest pose the heading that faces it to +Z).
-  // A candidate rest pose decides its own up axis, so that clips spent lying down still find theirs.
-  RetargetRest rest = options.rest;
-  const Matrix3d* rest_rot = nullptr;
-  Matrix3d world = Matrix3d::Identity();
-  auto try_rest = [&](RetargetRest candidate, bool must) {
+  }
+
+  // Takes `candidate` as the rest pose if it qualifies (`must`: it has to, else an error).
+  bool try_rest(RetargetRest candidate, bool must) {
     const bool first = candidate == RetargetRest::kFirstFrame;
-    if (first && !good[0]) {
-      if (must) throw OptionError("rest", clip.source + ": {} first-frame, but frame 0 has non-finite values");
+    if (first && !good_[0]) {
+      if (must) throw OptionError("rest", clip_.source + ": {} first-frame, but frame 0 has non-finite values");
       return false;
     }
-    const Vector3d* p = first ? &m.positions[0] : zero_pos.data();
+    const Vector3d* p = first ? &m_.positions[0] : zero_pos_.data();
     char axis = 'y';
-    std::optional<Matrix3d> turn = given_up ? given_up : detect_up({p}, axis);
+    std::optional<Matrix3d> turn = given_up_ ? given_up_ : detect_up({p}, axis);
     if (!turn) {
       if (must)
-        throw OptionError("up", clip.source + ": cannot tell the up axis of the " + to_string(candidate) +
+        throw OptionError("up", clip_.source + ": cannot tell the up axis of the " + to_string(candidate) +
                                     " rest pose; give it ({} y|z)");
       return false;
     }
     if (!must && !is_tpose(*turn, p)) return false;
-    rest = candidate;
-    rest_rot = first ? &m.rotations[0] : zero_rot.data();
-    world = facing_turn(*turn, p);
-    if (!given_up) up = axis;
+    rest_ = candidate;
+    rest_rot_ = first ? &m_.rotations[0] : zero_rot_.data();
+    world_ = facing_turn(*turn, p);
+    if (!given_up_) up_ = axis;
     return true;
-  };
-  bool have_rest = false;
-  if (rest == RetargetRest::kAuto)
-    have_rest = try_rest(RetargetRest::kFirstFrame, false) || try_rest(RetargetRest::kZeroPose, false);
-  else if (rest != RetargetRest::kNone)
-    have_rest = try_rest(rest, true);
-  if (!have_rest) {
-    rest = RetargetRest::kNone;
+  }
+
+  // The rest reference and the world turn (up, and for a rest pose the heading that faces it to +Z).
+  // A candidate rest pose decides its own up axis, so that clips spent lying down still find theirs.
+  void choose_rest_and_world() {
+    rest_ = options_.rest;
+    bool have_rest = false;
+    if (rest_ == RetargetRest::kAuto)
+      have_rest = try_rest(RetargetRest::kFirstFrame, false) || try_rest(RetargetRest::kZeroPose, false);
+    else if (rest_ != RetargetRest::kNone)
+      have_rest = try_rest(rest_, true);
+    if (have_rest) return;
+    rest_ = RetargetRest::kNone;
     std::vector<const Vector3d*> poses;
-    for (const int f : sample) poses.push_back(&m.positions[static_cast<std::size_t>(f) * J]);
+    for (const int f : sample_) poses.push_back(&m_.positions[static_cast<std::size_t>(f) * J]);
     char axis = 'y';
-    const std::optional<Matrix3d> turn = given_up ? given_up : detect_up(poses, axis);
-    if (!turn) throw OptionError("up", clip.source + ": cannot tell the up axis from the skeleton; give it ({} y|z)");
-    world = *turn;
-    if (!given_up) up = axis;
+    const std::optional<Matrix3d> turn = given_up_ ? given_up_ : detect_up(poses, axis);
+    if (!turn) throw OptionError("up", clip_.source + ": cannot tell the up axis from the skeleton; give it ({} y|z)");
+    world_ = *turn;
+    if (!given_up_) up_ = axis;
   }
 
-  // World-frame source rotations and positions (metres), in place.
-  for (const int f : good_frames)
-    for (int s = 0; s < J; ++s) {
-      Matrix3d& r = m.rotations[static_cast<std::size_t>(f) * J + s];
-      Vector3d& p = m.positions[static_cast<std::size_t>(f) * J + s];
-      r = world * r;
-      p = unit * (world * p);
-    }
-  std::array<Matrix3d, J> rest_world;
-  for (int s = 0; s < J; ++s)
-    rest_world[s] = rest == RetargetRest::kFirstFrame ? m.rotations[s] : Matrix3d(world * zero_rot[s]);
-  const auto grot = [&](int f, int s) -> const Matrix3d& { return m.rotations[static_cast<std::size_t>(f) * J + s]; };
-  const auto wpos = [&](int f, int s) -> const Vector3d& { return m.positions[static_cast<std::size_t>(f) * J + s]; };
+  // World-frame source rotations and positions (metres), in place, and the rest pose's rotations.
+  void to_world() {
+    for (const int f : good_frames_)
+      for (int s = 0; s < J; ++s) {
+        Matrix3d& r = m_.rotations[static_cast<std::size_t>(f) * J + s];
+        Vector3d& p = m_.positions[static_cast<std::size_t>(f) * J + s];
+        r = world_ * r;
+        p = unit_ * (world_ * p);
+      }
+    for (int s = 0; s < J; ++s)
+      rest_world_[s] = rest_ == RetargetRest::kFirstFrame ? m_.rotations[s] : Matrix3d(world_ * zero_rot_[s]);
+  }
 
-  // SMPL global rotations, joint by joint (parents first), every good frame.
-  std::vector<Matrix3d> smpl(static_cast<std::size_t>(F) * J, Matrix3d::Identity());
-  const auto sg = [&](int f, int j) -> Matrix3d& { return smpl[static_cast<std::size_t>(f) * J + j]; };
-  for (int j = 0; j < J; ++j) {
+  // C_j (retarget.h): with a rest pose G_j(rest)⁻¹; without one the mean over the clip of the turn from
+  // the source's rotation onto R_j (the child-branch fit, or the parent's frame turned onto the bone).
+  Matrix3d calibration(int j) {
+    if (rest_rot_) return rest_world_[j].transpose();
     const int p = kSmplParents[j];
-    const bool one_child = children[j].size() == 1 && mapped[children[j][0]];
-    const bool turn = one_child && (!rest_rot || kLimbJoint[j]);
-    const int c = one_child ? children[j][0] : -1;
-    if (!mapped[j]) {
-      for (const int f : good_frames) sg(f, j) = p < 0 ? Matrix3d::Identity() : sg(f, p);
-      continue;
-    }
-    Matrix3d calibration;
-    if (rest_rot) {
-      calibration = rest_world[j].transpose();
-    } else {
-      std::vector<Matrix3d> offsets;
-      offsets.reserve(good_frames.size());
-      for (const int f : good_frames) {
-        const Matrix3d parent = p < 0 ? Matrix3d::Identity() : sg(f, p);
-        Matrix3d ref = parent;
-        if (children[j].size() > 1) {
-          std::vector<Vector3d> from, to;
-          for (const int k : children[j]) {
-            if (!mapped[k]) continue;
-            const Vector3d v = wpos(f, k) - wpos(f, j);
-            if (v.norm() < kTiny || smpl_bone(j, k).norm() < kTiny) continue;
-            from.push_back(smpl_bone(j, k));
-            to.push_back(v);
-          }
-          if (from.size() >= 2) ref = fit_rotation(from, to);
-        } else if (one_child) {
-          const Vector3d v = wpos(f, c) - wpos(f, j);
-          if (v.norm() > kTiny) ref = rotation_between_directions(parent * smpl_bone(j, c), v) * parent;
+    const bool one_child = children_[j].size() == 1 && mapped_[children_[j][0]];
+    std::vector<Matrix3d> offsets;
+    offsets.reserve(good_frames_.size());
+    for (const int f : good_frames_) {
+      const Matrix3d parent = p < 0 ? Matrix3d::Identity() : sg(f, p);
+      Matrix3d ref = parent;
+      if (children_[j].size() > 1) {
+        std::vector<Vector3d> from, to;
+        for (const int k : children_[j]) {
+          if (!mapped_[k]) continue;
+          const Vector3d v = pos(f, k) - pos(f, j);
+          if (v.norm() < kTiny || smpl_bone(j, k).norm() < kTiny) continue;
+          from.push_back(smpl_bone(j, k));
+          to.push_back(v);
         }
-        offsets.push_back(grot(f, j).transpose() * ref);
+        if (from.size() >= 2) ref = fit_rotation(from, to);
+      } else if (one_child) {
+        const int c = children_[j][0];
+        const Vector3d v = pos(f, c) - pos(f, j);
+        if (v.norm() > kTiny) ref = rotation_between_directions(parent * smpl_bone(j, c), v) * parent;
       }
-      calibration = mean_rotation(offsets);
+      offsets.push_back(grot(f, j).transpose() * ref);
     }
-    for (const int f : good_frames) {
-      Matrix3d g = grot(f, j) * calibration;
-      if (turn) {
-        const Vector3d v = wpos(f, c) - wpos(f, j);
-        if (v.norm() > kTiny && smpl_bone(j, c).norm() > kTiny)
-          g = rotation_between_directions(g * smpl_bone(j, c), v) * g;
-      }
-      sg(f, j) = g;
-    }
+    return mean_rotation(offsets);
   }
 
-  // Root translation: scaled pelvis trajectory.
-  auto leg = [&](const Vertices& jp, int hip, int knee, int ankle) {
-    return (jp.row(knee) - jp.row(hip)).norm() + (jp.row(ankle) - jp.row(knee)).norm();
-  };
-  double scale = 1;
-  if (mapped[left_hip] && mapped[left_knee] && mapped[left_ankle] && mapped[right_hip] && mapped[right_knee] &&
-      mapped[right_ankle]) {
-    const int f = good_frames[0];
-    const double source_leg =
-        0.5 * ((wpos(f, left_knee) - wpos(f, left_hip)).norm() + (wpos(f, left_ankle) - wpos(f, left_knee)).norm() +
-               (wpos(f, right_knee) - wpos(f, right_hip)).norm() + (wpos(f, right_ankle) - wpos(f, right_knee)).norm());
-    const double body_leg = 0.5 * (leg(rest_joints, left_hip, left_knee, left_ankle) +
-                                   leg(rest_joints, right_hip, right_knee, right_ankle));
-    if (source_leg > kTiny) scale = body_leg / source_leg;
-  }
-
-  Motion motion;
-  motion.fps = clip.fps;
-  std::vector<Pose> frames(F);
-  for (const int f : good_frames) {
-    Pose& pose = frames[f];
-    pose.rotations.resize(J);
+  // SMPL global rotations, joint by joint (parents first), every good frame: B_j = G_j(t) · C_j, then
+  // the bone-direction turn for the joints that take it; unmapped joints follow their parent.
+  void smpl_global_rotations() {
+    smpl_.assign(static_cast<std::size_t>(frames_) * J, Matrix3d::Identity());
     for (int j = 0; j < J; ++j) {
       const int p = kSmplParents[j];
-      pose.rotations[j] = p < 0 ? sg(f, j) : Matrix3d(sg(f, p).transpose() * sg(f, j));
+      if (!mapped_[j]) {
+        for (const int f : good_frames_) sg(f, j) = p < 0 ? Matrix3d::Identity() : sg(f, p);
+        continue;
+      }
+      const bool one_child = children_[j].size() == 1 && mapped_[children_[j][0]];
+      const bool turn = one_child && (!rest_rot_ || kLimbJoint[j]);
+      const int c = one_child ? children_[j][0] : -1;
+      const Matrix3d calibrated = calibration(j);
+      for (const int f : good_frames_) {
+        Matrix3d g = grot(f, j) * calibrated;
+        if (turn) {
+          const Vector3d v = pos(f, c) - pos(f, j);
+          if (v.norm() > kTiny && smpl_bone(j, c).norm() > kTiny)
+            g = rotation_between_directions(g * smpl_bone(j, c), v) * g;
+        }
+        sg(f, j) = g;
+      }
     }
-    pose.translation = scale * wpos(f, 0) - Vector3d(rest_joints.row(0));
   }
-  // Floor: lift so that the lowest ankle/toe joint over the clip is as high as the source's.
-  {
+
+  // Root translation scale: the body's leg length over the source's (first good frame).
+  void detect_translation_scale() {
+    using namespace smpl;
+    scale_ = 1;
+    for (const int k : {left_hip, left_knee, left_ankle, right_hip, right_knee, right_ankle})
+      if (!mapped_[k]) return;
+    const int f = good_frames_[0];
+    auto source_leg = [&](int hip, int knee, int ankle) {
+      return (pos(f, knee) - pos(f, hip)).norm() + (pos(f, ankle) - pos(f, knee)).norm();
+    };
+    auto body_leg = [&](int hip, int knee, int ankle) {
+      return (rest_joints_.row(knee) - rest_joints_.row(hip)).norm() +
+             (rest_joints_.row(ankle) - rest_joints_.row(knee)).norm();
+    };
+    const double source =
+        0.5 * (source_leg(left_hip, left_knee, left_ankle) + source_leg(right_hip, right_knee, right_ankle));
+    const double target =
+        0.5 * (body_leg(left_hip, left_knee, left_ankle) + body_leg(right_hip, right_knee, right_ankle));
+    if (source > kTiny) scale_ = target / source;
+  }
+
+  // Local rotations and the scaled root translation of every good frame, lifted so that the lowest
+  // ankle/toe joint over the clip is as high as the source's; bad frames filled inside and trimmed at
+  // the ends; a leading T-pose frame dropped.
+  Motion smpl_motion() {
+    using namespace smpl;
+    std::vector<Pose> frames(frames_);
+    for (const int f : good_frames_) {
+      Pose& pose = frames[f];
+      pose.rotations.resize(J);
+      for (int j = 0; j < J; ++j) {
+        const int p = kSmplParents[j];
+        pose.rotations[j] = p < 0 ? sg(f, j) : Matrix3d(sg(f, p).transpose() * sg(f, j));
+      }
+      pose.translation = scale_ * pos(f, 0) - Vector3d(rest_joints_.row(0));
+    }
     double source_low = HUGE_VAL, smpl_low = HUGE_VAL;
     GlobalPose gp;
-    for (const int f : good_frames) {
-      forward_kinematics(body.parents, rest_joints, frames[f], gp);
+    for (const int f : good_frames_) {
+      forward_kinematics(body_.parents, rest_joints_, frames[f], gp);
       for (const int k : {left_ankle, right_ankle, left_foot, right_foot}) {
-        if (!mapped[k]) continue;
-        source_low = std::min(source_low, scale * wpos(f, k).y());
+        if (!mapped_[k]) continue;
+        source_low = std::min(source_low, scale_ * pos(f, k).y());
         smpl_low = std::min(smpl_low, gp.joints(k, 1));
       }
     }
     if (std::isfinite(source_low) && std::isfinite(smpl_low))
-      for (const int f : good_frames) frames[f].translation.y() += source_low - smpl_low;
-  }
+      for (const int f : good_frames_) frames[f].translation.y() += source_low - smpl_low;
 
-  // Bad frames: fill inside, trim at the ends; drop a leading T-pose frame.
-  const int first = good_frames.front(), last = good_frames.back();
-  int filled = 0;
-  for (int f = first, prev = first; f <= last; ++f) {
-    if (good[f]) {
-      prev = f;
-      continue;
+    const int first = good_frames_.front(), last = good_frames_.back();
+    for (int f = first, prev = first; f <= last; ++f) {
+      if (good_[f]) {
+        prev = f;
+        continue;
+      }
+      int next = f;
+      while (!good_[next]) ++next;
+      const double t = static_cast<double>(f - prev) / (next - prev);
+      Pose& pose = frames[f];
+      pose.rotations.resize(J);
+      for (int j = 0; j < J; ++j) pose.rotations[j] = slerp(frames[prev].rotations[j], frames[next].rotations[j], t);
+      pose.translation = (1 - t) * frames[prev].translation + t * frames[next].translation;
+      ++filled_;
     }
-    int next = f;
-    while (!good[next]) ++next;
-    const double t = static_cast<double>(f - prev) / (next - prev);
-    Pose& pose = frames[f];
-    pose.rotations.resize(J);
-    for (int j = 0; j < J; ++j) pose.rotations[j] = slerp(frames[prev].rotations[j], frames[next].rotations[j], t);
-    pose.translation = (1 - t) * frames[prev].translation + t * frames[next].translation;
-    ++filled;
+    drop_rest_ = rest_ == RetargetRest::kFirstFrame && first == 0 && last > 0;
+    Motion motion;
+    motion.fps = clip_.fps;
+    motion.frames.assign(frames.begin() + (drop_rest_ ? 1 : first), frames.begin() + last + 1);
+    return motion;
   }
-  int begin = first;
-  const bool drop_rest = rest == RetargetRest::kFirstFrame && first == 0 && last > 0;
-  if (drop_rest) begin = 1;
-  motion.frames.assign(frames.begin() + begin, frames.begin() + last + 1);
 
-  if (report) {
-    report->map = map.name;
-    report->rest = to_string(rest);
-    report->up = up;
-    report->metres_per_unit = unit;
-    report->translation_scale = scale;
-    report->source_frames = F;
-    report->dropped_rest_frame = drop_rest ? 1 : 0;
-    report->filled_frames = filled;
-    report->trimmed_frames = first + (F - 1 - last);
+  void fill_report(RetargetReport& r) const {
+    r.map = map_.name;
+    r.rest = to_string(rest_);
+    r.up = up_;
+    r.metres_per_unit = unit_;
+    r.translation_scale = scale_;
+    r.source_frames = frames_;
+    r.dropped_rest_frame = drop_rest_ ? 1 : 0;
+    r.filled_frames = filled_;
+    r.trimmed_frames = good_frames_.front() + (frames_ - 1 - good_frames_.back());
   }
-  return motion;
+
+  const SkeletonClip& clip_;
+  const RetargetMap& map_;
+  const RetargetOptions& options_;
+  const Vertices rest_joints_;
+  const BodyModel& body_;
+  const std::array<std::vector<int>, J> children_ = smpl_children();
+  int frames_ = 0;
+  std::array<int, J> src_{};
+  std::array<bool, J> mapped_{};
+  std::vector<char> good_;
+  std::vector<int> good_frames_, sample_;
+  Mapped m_;
+  std::array<Matrix3d, J> zero_rot_;
+  std::array<Vector3d, J> zero_pos_;
+  std::optional<Matrix3d> given_up_;
+  char up_ = 0;
+  double unit_ = 0, scale_ = 1;
+  RetargetRest rest_ = RetargetRest::kAuto;
+  const Matrix3d* rest_rot_ = nullptr;
+  Matrix3d world_ = Matrix3d::Identity();
+  std::array<Matrix3d, J> rest_world_;
+  std::vector<Matrix3d> smpl_;  // SMPL global rotations, frame-major F × 24
+  int filled_ = 0;
+  bool drop_rest_ = false;
+};
+
+}  // namespace
+
+Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const BodyModel& body,
+                        const RetargetOptions& options, RetargetReport* report) {
+  return Retargeter(clip, map, body, options).run(report);
 }
 
 }  // namespace imuposer

@@ -1,8 +1,10 @@
 // Training the pose model on `imuposer synth` shards.
 //
-// Windows: every sequence is cut into kModelWindowFrames-frame windows (the last one shorter); each
-// window gets one of the 24 location combinations, drawn afresh every time it is used (masking on the
-// fly instead of storing 24 copies). Loss: MSE on the 6D rotations + MSE on forward-kinematics joint
+// Windows: every sequence is cut into kModelWindowFrames-frame windows (training_windows); with
+// `random_offsets` the training windows are cut anew every epoch from a random offset per sequence, so
+// that the network sees every frame at every position in its window over the epochs. Each window gets
+// one of the 24 location combinations, drawn afresh every time it is used (masking on the fly instead
+// of storing 24 copies). Loss: MSE on the 6D rotations + MSE on forward-kinematics joint
 // positions (metres, on `body`'s rest skeleton), over real frames only. Adam, lr 3e-4. Validation on
 // the manifest's val split (subjects never seen in training; each window scored with a fixed
 // combination), early stopping on it. A checkpoint (OUT.ckpt/: weights, optimizer, epoch, RNG state)
@@ -10,7 +12,10 @@
 // is written to OUT (model file, pose_model.h) as training goes. Optional noise augmentation (below).
 #pragma once
 #include <functional>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "imuposer/body/body_model.h"
 #include "imuposer/imu/device_noise.h"
@@ -28,8 +33,9 @@ struct TrainOptions {
   double learning_rate = 3e-4;
   unsigned long long seed = 0;
   int threads = 2;
-  bool resume = false;     // continue from OUT.ckpt/
-  double max_seconds = 0;  // > 0: stop (with a checkpoint) after this much training time
+  bool random_offsets = true;  // training windows cut from a random offset per sequence every epoch
+  bool resume = false;         // continue from OUT.ckpt/
+  double max_seconds = 0;      // > 0: stop (with a checkpoint) after this much training time
   // Consumer-device noise augmentation (device_noise.h): each window use draws, with its
   // combination, one of the device arrangements giving it and that arrangement's noise. Validation
   // windows get noise too, from a fixed per-window seed.
@@ -51,6 +57,14 @@ struct TrainSummary {
   bool early_stopped = false;
   long train_windows = 0, val_windows = 0;
 };
+
+// Windows (first frame, length) tiling each [first, end) frame range of `sequences`: a range shorter
+// than kModelWindowFrames is one short window; a longer one is cut into full windows starting at
+// first + offset, with one window at `first` when offset > 0 and one ending at `end` when the tiles
+// do not, so every frame is in a window. offset = 0 without `rng`, else uniform in [0, min(W, L − W + 1))
+// for a range of L frames (W = kModelWindowFrames): the same rng state, the same windows.
+std::vector<std::pair<long, int>> training_windows(const std::vector<std::pair<long, long>>& sequences,
+                                                   std::mt19937_64* rng);
 
 // Throws InputError for a missing or malformed shard folder, no training windows, or a checkpoint
 // that does not match the options when resuming.

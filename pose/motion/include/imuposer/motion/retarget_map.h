@@ -4,7 +4,8 @@
 // position stand for that SMPL joint (for ASF skeletons: the bone that starts at the joint). A key set
 // to null, or left out, marks an SMPL joint the source does not have: it keeps the identity local
 // rotation. The pelvis must be mapped. Shipped maps (assets/maps/, embedded in the library):
-// bandai-namco, cmu-asf, cmu-bvh, reallusion-cc, makehuman-default, makehuman-classic.
+// bandai-namco, cmu-asf, cmu-bvh, makehuman-classic, makehuman-default, reallusion-cc (sorted by name; detection
+// tries them in this order).
 #pragma once
 #include <array>
 #include <string>
