@@ -2,6 +2,7 @@
 //                [--refine] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body FILE] [--record NAME]`
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iostream>
 
 #include "command_table.h"
@@ -58,6 +59,13 @@ void add_eval(CLI::App& app) {
     }
     std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.frames << " frames per combination";
     for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+    std::cout << "\ndevice bone rotation error, with / without the device:";
+    auto degrees = [](double v) { return std::isfinite(v) ? std::to_string(std::lround(v)) + "°" : std::string("-"); };
+    for (const char* l : kLocationNames) {
+      const DeviceUse& u = r.device_use.at(l);
+      std::cout << " " << l << " " << degrees(u.bone_rotation_deg_present) << " / "
+                << degrees(u.bone_rotation_deg_absent);
+    }
     std::cout << "\n";
   });
 }

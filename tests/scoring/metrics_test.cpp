@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "imuposer/core/rotation.h"
+#include "imuposer/scoring/results.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -52,6 +53,62 @@ TEST(Metrics, HandMadeCases) {
               pose_errors(test::default_body(), shorter, truth);
             }).find("prediction has 19 frames, the truth 20"),
             std::string::npos);
+}
+
+TEST(Metrics, DeviceBonesAndSidedRegions) {
+  const Motion truth = test::walking_motion(20, 25, 0.3);
+  // 30° more at the left elbow: the left forearm (lw's device bone) is 30° off, the others are exact;
+  // only the left arm's vertices move.
+  Motion bent = truth;
+  for (Pose& p : bent.frames)
+    p.rotations[18] = p.rotations[18] * axis_angle_to_matrix(Eigen::Vector3d(0, 30 * std::numbers::pi / 180, 0));
+  const PoseErrors e = pose_errors(test::default_body(), bent, truth);
+  EXPECT_NEAR(e.bone_rotation_deg.at("lw"), 30.0, 1e-6);
+  for (const char* l : {"rw", "lp", "rp", "h"}) EXPECT_NEAR(e.bone_rotation_deg.at(l), 0.0, 1e-6) << l;
+  EXPECT_GT(e.region_mpjve_cm.at("left_arm"), 1.0);
+  for (const char* r : {"right_arm", "left_leg", "right_leg"}) EXPECT_NEAR(e.region_mpjve_cm.at(r), 0.0, 1e-9) << r;
+  // A heading turned by 25°: root-aligned MPJRE ignores it (the root is set to identity), but every
+  // device bone's global rotation is 25° off.
+  Motion turned = truth;
+  for (Pose& p : turned.frames)
+    p.rotations[0] = axis_angle_to_matrix(Eigen::Vector3d(0, 25 * std::numbers::pi / 180, 0)) * p.rotations[0];
+  const PoseErrors h = pose_errors(test::default_body(), turned, truth);
+  EXPECT_NEAR(h.mpjre_deg, 0.0, 1e-6);
+  for (const char* l : {"lw", "rw", "lp", "rp", "h"}) EXPECT_NEAR(h.bone_rotation_deg.at(l), 25.0, 1e-6) << l;
+  // Frame-weighted means carry them.
+  EXPECT_NEAR(mean_errors({e, h}).bone_rotation_deg.at("lw"), 27.5, 1e-6);
+}
+
+TEST(Results, DeviceUseComparesCombinationsWithAndWithoutTheDevice) {
+  EvalResults r;
+  auto errors = [](double lw_bone, double left_arm) {
+    PoseErrors e;
+    e.frames = 10;
+    e.bone_rotation_deg = {{"lw", lw_bone}, {"rw", 1.0}, {"lp", 2.0}, {"rp", 3.0}, {"h", 4.0}};
+    e.region_mpjve_cm = {{"left_arm", left_arm}, {"right_arm", 5.0}, {"left_leg", 6}, {"right_leg", 7}, {"head", 8}};
+    return e;
+  };
+  r.combinations["lw"] = errors(4.0, 10.0);
+  r.combinations["lw_h"] = errors(6.0, 12.0);
+  r.combinations["rw"] = errors(60.0, 30.0);
+  compute_device_use(r);
+  const DeviceUse& lw = r.device_use.at("lw");
+  EXPECT_EQ(lw.bone, "left_elbow");
+  EXPECT_EQ(lw.region, "left_arm");
+  EXPECT_EQ(lw.combinations_present, 2);
+  EXPECT_EQ(lw.combinations_absent, 1);
+  EXPECT_DOUBLE_EQ(lw.bone_rotation_deg_present, 5.0);
+  EXPECT_DOUBLE_EQ(lw.bone_rotation_deg_absent, 60.0);
+  EXPECT_DOUBLE_EQ(lw.region_mpjve_cm_present, 11.0);
+  EXPECT_DOUBLE_EQ(lw.region_mpjve_cm_absent, 30.0);
+  // No combination with lp: its "present" side is NaN, written as null, and read back.
+  EXPECT_TRUE(std::isnan(r.device_use.at("lp").bone_rotation_deg_present));
+  const std::string json = results_json(r);
+  EXPECT_NE(json.find("\"device_use\""), std::string::npos);
+  EXPECT_NE(json.find("\"present\": null"), std::string::npos);
+  const EvalResults back = parse_results_json(json, "results.json");
+  EXPECT_DOUBLE_EQ(back.device_use.at("lw").region_mpjve_cm_absent, 30.0);
+  EXPECT_DOUBLE_EQ(back.combinations.at("lw_h").bone_rotation_deg.at("lw"), 6.0);
 }
 
 }  // namespace

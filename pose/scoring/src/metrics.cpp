@@ -45,6 +45,37 @@ std::string region_of_joint(int j) {
       return "torso";
   }
 }
+// "left_arm" … for the limb joints (arms from the shoulders, legs from the hips), "" for the rest.
+std::string side_of_joint(int j) {
+  switch (j) {
+    case 1:
+    case 4:
+    case 7:
+    case 10:
+      return "left_leg";
+    case 2:
+    case 5:
+    case 8:
+    case 11:
+      return "right_leg";
+    case 16:
+    case 18:
+    case 20:
+    case 22:
+      return "left_arm";
+    case 17:
+    case 19:
+    case 21:
+    case 23:
+      return "right_arm";
+    default:
+      return "";
+  }
+}
+// The device bone of each location (kSiteOrientationJoints without the pelvis).
+constexpr std::array<int, 5> kDeviceBone = {18, 19, 1, 2, 15};
+constexpr std::array<const char*, 5> kDeviceLocation = {"lw", "rw", "lp", "rp", "h"};
+
 bool end_effector(int j) {
   return j == 7 || j == 8 || j == 20 || j == 21;
 }
@@ -83,8 +114,9 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   std::map<std::string, double> jsum, vsum;
   std::map<std::string, long> jcount, vcount;
   std::vector<Vertices> pred_joints(n);
-  GlobalPose gp, gt;
+  GlobalPose gp, gt, full_p, full_t;
   Vertices vp, vt;
+  std::array<double, kDeviceBone.size()> bone_sum{};
   double rot = 0, jpe = 0, vpe = 0;
   e.frame_mpjpe_cm.resize(n);
   e.frame_mpjve_cm.resize(n);
@@ -99,7 +131,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
       const double d = (gp.joints.row(j) - gt.joints.row(j)).norm();
       jpe += d;
       for (const std::string& r :
-           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints"), side_of_joint(j)}) {
+        if (r.empty()) continue;
         jsum[r] += d;
         ++jcount[r];
       }
@@ -109,11 +142,17 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
       vpe += d;
       const int j = vertex_joint[v];
       for (const std::string& r :
-           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints")}) {
+           {region_of_joint(j), std::string(end_effector(j) ? "end_effectors" : "other_joints"), side_of_joint(j)}) {
+        if (r.empty()) continue;
         vsum[r] += d;
         ++vcount[r];
       }
     }
+    forward_kinematics(body.parents, rest, predicted.frames[f], full_p);
+    forward_kinematics(body.parents, rest, truth.frames[f], full_t);
+    for (std::size_t k = 0; k < kDeviceBone.size(); ++k)
+      bone_sum[k] +=
+          Eigen::AngleAxisd(full_p.rotations[kDeviceBone[k]].transpose() * full_t.rotations[kDeviceBone[k]]).angle();
     e.frame_mpjpe_cm[f] = (jpe - jpe_before) / J * 100.0;
     e.frame_mpjve_cm[f] = (vpe - vpe_before) / static_cast<double>(vp.rows()) * 100.0;
   }
@@ -122,6 +161,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   e.mpjve_cm = vpe / (static_cast<double>(n) * static_cast<double>(vp.rows())) * 100.0;
   for (const auto& [r, s] : jsum) e.region_mpjpe_cm[r] = s / jcount[r] * 100.0;
   for (const auto& [r, s] : vsum) e.region_mpjve_cm[r] = s / vcount[r] * 100.0;
+  for (std::size_t k = 0; k < kDeviceBone.size(); ++k)
+    e.bone_rotation_deg[kDeviceLocation[k]] = bone_sum[k] / n * 180.0 / std::numbers::pi;
   if (n >= 4) {
     const double fps3 = std::pow(truth.fps > 0 ? truth.fps : 25.0, 3);
     double jit = 0;
@@ -147,6 +188,7 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
     m.jitter += w * p.jitter;
     for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v;
     for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v;
+    for (const auto& [r, v] : p.bone_rotation_deg) m.bone_rotation_deg[r] += w * v;
   }
   double var = 0;
   for (const PoseErrors& p : parts)

@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cmath>
+
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
 
@@ -22,6 +25,42 @@ void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per
     if (!members.empty()) r.groups[g.name] = mean_errors(members);
   }
   for (const auto& [n, v] : per_count) r.devices[std::to_string(n)] = mean_errors(v);
+  compute_device_use(r);
+}
+
+void compute_device_use(EvalResults& r) {
+  static const std::array<std::pair<const char*, const char*>, kLocationCount> kBoneRegion = {
+      {{"left_elbow", "left_arm"},
+       {"right_elbow", "right_arm"},
+       {"left_hip", "left_leg"},
+       {"right_hip", "right_leg"},
+       {"head", "head"}}};
+  r.device_use.clear();
+  for (int l = 0; l < kLocationCount; ++l) {
+    const std::string name = kLocationNames[l];
+    DeviceUse u;
+    u.bone = kBoneRegion[l].first;
+    u.region = kBoneRegion[l].second;
+    double bone[2] = {0, 0}, region[2] = {0, 0};
+    int bones[2] = {0, 0}, regions[2] = {0, 0};
+    for (const auto& [combo, e] : r.combinations) {
+      const int present = parse_location_set(combo).has(static_cast<Location>(l)) ? 1 : 0;
+      (present ? u.combinations_present : u.combinations_absent) += 1;
+      if (const auto it = e.bone_rotation_deg.find(name); it != e.bone_rotation_deg.end()) {
+        bone[present] += it->second;
+        ++bones[present];
+      }
+      if (const auto it = e.region_mpjve_cm.find(u.region); it != e.region_mpjve_cm.end()) {
+        region[present] += it->second;
+        ++regions[present];
+      }
+    }
+    if (bones[1]) u.bone_rotation_deg_present = bone[1] / bones[1];
+    if (bones[0]) u.bone_rotation_deg_absent = bone[0] / bones[0];
+    if (regions[1]) u.region_mpjve_cm_present = region[1] / regions[1];
+    if (regions[0]) u.region_mpjve_cm_absent = region[0] / regions[0];
+    r.device_use[name] = u;
+  }
 }
 
 namespace {
@@ -35,6 +74,23 @@ nlohmann::ordered_json to_json(const PoseErrors& e) {
   j["frames"] = e.frames;
   j["regions_mpjpe_cm"] = e.region_mpjpe_cm;
   j["regions_mpjve_cm"] = e.region_mpjve_cm;
+  j["bone_rotation_deg"] = e.bone_rotation_deg;
+  return j;
+}
+
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json to_json(const DeviceUse& u) {
+  nlohmann::ordered_json j;
+  j["bone"] = u.bone;
+  j["region"] = u.region;
+  j["bone_rotation_deg"] = {{"present", number_or_null(u.bone_rotation_deg_present)},
+                            {"absent", number_or_null(u.bone_rotation_deg_absent)}};
+  j["region_mpjve_cm"] = {{"present", number_or_null(u.region_mpjve_cm_present)},
+                          {"absent", number_or_null(u.region_mpjve_cm_absent)}};
+  j["combinations"] = {{"present", u.combinations_present}, {"absent", u.combinations_absent}};
   return j;
 }
 
@@ -49,6 +105,7 @@ PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
     e.frames = j.value("frames", 0L);
     e.region_mpjpe_cm = j.value("regions_mpjpe_cm", std::map<std::string, double>{});
     e.region_mpjve_cm = j.value("regions_mpjve_cm", std::map<std::string, double>{});
+    e.bone_rotation_deg = j.value("bone_rotation_deg", std::map<std::string, double>{});
   } catch (const nlohmann::json::exception& x) {
     throw InputError(what + ": " + std::string(x.what()));
   }
@@ -87,6 +144,7 @@ EvalResults parse_results_json(const std::string& text, const std::string& what)
   r.online = j.value("mode", std::string("offline")) == "online";
   r.refined = j.value("refined", false);
   r.noise = j.value("noise", false);
+  compute_device_use(r);
   return r;
 }
 
@@ -96,6 +154,8 @@ std::string results_json(const EvalResults& r) {
   for (const auto& [k, v] : r.combinations) j["combinations"][k] = to_json(v);
   for (const auto& [k, v] : r.groups) j["groups"][k] = to_json(v);
   for (const auto& [k, v] : r.devices) j["devices"][k] = to_json(v);
+  j["device_use"] = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : r.device_use) j["device_use"][k] = to_json(v);
   j["sequences"] = r.sequences;
   j["frames"] = r.frames;
   j["mode"] = r.online ? "online" : "offline";

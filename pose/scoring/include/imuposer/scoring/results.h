@@ -2,6 +2,7 @@
 // left/right-agnostic groups, and as 1-, 2- and 3-device means; results.json read and written.
 // Torch-free, so `figure` and reports read results without the model library.
 #pragma once
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,8 +12,20 @@
 
 namespace imuposer {
 
+// How much a location's device is used: over the scored combinations with the location present vs
+// absent (means over combinations), its device bone's global rotation error (metrics.h) and the
+// MPJVE of the limb it sits on (lw/rw: left/right arm, lp/rp: left/right leg, h: head). NaN where no
+// combination falls on a side.
+struct DeviceUse {
+  std::string bone, region;
+  double bone_rotation_deg_present = NAN, bone_rotation_deg_absent = NAN;
+  double region_mpjve_cm_present = NAN, region_mpjve_cm_absent = NAN;
+  int combinations_present = 0, combinations_absent = 0;
+};
+
 struct EvalResults {
   std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
+  std::map<std::string, DeviceUse> device_use;                      // per location name, from `combinations`
   int sequences = 0;
   long frames = 0;  // per combination
   bool online = false, refined = false, noise = false;
@@ -23,9 +36,15 @@ struct EvalResults {
 void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per_combo,
                        const std::vector<LocationSet>& combinations, EvalResults& r);
 
+// Fills r.device_use from r.combinations (aggregate_results and parse_results_json call it).
+void compute_device_use(EvalResults& r);
+
 // results.json: {"combinations": {"lw_rp_h": {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter",
-// "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}}, ...}, "groups": {...}, "devices": {"1", "2", "3"},
-// "sequences", "frames", "mode", "refined", "noise"}; keys stable. Written atomically.
+// "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}, "bone_rotation_deg": {"lw", ...}}, ...},
+// "groups": {...}, "devices": {"1", "2", "3"}, "device_use": {"lw": {"bone", "region",
+// "bone_rotation_deg": {"present", "absent"}, "region_mpjve_cm": {"present", "absent"},
+// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise"};
+// keys stable, NaN written as null. Written atomically.
 std::string results_json(const EvalResults& results);
 // results.json back (figures, reports); InputError naming `what` for missing keys.
 EvalResults parse_results_json(const std::string& text, const std::string& what);
