@@ -1,5 +1,4 @@
 // Tests: joint-rotation refinement.
-#include "imuposer/scoring/model_input.h"
 #include "imuposer/scoring/refinement.h"
 
 #include <Eigen/Geometry>
@@ -10,6 +9,8 @@
 #include "imuposer/core/rotation.h"
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/scoring/metrics.h"
+#include "imuposer/scoring/model_input.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -38,8 +39,16 @@ TEST(Refinement, TurnsTheChainTowardsTheImuOrientation) {
   std::vector<Pose> refined = pred;
   refine_poses(refined, imu, parse_location_set("lw_h"));
   EXPECT_NEAR(before, 0.44, 1e-6);
-  EXPECT_LT(site_error(refined, 10, 0), 0.45 * before);  // 0.44 → ~0.17 rad in 10 steps
-  EXPECT_LT(site_error(refined, 10, 4), 0.45 * head_before);
+  // The minimum of 2θ'² + 0.1·|x|² (θ' = θ − |x| for small angles) leaves θ·0.1/2.1: 0.44 → ~0.02 rad.
+  EXPECT_LT(site_error(refined, 10, 0), 0.1 * before);
+  EXPECT_LT(site_error(refined, 10, 4), 0.1 * head_before);
+  // Refined poses are as smooth as the prediction: jitter at most 1.2× the unrefined one.
+  Motion unrefined_motion = truth25, refined_motion = truth25;
+  unrefined_motion.frames = pred;
+  refined_motion.frames = refined;
+  const double jitter_before = pose_errors(test::default_body(), unrefined_motion, truth25).jitter;
+  const double jitter_after = pose_errors(test::default_body(), refined_motion, truth25).jitter;
+  EXPECT_LT(jitter_after, 1.2 * jitter_before);
   // Locations without a device are left alone.
   std::vector<Pose> only_head = pred;
   refine_poses(only_head, imu, parse_location_set("h"));

@@ -1,5 +1,7 @@
 #include "imuposer/scoring/refinement.h"
 
+#include <Eigen/Cholesky>
+
 #include <array>
 #include <cmath>
 
@@ -40,7 +42,10 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
   if (static_cast<int>(poses.size()) != imu.frame_count())
     throw InputError("refinement: " + std::to_string(poses.size()) + " poses but " + std::to_string(imu.frame_count()) +
                      " IMU frames");
-  constexpr double kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8, kStep = 1e-5;
+  constexpr double kStep = 1e-6;
+  // Residual r(x) = (vec(G(x) − T), √prior · x): its squared norm is the loss of refinement.h.
+  const double prior = std::sqrt(o.prior_weight);
+  std::array<Eigen::VectorXd, kLocationCount> previous;  // each location's correction at the previous frame
   for (std::size_t f = 0; f < poses.size(); ++f) {
     Pose& pose = poses[f];
     for (int l = 0; l < kLocationCount; ++l) {
@@ -49,32 +54,37 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
       const std::vector<int> chain = chain_of(loc);
       const int site = kSiteOrientationJoints[l];
       const Eigen::Matrix3d target = imu.orientation[f][l];
-      const std::vector<Eigen::Matrix3d> base = [&] {
-        std::vector<Eigen::Matrix3d> b;
-        for (const int j : chain) b.push_back(pose.rotations[j]);
-        return b;
-      }();
+      std::vector<Eigen::Matrix3d> base;
+      for (const int j : chain) base.push_back(pose.rotations[j]);
       const int n = static_cast<int>(3 * chain.size());
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(n), m = Eigen::VectorXd::Zero(n), v = Eigen::VectorXd::Zero(n);
-      auto loss = [&](const Eigen::VectorXd& d) {
+      auto residual = [&](const Eigen::VectorXd& d) {
         Pose p = pose;
         for (std::size_t k = 0; k < chain.size(); ++k)
           p.rotations[chain[k]] = base[k] * axis_angle_to_matrix(d.segment<3>(3 * k));
-        return (global_rotation(p, site) - target).squaredNorm() + o.prior_weight * d.squaredNorm();
+        Eigen::VectorXd r(9 + n);
+        const Eigen::Matrix3d e = global_rotation(p, site) - target;
+        r.head<9>() = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(e.data());
+        r.tail(n) = prior * d;
+        return r;
       };
-      for (int it = 1; it <= o.iterations; ++it) {
-        Eigen::VectorXd g(n);
+      // Warm start from the previous frame's correction: consecutive frames then land on the same
+      // branch of the minimum, so refined poses stay as smooth as the network's.
+      Eigen::VectorXd x = previous[l].size() == n ? previous[l] : Eigen::VectorXd::Zero(n);
+      for (int it = 0; it < o.iterations; ++it) {
+        const Eigen::VectorXd r = residual(x);
+        Eigen::MatrixXd jac(9 + n, n);
         for (int k = 0; k < n; ++k) {
           Eigen::VectorXd a = x, b = x;
           a[k] += kStep;
           b[k] -= kStep;
-          g[k] = (loss(a) - loss(b)) / (2 * kStep);
+          jac.col(k) = (residual(a) - residual(b)) / (2 * kStep);
         }
-        m = kBeta1 * m + (1 - kBeta1) * g;
-        v = kBeta2 * v + (1 - kBeta2) * g.cwiseProduct(g);
-        const Eigen::VectorXd mh = m / (1 - std::pow(kBeta1, it)), vh = v / (1 - std::pow(kBeta2, it));
-        x -= o.learning_rate * mh.cwiseQuotient((vh.array().sqrt() + kEps).matrix());
+        const Eigen::MatrixXd h = jac.transpose() * jac + o.damping * Eigen::MatrixXd::Identity(n, n);
+        const Eigen::VectorXd step = h.ldlt().solve(-jac.transpose() * r);
+        x += step;
+        if (step.norm() < 1e-9) break;
       }
+      previous[l] = x;
       for (std::size_t k = 0; k < chain.size(); ++k)
         pose.rotations[chain[k]] = base[k] * axis_angle_to_matrix(x.segment<3>(3 * k));
     }

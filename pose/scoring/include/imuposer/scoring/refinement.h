@@ -1,9 +1,12 @@
 // Joint-rotation refinement (the paper's, after AvatarPoser): for each location that carries a device,
 // the local rotations of the chain above its bone are adjusted so that the bone's global orientation
 // matches the IMU's — wrist (site joint 18/19): shoulder and elbow; head (15): neck and head; pocket
-// (1/2): the hip — by a few Adam iterations per frame on small axis-angle corrections, with a prior
-// that keeps them near the network's prediction (central-difference gradients; 10 steps cost
-// 60–120 loss evaluations per device and frame).
+// (1/2): the hip — through small axis-angle corrections x of those local rotations, minimizing
+// |G_site(x) − R_imu|²_F + prior_weight · |x|² (the prior keeps them near the network's prediction).
+// Solved per frame by damped Gauss–Newton (Levenberg–Marquardt, central-difference Jacobian), each
+// location starting from its previous frame's correction. The paper (and this project before) took a
+// fixed number of Adam steps from zero instead: Adam's normalized steps stop wherever the last step
+// lands, ±learning rate from the minimum, different for each frame, which multiplied jitter by 8.
 #pragma once
 #include <vector>
 
@@ -14,9 +17,9 @@
 namespace imuposer {
 
 struct RefineOptions {
-  int iterations = 10;         // Adam steps per frame and location
-  double learning_rate = 0.1;  // radians per step, Adam's scale
-  double prior_weight = 0.1;   // weight of |correction|² against the orientation mismatch
+  int iterations = 5;         // Gauss–Newton steps per frame and location (stops early once converged)
+  double prior_weight = 0.1;  // weight of |correction|² against the orientation mismatch
+  double damping = 1e-3;      // Levenberg–Marquardt damping added to JᵀJ
 };
 
 // `poses` (24 SMPL local rotations each) and `imu` frame by frame (same count: InputError otherwise).
