@@ -10,11 +10,14 @@ namespace imuposer {
 namespace {
 
 TEST(OptionError, NamesTheFieldAndTheFlagWhereItsPlaceholderIs) {
-  const OptionError e("shard_frames", "{} must be positive ({} = 0)");
+  const OptionError e("shard_frames", "\x1f must be positive (\x1f = 0)");
   EXPECT_STREQ(e.what(), "shard_frames must be positive (shard_frames = 0)");
   EXPECT_EQ(e.option(), "shard_frames");
   EXPECT_EQ(e.message_with("--shard-frames"), "--shard-frames must be positive (--shard-frames = 0)");
   EXPECT_EQ(cli::user_message(e), "--shard-frames must be positive (--shard-frames = 0)");
+  // User text joined into the message (a path with braces) is kept as it is.
+  const OptionError path("up", "clips/{}/a.bvh: cannot tell the up axis; give it (\x1f y|z)");
+  EXPECT_EQ(cli::user_message(path), "clips/{}/a.bvh: cannot tell the up axis; give it (--up y|z)");
   const InputError plain("a.bvh: truncated");
   EXPECT_EQ(cli::user_message(plain), "a.bvh: truncated");
 }

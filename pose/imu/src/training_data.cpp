@@ -118,8 +118,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   if (!fs::is_directory(o.motions_dir, ec)) throw InputError(o.motions_dir + ": no such folder");
   if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
     throw InputError(o.out_dir + ": exists and is not a folder");
-  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw OptionError("val_fraction", "{} must be in [0, 1)");
-  if (o.shard_frames < 1) throw OptionError("shard_frames", "{} must be positive");
+  if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw OptionError("val_fraction", "\x1f must be in [0, 1)");
+  if (o.shard_frames < 1) throw OptionError("shard_frames", "\x1f must be positive");
   std::vector<fs::path> clips;
   for (const std::string& f : list_motions(o.motions_dir)) clips.emplace_back(f);
   auto subject_of = [&](const fs::path& p) {
@@ -141,7 +141,7 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   if (!o.val_subjects.empty()) {
     val.clear();
     for (const auto& v : o.val_subjects) {
-      if (!subject_set.count(v)) throw OptionError("val_subjects", "{}: no subject '" + v + "' below " + o.motions_dir);
+      if (!subject_set.count(v)) throw OptionError("val_subjects", "\x1f: no subject '" + v + "' below " + o.motions_dir);
       val.insert(v);
     }
   }

@@ -276,7 +276,7 @@ void PoseModel::save_torchscript(const std::string& path) const {
 PoseModel PoseModel::load_default() {
   const std::span<const std::uint8_t> bytes = embedded_default_model_bytes();
   if (bytes.empty())
-    throw OptionError("model", "this build has no shipped model (assets/models/imuposer_default.npz): name a model file ({})");
+    throw OptionError("model", "this build has no shipped model (assets/models/imuposer_default.npz): name a model file (\x1f)");
   return from_archive(read_npz_bytes(bytes, "the shipped model"), "the shipped model");
 }
 

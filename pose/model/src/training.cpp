@@ -177,7 +177,12 @@ std::string options_digest(const TrainOptions& o) {
 class Trainer {
  public:
   Trainer(const BodyModel& body, const TrainOptions& o, const std::function<void(const TrainProgress&)>& progress)
-      : body_(body), o_(o), progress_(progress), model_(o.architecture, o.seed), rng_(o.seed) {}
+      : body_(body),
+        o_(o),
+        progress_(progress),
+        threads_(set_threads(o.threads)),
+        model_(o.architecture, o.seed),
+        rng_(o.seed) {}
 
   TrainSummary run() {
     check_options();
@@ -207,15 +212,20 @@ class Trainer {
   }
 
  private:
+  // libtorch's thread count, set before the network is built (its initialization may already use threads).
+  static int set_threads(int threads) {
+    torch::set_num_threads(std::max(1, threads));
+    return std::max(1, threads);
+  }
   PoseNetwork& net() { return model_.impl().network; }
   fs::path ckpt() const { return o_.out + ".ckpt"; }
 
   void check_options() const {
-    if (o_.out.empty()) throw OptionError("out", "{}: a model file name is needed");
-    if (o_.batch_size < 1) throw OptionError("batch_size", "{} must be positive");
-    if (o_.max_epochs < 1) throw OptionError("max_epochs", "{} must be positive");
+    if (o_.out.empty()) throw OptionError("out", "\x1f: a model file name is needed");
+    if (o_.batch_size < 1) throw OptionError("batch_size", "\x1f must be positive");
+    if (o_.max_epochs < 1) throw OptionError("max_epochs", "\x1f must be positive");
     if (!(o_.learning_rate > 0 && o_.learning_rate < 1e3))
-      throw OptionError("lr", "{} must be a positive learning rate (e.g. 1e-3)");
+      throw OptionError("lr", "\x1f must be a positive learning rate (e.g. 1e-3)");
     if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
   }
 
@@ -231,7 +241,6 @@ class Trainer {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(manifest_path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
     }
-    torch::set_num_threads(std::max(1, o_.threads));
     acc_scale_ = model_.acc_scale();
     try {
       load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, train_);
@@ -263,8 +272,9 @@ class Trainer {
       throw InputError((ckpt() / "state.json").string() + ": unreadable (" + std::string(e.what()) + ")");
     }
     if (state.value("options", "") != options_digest(o_))
-      throw InputError(ckpt().string() + ": was written with other options (" + state.value("options", "") +
-                       "); resume with the same ones");
+      throw InputError(
+          ckpt().string() + ": was written with other options (" + state.value("options", "") +
+          "); resume with the same ones (a checkpoint from before random window offsets needs --fixed-windows)");
     torch::load(net(), (ckpt() / "network.pt").string());
     torch::load(*optimizer_, (ckpt() / "optimizer.pt").string());
     std::istringstream(state.at("rng").get<std::string>()) >> rng_;
@@ -393,6 +403,7 @@ class Trainer {
   const BodyModel& body_;
   const TrainOptions& o_;
   const std::function<void(const TrainProgress&)>& progress_;
+  int threads_;
   PoseModel model_;
   std::mt19937_64 rng_;
   std::unique_ptr<torch::optim::Adam> optimizer_;

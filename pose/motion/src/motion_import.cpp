@@ -44,7 +44,7 @@ std::string find_asf_for(const std::string& amc) {
   if (prefixed.size() == 1) return prefixed[0].string();
   if (prefixed.empty() && all.size() == 1) return all[0].string();
   throw OptionError("asf", amc + ": cannot tell which .asf skeleton it belongs to (" + std::to_string(all.size()) + " in " +
-                   dir.string() + "); name the skeleton file ({})");
+                   dir.string() + "); name the skeleton file (\x1f)");
 }
 
 std::string motion_subject(const std::string& path) {

@@ -107,7 +107,7 @@ RetargetRest parse_retarget_rest(const std::string& text) {
   for (const RetargetRest r :
        {RetargetRest::kAuto, RetargetRest::kFirstFrame, RetargetRest::kZeroPose, RetargetRest::kNone})
     if (to_string(r) == text) return r;
-  throw OptionError("rest", "{} " + text + ": expected auto, first-frame, zero-pose or none");
+  throw OptionError("rest", "\x1f " + text + ": expected auto, first-frame, zero-pose or none");
 }
 
 namespace {
@@ -172,7 +172,7 @@ class Retargeter {
     else if (options_.up == 'z')
       given_up_ = Eigen::AngleAxisd(-std::numbers::pi / 2, Vector3d::UnitX()).toRotationMatrix();
     else if (options_.up != 0)
-      throw OptionError("up", std::string("{} ") + options_.up + ": expected y or z");
+      throw OptionError("up", std::string("\x1f ") + options_.up + ": expected y or z");
     up_ = options_.up;
   }
 
@@ -212,7 +212,7 @@ class Retargeter {
       }
     throw OptionError("metres_per_unit", clip_.source + ": cannot tell the length unit (skeleton spans " +
                                              std::to_string(spread) +
-                                             " file units); give the unit ({} m|dm|cm|mm|in or metres per unit)");
+                                             " file units); give the unit (\x1f m|dm|cm|mm|in or metres per unit)");
   }
 
   // The up turn followed by the heading turn that faces the pose `p` to +Z.
@@ -245,7 +245,7 @@ class Retargeter {
   bool try_rest(RetargetRest candidate, bool must) {
     const bool first = candidate == RetargetRest::kFirstFrame;
     if (first && !good_[0]) {
-      if (must) throw OptionError("rest", clip_.source + ": {} first-frame, but frame 0 has non-finite values");
+      if (must) throw OptionError("rest", clip_.source + ": \x1f first-frame, but frame 0 has non-finite values");
       return false;
     }
     const Vector3d* p = first ? &m_.positions[0] : zero_pos_.data();
@@ -254,7 +254,7 @@ class Retargeter {
     if (!turn) {
       if (must)
         throw OptionError("up", clip_.source + ": cannot tell the up axis of the " + to_string(candidate) +
-                                    " rest pose; give it ({} y|z)");
+                                    " rest pose; give it (\x1f y|z)");
       return false;
     }
     if (!must && !is_tpose(*turn, p)) return false;
@@ -280,7 +280,7 @@ class Retargeter {
     for (const int f : sample_) poses.push_back(&m_.positions[static_cast<std::size_t>(f) * J]);
     char axis = 'y';
     const std::optional<Matrix3d> turn = given_up_ ? given_up_ : detect_up(poses, axis);
-    if (!turn) throw OptionError("up", clip_.source + ": cannot tell the up axis from the skeleton; give it ({} y|z)");
+    if (!turn) throw OptionError("up", clip_.source + ": cannot tell the up axis from the skeleton; give it (\x1f y|z)");
     world_ = *turn;
     if (!given_up_) up_ = axis;
   }

@@ -65,7 +65,7 @@ std::string joined_names() {
 RetargetMap shipped_retarget_map(const std::string& name) {
   for (const auto& [n, text] : shipped_retarget_map_texts())
     if (n == name) return parse_retarget_map(text, "assets/maps/" + n + ".json");
-  throw OptionError("map", "{} " + name + ": no such shipped joint map (shipped: " + joined_names() +
+  throw OptionError("map", "\x1f " + name + ": no such shipped joint map (shipped: " + joined_names() +
                    "; or give a JSON file)");
 }
 
@@ -87,7 +87,7 @@ RetargetMap choose_retarget_map(const SkeletonClip& clip, const std::string& spe
   }
   throw OptionError("map", clip.source + ": no shipped joint map fits this skeleton (root '" +
                    (clip.joints.empty() ? std::string() : clip.joints[0].name) + "'; shipped: " + joined_names() +
-                   "); write one (docs/motion-import.md) and name it ({} FILE)");
+                   "); write one (docs/motion-import.md) and name it (\x1f FILE)");
 }
 
 void validate_retarget_map(const RetargetMap& map, const SkeletonClip& clip) {

@@ -180,16 +180,22 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
   PoseErrors m;
   for (const PoseErrors& p : parts) m.frames += p.frames;
   if (m.frames == 0) return m;
+  // Keyed values are averaged over the parts that have the key (results written before a key existed
+  // lack it), weighted by those parts' frames.
+  std::map<std::string, double> wj, wv, wb;
   for (const PoseErrors& p : parts) {
     const double w = static_cast<double>(p.frames) / static_cast<double>(m.frames);
     m.mpjre_deg += w * p.mpjre_deg;
     m.mpjpe_cm += w * p.mpjpe_cm;
     m.mpjve_cm += w * p.mpjve_cm;
     m.jitter += w * p.jitter;
-    for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v;
-    for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v;
-    for (const auto& [r, v] : p.bone_rotation_deg) m.bone_rotation_deg[r] += w * v;
+    for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v, wj[r] += w;
+    for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v, wv[r] += w;
+    for (const auto& [r, v] : p.bone_rotation_deg) m.bone_rotation_deg[r] += w * v, wb[r] += w;
   }
+  for (auto& [r, v] : m.region_mpjpe_cm) v /= wj[r];
+  for (auto& [r, v] : m.region_mpjve_cm) v /= wv[r];
+  for (auto& [r, v] : m.bone_rotation_deg) v /= wb[r];
   double var = 0;
   for (const PoseErrors& p : parts)
     var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) *

@@ -44,7 +44,13 @@ void compute_device_use(EvalResults& r) {
     double bone[2] = {0, 0}, region[2] = {0, 0};
     int bones[2] = {0, 0}, regions[2] = {0, 0};
     for (const auto& [combo, e] : r.combinations) {
-      const int present = parse_location_set(combo).has(static_cast<Location>(l)) ? 1 : 0;
+      LocationSet set;
+      try {
+        set = parse_location_set(combo);
+      } catch (const InputError&) {
+        continue;  // not a combination name: left out of device use
+      }
+      const int present = set.has(static_cast<Location>(l)) ? 1 : 0;
       (present ? u.combinations_present : u.combinations_absent) += 1;
       if (const auto it = e.bone_rotation_deg.find(name); it != e.bone_rotation_deg.end()) {
         bone[present] += it->second;

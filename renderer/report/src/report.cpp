@@ -273,15 +273,15 @@ void check_sequence_name(const std::string& name, const std::string& what) {
 void parse_shard(const std::string& text, int& shard, int& shards) {
   const std::regex re(R"((\d+)/(\d+))");
   std::smatch m;
-  if (!std::regex_match(text, m, re)) throw OptionError("shard", "{} '" + text + "': expected K/N, e.g. 2/8");
+  if (!std::regex_match(text, m, re)) throw OptionError("shard", "\x1f '" + text + "': expected K/N, e.g. 2/8");
   try {
     shard = std::stoi(m[1]);
     shards = std::stoi(m[2]);
   } catch (const std::out_of_range&) {
-    throw OptionError("shard", "{} '" + text + "': K and N must be at most 1000000");
+    throw OptionError("shard", "\x1f '" + text + "': K and N must be at most 1000000");
   }
-  if (shards > 1000000) throw OptionError("shard", "{} '" + text + "': K and N must be at most 1000000");
-  if (shards < 1 || shard < 1 || shard > shards) throw OptionError("shard", "{} '" + text + "': K must be 1 … N");
+  if (shards > 1000000) throw OptionError("shard", "\x1f '" + text + "': K and N must be at most 1000000");
+  if (shards < 1 || shard < 1 || shard > shards) throw OptionError("shard", "\x1f '" + text + "': K must be 1 … N");
 }
 
 namespace {
@@ -291,7 +291,7 @@ void check_report_options(const ReportOptions& o) {
   if (o.sequences.empty()) throw InputError("the report has no sequences");
   if (o.combinations.empty()) throw InputError("the report has no combinations");
   require_distinct(o.combinations, "the report");
-  if (o.out_dir.empty()) throw OptionError("out_dir", "the report needs an output folder ({})");
+  if (o.out_dir.empty()) throw OptionError("out_dir", "the report needs an output folder (\x1f)");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) throw InputError("bad shard");
   check_video_options(o.video.video, "the report's video options");
   for (std::size_t i = 0; i < o.sequences.size(); ++i) {

@@ -8,6 +8,7 @@ imuposer_part(core INTERFACE)
 imuposer_part(body INTERFACE)
 target_link_libraries(imuposer_body INTERFACE imuposer::core)
 if(LINK_UPWARD)
-  target_link_libraries(imuposer_core INTERFACE imuposer::body)
+  # Hidden in a generator expression, as a configuration-specific link would be.
+  target_link_libraries(imuposer_core INTERFACE $<$<CONFIG:Release>:imuposer::body>)
 endif()
 imuposer_check_part_dependencies()

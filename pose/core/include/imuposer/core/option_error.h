@@ -1,7 +1,9 @@
 // An option's value is wrong or missing, said in the library's terms: `option` is the field of the
-// library's options struct ("val_fraction", "up"), and the message holds "{}" where the option is named.
-// what() names the field; a program shows message_with(its own name for the option) instead (the CLI's
-// flags: cli/flag_names.h), so libraries never name command-line flags.
+// library's options struct ("val_fraction", "up"), and the message holds the placeholder character
+// U+001F ("\x1f" in the literals) where the option is named — a control character that paths and values
+// joined into the message do not hold, so user text is never mistaken for it. what() names the field;
+// a program shows message_with(its own name for the option) instead (the CLI's flags:
+// cli/flag_names.h), so libraries never name command-line flags.
 #pragma once
 #include <string>
 
@@ -11,6 +13,7 @@ namespace imuposer {
 
 class OptionError : public InputError {
  public:
+  static constexpr char kPlaceholder = '\x1f';
   OptionError(std::string option, std::string text)
       : InputError(substitute(text, option)), option_(std::move(option)), text_(std::move(text)) {}
 
@@ -20,13 +23,11 @@ class OptionError : public InputError {
  private:
   static std::string substitute(const std::string& text, const std::string& name) {
     std::string out;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      if (text.compare(i, 2, "{}") == 0) {
+    for (const char c : text) {
+      if (c == kPlaceholder)
         out += name;
-        ++i;
-      } else {
-        out += text[i];
-      }
+      else
+        out += c;
     }
     return out;
   }
