@@ -2,11 +2,11 @@
 add_executable(npz_fuzz npz_fuzz.cpp)
 target_compile_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(npz_fuzz PRIVATE imuposer::core)
+target_link_libraries(npz_fuzz PRIVATE imuposer::body)
 
 # Writes a small seed corpus of valid archives (the fuzzer mutates from there).
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
-target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::core)
+target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::body)
 target_include_directories(npz_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 
 # Motion parsers + retargeting: BVH, and ASF + NUL + AMC (seeds: build/bin/write_test_motions).
