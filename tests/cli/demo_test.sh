@@ -13,7 +13,9 @@ check "demo wrote 96 videos" test "$(find "$tmp/demo/videos" -name '*.mp4' | wc 
 for f in index.html results.json figures/accuracy_by_group.svg figures/accuracy_by_region.png figures/sample_meshes.png figures/table.md; do
   check "demo wrote $f" test -s "$tmp/demo/$f"
 done
-check "results.json has all 24 combinations" test "$(grep -cE '^    "(lw|rw|lp|rp|h)(_(lw|rw|lp|rp|h))*": \{' "$tmp/demo/results.json")" -eq 24
+combinations=$(awk '/^  "combinations"/ { inside = 1; next } /^  "/ { inside = 0 } inside && /^    "(lw|rw|lp|rp|h)(_(lw|rw|lp|rp|h))*": \{/' "$tmp/demo/results.json" | wc -l)
+check "results.json has all 24 combinations" test "$combinations" -eq 24
+check "results.json says how each device is used" grep -qF '"device_use"' "$tmp/demo/results.json"
 check "index.html plays the videos" grep -qF 'src="videos/walking/lw_rp_h.mp4"' "$tmp/demo/index.html"
 check "no temporaries left" test -z "$(find "$tmp/demo" -name '*.tmp')"
 "$bin" demo --out "$tmp/demo" --size 160x90 >"$tmp/demo2.out" 2>/dev/null
