@@ -9,6 +9,7 @@
 #include "imuposer/body/skinning.h"
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/imu/device_model.h"
 
 namespace imuposer {
 
@@ -72,9 +73,6 @@ std::string side_of_joint(int j) {
       return "";
   }
 }
-// The device bone of each location (kSiteOrientationJoints without the pelvis).
-constexpr std::array<int, 5> kDeviceBone = {18, 19, 1, 2, 15};
-constexpr std::array<const char*, 5> kDeviceLocation = {"lw", "rw", "lp", "rp", "h"};
 
 bool end_effector(int j) {
   return j == 7 || j == 8 || j == 20 || j == 21;
@@ -116,7 +114,7 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   std::vector<Vertices> pred_joints(n);
   GlobalPose gp, gt, full_p, full_t;
   Vertices vp, vt;
-  std::array<double, kDeviceBone.size()> bone_sum{};
+  std::array<double, kLocationCount> bone_sum{};  // device bone of location l: kSiteOrientationJoints[l]
   double rot = 0, jpe = 0, vpe = 0;
   e.frame_mpjpe_cm.resize(n);
   e.frame_mpjve_cm.resize(n);
@@ -150,9 +148,10 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
     }
     forward_kinematics(body.parents, rest, predicted.frames[f], full_p);
     forward_kinematics(body.parents, rest, truth.frames[f], full_t);
-    for (std::size_t k = 0; k < kDeviceBone.size(); ++k)
-      bone_sum[k] +=
-          Eigen::AngleAxisd(full_p.rotations[kDeviceBone[k]].transpose() * full_t.rotations[kDeviceBone[k]]).angle();
+    for (int l = 0; l < kLocationCount; ++l) {
+      const int bone = kSiteOrientationJoints[l];
+      bone_sum[l] += Eigen::AngleAxisd(full_p.rotations[bone].transpose() * full_t.rotations[bone]).angle();
+    }
     e.frame_mpjpe_cm[f] = (jpe - jpe_before) / J * 100.0;
     e.frame_mpjve_cm[f] = (vpe - vpe_before) / static_cast<double>(vp.rows()) * 100.0;
   }
@@ -161,8 +160,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   e.mpjve_cm = vpe / (static_cast<double>(n) * static_cast<double>(vp.rows())) * 100.0;
   for (const auto& [r, s] : jsum) e.region_mpjpe_cm[r] = s / jcount[r] * 100.0;
   for (const auto& [r, s] : vsum) e.region_mpjve_cm[r] = s / vcount[r] * 100.0;
-  for (std::size_t k = 0; k < kDeviceBone.size(); ++k)
-    e.bone_rotation_deg[kDeviceLocation[k]] = bone_sum[k] / n * 180.0 / std::numbers::pi;
+  for (int l = 0; l < kLocationCount; ++l)
+    e.bone_rotation_deg[kLocationNames[l]] = bone_sum[l] / n * 180.0 / std::numbers::pi;
   if (n >= 4) {
     const double fps3 = std::pow(truth.fps > 0 ? truth.fps : 25.0, 3);
     double jit = 0;
@@ -182,20 +181,27 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
   if (m.frames == 0) return m;
   // Keyed values are averaged over the parts that have the key (results written before a key existed
   // lack it), weighted by those parts' frames.
-  std::map<std::string, double> wj, wv, wb;
+  auto keyed_mean = [&](std::map<std::string, double> PoseErrors::*field) {
+    std::map<std::string, double> sum, weight;
+    for (const PoseErrors& p : parts)
+      for (const auto& [k, v] : p.*field) {
+        sum[k] += static_cast<double>(p.frames) * v;
+        weight[k] += static_cast<double>(p.frames);
+      }
+    (m.*field).clear();
+    for (const auto& [k, v] : sum)
+      if (weight[k] > 0) (m.*field)[k] = v / weight[k];
+  };
   for (const PoseErrors& p : parts) {
     const double w = static_cast<double>(p.frames) / static_cast<double>(m.frames);
     m.mpjre_deg += w * p.mpjre_deg;
     m.mpjpe_cm += w * p.mpjpe_cm;
     m.mpjve_cm += w * p.mpjve_cm;
     m.jitter += w * p.jitter;
-    for (const auto& [r, v] : p.region_mpjpe_cm) m.region_mpjpe_cm[r] += w * v, wj[r] += w;
-    for (const auto& [r, v] : p.region_mpjve_cm) m.region_mpjve_cm[r] += w * v, wv[r] += w;
-    for (const auto& [r, v] : p.bone_rotation_deg) m.bone_rotation_deg[r] += w * v, wb[r] += w;
   }
-  for (auto& [r, v] : m.region_mpjpe_cm) v /= wj[r];
-  for (auto& [r, v] : m.region_mpjve_cm) v /= wv[r];
-  for (auto& [r, v] : m.bone_rotation_deg) v /= wb[r];
+  keyed_mean(&PoseErrors::region_mpjpe_cm);
+  keyed_mean(&PoseErrors::region_mpjve_cm);
+  keyed_mean(&PoseErrors::bone_rotation_deg);
   double var = 0;
   for (const PoseErrors& p : parts)
     var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) *

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
 
@@ -29,42 +30,42 @@ void aggregate_results(const std::map<std::string, std::vector<PoseErrors>>& per
 }
 
 void compute_device_use(EvalResults& r) {
-  static const std::array<std::pair<const char*, const char*>, kLocationCount> kBoneRegion = {
-      {{"left_elbow", "left_arm"},
-       {"right_elbow", "right_arm"},
-       {"left_hip", "left_leg"},
-       {"right_hip", "right_leg"},
-       {"head", "head"}}};
+  // The limb each location's device sits on (its bone: kSiteOrientationJoints, as metrics.h scores it).
+  static const std::array<const char*, kLocationCount> kRegion = {"left_arm", "right_arm", "left_leg", "right_leg",
+                                                                  "head"};
+  std::vector<std::pair<LocationSet, const PoseErrors*>> scored;
+  for (const auto& [combo, e] : r.combinations) {
+    try {
+      scored.emplace_back(parse_location_set(combo), &e);
+    } catch (const InputError&) {
+      // not a combination name: left out of device use
+    }
+  }
+  auto mean = [](double sum, int count) { return count ? sum / count : NAN; };
   r.device_use.clear();
   for (int l = 0; l < kLocationCount; ++l) {
     const std::string name = kLocationNames[l];
     DeviceUse u;
-    u.bone = kBoneRegion[l].first;
-    u.region = kBoneRegion[l].second;
+    u.bone = std::string(kSmplJointNames[kSiteOrientationJoints[l]]);
+    u.region = kRegion[l];
     double bone[2] = {0, 0}, region[2] = {0, 0};
     int bones[2] = {0, 0}, regions[2] = {0, 0};
-    for (const auto& [combo, e] : r.combinations) {
-      LocationSet set;
-      try {
-        set = parse_location_set(combo);
-      } catch (const InputError&) {
-        continue;  // not a combination name: left out of device use
-      }
+    for (const auto& [set, e] : scored) {
       const int present = set.has(static_cast<Location>(l)) ? 1 : 0;
       (present ? u.combinations_present : u.combinations_absent) += 1;
-      if (const auto it = e.bone_rotation_deg.find(name); it != e.bone_rotation_deg.end()) {
+      if (const auto it = e->bone_rotation_deg.find(name); it != e->bone_rotation_deg.end()) {
         bone[present] += it->second;
         ++bones[present];
       }
-      if (const auto it = e.region_mpjve_cm.find(u.region); it != e.region_mpjve_cm.end()) {
+      if (const auto it = e->region_mpjve_cm.find(u.region); it != e->region_mpjve_cm.end()) {
         region[present] += it->second;
         ++regions[present];
       }
     }
-    if (bones[1]) u.bone_rotation_deg_present = bone[1] / bones[1];
-    if (bones[0]) u.bone_rotation_deg_absent = bone[0] / bones[0];
-    if (regions[1]) u.region_mpjve_cm_present = region[1] / regions[1];
-    if (regions[0]) u.region_mpjve_cm_absent = region[0] / regions[0];
+    u.bone_rotation_deg_present = mean(bone[1], bones[1]);
+    u.bone_rotation_deg_absent = mean(bone[0], bones[0]);
+    u.region_mpjve_cm_present = mean(region[1], regions[1]);
+    u.region_mpjve_cm_absent = mean(region[0], regions[0]);
     r.device_use[name] = u;
   }
 }
