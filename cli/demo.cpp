@@ -1,15 +1,17 @@
 // `imuposer demo [--out DIR] [--size WxH]`: the main job on the embedded defaults — the procedural
-// body, the keyframed sample motions of samples/motions (walking, arm raises, squats, jumping jacks)
-// and the shipped model: synthesize IMUs, predict every combination, refine, score, and write the
-// full report (renderer/report/include/imuposer/report/report.h) to DIR (default out/demo). Resumable like `report`.
+// body, the real motion-capture clips of samples/mocap (HDM05 and CMU people never trained on:
+// samples/README.md) and the shipped model: synthesize IMUs, predict every combination, refine,
+// score, and write the full report (renderer/report/include/imuposer/report/report.h) to DIR (default
+// out/demo). Resumable like `report`.
 #include <iostream>
 
 #include "command_table.h"
-#include "common_options.h"
 #include "commands.h"
+#include "common_options.h"
 #include "image_size.h"
 #include "imuposer/body/body_model_io.h"
-#include "imuposer/motion/keyframe_motion.h"
+#include "imuposer/core/error.h"
+#include "imuposer/motion/sample_clips.h"
 #include "imuposer/report/report.h"
 #include "progress.h"
 
@@ -26,10 +28,10 @@ void add_demo(CLI::App& app) {
   cmd->callback([out, size] {
     const BodyModel body = load_default_body();
     ReportOptions o;
-    o.title = "imuposer demo: sample motions × 24 device-location combinations (shipped model, refined)";
-    o.label = "sample motions";
-    for (const auto& [name, text] : sample_motion_texts())
-      o.sequences.push_back({name, parse_keyframe_motion(text, body, "samples/motions/" + name + ".json")});
+    o.title = "imuposer demo: motion capture × 24 device-location combinations (shipped model, refined)";
+    o.label = "sample clips";
+    for (auto& [name, motion] : sample_clips()) o.sequences.push_back({name, std::move(motion)});
+    if (o.sequences.empty()) throw InputError("this build has no sample clips (samples/mocap/*.npz)");
     parse_size(*size, o.video.width, o.video.height);
     o.out_dir = *out;
     const Progress progress("demo", "items");

@@ -1,5 +1,6 @@
 // `imuposer eval --motions DIR --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
-//                [--refine] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body FILE] [--record NAME]`
+//                [--refine [--refine-smoothing W]] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body
+//                FILE] [--record NAME]`
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "common_options.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_lock.h"
 #include "imuposer/model/evaluation.h"
 #include "progress.h"
 
@@ -28,6 +30,9 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
   cmd->add_flag("--online", o->online, "Rolling-window inference (slower; what a live system does)");
   cmd->add_flag("--refine", o->refine, "Joint-rotation refinement towards the IMU orientations");
+  cmd->add_option("--refine-smoothing", o->refinement.smoothing_weight,
+                  "Refinement: weight keeping each correction near the previous frame's")
+      ->default_val(o->refinement.smoothing_weight);
   auto noise_model = std::make_shared<std::string>();
   cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
   cmd->add_option("--noise-model", *noise_model,
@@ -52,13 +57,19 @@ void add_eval(CLI::App& app) {
     write_results_json(r, *out);
     if (!record->empty()) {
       if (model_path->empty()) throw InputError("--record needs --model FILE (the shipped model is built in)");
-      nlohmann::ordered_json meta = nlohmann::ordered_json::parse(model.metadata_json());
+      // Evals of one model may run side by side: each merges its record into the file as it is now,
+      // under a lock, so none overwrites another's.
+      const FileLock lock = FileLock::acquire(*model_path + ".lock");
+      const PoseModel current = PoseModel::load(*model_path);
+      nlohmann::ordered_json meta = nlohmann::ordered_json::parse(current.metadata_json());
       meta["evaluation"][*record] = nlohmann::ordered_json::parse(results_json(r));
       meta["evaluation"][*record]["motions"] = o->motions_dir;
-      model.save(*model_path, meta.dump());
+      current.save(*model_path, meta.dump());
     }
     std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.frames << " frames per combination";
     for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+    std::cout << "\npelvis heading error:";
+    for (const auto& [n, e] : r.devices) std::cout << " " << n << "-device " << std::lround(e.pelvis_yaw_deg) << "°";
     std::cout << "\ndevice bone rotation error, with / without the device:";
     auto degrees = [](double v) { return std::isfinite(v) ? std::to_string(std::lround(v)) + "°" : std::string("-"); };
     for (const char* l : kLocationNames) {

@@ -11,11 +11,26 @@ namespace imuposer::cli {
 // `option`: an OptionError::option(); returns it unchanged when no flag sets it.
 inline std::string flag_for(const std::string& option) {
   static const std::map<std::string, std::string> flags = {
-      {"asf", "--asf"},           {"batch_size", "--batch-size"},     {"lr", "--lr"},
-      {"map", "--map"},           {"max_epochs", "--epochs"},         {"metres_per_unit", "--units"},
-      {"model", "--model"},       {"out", "--out"},                   {"out_dir", "--out"},
-      {"rest", "--rest"},         {"shard", "--shard"},               {"shard_frames", "--shard-frames"},
-      {"up", "--up"},             {"val_fraction", "--val-fraction"}, {"val_subjects", "--val-subjects"},
+      {"asf", "--asf"},
+      {"batch_size", "--batch-size"},
+      {"lr", "--lr"},
+      {"map", "--map"},
+      {"max_epochs", "--epochs"},
+      {"metres_per_unit", "--units"},
+      {"model", "--model"},
+      {"out", "--out"},
+      {"out_dir", "--out"},
+      {"rest", "--rest"},
+      {"shard", "--shard"},
+      {"shard_frames", "--shard-frames"},
+      {"up", "--up"},
+      {"val_fraction", "--val-fraction"},
+      {"val_subjects", "--val-subjects"},
+      {"heading", "--heading"},
+      {"heading_error_deg", "--heading-error"},
+      {"finetune", "--finetune"},
+      {"device_bone_weight", "--device-bone-loss"},
+      {"refine_weights", "--refine-smoothing"},
   };
   const auto it = flags.find(option);
   return it == flags.end() ? option : it->second;

@@ -1,4 +1,5 @@
-// `imuposer motion import IN --out OUT [--map NAME|FILE] [--asf FILE] [--fps F] [--rest MODE]
+// `imuposer motion import IN --out OUT [--map NAME|FILE] [--asf FILE] [--fps F] [--resample F] [--float32] [--rest
+// MODE]
 //                          [--up y|z] [--units U] [--body FILE] [--json]`
 // IN a file (.bvh, .amc, .npz) → OUT an AMASS-schema .npz. IN a folder → every motion file below it
 // (sorted) → OUT/SUBJECT/NAME.npz, so that `imuposer synth --motions OUT` splits by subject; a file
@@ -90,6 +91,11 @@ void add_motion_import(CLI::App& motion) {
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
   cmd->add_option("--up", *up, "Up axis of the source: y or z (default: detected)");
   cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)");
+  auto resample_fps = std::make_shared<double>(0);
+  auto float32 = std::make_shared<bool>(false);
+  auto* resample_option =
+      cmd->add_option("--resample", *resample_fps, "Resample the imported motion to this frame rate (default: keep)");
+  cmd->add_flag("--float32", *float32, "Store the arrays as float32 (half the size)");
   add_body_option(*cmd, *body_path);
   cmd->add_flag("--json", *json, "Print what was imported as JSON");
   cmd->callback([=] {
@@ -98,15 +104,23 @@ void add_motion_import(CLI::App& motion) {
     o->retarget.up = up->empty() ? 0 : (*up)[0];
     o->retarget.metres_per_unit = parse_units(*units);
     if (fps->count() > 0) check_frame_rate(o->fps, "--fps " + fps->as<std::string>());
+    if (resample_option->count() > 0)
+      check_frame_rate(*resample_fps, "--resample " + resample_option->as<std::string>());
+    // The imported motion as written: resampled and stored as asked.
+    auto write = [=](const Motion& m, const std::string& path) {
+      const Motion out_motion = *resample_fps > 0 ? resample(m, *resample_fps) : m;
+      write_amass_motion(out_motion, path, *float32);
+      return out_motion;
+    };
     const BodyModel body = load_body_or_default(*body_path);
 
     if (!fs::is_directory(*in)) {
       MotionImportReport report;
-      const Motion m = import_motion(*in, body, *o, &report);
+      const Motion imported = import_motion(*in, body, *o, &report);
       if (fs::is_directory(*out)) throw InputError("--out " + *out + ": is a folder; give a .npz file name");
       if (!fs::path(*out).parent_path().empty() && !fs::is_directory(fs::path(*out).parent_path()))
         throw InputError("--out " + *out + ": folder " + fs::path(*out).parent_path().string() + " does not exist");
-      write_amass_motion(m, *out);
+      const Motion m = write(imported, *out);
       const auto j = describe(*in, *out, m, report);
       if (*json)
         std::cout << j.dump(2) << "\n";
@@ -134,10 +148,9 @@ void add_motion_import(CLI::App& motion) {
       const std::string path = files[i].string();
       try {
         MotionImportReport report;
-        const Motion m = import_motion(path, body, *o, &report);
         const fs::path target = fs::path(*out) / motion_subject(path) / (files[i].stem().string() + ".npz");
         fs::create_directories(target.parent_path());
-        write_amass_motion(m, target.string());
+        const Motion m = write(import_motion(path, body, *o, &report), target.string());
         all.push_back(describe(path, target.string(), m, report));
         frames += m.frame_count();
       } catch (const InputError& e) {

@@ -68,13 +68,14 @@ void add_predict(CLI::App& app) {
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);
+    const MotionEstimator estimator(model, {*online, *refine, *batch, {}});
     ImuSequence imu;
     if (!imu_path->empty())
       imu = read_imu_file(*imu_path);
-    else
-      imu = synthesize_imus(load_body_or_default(*body_path), read_amass_motion(*motion_path), kModelFps);
-    const Motion m = MotionEstimator(model, {*online, *refine, *batch})
-                         .estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
+    else  // the motion framed as the model expects (calibrated heading), as eval and report do
+      imu = synthesize_imus(load_body_or_default(*body_path), estimator.frame_motion(read_amass_motion(*motion_path)),
+                            kModelFps);
+    const Motion m = estimator.estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
     write_amass_motion(m, *out);
     std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "
               << (*online ? "online" : "offline") << ")\n";

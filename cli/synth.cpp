@@ -1,5 +1,5 @@
 // `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F | --val-subjects A,B] [--no-mirror]
-//                 [--no-random-heading] [--seed N] [--shard-frames N]`
+//                 [--heading calibrated|random|as-recorded] [--heading-error DEG] [--seed N] [--shard-frames N]`
 #include <iostream>
 
 #include "command_table.h"
@@ -16,6 +16,7 @@ void add_synth(CLI::App& app) {
   auto o = std::make_shared<SynthOptions>();
   auto body_path = std::make_shared<std::string>();
   auto no_mirror = std::make_shared<bool>(false), no_heading = std::make_shared<bool>(false);
+  auto heading = std::make_shared<std::string>("calibrated");
   cmd->add_option("--motions", o->motions_dir, "Folder of motions (.npz, AMASS schema; subject = parent folder)")
       ->required();
   cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
@@ -25,12 +26,21 @@ void add_synth(CLI::App& app) {
                   "Exactly these subjects (folder names) for validation, comma-separated")
       ->delimiter(',');
   cmd->add_flag("--no-mirror", *no_mirror, "Do not add left-right mirrored copies");
-  cmd->add_flag("--no-random-heading", *no_heading, "Do not rotate sequences about the vertical");
+  auto* heading_option =
+      cmd->add_option("--heading", *heading,
+                      "Turn of each sequence about the vertical: calibrated (face +Z at its first frame, as a "
+                      "calibration does, then a random error within --heading-error), random, or as-recorded")
+          ->default_val("calibrated");
+  cmd->add_option("--heading-error", o->heading_error_deg,
+                  "Calibrated headings: uniform calibration error bound (degrees)")
+      ->default_val(10);
+  cmd->add_flag("--no-random-heading", *no_heading, "Same as --heading as-recorded (older spelling)")
+      ->excludes(heading_option);
   cmd->add_option("--seed", o->seed, "Seed of the split and the headings")->default_val(0);
   cmd->add_option("--shard-frames", o->shard_frames, "Frames per shard before it is written")->default_val(100000);
-  cmd->callback([o, body_path, no_mirror, no_heading] {
+  cmd->callback([o, body_path, no_mirror, no_heading, heading] {
     o->mirror = !*no_mirror;
-    o->random_heading = !*no_heading;
+    o->heading = *no_heading ? HeadingMode::as_recorded : parse_heading_mode(*heading);
     const BodyModel body = load_body_or_default(*body_path);
     const Progress progress("synth", "clips");
     const SynthSummary s = synthesize_dataset(body, *o, progress);

@@ -39,6 +39,11 @@ void add_train(CLI::App& app) {
   cmd->add_option("--max-seconds", o->max_seconds,
                   "Stop after this much training time, with a checkpoint (0: no limit)")
       ->default_val(0);
+  cmd->add_option("--device-bone-loss", o->device_bone_weight,
+                  "Weight of a loss on the global orientation of the bones carrying a device (0: off)")
+      ->default_val(0);
+  cmd->add_option("--finetune", o->finetune,
+                  "Start from this model file's weights (its hidden size; --hidden is not used)");
   auto noise_model = std::make_shared<std::string>();
   cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
   cmd->add_option("--noise-model", *noise_model,

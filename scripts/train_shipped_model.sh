@@ -4,10 +4,17 @@
 # subject 6 as validation for early stopping; test: HDM05 mm tr + CMU subject 7, never trained on),
 # and, unless --open-data-only, every Bandai-Namco dataset-2 clip (unpacked by scripts/setup.sh into
 # build/data/; clips numbered 001–003 of each content and style held out for validation), then
-# synthesize IMUs and train. Resumable: rerun with --resume after an interruption.
+# synthesize IMUs and train in two stages (each one background run of at most MAX_SECONDS):
+#   1. base: every sequence turned to a random heading (the model learns every facing direction);
+#   2. calibrated: fine-tuned from the base on sequences turned to face +Z at their start within
+#      ±HEADING_ERROR degrees (as a calibrated live system and the real datasets are), with a loss on the
+#      global orientation of the bones carrying a device (weight DEVICE_BONE_LOSS). Its model file says
+#      `input_heading: calibrated`, so eval/report/predict face their motions forward the same way.
+# Resumable: rerun with --resume after an interruption (a finished base stage is kept).
 # Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only]
 #   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), EPOCHS (300), THREADS (2),
-#   MAX_SECONDS (none), BATCH (64), NOISE (1: consumer-device noise augmentation).
+#   MAX_SECONDS (5400 per stage), BATCH (64), NOISE (1: consumer-device noise augmentation),
+#   HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25).
 # --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +29,7 @@ for a in "$@"; do
     *) echo "train_shipped_model.sh: unknown option '$a' (expected --resume or --open-data-only)" >&2; exit 2 ;;
   esac
 done
-bin=build/bin/imuposer
+bin=${BIN:-build/bin/imuposer}  # BIN: a copy of the binaries, so that rebuilding does not touch a running stage
 data=../shared/data/mocap
 bandai=build/data/dataset/Bandai-Namco-Research-Motiondataset-2/data
 if [ -z "$open_only" ] && [ ! -d "$bandai" ]; then
@@ -44,8 +51,12 @@ if [ ! -f "$work/shards_train/manifest.json" ]; then
     find "$work/bandai_all" -name '*.npz' -exec mv -t "$work/motions_train/bandai/" {} +
     val=006,bandai_val
   fi
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val"
-  "$bin" synth --motions "$work/motions_test" --out "$work/shards_test" --val-fraction 0 --no-mirror --no-random-heading
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" --heading random
+  echo "$val" >"$work/val_subjects"
+fi
+if [ ! -f "$work/shards_calibrated/manifest.json" ]; then
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_calibrated" --val-subjects "$(cat "$work/val_subjects")" \
+    --heading calibrated --heading-error "${HEADING_ERROR:-10}"
 fi
 hdm05='HDM05: CC BY-SA 3.0 (M. Mueller et al., Documentation Mocap Database HDM05, Tech. Report CG-2007-2, Universitaet Bonn, 2007)'
 cmu='CMU: free for all uses (mocap.cs.cmu.edu, NSF EIA-0196217)'
@@ -64,7 +75,7 @@ fi
 cat >"$work/meta.json" <<JSON
 {
   "training_data": {
-    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored, random heading)",
+    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored; base stage random headings, calibrated stage facing +Z at each clip's start within ±${HEADING_ERROR:-10} degrees)",
     "train": "$train_desc",
     "validation": "$val_desc",
     "test": "HDM05 actors mm, tr; CMU subject 7 (never trained on)",
@@ -75,6 +86,16 @@ cat >"$work/meta.json" <<JSON
 JSON
 noise=()
 [ "${NOISE:-1}" = 1 ] && noise=(--noise)
-OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_train" --out "$work/imuposer_default.npz" --hidden "${HIDDEN:-128}" \
-  --batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0 --meta "$work/meta.json" \
-  "${noise[@]}" ${resume:+--resume} ${MAX_SECONDS:+--max-seconds "$MAX_SECONDS"}
+common=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0
+  --meta "$work/meta.json" --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
+if [ ! -f "$work/base.done" ]; then
+  base_resume=""
+  [ -n "$resume" ] && [ -d "$work/base.npz.ckpt" ] && base_resume=1
+  OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_train" --out "$work/base.npz" --hidden "${HIDDEN:-128}" \
+    "${common[@]}" ${base_resume:+--resume}
+  touch "$work/base.done"
+fi
+cal_resume=""
+[ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && cal_resume=1
+OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/imuposer_default.npz" \
+  --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${common[@]}" ${cal_resume:+--resume}

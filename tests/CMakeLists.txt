@@ -16,6 +16,8 @@ add_executable(imuposer_tests
   body/procedural_body_test.cpp
   body/rigged_mesh_import_test.cpp
   body/skinning_test.cpp
+  motion/heading_test.cpp
+  motion/sample_clips_test.cpp
   motion/keyframe_motion_test.cpp
   motion/motion_import_test.cpp
   imu/device_model_test.cpp

@@ -41,6 +41,13 @@ for key in '"combinations"' '"lw_rp_h"' '"mpjve_cm"' '"mpjpe_cm"' '"mpjre_deg"' 
   check "results.json has $key" grep -qF -- "$key" "$tmp/results.json"
 done
 
+# Two evals recording into one model side by side: both records kept (each merges under a lock).
+"$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --combos lw --out "$tmp/r1.json" --record side_a >/dev/null 2>&1 &
+"$bin" eval --model "$tmp/m.npz" --motions "$tmp/motions" --combos h --out "$tmp/r2.json" --record side_b >/dev/null 2>&1
+wait
+python3 -c 'import sys, zipfile; sys.stdout.write(zipfile.ZipFile(sys.argv[1]).read("meta.npy").decode("latin-1"))' "$tmp/m.npz" >"$tmp/m_meta.txt"
+for rec in tiny side_a side_b; do check "model keeps the record $rec" grep -qF "\"$rec\": {" "$tmp/m_meta.txt"; done
+
 # Noise: training augmentation and noise-on evaluation.
 "$bin" train --data "$tmp/shards" --out "$tmp/noisy.npz" --hidden 8 --batch-size 4 --epochs 1 --threads 1 --noise >/dev/null 2>&1
 check "train --noise" test -s "$tmp/noisy.npz"

@@ -21,6 +21,20 @@ check "motion info: 60 fps" grep -qF '"fps": 60.0' "$tmp/info.json"
 "$bin" motion info "$tmp/m2.npz" --json >"$tmp/info2.json"
 check "an AMASS .npz imports as itself" cmp -s "$tmp/info.json" "$tmp/info2.json"
 
+# Resampled and stored as float32: half the bytes, the new rate, the same duration.
+walk="$src/samples/mocap/walk.npz"   # 157 frames at 60 fps, 2.6 s
+"$bin" motion import "$walk" --out "$tmp/b64.npz" >/dev/null
+"$bin" motion import "$walk" --out "$tmp/b32.npz" --resample 30 --float32 >/dev/null
+check "--resample 30 --float32 exits 0" test $? -eq 0
+"$bin" motion info "$tmp/b32.npz" --json >"$tmp/b32.json"
+"$bin" motion info "$tmp/b64.npz" --json >"$tmp/b64.json"
+check "--resample 30: 30 fps" grep -qF '"fps": 30.0' "$tmp/b32.json"
+check "--resample 30: 79 frames" grep -qF '"frames": 79' "$tmp/b32.json"
+check "--resample keeps the duration" test "$(grep -o '"seconds": [0-9.]*' "$tmp/b32.json")" = "$(grep -o '"seconds": [0-9.]*' "$tmp/b64.json")"
+check "--float32 stores float32 arrays" python3 -c 'import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); sys.exit(0 if all(b"<f4" in z.read(n)[:128] for n in ("poses.npy", "trans.npy")) else 1)' "$tmp/b32.npz"
+check "--float32: under 60 % of the float64 file" test "$(stat -c %s "$tmp/b32.npz")" -lt "$(($(stat -c %s "$tmp/b64.npz") * 6 / 10))"
+expect_exit "--resample 0" 1 "--resample 0: frame rate 0 Hz is outside 1–1000 Hz" "$bin" motion import "$bvh" --resample 0 --out "$tmp/x.npz"
+
 # Bad input: one line naming it, exit 1, no output left behind.
 head -n 20 "$bvh" >"$tmp/cut.bvh"
 expect_exit "truncated BVH" 1 "$tmp/cut.bvh: truncated" "$bin" motion import "$tmp/cut.bvh" --out "$tmp/cut.npz"

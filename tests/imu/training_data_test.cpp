@@ -10,6 +10,7 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
 #include "imuposer/core/rotation.h"
+#include "imuposer/motion/heading.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -110,6 +111,53 @@ TEST(TrainingData, MirrorAndHeadingAreRigidAndReversible) {
   const Vertices vr = sk.skin(rotate_heading(m, 1.1).frames[5]);
   EXPECT_NEAR((v.row(body.sites.at("lw")) - v.row(body.sites.at("rp"))).norm(),
               (vr.row(body.sites.at("lw")) - vr.row(body.sites.at("rp"))).norm(), 1e-9);
+}
+
+// Calibrated headings: every sequence (mirrors too) starts facing +Z within the calibration error,
+// recorded per sequence and in the manifest; without error exactly +Z.
+TEST(TrainingData, CalibratedHeadingsFaceForwardAtTheStartWithinTheError) {
+  const auto dir = test::scratch_dir();
+  const fs::path motions = dir / "motions" / "s";
+  fs::create_directories(motions);
+  for (int k = 0; k < 4; ++k)
+    write_amass_motion(rotate_heading(walkish(40, 25, k), 0.7 + 1.3 * k),
+                       (motions / ("c" + std::to_string(k) + ".npz")).string());
+  const BodyModel body = load_default_body();
+  for (double error : {0.0, 20.0}) {
+    SynthOptions o;
+    o.motions_dir = (dir / "motions").string();
+    o.out_dir = (dir / ("out" + std::to_string(static_cast<int>(error)))).string();
+    o.val_fraction = 0;
+    o.heading_error_deg = error;
+    synthesize_dataset(body, o);
+    const nlohmann::json m = nlohmann::json::parse(std::ifstream(fs::path(o.out_dir) / "manifest.json"));
+    EXPECT_EQ(m["heading"], "calibrated");
+    EXPECT_EQ(m["heading_error_deg"].get<double>(), error);
+    const NpzArchive a = read_npz((fs::path(o.out_dir) / m["train"]["shards"][0].get<std::string>()).string());
+    const auto starts = a.at("starts").to_int64();
+    const auto pose = a.at("pose").to_doubles();
+    ASSERT_EQ(starts.size(), 9u);  // 4 clips and their mirrors
+    double largest = 0;
+    for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
+      Motion first;
+      Pose p;
+      p.rotations.assign(24, Eigen::Matrix3d::Identity());
+      const long f = starts[s];
+      p.rotations[0] = axis_angle_to_matrix(Eigen::Vector3d(pose[f * 72], pose[f * 72 + 1], pose[f * 72 + 2]));
+      first.frames.push_back(p);
+      const double deg = std::abs(facing_angle(first) * 180 / M_PI);
+      largest = std::max(largest, deg);
+      EXPECT_LE(deg, error + 1e-6) << s;
+    }
+    if (error > 0) {
+      EXPECT_GT(largest, 1.0);  // the error is drawn, not zero
+    }
+  }
+  SynthOptions bad;
+  bad.motions_dir = (dir / "motions").string();
+  bad.out_dir = (dir / "bad").string();
+  bad.heading_error_deg = -1;
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, bad); }).find("must be in [0, 180]"), std::string::npos);
 }
 
 TEST(TrainingData, BadInputIsNamed) {

@@ -18,6 +18,20 @@ namespace {
 namespace fs = std::filesystem;
 using test::error_of;
 
+// Shards under DIR/shards of two walking clips: subject a trains, subject b validates.
+SynthOptions two_subject_shards(const fs::path& dir) {
+  fs::create_directories(dir / "motions" / "a");
+  fs::create_directories(dir / "motions" / "b");
+  write_amass_motion(test::walking_motion(300, 60, 0.0), (dir / "motions" / "a" / "clip.npz").string());
+  write_amass_motion(test::walking_motion(200, 60, 1.0), (dir / "motions" / "b" / "clip.npz").string());
+  SynthOptions so;
+  so.motions_dir = (dir / "motions").string();
+  so.out_dir = (dir / "shards").string();
+  so.val_subjects = {"b"};
+  synthesize_dataset(test::default_body(), so);
+  return so;
+}
+
 TEST(Training, TinyModelOverfitsTinySetAndResumes) {
   const fs::path dir = test::scratch_dir();
   for (const char* s : {"a", "b"}) {
@@ -64,15 +78,7 @@ TEST(Training, TinyModelOverfitsTinySetAndResumes) {
 
 TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
   const fs::path dir = test::scratch_dir();
-  fs::create_directories(dir / "motions" / "a");
-  fs::create_directories(dir / "motions" / "b");
-  write_amass_motion(test::walking_motion(300, 60, 0.0), (dir / "motions" / "a" / "clip.npz").string());
-  write_amass_motion(test::walking_motion(200, 60, 1.0), (dir / "motions" / "b" / "clip.npz").string());
-  SynthOptions so;
-  so.motions_dir = (dir / "motions").string();
-  so.out_dir = (dir / "shards").string();
-  so.val_subjects = {"b"};
-  synthesize_dataset(test::default_body(), so);
+  const SynthOptions so = two_subject_shards(dir);
   auto options = [&](const std::string& name, bool noise, int epochs) {
     TrainOptions o;
     o.shards_dir = so.out_dir;
@@ -100,11 +106,63 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
             std::string::npos);
 }
 
+// The device-bone loss changes what is learned and is recorded; fine-tuning starts from the given
+// model (its architecture, not --hidden) and records it; calibrated shards make a calibrated model.
+TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACalibratedModel) {
+  const fs::path dir = test::scratch_dir();
+  const SynthOptions so = two_subject_shards(dir);
+  SynthOptions random = so;
+  random.out_dir = (dir / "shards_random").string();
+  random.heading = HeadingMode::random;
+  synthesize_dataset(test::default_body(), random);
+  auto options = [&](const std::string& name, double bones) {
+    TrainOptions o;
+    o.shards_dir = so.out_dir;
+    o.out = (dir / name).string();
+    o.architecture = {16, 2, 0.0};
+    o.batch_size = 4;
+    o.max_epochs = 2;
+    o.threads = 1;
+    o.device_bone_weight = bones;
+    return o;
+  };
+  train_pose_model(test::default_body(), options("plain.npz", 0));
+  train_pose_model(test::default_body(), options("bones.npz", 5));
+  const PoseModel plain = PoseModel::load((dir / "plain.npz").string()),
+                  bones = PoseModel::load((dir / "bones.npz").string());
+  const ModelMatrix in = test::random_model_input(30, 2);
+  EXPECT_GT((plain.predict_offline(in) - bones.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
+  const auto meta = nlohmann::json::parse(bones.metadata_json());
+  EXPECT_EQ(meta["training"]["device_bone_loss_weight"].get<double>(), 5.0);
+  EXPECT_EQ(meta["input_heading"], "calibrated");
+  EXPECT_EQ(meta["training"]["headings"]["heading"], "calibrated");
+  EXPECT_EQ(bones.input_heading(), HeadingMode::calibrated);
+
+  // Fine-tuning: no epoch at a negligible rate keeps the weights; the architecture is the model's.
+  TrainOptions ft = options("tuned.npz", 0);
+  ft.finetune = (dir / "plain.npz").string();
+  ft.architecture = {64, 2, 0.0};  // not used
+  ft.learning_rate = 1e-9;
+  ft.max_epochs = 1;
+  ft.shards_dir = random.out_dir;
+  train_pose_model(test::default_body(), ft);
+  const PoseModel tuned = PoseModel::load(ft.out);
+  EXPECT_EQ(tuned.architecture().hidden, 16);
+  EXPECT_LT((plain.predict_offline(in) - tuned.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-5f);
+  const auto tmeta = nlohmann::json::parse(tuned.metadata_json());
+  EXPECT_EQ(tmeta["training"]["finetuned_from"]["file"], "plain.npz");
+  EXPECT_EQ(tmeta["training"]["finetuned_from"]["training"]["epoch"].get<int>(),
+            nlohmann::json::parse(plain.metadata_json())["training"]["epoch"].get<int>());
+  EXPECT_EQ(tuned.input_heading(), HeadingMode::as_recorded);  // random-heading shards
+  ft.finetune = (dir / "missing.npz").string();
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), ft); }).find("missing.npz"), std::string::npos);
+}
+
 TEST(Training, WindowOffsetsAreRandomPerSequenceCoverEveryFrameAndRepeatPerSeed) {
   const std::vector<std::pair<long, long>> sequences = {{0, 100}, {100, 400}, {400, 650}, {650, 900}};
   // Without an rng: the fixed tiling (full windows from each start, one ending at each end).
   const auto fixed = training_windows(sequences, nullptr);
-  const std::vector<std::pair<long, int>> expected = {{0, 100}, {100, 125}, {225, 125}, {275, 125},
+  const std::vector<std::pair<long, int>> expected = {{0, 100},   {100, 125}, {225, 125}, {275, 125},
                                                       {400, 125}, {525, 125}, {650, 125}, {775, 125}};
   EXPECT_EQ(fixed, expected);
   std::mt19937_64 a(7), b(7), c(8);

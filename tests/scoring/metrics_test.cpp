@@ -75,6 +75,16 @@ TEST(Metrics, DeviceBonesAndSidedRegions) {
   const PoseErrors h = pose_errors(test::default_body(), turned, truth);
   EXPECT_NEAR(h.mpjre_deg, 0.0, 1e-6);
   for (const char* l : {"lw", "rw", "lp", "rp", "h"}) EXPECT_NEAR(h.bone_rotation_deg.at(l), 25.0, 1e-6) << l;
+  EXPECT_NEAR(h.pelvis_rotation_deg, 25.0, 1e-6);
+  EXPECT_NEAR(h.pelvis_yaw_deg, 25.0, 1e-6);
+  EXPECT_NEAR(e.pelvis_rotation_deg, 0.0, 1e-6);
+  // A pelvis pitched forward 20°: its rotation is 20° off, its heading not at all.
+  Motion pitched = truth;
+  for (Pose& p : pitched.frames)
+    p.rotations[0] = p.rotations[0] * axis_angle_to_matrix(Eigen::Vector3d(20 * std::numbers::pi / 180, 0, 0));
+  const PoseErrors pe = pose_errors(test::default_body(), pitched, truth);
+  EXPECT_NEAR(pe.pelvis_rotation_deg, 20.0, 1e-6);
+  EXPECT_NEAR(pe.pelvis_yaw_deg, 0.0, 1e-6);
   // Frame-weighted means carry them.
   EXPECT_NEAR(mean_errors({e, h}).bone_rotation_deg.at("lw"), 27.5, 1e-6);
 }

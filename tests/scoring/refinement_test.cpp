@@ -4,6 +4,9 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "imuposer/body/forward_kinematics.h"
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/rotation.h"
@@ -55,6 +58,39 @@ TEST(Refinement, TurnsTheChainTowardsTheImuOrientation) {
   EXPECT_EQ(only_head[10].rotations[18], pred[10].rotations[18]);
   std::vector<Pose> shorter(pred.begin(), pred.end() - 1);
   EXPECT_NE(error_of([&] { refine_poses(shorter, imu, parse_location_set("h")); }).find("poses but"),
+            std::string::npos);
+}
+
+// Device orientations with 2° of independent noise per frame: without the temporal term the correction
+// follows the noise into the pose; with the default weight the refined motion is smoother and its
+// bone no further from the true one.
+TEST(Refinement, SmoothingKeepsFrameToFrameNoiseOutOfThePose) {
+  const Motion truth = test::walking_motion(60, 25, 0.0);
+  const ImuSequence clean = synthesize_imus(test::default_body(), truth, kModelFps);
+  ImuSequence noisy = clean;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 2.0 * M_PI / 180 / std::sqrt(3.0));
+  for (auto& frame : noisy.orientation)
+    for (auto& r : frame) r = r * axis_angle_to_matrix(Eigen::Vector3d(n(rng), n(rng), n(rng)));
+  const Motion truth25 = resample(truth, kModelFps);
+  std::vector<Pose> pred = truth25.frames;
+  for (Pose& p : pred) p.rotations[18] = p.rotations[18] * axis_angle_to_matrix(Eigen::Vector3d(0.3, 0, 0));
+  auto refined = [&](double smoothing) {
+    RefineOptions o;
+    o.smoothing_weight = smoothing;
+    Motion m = truth25;
+    m.frames = pred;
+    refine_poses(m.frames, noisy, parse_location_set("lw"), o);
+    return pose_errors(test::default_body(), m, truth25);
+  };
+  EXPECT_EQ(RefineOptions{}.smoothing_weight, 3.0);
+  const PoseErrors rough = refined(0), smooth = refined(3);
+  EXPECT_LT(smooth.jitter, 0.8 * rough.jitter) << rough.jitter << " → " << smooth.jitter;
+  EXPECT_LT(smooth.bone_rotation_deg.at("lw"), rough.bone_rotation_deg.at("lw") + 0.5);
+  EXPECT_LT(smooth.bone_rotation_deg.at("lw"), 5.0);
+  RefineOptions bad;
+  bad.smoothing_weight = -1;
+  EXPECT_NE(error_of([&] { refine_poses(pred, noisy, parse_location_set("lw"), bad); }).find("must be >= 0"),
             std::string::npos);
 }
 

@@ -11,8 +11,8 @@
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
-#include "imuposer/core/option_error.h"
 #include "imuposer/core/npz.h"
+#include "imuposer/core/option_error.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -102,16 +102,6 @@ Motion mirror_motion(const Motion& m) {
   return out;
 }
 
-Motion rotate_heading(const Motion& m, double radians) {
-  Motion out = m;
-  const Eigen::Matrix3d R = axis_angle_to_matrix(Eigen::Vector3d(0, radians, 0));
-  for (Pose& p : out.frames) {
-    p.rotations[0] = R * p.rotations[0];
-    p.translation = R * p.translation;
-  }
-  return out;
-}
-
 SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
                                 const std::function<void(int, int, long)>& progress) {
   std::error_code ec;
@@ -120,6 +110,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
     throw InputError(o.out_dir + ": exists and is not a folder");
   if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw OptionError("val_fraction", "\x1f must be in [0, 1)");
   if (o.shard_frames < 1) throw OptionError("shard_frames", "\x1f must be positive");
+  if (!(o.heading_error_deg >= 0 && o.heading_error_deg <= 180))
+    throw OptionError("heading_error_deg", "\x1f must be in [0, 180]");
   std::vector<fs::path> clips;
   for (const std::string& f : list_motions(o.motions_dir)) clips.emplace_back(f);
   auto subject_of = [&](const fs::path& p) {
@@ -141,7 +133,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   if (!o.val_subjects.empty()) {
     val.clear();
     for (const auto& v : o.val_subjects) {
-      if (!subject_set.count(v)) throw OptionError("val_subjects", "\x1f: no subject '" + v + "' below " + o.motions_dir);
+      if (!subject_set.count(v))
+        throw OptionError("val_subjects", "\x1f: no subject '" + v + "' below " + o.motions_dir);
       val.insert(v);
     }
   }
@@ -151,7 +144,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   SynthSummary summary;
   for (const auto& s : subjects) (val.count(s) ? summary.val_subjects : summary.train_subjects).push_back(s);
   ShardWriter train(o.out_dir, "train", o.shard_frames), valw(o.out_dir, "val", o.shard_frames);
-  std::uniform_real_distribution<double> heading(0.0, 2 * M_PI);
+  std::uniform_real_distribution<double> random_turn(0.0, 2 * M_PI),
+      calibration_error(-o.heading_error_deg * M_PI / 180, o.heading_error_deg * M_PI / 180);
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const std::string path = clips[i].string();
     Motion m = read_amass_motion(path);
@@ -164,7 +158,9 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
     ShardWriter& w = val.count(subject) ? valw : train;
     for (int mirrored = 0; mirrored <= (o.mirror ? 1 : 0); ++mirrored) {
       Motion seq = mirrored ? mirror_motion(m) : m;
-      const double yaw = o.random_heading ? heading(rng) : 0.0;
+      double yaw = 0.0;  // the turn applied (radians)
+      if (o.heading == HeadingMode::random) yaw = random_turn(rng);
+      if (o.heading == HeadingMode::calibrated) yaw = -facing_angle(seq, 0) + calibration_error(rng);
       if (yaw != 0.0) seq = rotate_heading(seq, yaw);
       const ImuSequence imu = synthesize_imus(body, seq, kFps);
       const Motion targets = resample(seq, kFps);
@@ -181,16 +177,18 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   train.flush();
   valw.flush();
   summary.shards = static_cast<int>(train.written.size() + valw.written.size());
-  nlohmann::ordered_json manifest = {{"fps", kFps},
-                                     {"train", {{"subjects", summary.train_subjects}, {"shards", train.written}}},
-                                     {"val", {{"subjects", summary.val_subjects}, {"shards", valw.written}}},
-                                     {"clips", summary.clips},
-                                     {"skipped_short_clips", summary.skipped},
-                                     {"sequences", summary.sequences},
-                                     {"frames", summary.frames},
-                                     {"seed", o.seed},
-                                     {"mirror", o.mirror},
-                                     {"random_heading", o.random_heading}};
+  nlohmann::ordered_json manifest = {
+      {"fps", kFps},
+      {"train", {{"subjects", summary.train_subjects}, {"shards", train.written}}},
+      {"val", {{"subjects", summary.val_subjects}, {"shards", valw.written}}},
+      {"clips", summary.clips},
+      {"skipped_short_clips", summary.skipped},
+      {"sequences", summary.sequences},
+      {"frames", summary.frames},
+      {"seed", o.seed},
+      {"mirror", o.mirror},
+      {"heading", heading_mode_name(o.heading)},
+      {"heading_error_deg", o.heading == HeadingMode::calibrated ? o.heading_error_deg : 0.0}};
   const fs::path mpath = fs::path(o.out_dir) / "manifest.json";
   write_text_file(mpath.string(), manifest.dump(2) + "\n");
   return summary;

@@ -20,7 +20,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
   require_distinct(o.combinations, "evaluation");
   std::map<std::string, std::vector<PoseErrors>> per_combo;
-  const MotionEstimator estimator(model, {o.online, o.refine, o.batch});
+  const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement});
   EvalResults r;
   r.online = o.online;
   r.refined = o.refine;
@@ -30,7 +30,7 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   int done = 0;
   for (const std::string& clip : clips) {
     ++clip_index;
-    const Motion m = read_amass_motion(clip);
+    const Motion m = estimator.frame_motion(read_amass_motion(clip));
     if (m.frame_count() < 3) {
       done += static_cast<int>(o.combinations.size());
       continue;  // too short for IMU synthesis (as in `synth`)

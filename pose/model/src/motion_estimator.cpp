@@ -33,8 +33,12 @@ Motion MotionEstimator::estimate(const ImuSequence& imu, LocationSet present, co
   Motion m;
   m.fps = kModelFps;
   m.frames = poses_from_model_output(out);
-  if (options_.refine) refine_poses(m.frames, imu, present);
+  if (options_.refine) refine_poses(m.frames, imu, present, options_.refinement);
   return m;
+}
+
+Motion MotionEstimator::frame_motion(const Motion& motion) const {
+  return model_.input_heading() == HeadingMode::calibrated ? face_forward_at_start(motion) : motion;
 }
 
 }  // namespace imuposer

@@ -60,6 +60,11 @@ const ModelArchitecture& PoseModel::architecture() const {
 const std::string& PoseModel::metadata_json() const {
   return impl_->metadata;
 }
+HeadingMode PoseModel::input_heading() const {
+  const auto meta = nlohmann::json::parse(impl_->metadata, nullptr, false);
+  return meta.is_object() && meta.value("input_heading", "") == "calibrated" ? HeadingMode::calibrated
+                                                                             : HeadingMode::as_recorded;
+}
 double PoseModel::acc_scale() const {
   return impl_->acc_scale;
 }
@@ -276,7 +281,8 @@ void PoseModel::save_torchscript(const std::string& path) const {
 PoseModel PoseModel::load_default() {
   const std::span<const std::uint8_t> bytes = embedded_default_model_bytes();
   if (bytes.empty())
-    throw OptionError("model", "this build has no shipped model (assets/models/imuposer_default.npz): name a model file (\x1f)");
+    throw OptionError("model",
+                      "this build has no shipped model (assets/models/imuposer_default.npz): name a model file (\x1f)");
   return from_archive(read_npz_bytes(bytes, "the shipped model"), "the shipped model");
 }
 
@@ -310,6 +316,9 @@ PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) 
     throw InputError(path + ":meta: architecture: " + std::string(e.what()));
   }
   const double acc_scale = need(meta, "acc_scale", "").get<double>();
+  if (meta.contains("input_heading") &&
+      !(meta["input_heading"] == "calibrated" || meta["input_heading"] == "as-recorded"))
+    throw InputError(path + ":meta: input_heading must be \"calibrated\" or \"as-recorded\"");
   need(meta, "fps", "");
   need(meta, "window_frames", "");
   PoseModel model(a_, 0);

@@ -83,8 +83,13 @@ torch::Tensor sixd_to_rotation(const torch::Tensor& x) {
   return torch::stack({c0, c1, c2}, -1);
 }
 
-// Root-relative joint positions (… × 24 × 3) of local rotations (… × 24 × 3 × 3) on rest offsets.
-torch::Tensor forward_kinematics_torch(const torch::Tensor& local, const torch::Tensor& offsets /*24 × 3*/) {
+// Forward kinematics of local rotations (… × 24 × 3 × 3) on rest offsets: root-relative joint
+// positions (… × 24 × 3) and the global rotations of the device sites' bones (… × 5 × 3 × 3, in the
+// location order lw rw lp rp h: kSiteOrientationJoints).
+struct TorchPose {
+  torch::Tensor joints, site_rotations;
+};
+TorchPose forward_kinematics_torch(const torch::Tensor& local, const torch::Tensor& offsets /*24 × 3*/) {
   std::vector<torch::Tensor> global(J), pos(J);
   global[0] = local.select(-3, 0);
   pos[0] = torch::zeros_like(offsets[0]).expand_as(global[0].select(-1, 0));
@@ -93,11 +98,14 @@ torch::Tensor forward_kinematics_torch(const torch::Tensor& local, const torch::
     global[j] = torch::matmul(global[p], local.select(-3, j));
     pos[j] = pos[p] + torch::matmul(global[p], offsets[j].unsqueeze(-1)).squeeze(-1);
   }
-  return torch::stack(pos, -2);
+  std::vector<torch::Tensor> sites;
+  for (int l = 0; l < kLocationCount; ++l) sites.push_back(global[kSiteOrientationJoints[l]]);
+  return {torch::stack(pos, -2), torch::stack(sites, -3)};
 }
 
 struct Batch {
   torch::Tensor x, sixd, joints, mask;
+  torch::Tensor devices;  // windows × 5: 1 where the window's combination has a device at the location
 };
 
 // Windows of kModelWindowFrames frames; a shorter one (a sequence shorter than a window) is padded by
@@ -116,6 +124,7 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
   b.sixd = torch::zeros({n, width, kModelOutputWidth});
   b.joints = torch::zeros({n, width, J, 3});
   b.mask = torch::zeros({n, width});
+  b.devices = torch::zeros({n, kLocationCount});
   for (long k = 0; k < n; ++k) {
     const std::size_t w = order[first + static_cast<std::size_t>(k)];
     const auto [start, len] = s.windows[w];
@@ -148,28 +157,42 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
       b.joints[k].narrow(0, len, width - len).copy_(b.joints[k][len - 1].unsqueeze(0).expand({width - len, J, 3}));
     }
     b.mask[k].narrow(0, 0, len).fill_(1.0);
+    for (int l = 0; l < kLocationCount; ++l) b.devices[k][l] = combo.has(static_cast<Location>(l)) ? 1.0 : 0.0;
   }
   return b;
 }
 
-// Mean over real frames of the 6D MSE plus the joint-position MSE.
-torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& offsets) {
+// Mean over real frames of the 6D MSE plus the joint-position MSE, plus `device_bone_weight` × the
+// MSE of the global rotation matrices of the bones carrying a device (over the devices present).
+torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& offsets, double device_bone_weight) {
   const torch::Tensor y = net->forward(b.x);
   const torch::Tensor frames = b.mask.sum();
   const torch::Tensor m = b.mask.unsqueeze(-1);
   const torch::Tensor rot_loss = ((y - b.sixd).pow(2) * m).sum() / (frames * kModelOutputWidth);
   const auto sizes = y.sizes();
-  const torch::Tensor local = sixd_to_rotation(y.view({sizes[0], sizes[1], J, 6}));
-  const torch::Tensor joints = forward_kinematics_torch(local, offsets);
-  const torch::Tensor joint_loss = ((joints - b.joints).pow(2) * m.unsqueeze(-1)).sum() / (frames * J * 3);
-  return rot_loss + joint_loss;
+  const TorchPose pred = forward_kinematics_torch(sixd_to_rotation(y.view({sizes[0], sizes[1], J, 6})), offsets);
+  const torch::Tensor joint_loss = ((pred.joints - b.joints).pow(2) * m.unsqueeze(-1)).sum() / (frames * J * 3);
+  if (device_bone_weight == 0) return rot_loss + joint_loss;
+  torch::Tensor truth_sites;
+  {
+    torch::NoGradGuard no_grad;
+    truth_sites =
+        forward_kinematics_torch(sixd_to_rotation(b.sixd.view({sizes[0], sizes[1], J, 6})), offsets).site_rotations;
+  }
+  const torch::Tensor present = b.mask.unsqueeze(-1) * b.devices.unsqueeze(1);  // windows × frames × 5
+  const torch::Tensor site_sq = (pred.site_rotations - truth_sites).pow(2).sum({-1, -2});
+  const torch::Tensor site_loss = (site_sq * present).sum() / (present.sum().clamp_min(1) * 9);
+  return rot_loss + joint_loss + device_bone_weight * site_loss;
 }
 
 std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
     << "/" << o.learning_rate << "/" << o.seed << "/" << (o.noise ? "noise/" : "")
-    << (o.random_offsets ? "offsets/" : "") << fs::absolute(o.shards_dir).lexically_normal().string();
+    << (o.random_offsets ? "offsets/" : "")
+    << (o.device_bone_weight != 0 ? "bones" + std::to_string(o.device_bone_weight) + "/" : "")
+    << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
+    << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
 }
 
@@ -181,7 +204,7 @@ class Trainer {
         o_(o),
         progress_(progress),
         threads_(set_threads(o.threads)),
-        model_(o.architecture, o.seed),
+        model_(o.finetune.empty() ? PoseModel(o.architecture, o.seed) : PoseModel::load(o.finetune)),
         rng_(o.seed) {}
 
   TrainSummary run() {
@@ -227,6 +250,8 @@ class Trainer {
     if (!(o_.learning_rate > 0 && o_.learning_rate < 1e3))
       throw OptionError("lr", "\x1f must be a positive learning rate (e.g. 1e-3)");
     if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
+    if (!(o_.device_bone_weight >= 0 && o_.device_bone_weight < 1e6))
+      throw OptionError("device_bone_weight", "\x1f must be a weight >= 0");
   }
 
   // The manifest's train and val shards, the body's bone offsets, the combinations and noise.
@@ -242,6 +267,14 @@ class Trainer {
       throw InputError(manifest_path.string() + ": not valid JSON (" + std::string(e.what()) + ")");
     }
     acc_scale_ = model_.acc_scale();
+    if (model_.is_torchscript())
+      throw OptionError("finetune", "\x1f: a TorchScript module cannot be fine-tuned here (use its .npz)");
+    // Calibrated shards make a model that expects calibrated input (motion_estimator.h); random or
+    // as-recorded headings one that takes motions as they are.
+    const std::string heading =
+        manifest.value("heading", manifest.value("random_heading", true) ? "random" : "as-recorded");
+    heading_ = {{"heading", heading}, {"heading_error_deg", manifest.value("heading_error_deg", 0.0)}};
+    input_heading_ = heading == "calibrated" ? "calibrated" : "as-recorded";
     try {
       load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, train_);
       load_split(dir, manifest.at("val").at("shards"), body_, acc_scale_, val_);
@@ -305,7 +338,7 @@ class Trainer {
       const std::size_t count = std::min<std::size_t>(o_.batch_size, order.size() - first);
       const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed);
       optimizer_->zero_grad();
-      const torch::Tensor loss = batch_loss(net(), b, offsets_);
+      const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.device_bone_weight);
       loss.backward();
       optimizer_->step();
       loss_sum += loss.item<double>() * static_cast<double>(count);
@@ -331,7 +364,7 @@ class Trainer {
       const std::size_t count = std::min<std::size_t>(256, order.size() - first);
       const Batch b = make_batch(val_, order, first, count, combos_, nullptr, noise_, acc_scale_, o_.seed);
       const double frames = b.mask.sum().item<double>();
-      val_sum += batch_loss(net(), b, offsets_).item<double>() * frames;
+      val_sum += batch_loss(net(), b, offsets_, o_.device_bone_weight).item<double>() * frames;
       val_frames += static_cast<long>(frames);
     }
     return val_frames > 0 ? val_sum / static_cast<double>(val_frames) : train_loss;
@@ -357,6 +390,14 @@ class Trainer {
     meta["training"]["seed"] = o_.seed;
     meta["training"]["noise_augmentation"] = o_.noise;
     meta["training"]["random_window_offsets"] = o_.random_offsets;
+    meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
+    meta["training"]["headings"] = heading_;
+    if (!o_.finetune.empty()) {
+      const auto base = nlohmann::ordered_json::parse(model_metadata_at_start_);
+      meta["training"]["finetuned_from"] = {{"file", fs::path(o_.finetune).filename().string()},
+                                            {"training", base.value("training", nlohmann::ordered_json::object())}};
+    }
+    meta["input_heading"] = input_heading_;
     meta["training"]["seconds"] = elapsed_() + resumed_seconds_;
     model_.save(o_.out, meta.dump());
   }
@@ -416,6 +457,9 @@ class Trainer {
   int stale_ = 0, start_epoch_ = 0;
   double resumed_seconds_ = 0;
   std::function<double()> elapsed_;
+  std::string model_metadata_at_start_ = model_.metadata_json();  // the fine-tuned model's (finetune only)
+  nlohmann::ordered_json heading_;                                // the shards' heading mode and calibration error
+  std::string input_heading_ = "as-recorded";
 };
 
 }  // namespace

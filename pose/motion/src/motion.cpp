@@ -36,7 +36,10 @@ std::vector<std::string> list_motions(const std::string& dir) {
 }
 
 Motion read_amass_motion(const std::string& path) {
-  const NpzArchive a = read_npz(path);
+  return amass_motion_from_archive(read_npz(path), path);
+}
+
+Motion amass_motion_from_archive(const NpzArchive& a, const std::string& path) {
   const NpyArray& p = npz_get(a, "poses", path);
   if (p.shape.size() != 2 || (p.shape[1] != 72 && p.shape[1] != 156))
     throw InputError(path + ":poses: expected shape (N, 72) or (N, 156)");
@@ -80,7 +83,7 @@ Motion read_amass_motion(const std::string& path) {
   return m;
 }
 
-void write_amass_motion(const Motion& m, const std::string& path) {
+void write_amass_motion(const Motion& m, const std::string& path, bool float32) {
   const long n = m.frame_count();
   std::vector<double> poses(static_cast<std::size_t>(72 * n)), trans(static_cast<std::size_t>(3 * n));
   for (long f = 0; f < n; ++f) {
@@ -90,11 +93,15 @@ void write_amass_motion(const Motion& m, const std::string& path) {
     }
     for (int c = 0; c < 3; ++c) trans[3 * f + c] = m.frames[f].translation[c];
   }
+  auto array = [float32](const std::vector<double>& v, std::vector<std::int64_t> shape) {
+    if (!float32) return NpyArray::from_doubles(v, std::move(shape));
+    const std::vector<float> f(v.begin(), v.end());
+    return NpyArray::from_floats(f, std::move(shape));
+  };
   NpzArchive a;
-  a["poses"] = NpyArray::from_doubles(poses, {n, 72});
-  a["trans"] = NpyArray::from_doubles(trans, {n, 3});
-  a["betas"] =
-      NpyArray::from_doubles(std::vector<double>(m.betas.data(), m.betas.data() + m.betas.size()), {m.betas.size()});
+  a["poses"] = array(poses, {n, 72});
+  a["trans"] = array(trans, {n, 3});
+  a["betas"] = array(std::vector<double>(m.betas.data(), m.betas.data() + m.betas.size()), {m.betas.size()});
   a["mocap_framerate"] = NpyArray::from_doubles(std::vector<double>{m.fps}, {});
   write_npz(path, a);
 }

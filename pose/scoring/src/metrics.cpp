@@ -10,6 +10,7 @@
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
 #include "imuposer/imu/device_model.h"
+#include "imuposer/motion/heading.h"
 
 namespace imuposer {
 
@@ -111,10 +112,11 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   const Vertices rest = body.rest_joints();
   std::map<std::string, double> jsum, vsum;
   std::map<std::string, long> jcount, vcount;
-  std::vector<Vertices> pred_joints(n);
+  std::vector<Vertices> pred_joints(n), truth_joints(n);
   GlobalPose gp, gt, full_p, full_t;
   Vertices vp, vt;
   std::array<double, kLocationCount> bone_sum{};  // device bone of location l: kSiteOrientationJoints[l]
+  double pelvis_sum = 0, yaw_sum = 0;
   double rot = 0, jpe = 0, vpe = 0;
   e.frame_mpjpe_cm.resize(n);
   e.frame_mpjve_cm.resize(n);
@@ -124,6 +126,7 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
     skinner.skin(p, vp, gp);
     skinner.skin(t, vt, gt);
     pred_joints[f] = gp.joints;
+    truth_joints[f] = gt.joints;
     for (int j = 0; j < J; ++j) {
       rot += Eigen::AngleAxisd(gp.rotations[j].transpose() * gt.rotations[j]).angle();
       const double d = (gp.joints.row(j) - gt.joints.row(j)).norm();
@@ -152,6 +155,8 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
       const int bone = kSiteOrientationJoints[l];
       bone_sum[l] += Eigen::AngleAxisd(full_p.rotations[bone].transpose() * full_t.rotations[bone]).angle();
     }
+    pelvis_sum += Eigen::AngleAxisd(full_p.rotations[0].transpose() * full_t.rotations[0]).angle();
+    yaw_sum += std::abs(std::remainder(facing_angle(predicted, f) - facing_angle(truth, f), 2 * std::numbers::pi));
     e.frame_mpjpe_cm[f] = (jpe - jpe_before) / J * 100.0;
     e.frame_mpjve_cm[f] = (vpe - vpe_before) / static_cast<double>(vp.rows()) * 100.0;
   }
@@ -162,15 +167,19 @@ PoseErrors pose_errors(const BodyModel& body, const Motion& predicted, const Mot
   for (const auto& [r, s] : vsum) e.region_mpjve_cm[r] = s / vcount[r] * 100.0;
   for (int l = 0; l < kLocationCount; ++l)
     e.bone_rotation_deg[kLocationNames[l]] = bone_sum[l] / n * 180.0 / std::numbers::pi;
+  e.pelvis_rotation_deg = pelvis_sum / n * 180.0 / std::numbers::pi;
+  e.pelvis_yaw_deg = yaw_sum / n * 180.0 / std::numbers::pi;
   if (n >= 4) {
     const double fps3 = std::pow(truth.fps > 0 ? truth.fps : 25.0, 3);
-    double jit = 0;
-    for (int f = 3; f < n; ++f)
-      for (int j = 0; j < J; ++j)
-        jit += (pred_joints[f].row(j) - 3 * pred_joints[f - 1].row(j) + 3 * pred_joints[f - 2].row(j) -
-                pred_joints[f - 3].row(j))
-                   .norm();
-    e.jitter = jit / ((n - 3) * J) * fps3 / 100.0;
+    auto jitter = [&](const std::vector<Vertices>& joints) {
+      double jit = 0;
+      for (int f = 3; f < n; ++f)
+        for (int j = 0; j < J; ++j)
+          jit += (joints[f].row(j) - 3 * joints[f - 1].row(j) + 3 * joints[f - 2].row(j) - joints[f - 3].row(j)).norm();
+      return jit / ((n - 3) * J) * fps3 / 100.0;
+    };
+    e.jitter = jitter(pred_joints);
+    e.truth_jitter = jitter(truth_joints);
   }
   return e;
 }
@@ -198,6 +207,9 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
     m.mpjpe_cm += w * p.mpjpe_cm;
     m.mpjve_cm += w * p.mpjve_cm;
     m.jitter += w * p.jitter;
+    m.truth_jitter += w * p.truth_jitter;
+    m.pelvis_rotation_deg += w * p.pelvis_rotation_deg;
+    m.pelvis_yaw_deg += w * p.pelvis_yaw_deg;
   }
   keyed_mean(&PoseErrors::region_mpjpe_cm);
   keyed_mean(&PoseErrors::region_mpjve_cm);

@@ -7,6 +7,7 @@
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/option_error.h"
 #include "imuposer/core/rotation.h"
 
 namespace imuposer {
@@ -43,8 +44,10 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
     throw InputError("refinement: " + std::to_string(poses.size()) + " poses but " + std::to_string(imu.frame_count()) +
                      " IMU frames");
   constexpr double kStep = 1e-6;
+  if (!(o.prior_weight >= 0 && o.smoothing_weight >= 0))
+    throw OptionError("refine_weights", "\x1f: the prior and smoothing weights must be >= 0");
   // Residual r(x) = (vec(G(x) − T), √prior · x): its squared norm is the loss of refinement.h.
-  const double prior = std::sqrt(o.prior_weight);
+  const double prior = std::sqrt(o.prior_weight), smooth = std::sqrt(o.smoothing_weight);
   std::array<Eigen::VectorXd, kLocationCount> previous;  // each location's correction at the previous frame
   for (std::size_t f = 0; f < poses.size(); ++f) {
     Pose& pose = poses[f];
@@ -57,22 +60,24 @@ void refine_poses(std::vector<Pose>& poses, const ImuSequence& imu, LocationSet 
       std::vector<Eigen::Matrix3d> base;
       for (const int j : chain) base.push_back(pose.rotations[j]);
       const int n = static_cast<int>(3 * chain.size());
+      // Warm start from the previous frame's correction: consecutive frames then land on the same
+      // branch of the minimum, so refined poses stay as smooth as the network's.
+      const Eigen::VectorXd x_prev = previous[l].size() == n ? previous[l] : Eigen::VectorXd::Zero(n);
       auto residual = [&](const Eigen::VectorXd& d) {
         Pose p = pose;
         for (std::size_t k = 0; k < chain.size(); ++k)
           p.rotations[chain[k]] = base[k] * axis_angle_to_matrix(d.segment<3>(3 * k));
-        Eigen::VectorXd r(9 + n);
+        Eigen::VectorXd r(9 + 2 * n);
         const Eigen::Matrix3d e = global_rotation(p, site) - target;
         r.head<9>() = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(e.data());
-        r.tail(n) = prior * d;
+        r.segment(9, n) = prior * d;
+        r.tail(n) = smooth * (d - x_prev);
         return r;
       };
-      // Warm start from the previous frame's correction: consecutive frames then land on the same
-      // branch of the minimum, so refined poses stay as smooth as the network's.
-      Eigen::VectorXd x = previous[l].size() == n ? previous[l] : Eigen::VectorXd::Zero(n);
+      Eigen::VectorXd x = x_prev;
       for (int it = 0; it < o.iterations; ++it) {
         const Eigen::VectorXd r = residual(x);
-        Eigen::MatrixXd jac(9 + n, n);
+        Eigen::MatrixXd jac(9 + 2 * n, n);
         for (int k = 0; k < n; ++k) {
           Eigen::VectorXd a = x, b = x;
           a[k] += kStep;

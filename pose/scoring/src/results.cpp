@@ -77,11 +77,14 @@ nlohmann::ordered_json to_json(const PoseErrors& e) {
   j["mpjpe_cm"] = e.mpjpe_cm;
   j["mpjve_cm"] = e.mpjve_cm;
   j["jitter"] = e.jitter;
+  j["truth_jitter"] = e.truth_jitter;
   j["mpjve_cm_sd"] = e.mpjve_cm_sd;
   j["frames"] = e.frames;
   j["regions_mpjpe_cm"] = e.region_mpjpe_cm;
   j["regions_mpjve_cm"] = e.region_mpjve_cm;
   j["bone_rotation_deg"] = e.bone_rotation_deg;
+  j["pelvis_rotation_deg"] = e.pelvis_rotation_deg;
+  j["pelvis_yaw_deg"] = e.pelvis_yaw_deg;
   return j;
 }
 
@@ -108,11 +111,14 @@ PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
     e.mpjpe_cm = j.at("mpjpe_cm").get<double>();
     e.mpjve_cm = j.at("mpjve_cm").get<double>();
     e.jitter = j.at("jitter").get<double>();
+    e.truth_jitter = j.value("truth_jitter", 0.0);
     e.mpjve_cm_sd = j.value("mpjve_cm_sd", 0.0);
     e.frames = j.value("frames", 0L);
     e.region_mpjpe_cm = j.value("regions_mpjpe_cm", std::map<std::string, double>{});
     e.region_mpjve_cm = j.value("regions_mpjve_cm", std::map<std::string, double>{});
     e.bone_rotation_deg = j.value("bone_rotation_deg", std::map<std::string, double>{});
+    e.pelvis_rotation_deg = j.value("pelvis_rotation_deg", 0.0);
+    e.pelvis_yaw_deg = j.value("pelvis_yaw_deg", 0.0);
   } catch (const nlohmann::json::exception& x) {
     throw InputError(what + ": " + std::string(x.what()));
   }
@@ -168,7 +174,11 @@ std::string results_json(const EvalResults& r) {
   j["mode"] = r.online ? "online" : "offline";
   j["refined"] = r.refined;
   j["noise"] = r.noise;
-  j["units"] = {{"mpjre_deg", "degrees"}, {"mpjpe_cm", "cm"}, {"mpjve_cm", "cm"}, {"jitter", "10^2 m/s^3"}};
+  j["units"] = {{"mpjre_deg", "degrees"},
+                {"mpjpe_cm", "cm"},
+                {"mpjve_cm", "cm"},
+                {"jitter", "10^2 m/s^3"},
+                {"truth_jitter", "10^2 m/s^3"}};
   return j.dump(2);
 }
 

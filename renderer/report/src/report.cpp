@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "imuposer/core/error.h"
-#include "imuposer/core/option_error.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/core/image_io.h"
+#include "imuposer/core/option_error.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
 #include "imuposer/gl/body_scene.h"
@@ -356,8 +356,10 @@ struct ItemRenderer {
 
   const std::pair<ImuSequence, Motion>& inputs(const ReportSequence& s) {
     auto& prep = prepared[&s];
-    if (prep.second.frame_count() == 0)
-      prep = {synthesize_imus(body, s.motion, kModelFps), resample(s.motion, kModelFps)};
+    if (prep.second.frame_count() == 0) {
+      const Motion framed = estimator.frame_motion(s.motion);
+      prep = {synthesize_imus(body, framed, kModelFps), resample(framed, kModelFps)};
+    }
     return prep;
   }
 
@@ -437,7 +439,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
   const fs::path out(o.out_dir);
   prepare_output_folder(out);
   const PoseModel model = PoseModel::load_or_default(o.model);
-  const MotionEstimator estimator(model, {.online = false, .refine = o.refine});
+  const MotionEstimator estimator(model, {.online = false, .refine = o.refine, .batch = 64, .refinement = {}});
   std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" +
                        video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);

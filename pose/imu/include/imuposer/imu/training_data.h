@@ -8,7 +8,7 @@
 // Shard `OUT/{train,val}_NNNN.npz`: acc (N,5,3) m/s² and ori (N,5,9) row-major rotations, in the
 // location order lw rw lp rp h; pose (N,72) axis-angle and trans (N,3) at 25 Hz; starts (S+1,) the
 // first frame of each sequence; meta (uint8 JSON: fps and per-sequence source, subject, mirrored,
-// heading_deg). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
+// heading_deg: the turn applied). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
 // for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
 // still counts in the split).
 #pragma once
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "imuposer/body/body_model.h"
+#include "imuposer/motion/heading.h"
 #include "imuposer/motion/motion.h"
 
 namespace imuposer {
@@ -26,9 +27,12 @@ struct SynthOptions {
   double val_fraction = 0.1;  // share of subjects, rounded (at least one when > 0 and there are two or more)
   std::vector<std::string> val_subjects;  // when not empty: exactly these subjects are validation (val_fraction unused)
   bool mirror = true;                     // also write each clip mirrored left ↔ right
-  bool random_heading = true;             // rotate each sequence about the vertical by a random angle
-  unsigned long long seed = 0;            // split and headings are drawn from it: same seed, same bytes
-  long shard_frames = 100000;             // a shard is written once it holds this many frames
+  // Each sequence (a clip and its mirror) turned about the vertical: calibrated = to face +Z at its
+  // first frame, then by a uniform calibration error in ±heading_error_deg; random = by a uniform angle.
+  HeadingMode heading = HeadingMode::calibrated;
+  double heading_error_deg = 10;
+  unsigned long long seed = 0;  // split, headings and errors are drawn from it: same seed, same bytes
+  long shard_frames = 100000;   // a shard is written once it holds this many frames
 };
 
 struct SynthSummary {
@@ -40,8 +44,6 @@ struct SynthSummary {
 
 // Mirrors a motion left ↔ right (x → −x): left/right joints swap, rotations reflect.
 Motion mirror_motion(const Motion& motion);
-// Turns a motion about the vertical (Y) axis through the origin by `radians`.
-Motion rotate_heading(const Motion& motion, double radians);
 
 // Runs the pipeline. `progress(clips_done, clips_total, frames_done)` is called after each clip.
 // Throws InputError for a missing or empty folder, an unreadable clip (naming it), or an existing

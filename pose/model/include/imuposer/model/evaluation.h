@@ -11,6 +11,7 @@
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/device_noise.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/scoring/refinement.h"
 #include "imuposer/scoring/results.h"
 
 namespace imuposer {
@@ -21,6 +22,7 @@ struct EvalOptions {
   bool online = false;  // rolling-window inference (pose_model.h; the Eigen path runs it where it can); else offline
   int batch = 64;       // online windows per forward
   bool refine = false;  // joint-rotation refinement (refinement.h) on the predictions
+  RefineOptions refinement;
   // Consumer-device noise (device_noise.h) on the synthesized IMUs: for sequence i and combination
   // k, an arrangement giving k and its noise drawn from a generator seeded by (seed, i, k).
   bool noise = false;

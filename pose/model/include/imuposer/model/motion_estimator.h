@@ -9,6 +9,7 @@
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/motion/motion.h"
+#include "imuposer/scoring/refinement.h"
 
 namespace imuposer {
 
@@ -19,6 +20,7 @@ struct EstimateOptions {
                         // sequence at once
   bool refine = false;  // refinement.h on the predicted poses
   int batch = 64;       // online windows per libtorch forward (TorchScript modules without official names only)
+  RefineOptions refinement;  // its weights, when `refine`
 };
 
 class MotionEstimator {
@@ -35,6 +37,11 @@ class MotionEstimator {
   // device (others masked). InputError naming `what` (the IMU's source) for no frames, a wrong
   // width or a NaN/infinite value.
   Motion estimate(const ImuSequence& imu, LocationSet present, const std::string& what) const;
+
+  // A recorded motion framed as the model expects it before IMUs are synthesized from it (and it is
+  // scored against): turned to face +Z at its start for a calibrated model (PoseModel::input_heading),
+  // as it is otherwise. `eval`, `report` and `predict --motion` all go through this.
+  Motion frame_motion(const Motion& motion) const;
 
  private:
   const PoseModel& model_;

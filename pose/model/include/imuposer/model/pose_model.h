@@ -20,6 +20,7 @@
 #include <string>
 
 #include "imuposer/core/npz.h"
+#include "imuposer/motion/heading.h"
 #include "imuposer/scoring/model_input.h"
 
 namespace imuposer {
@@ -54,6 +55,9 @@ class PoseModel {
 
   const ModelArchitecture& architecture() const;
   const std::string& metadata_json() const;  // as loaded or last saved
+  // How the model's input must be framed (metadata `input_heading`; absent: as-recorded): a
+  // calibrated model was trained on motions facing +Z at their start (heading.h).
+  HeadingMode input_heading() const;
   double acc_scale() const;
   long parameter_count() const;
 

@@ -10,6 +10,8 @@
 // combination), early stopping on it. A checkpoint (OUT.ckpt/: weights, optimizer, epoch, RNG state)
 // is written after every epoch; `resume` continues from it exactly. The best model by validation loss
 // is written to OUT (model file, pose_model.h) as training goes. Optional noise augmentation (below).
+// The model's metadata says how its input must be framed (`input_heading`): "calibrated" when the
+// shards were synthesized with calibrated headings (training_data.h), else "as-recorded".
 #pragma once
 #include <functional>
 #include <random>
@@ -34,8 +36,12 @@ struct TrainOptions {
   unsigned long long seed = 0;
   int threads = 2;
   bool random_offsets = true;  // training windows cut from a random offset per sequence every epoch
-  bool resume = false;         // continue from OUT.ckpt/
-  double max_seconds = 0;      // > 0: stop (with a checkpoint) after this much training time
+  // > 0: adds this weight × the MSE of the global rotation matrices of the bones that carry a device
+  // in the window (wrist, thigh, head: kSiteOrientationJoints) — the model is told to honour them.
+  double device_bone_weight = 0;
+  std::string finetune;    // not empty: start from this model file's weights and architecture (not `architecture`)
+  bool resume = false;     // continue from OUT.ckpt/
+  double max_seconds = 0;  // > 0: stop (with a checkpoint) after this much training time
   // Consumer-device noise augmentation (device_noise.h): each window use draws, with its
   // combination, one of the device arrangements giving it and that arrangement's noise. Validation
   // windows get noise too, from a fixed per-window seed.

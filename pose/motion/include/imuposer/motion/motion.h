@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "imuposer/body/pose.h"
+#include "imuposer/core/npz.h"
 
 namespace imuposer {
 
@@ -32,8 +33,11 @@ void check_frame_rate(double fps, const std::string& what);
 // Throws InputError naming the file and key for a missing key, wrong shape, NaN, a frame rate outside
 // check_frame_rate's range, or no frames.
 Motion read_amass_motion(const std::string& path);
-// Writes `poses` (N, 72), `trans`, `betas`, `mocap_framerate` atomically.
-void write_amass_motion(const Motion& motion, const std::string& path);
+// The same from an archive in memory (e.g. an embedded file); `what` names it in errors.
+Motion amass_motion_from_archive(const NpzArchive& archive, const std::string& what);
+// Writes `poses` (N, 72), `trans`, `betas`, `mocap_framerate` atomically; float64, or with `float32`
+// the arrays as float32 (half the bytes; axis-angle to ~1e-7 rad, translation to ~0.1 µm per metre).
+void write_amass_motion(const Motion& motion, const std::string& path, bool float32 = false);
 
 // Every AMASS-schema motion (`.npz`) below `dir`, recursively, in sorted order (so runs are
 // reproducible). InputError "DIR: no such folder" / "DIR: no .npz motions found".

@@ -2,7 +2,9 @@
 // the local rotations of the chain above its bone are adjusted so that the bone's global orientation
 // matches the IMU's — wrist (site joint 18/19): shoulder and elbow; head (15): neck and head; pocket
 // (1/2): the hip — through small axis-angle corrections x of those local rotations, minimizing
-// |G_site(x) − R_imu|²_F + prior_weight · |x|² (the prior keeps them near the network's prediction).
+// |G_site(x) − R_imu|²_F + prior_weight · |x|² + smoothing_weight · |x − x_{t−1}|² (the prior keeps
+// them near the network's prediction; the smoothing term near the previous frame's correction, so that
+// the correction does not pass the IMU orientations' frame-to-frame noise on to the pose).
 // Solved per frame by damped Gauss–Newton (Levenberg–Marquardt, central-difference Jacobian), each
 // location starting from its previous frame's correction. The paper (and this project before) took a
 // fixed number of Adam steps from zero instead: Adam's normalized steps stop wherever the last step
@@ -20,6 +22,9 @@ struct RefineOptions {
   int iterations = 5;         // Gauss–Newton steps per frame and location (stops early once converged)
   double prior_weight = 0.1;  // weight of |correction|² against the orientation mismatch
   double damping = 1e-3;      // Levenberg–Marquardt damping added to JᵀJ
+  // Weight of |correction − previous frame's correction|²: 3 kept refined jitter within 1.16× the
+  // unrefined one on 18 test clips (0: 1.4–1.5×) with the device bones within 4° (0: 1.3°) and the same MPJVE.
+  double smoothing_weight = 3;
 };
 
 // `poses` (24 SMPL local rotations each) and `imu` frame by frame (same count: InputError otherwise).
