@@ -68,7 +68,11 @@ void add_predict(CLI::App& app) {
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);
-    const MotionEstimator estimator(model, {*online, *refine, *batch, {}});
+    EstimateOptions estimate_options;
+    estimate_options.online = *online;
+    estimate_options.refine = *refine;
+    estimate_options.batch = *batch;
+    const MotionEstimator estimator(model, estimate_options);
     ImuSequence imu;
     if (!imu_path->empty())
       imu = read_imu_file(*imu_path);

@@ -137,6 +137,11 @@ TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACal
   EXPECT_EQ(meta["input_heading"], "calibrated");
   EXPECT_EQ(meta["training"]["headings"]["heading"], "calibrated");
   EXPECT_EQ(bones.input_heading(), HeadingMode::calibrated);
+  // "random" is how shards are made, not how a model's input is framed: refused.
+  EXPECT_NE(error_of([&] { bones.save((dir / "bad.npz").string(), R"({"input_heading": "random"})"); })
+                .find("input_heading must be"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "bad.npz"));
 
   // Fine-tuning: no epoch at a negligible rate keeps the weights; the architecture is the model's.
   TrainOptions ft = options("tuned.npz", 0);

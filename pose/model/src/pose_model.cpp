@@ -13,6 +13,20 @@
 
 namespace imuposer {
 
+namespace {
+// The metadata's `input_heading` (absent: as-recorded; "random" is a training mode, not an input
+// framing). InputError "WHAT: input_heading ..." otherwise.
+template <class Json>
+HeadingMode input_heading_of(const Json& meta, const std::string& what) {
+  if (!meta.contains("input_heading")) return HeadingMode::as_recorded;
+  const auto& v = meta["input_heading"];
+  const std::string name = v.is_string() ? v.template get<std::string>() : v.dump();
+  if (name == heading_mode_name(HeadingMode::calibrated)) return HeadingMode::calibrated;
+  if (name == heading_mode_name(HeadingMode::as_recorded)) return HeadingMode::as_recorded;
+  throw InputError(what + ": input_heading must be \"calibrated\" or \"as-recorded\", not " + name);
+}
+}  // namespace
+
 PoseNetworkImpl::PoseNetworkImpl(int hidden, int layers, double p) {
   dropout = register_module("dropout", torch::nn::Dropout(torch::nn::DropoutOptions(p)));
   linear1 = register_module("linear1", torch::nn::Linear(kModelInputWidth, hidden));
@@ -61,9 +75,7 @@ const std::string& PoseModel::metadata_json() const {
   return impl_->metadata;
 }
 HeadingMode PoseModel::input_heading() const {
-  const auto meta = nlohmann::json::parse(impl_->metadata, nullptr, false);
-  return meta.is_object() && meta.value("input_heading", "") == "calibrated" ? HeadingMode::calibrated
-                                                                             : HeadingMode::as_recorded;
+  return impl_->input_heading;
 }
 double PoseModel::acc_scale() const {
   return impl_->acc_scale;
@@ -126,8 +138,10 @@ void PoseModel::save(const std::string& path, const std::string& metadata_json) 
   a["meta"] = NpyArray::from_bytes(
       std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
       {static_cast<std::int64_t>(text.size())});
+  const HeadingMode heading = input_heading_of(meta, "PoseModel::save");
   write_npz(path, a);
   impl_->metadata = text;
+  impl_->input_heading = heading;
 }
 
 namespace {
@@ -316,9 +330,6 @@ PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) 
     throw InputError(path + ":meta: architecture: " + std::string(e.what()));
   }
   const double acc_scale = need(meta, "acc_scale", "").get<double>();
-  if (meta.contains("input_heading") &&
-      !(meta["input_heading"] == "calibrated" || meta["input_heading"] == "as-recorded"))
-    throw InputError(path + ":meta: input_heading must be \"calibrated\" or \"as-recorded\"");
   need(meta, "fps", "");
   need(meta, "window_frames", "");
   PoseModel model(a_, 0);
@@ -337,6 +348,7 @@ PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) 
     std::vector<float> f(v.begin(), v.end());
     item.value().copy_(torch::from_blob(f.data(), item.value().sizes(), torch::kFloat32));
   }
+  model.impl_->input_heading = input_heading_of(meta, path + ":meta");
   model.impl_->metadata = meta.dump(2);
   return model;
 }

@@ -26,6 +26,7 @@ struct PoseModel::Impl {
   ModelArchitecture architecture;
   PoseNetwork network{nullptr};
   std::string metadata = "{}";
+  HeadingMode input_heading = HeadingMode::as_recorded;  // from metadata's input_heading (pose_model.h)
   double acc_scale = kDefaultAccScale;
   // A loaded TorchScript module (pose_model.h): it runs inference instead of `network`, whose
   // weights are valid only when `weights_known`.

@@ -271,10 +271,15 @@ class Trainer {
       throw OptionError("finetune", "\x1f: a TorchScript module cannot be fine-tuned here (use its .npz)");
     // Calibrated shards make a model that expects calibrated input (motion_estimator.h); random or
     // as-recorded headings one that takes motions as they are.
-    const std::string heading =
-        manifest.value("heading", manifest.value("random_heading", true) ? "random" : "as-recorded");
+    const std::string heading = manifest.value(
+        "heading",
+        heading_mode_name(manifest.value("random_heading", true) ? HeadingMode::random : HeadingMode::as_recorded));
+    try {
+      shard_heading_ = parse_heading_mode(heading);
+    } catch (const OptionError&) {
+      throw InputError(manifest_path.string() + ": unknown heading '" + heading + "'");
+    }
     heading_ = {{"heading", heading}, {"heading_error_deg", manifest.value("heading_error_deg", 0.0)}};
-    input_heading_ = heading == "calibrated" ? "calibrated" : "as-recorded";
     try {
       load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, train_);
       load_split(dir, manifest.at("val").at("shards"), body_, acc_scale_, val_);
@@ -397,7 +402,8 @@ class Trainer {
       meta["training"]["finetuned_from"] = {{"file", fs::path(o_.finetune).filename().string()},
                                             {"training", base.value("training", nlohmann::ordered_json::object())}};
     }
-    meta["input_heading"] = input_heading_;
+    meta["input_heading"] = heading_mode_name(shard_heading_ == HeadingMode::calibrated ? HeadingMode::calibrated
+                                                                                        : HeadingMode::as_recorded);
     meta["training"]["seconds"] = elapsed_() + resumed_seconds_;
     model_.save(o_.out, meta.dump());
   }
@@ -458,8 +464,8 @@ class Trainer {
   double resumed_seconds_ = 0;
   std::function<double()> elapsed_;
   std::string model_metadata_at_start_ = model_.metadata_json();  // the fine-tuned model's (finetune only)
-  nlohmann::ordered_json heading_;                                // the shards' heading mode and calibration error
-  std::string input_heading_ = "as-recorded";
+  nlohmann::ordered_json heading_;  // the shards' heading mode and calibration error, as recorded in the metadata
+  HeadingMode shard_heading_ = HeadingMode::as_recorded;
 };
 
 }  // namespace

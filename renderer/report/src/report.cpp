@@ -439,7 +439,9 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
   const fs::path out(o.out_dir);
   prepare_output_folder(out);
   const PoseModel model = PoseModel::load_or_default(o.model);
-  const MotionEstimator estimator(model, {.online = false, .refine = o.refine, .batch = 64, .refinement = {}});
+  EstimateOptions estimate_options;  // offline, default refinement weights
+  estimate_options.refine = o.refine;
+  const MotionEstimator estimator(model, estimate_options);
   std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" +
                        video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
