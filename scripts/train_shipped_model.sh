@@ -10,8 +10,8 @@
 #      ±HEADING_ERROR degrees (as a calibrated live system and the real datasets are), with a loss on the
 #      global orientation of the bones carrying a device (weight DEVICE_BONE_LOSS). Its model file says
 #      `input_heading: calibrated`, so eval/report/predict face their motions forward the same way.
-# Outputs: WORKDIR/base.npz (stage 1: assets/models/imuposer_default.npz) and WORKDIR/imuposer_default.npz
-# (stage 2: assets/models/imuposer_calibrated.npz). Resumable: rerun with --resume after an interruption
+# Outputs: WORKDIR/base.npz (stage 1: assets/models/imuposer_any_heading.npz) and WORKDIR/imuposer_default.npz
+# (stage 2: assets/models/imuposer_default.npz, the embedded default). Resumable: rerun with --resume after an interruption
 # (a finished base stage is kept).
 # Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only]
 #   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), EPOCHS (300), THREADS (2),

@@ -84,6 +84,12 @@ expect_error "convert to an unknown format" "expected .npz or .pt" "$bin" model 
 "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lw_rp_h --size 320x180 --out "$tmp/cmp.mp4" >/dev/null 2>&1
 check "render → MP4" test -s "$tmp/cmp.mp4"
 check "the MP4 starts with an ftyp box" grep -q ftyp <(head -c 12 "$tmp/cmp.mp4")
+# The same bytes whatever the heap held before (glibc fills new and freed memory with the byte):
+# x264's MB-tree once read memory it never wrote, and the videos of a report depended on its history.
+for fill in 1 165; do
+  MALLOC_PERTURB_=$fill "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lw_rp_h --size 320x180 --out "$tmp/cmp_$fill.mp4" >/dev/null 2>&1
+  check "render: same bytes with the heap filled with $fill" cmp -s "$tmp/cmp.mp4" "$tmp/cmp_$fill.mp4"
+done
 frames=$("$bin" motion info "$tmp/p.npz" --json | sed -n 's/.*"frames": \([0-9]*\).*/\1/p')
 "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/pngs" >/dev/null 2>&1
 check "render → one PNG per frame" test "$(ls "$tmp/pngs" | wc -l)" -eq "$frames"

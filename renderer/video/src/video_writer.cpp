@@ -96,6 +96,12 @@ struct VideoWriter::Impl {
     if (fmt->oformat->flags & AVFMT_GLOBALHEADER) codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     av_opt_set(codec->priv_data, "preset", options.preset.c_str(), 0);
     av_opt_set(codec->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
+    // No MB-tree: with it (and B-frames), Debian's x264 (core 164) reads heap memory it never wrote,
+    // so the same frames gave different bytes depending on what the process had freed before (shown
+    // with MALLOC_PERTURB_: four fill bytes, four outputs; without MB-tree, one). Reports must repeat
+    // byte for byte and a resumed report's items must equal an uninterrupted run's. Cost: ~13 % larger
+    // files at the same CRF (measured on the report test's 24 videos).
+    av_opt_set(codec->priv_data, "x264-params", "mbtree=0", 0);
     if (const int r = avcodec_open2(codec, h264, nullptr); r < 0) fail("cannot open the H.264 encoder", r);
     if (const int r = avcodec_parameters_from_context(stream->codecpar, codec); r < 0)
       fail("cannot set up the stream", r);
