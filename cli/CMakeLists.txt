@@ -9,6 +9,7 @@ add_executable(imuposer
   combos.cpp
   motion_info.cpp
   motion_import.cpp
+  dataset_import.cpp
   synth.cpp
   render.cpp
   figure.cpp

@@ -13,6 +13,7 @@ void add_imgdiff(CLI::App& app);
 void add_combos(CLI::App& app);
 void add_motion_info(CLI::App& motion);
 void add_motion_import(CLI::App& motion);
+void add_dataset_import(CLI::App& dataset);
 void add_synth(CLI::App& app);
 void add_train(CLI::App& app);
 void add_predict(CLI::App& app);

@@ -8,8 +8,9 @@ namespace imuposer::cli {
 
 // --body FILE: the body model (SMPL/SMPL-H .npz or one `body convert` wrote); empty = embedded.
 inline CLI::Option* add_body_option(CLI::App& cmd, std::string& path) {
-  return cmd.add_option(
-      "--body", path, "Body model .npz (SMPL, SMPL-H or `body convert` output; default: the embedded procedural body)");
+  return cmd.add_option("--body", path,
+                        "Body model .npz (SMPL, SMPL-H or `body convert` output) or the official SMPL .pkl; default: "
+                        "the embedded procedural body");
 }
 
 // --model FILE: a model file (or, where `torchscript`, a TorchScript module too); empty = the shipped model.
@@ -22,7 +23,8 @@ inline CLI::Option* add_model_option(CLI::App& cmd, std::string& path, bool torc
 // --size WIDTHxHEIGHT (16–8192 each; parsed by renderer parse_image_size). `note` is appended in brackets.
 inline CLI::Option* add_size_option(CLI::App& cmd, std::string& size, const std::string& default_size,
                                     const std::string& note = "") {
-  return cmd.add_option("--size", size, "Image size WIDTHxHEIGHT, 16–8192 each" + (note.empty() ? "" : " (" + note + ")"))
+  return cmd
+      .add_option("--size", size, "Image size WIDTHxHEIGHT, 16–8192 each" + (note.empty() ? "" : " (" + note + ")"))
       ->default_val(default_size);
 }
 

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   motion->require_subcommand(1);
   imuposer::cli::add_motion_info(*motion);
   imuposer::cli::add_motion_import(*motion);
+  CLI::App* dataset = add_command(app, "dataset");
+  dataset->require_subcommand(1);
+  imuposer::cli::add_dataset_import(*dataset);
   imuposer::cli::add_synth(app);
   imuposer::cli::add_render(app);
   imuposer::cli::add_figure(app);

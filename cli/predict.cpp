@@ -1,8 +1,10 @@
 // `imuposer predict (--imu IMU.npz | --motion M.npz) --combo lw_rp_h --out P.npz [--model FILE]
 //                   [--online] [--batch N] [--refine] [--body FILE]`
-// IMU.npz: `acc` (N, 5, 3) m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world, at 25 Hz, locations
-// lw rw lp rp h (a `synth` shard's layout); or a motion whose virtual IMUs are synthesized first.
+// IMU.npz (imu/imu_file.h): `acc` (N, 5, 3) m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world,
+// locations lw rw lp rp h, at `fps` (25 when absent; other rates resampled to 25 Hz); or a motion whose
+// virtual IMUs are synthesized first.
 // Output: an AMASS-schema motion at 25 Hz (root translation zero: the model estimates pose only).
+#include <cmath>
 #include <iostream>
 
 #include "command_table.h"
@@ -11,39 +13,12 @@
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/model/motion_estimator.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/scoring/model_input.h"
 
 namespace imuposer::cli {
-
-namespace {
-ImuSequence read_imu_file(const std::string& path) {
-  const NpzArchive a = read_npz(path);
-  const NpyArray& acc = npz_get(a, "acc", path);
-  const NpyArray& ori = npz_get(a, "ori", path);
-  if (acc.shape.size() != 3 || acc.shape[1] != kLocationCount || acc.shape[2] != 3)
-    throw InputError(path + ":acc: expected shape (N, 5, 3)");
-  const std::int64_t n = acc.shape[0];
-  const bool ori_ok =
-      (ori.shape.size() == 3 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 9) ||
-      (ori.shape.size() == 4 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 3 &&
-       ori.shape[3] == 3);
-  if (!ori_ok) throw InputError(path + ":ori: expected shape (N, 5, 9) or (N, 5, 3, 3) with N = " + std::to_string(n));
-  const std::vector<double> av = acc.to_doubles(), ov = ori.to_doubles();
-  ImuSequence imu;
-  imu.fps = kModelFps;
-  imu.acceleration.resize(n);
-  imu.orientation.resize(n);
-  for (std::int64_t f = 0; f < n; ++f)
-    for (int l = 0; l < kLocationCount; ++l) {
-      for (int c = 0; c < 3; ++c) imu.acceleration[f][l][c] = av[(f * kLocationCount + l) * 3 + c];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = ov[(f * kLocationCount + l) * 9 + 3 * r + c];
-    }
-  return imu;
-}
-}  // namespace
 
 void add_predict(CLI::App& app) {
   auto* cmd = add_command(app, "predict");
@@ -53,7 +28,8 @@ void add_predict(CLI::App& app) {
        body_path = std::make_shared<std::string>();
   auto online = std::make_shared<bool>(false), refine = std::make_shared<bool>(false);
   auto batch = std::make_shared<int>(64);
-  auto* imu_opt = cmd->add_option("--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9) at 25 Hz");
+  auto* imu_opt = cmd->add_option(
+      "--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9), fps (default 25; other rates are resampled to 25 Hz)");
   cmd->add_option("--motion", *motion_path, "Or a motion .npz: its virtual IMUs are synthesized")->excludes(imu_opt);
   cmd->add_option("--combo", *combo, "Locations that carry a device, e.g. lw_rp_h (others are masked)")->required();
   cmd->add_option("--out", *out, "Predicted motion .npz (AMASS schema, 25 Hz)")->required();
@@ -74,11 +50,13 @@ void add_predict(CLI::App& app) {
     estimate_options.batch = *batch;
     const MotionEstimator estimator(model, estimate_options);
     ImuSequence imu;
-    if (!imu_path->empty())
+    if (!imu_path->empty()) {
       imu = read_imu_file(*imu_path);
-    else  // the motion framed as the model expects (calibrated heading), as eval and report do
+      if (std::abs(imu.fps - kModelFps) > 1e-9) imu = resample_imus(imu, kModelFps);
+    } else {  // the motion framed as the model expects (calibrated heading), as eval and report do
       imu = synthesize_imus(load_body_or_default(*body_path), estimator.frame_motion(read_amass_motion(*motion_path)),
                             kModelFps);
+    }
     const Motion m = estimator.estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
     write_amass_motion(m, *out);
     std::cout << "wrote " << *out << ": " << m.frame_count() << " frames at 25 fps (" << present.name() << ", "

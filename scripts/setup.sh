@@ -23,6 +23,7 @@ packages=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libcairo2-dev fonts-dejavu-core
   libtorch-dev libopenblas-dev
   python3-torch python3-numpy   # tests: a TorchScript module exported as a PyTorch user would
+  python3-scipy                 # tests: pickles in the layouts of SMPL .pkl (scipy.sparse) and DIP-IMU
   chromium                      # tests: the MP4s play in a browser's <video>
   libgtest-dev libgmock-dev libbenchmark-dev
 )
@@ -60,5 +61,5 @@ case "$mode" in
   fuzz)
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_FUZZ=ON \
       -DIMUPOSER_BUILD_TESTS=OFF -DIMUPOSER_BUILD_BENCH=OFF
-    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds bvh_fuzz asf_amc_fuzz ;;
+    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds pickle_fuzz bvh_fuzz asf_amc_fuzz ;;
 esac

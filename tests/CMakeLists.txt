@@ -6,6 +6,7 @@ add_executable(imuposer_tests
   core/npy_test.cpp
   core/option_error_test.cpp
   core/npz_test.cpp
+  core/pickle_test.cpp
   core/rotation_test.cpp
   core/text_file_test.cpp
   body/body_model_io_test.cpp
@@ -22,6 +23,7 @@ add_executable(imuposer_tests
   motion/motion_import_test.cpp
   imu/device_model_test.cpp
   imu/device_noise_test.cpp
+  imu/dip_imu_test.cpp
   imu/imu_synthesis_test.cpp
   imu/training_data_test.cpp
   scoring/metrics_test.cpp
@@ -67,6 +69,8 @@ add_test(NAME cli.body_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/body_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.render_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.dataset_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dataset_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.motion_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/motion_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 # The whole demo (96 items, ~75 s in a release build): not repeated under the sanitizers, where the

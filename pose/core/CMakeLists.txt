@@ -1,8 +1,9 @@
 # Files and values every part uses: errors, text/binary files and atomic writes, file locks, npy/npz,
-# embedded files, rotations, Image and PNG I/O.
+# Python pickles (bounded, allow-listed), embedded files, rotations, Image and PNG I/O.
 imuposer_part(core
   src/npy.cpp
   src/npz.cpp
+  src/pickle.cpp
   src/rotation.cpp
   src/text_file.cpp
   src/file_lock.cpp

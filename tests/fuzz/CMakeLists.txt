@@ -4,6 +4,12 @@ target_compile_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(npz_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(npz_fuzz PRIVATE imuposer::body)
 
+# Python pickles read as SMPL .pkl bodies (seeds: tests/core/write_test_pickles.py).
+add_executable(pickle_fuzz pickle_fuzz.cpp)
+target_compile_options(pickle_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(pickle_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(pickle_fuzz PRIVATE imuposer::body)
+
 # Writes a small seed corpus of valid archives (the fuzzer mutates from there).
 add_executable(npz_fuzz_seeds npz_fuzz_seeds.cpp)
 target_link_libraries(npz_fuzz_seeds PRIVATE imuposer::body)

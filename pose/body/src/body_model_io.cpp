@@ -3,10 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/pickle.h"
 
 namespace imuposer {
 namespace {
@@ -238,7 +240,17 @@ NpzArchive body_model_to_npz(const BodyModel& b) {
 }
 
 BodyModel load_body_model(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pkl") return body_model_from_pickle(path);
   return body_model_from_npz(read_npz(path), path);
+}
+
+BodyModel body_model_from_pickle(const std::string& path) {
+  const Pickle p = read_pickle_file(path);
+  // The official files hold v_template, f, J_regressor (scipy CSC), weights, kintree_table, shapedirs
+  // (chumpy), posedirs and more (J, bs_style, …) that the body model does not need.
+  return body_model_from_npz(p.arrays(), path);
 }
 
 void save_body_model(const BodyModel& body, const std::string& path) {

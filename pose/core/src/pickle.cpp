@@ -1,0 +1,946 @@
+// A bounded unpickler: see pickle.h for why it is hand-written and what it reads.
+#include "imuposer/core/pickle.h"
+
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+
+namespace imuposer {
+namespace {
+
+using Kind = PickleValue::Kind;
+constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 24;
+constexpr std::int64_t kMaxDenseElements = 1 << 26;
+
+// A Python 2 str's bytes read as Latin-1, as UTF-8.
+std::string latin1_to_utf8(const std::string& s) {
+  std::string out;
+  for (const unsigned char c : s) {
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+// What an allow-listed global stands for.
+enum class Global {
+  reconstruct,
+  ndarray,
+  dtype,
+  scalar,
+  codecs_encode,
+  reconstructor,
+  object,
+  csc,
+  csr,
+  chumpy,
+  ordered_dict,
+  set,
+  bytes,
+  frombuffer
+};
+
+bool lookup_global(const std::string& module, const std::string& name, Global& out) {
+  const std::string g = module + "." + name;
+  struct Entry {
+    const char* name;
+    Global global;
+  };
+  static const Entry entries[] = {
+      {"numpy.core.multiarray._reconstruct", Global::reconstruct},
+      {"numpy._core.multiarray._reconstruct", Global::reconstruct},
+      {"numpy.core.numeric._frombuffer", Global::frombuffer},  // protocol 5 arrays
+      {"numpy._core.numeric._frombuffer", Global::frombuffer},
+      {"numpy.ndarray", Global::ndarray},
+      {"numpy.dtype", Global::dtype},
+      {"numpy.core.multiarray.scalar", Global::scalar},
+      {"numpy._core.multiarray.scalar", Global::scalar},
+      {"_codecs.encode", Global::codecs_encode},
+      {"copy_reg._reconstructor", Global::reconstructor},
+      {"copyreg._reconstructor", Global::reconstructor},
+      {"__builtin__.object", Global::object},
+      {"builtins.object", Global::object},
+      {"scipy.sparse.csc.csc_matrix", Global::csc},
+      {"scipy.sparse._csc.csc_matrix", Global::csc},
+      {"scipy.sparse.csr.csr_matrix", Global::csr},
+      {"scipy.sparse._csr.csr_matrix", Global::csr},
+      {"chumpy.ch.Ch", Global::chumpy},
+      {"collections.OrderedDict", Global::ordered_dict},
+      {"__builtin__.set", Global::set},  // chumpy's state holds sets (read as lists)
+      {"builtins.set", Global::set},
+      {"__builtin__.bytes", Global::bytes},  // bytes() at protocol 2: b''
+      {"builtins.bytes", Global::bytes},
+  };
+  for (const Entry& e : entries)
+    if (g == e.name) {
+      out = e.global;
+      return true;
+    }
+  return false;
+}
+
+// A numpy dtype descr ("f8", "<i4", …) with its byte order; element sizes 1–8.
+struct DtypeInfo {
+  char kind = 'f';  // f, i, u, b
+  int size = 8;
+  bool big_endian = false;
+};
+
+class Machine {
+ public:
+  Machine(std::span<const std::uint8_t> data, const std::string& what, std::vector<PickleValue>& values)
+      : d_(data), what_(what), values_(values) {}
+
+  std::uint32_t run();
+
+ private:
+  std::span<const std::uint8_t> d_;
+  std::size_t pos_ = 0, op_pos_ = 0;
+  const std::string& what_;
+  std::vector<PickleValue>& values_;
+  std::vector<std::uint32_t> stack_;
+  std::vector<std::size_t> marks_;
+  std::vector<std::uint32_t> memo_;  // value ids
+  std::vector<bool> memo_set_;
+  // Globals and dtypes: the value ids that stand for them (kind object, text "module.name").
+  struct GlobalRef {
+    std::uint32_t id;
+    Global g;
+  };
+  std::vector<GlobalRef> globals_;
+  struct DtypeRef {
+    std::uint32_t id;
+    DtypeInfo info;
+  };
+  std::vector<DtypeRef> dtypes_;
+
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(what_ + ": pickle: " + why + " (at byte " + std::to_string(op_pos_) + ")");
+  }
+  void need(std::uint64_t n) const {
+    if (n > d_.size() - pos_)
+      throw InputError(what_ + ": truncated pickle (the opcode at byte " + std::to_string(op_pos_) + " needs " +
+                       std::to_string(n) + " bytes, " + std::to_string(d_.size() - pos_) + " left)");
+  }
+  std::uint64_t uint_le(int n) {
+    need(n);
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(d_[pos_ + i]) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  std::string bytes(std::uint64_t n) {
+    need(n);
+    std::string s(reinterpret_cast<const char*>(d_.data() + pos_), n);
+    pos_ += n;
+    return s;
+  }
+  std::string line() {
+    const std::size_t start = pos_;
+    while (pos_ < d_.size() && d_[pos_] != '\n') ++pos_;
+    if (pos_ >= d_.size()) need(1);
+    std::string s(reinterpret_cast<const char*>(d_.data() + start), pos_ - start);
+    ++pos_;
+    return s;
+  }
+
+  std::uint32_t make(PickleValue v) {
+    if (values_.size() >= kMaxValues) fail("more than " + std::to_string(kMaxValues) + " values");
+    values_.push_back(std::move(v));
+    return static_cast<std::uint32_t>(values_.size() - 1);
+  }
+  std::uint32_t make_int(std::int64_t i) {
+    PickleValue v;
+    v.kind = Kind::integer;
+    v.integer = i;
+    return make(std::move(v));
+  }
+  std::uint32_t make_text(std::string s, Kind k, bool latin1 = false) {
+    PickleValue v;
+    v.kind = k;
+    v.text = std::move(s);
+    v.latin1 = latin1;
+    return make(std::move(v));
+  }
+  void push(std::uint32_t id) {
+    if (stack_.size() >= kMaxStack) fail("stack deeper than " + std::to_string(kMaxStack));
+    stack_.push_back(id);
+  }
+  std::uint32_t pop() {
+    if (stack_.empty() || (!marks_.empty() && stack_.size() <= marks_.back())) fail("stack underflow");
+    const std::uint32_t id = stack_.back();
+    stack_.pop_back();
+    return id;
+  }
+  std::uint32_t top() {
+    if (stack_.empty() || (!marks_.empty() && stack_.size() <= marks_.back())) fail("stack underflow");
+    return stack_.back();
+  }
+  // The values above the topmost mark, removing them and the mark.
+  std::vector<std::uint32_t> pop_mark() {
+    if (marks_.empty()) fail("no mark on the stack");
+    const std::size_t m = marks_.back();
+    marks_.pop_back();
+    std::vector<std::uint32_t> items(stack_.begin() + static_cast<std::ptrdiff_t>(m), stack_.end());
+    stack_.resize(m);
+    return items;
+  }
+  // The decimal memo index of a text PUT/GET.
+  std::uint64_t memo_index_line() {
+    const std::string s = line();
+    try {
+      std::size_t used = 0;
+      const std::uint64_t v = std::stoull(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+    fail("bad memo index '" + s.substr(0, 32) + "'");
+  }
+  void put(std::uint64_t index) {
+    if (index >= kMaxMemo) fail("memo index " + std::to_string(index) + " too large");
+    if (memo_.size() <= index) {
+      memo_.resize(index + 1, 0);
+      memo_set_.resize(index + 1, false);
+    }
+    memo_[index] = top();
+    memo_set_[index] = true;
+  }
+  void get(std::uint64_t index) {
+    if (index >= memo_.size() || !memo_set_[index]) fail("memo entry " + std::to_string(index) + " was never stored");
+    push(memo_[index]);
+  }
+  PickleValue& val(std::uint32_t id) { return values_[id]; }
+
+  const GlobalRef* global_of(std::uint32_t id) const {
+    for (const GlobalRef& g : globals_)
+      if (g.id == id) return &g;
+    return nullptr;
+  }
+  const DtypeInfo* dtype_of(std::uint32_t id) const {
+    for (const DtypeRef& d : dtypes_)
+      if (d.id == id) return &d.info;
+    return nullptr;
+  }
+  std::string text(std::uint32_t id) {
+    const PickleValue& v = val(id);
+    if (v.kind != Kind::text) fail("expected a string");
+    return v.latin1 ? latin1_to_utf8(v.text) : v.text;
+  }
+  // Raw bytes of a bytes value or a Python 2 str.
+  std::string raw(std::uint32_t id, const std::string& role) {
+    const PickleValue& v = val(id);
+    if (v.kind == Kind::bytes || (v.kind == Kind::text && v.latin1)) return v.text;
+    if (v.kind == Kind::list) fail(role + " is a list: an object array (not read; save numeric arrays)");
+    fail(role + " is not bytes");
+  }
+  std::int64_t integer(std::uint32_t id, const std::string& role) {
+    const PickleValue& v = val(id);
+    if (v.kind != Kind::integer && v.kind != Kind::boolean) fail(role + " is not an integer");
+    return v.integer;
+  }
+  const std::vector<std::uint32_t>& tuple(std::uint32_t id, const std::string& role) {
+    const PickleValue& v = val(id);
+    if (v.kind != Kind::tuple && v.kind != Kind::list) fail(role + " is not a tuple");
+    return v.items;
+  }
+
+  DtypeInfo parse_dtype(const std::string& descr) {
+    DtypeInfo t;
+    std::string s = descr;
+    if (!s.empty() && (s[0] == '<' || s[0] == '>' || s[0] == '|' || s[0] == '=')) {
+      t.big_endian = s[0] == '>';
+      s = s.substr(1);
+    }
+    if (s.size() != 2 || (s[0] != 'f' && s[0] != 'i' && s[0] != 'u' && s[0] != 'b') || s[1] < '1' || s[1] > '8')
+      fail("unsupported dtype '" + descr + "'" +
+           (descr.find('O') != std::string::npos ? " (an object array: save numeric arrays)" : ""));
+    t.kind = s[0];
+    t.size = s[1] - '0';
+    const bool ok = (t.kind == 'f' && (t.size == 4 || t.size == 8)) ||
+                    ((t.kind == 'i' || t.kind == 'u') && (t.size == 1 || t.size == 2 || t.size == 4 || t.size == 8)) ||
+                    (t.kind == 'b' && t.size == 1);
+    if (!ok) fail("unsupported dtype '" + descr + "'");
+    return t;
+  }
+
+  // Element `i` of raw data as the widest type of its kind.
+  static std::uint64_t element_bits(const std::string& data, std::size_t i, const DtypeInfo& t) {
+    std::uint64_t v = 0;
+    for (int b = 0; b < t.size; ++b) {
+      const auto byte = static_cast<std::uint8_t>(data[i * t.size + b]);
+      const int shift = t.big_endian ? 8 * (t.size - 1 - b) : 8 * b;
+      v |= static_cast<std::uint64_t>(byte) << shift;
+    }
+    return v;
+  }
+
+  // Fills `a` (shape set) from raw element data of dtype `t`, in C or Fortran order.
+  void fill_array(NpyArray& a, const std::string& data, const DtypeInfo& t, bool fortran) {
+    const std::int64_t n = a.size();
+    if (static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(t.size) != data.size())
+      fail("array data holds " + std::to_string(data.size()) + " bytes, its shape needs " +
+           std::to_string(static_cast<std::uint64_t>(n) * t.size));
+    // The stored type: f4/f8 as they are; integers widened to i32/i64/u32/u8 as npy.h knows them.
+    DType out;
+    if (t.kind == 'f')
+      out = t.size == 4 ? DType::f32 : DType::f64;
+    else if (t.kind == 'b' || (t.kind == 'u' && t.size == 1))
+      out = DType::u8;
+    else if (t.kind == 'u' && t.size <= 4)
+      out = DType::u32;
+    else if (t.size <= 4)
+      out = DType::i32;
+    else
+      out = DType::i64;
+    a.dtype = out;
+    const std::size_t es = dtype_size(out);
+    a.bytes.assign(static_cast<std::size_t>(n) * es, 0);
+    // Fortran order: element k of the data is at C index with the axes reversed.
+    const std::size_t rank = a.shape.size();
+    std::vector<std::int64_t> idx(rank, 0);
+    for (std::int64_t k = 0; k < n; ++k) {
+      std::size_t c = static_cast<std::size_t>(k);
+      if (fortran && rank > 1) {
+        c = 0;
+        for (std::size_t ax = 0; ax < rank; ++ax) c = c * static_cast<std::size_t>(a.shape[ax]) + idx[ax];
+        for (std::size_t ax = 0; ax < rank; ++ax) {  // next Fortran index: the first axis varies fastest
+          if (++idx[ax] < a.shape[ax]) break;
+          idx[ax] = 0;
+        }
+      }
+      std::uint64_t bits = element_bits(data, static_cast<std::size_t>(k), t);
+      if (t.kind == 'i' && t.size < 8 && (bits >> (8 * t.size - 1)) & 1) bits |= ~0ull << (8 * t.size);  // sign
+      if (out == DType::i64 && t.kind == 'u' &&
+          bits > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+        fail("uint64 value " + std::to_string(bits) + " does not fit int64");
+      std::memcpy(a.bytes.data() + c * es, &bits, es);  // little-endian host: the low bytes
+    }
+  }
+
+  // An array shape: non-negative sizes whose product stays below 2^40 (checked again against the data).
+  std::vector<std::int64_t> shape_of(std::uint32_t id) {
+    std::vector<std::int64_t> shape;
+    std::uint64_t n = 1;
+    for (const std::uint32_t d : tuple(id, "the array shape")) {
+      const std::int64_t e = integer(d, "an array dimension");
+      if (e < 0) fail("negative array dimension");
+      if (e > 0 && n > (std::uint64_t{1} << 40) / static_cast<std::uint64_t>(e)) fail("array shape too large");
+      n *= static_cast<std::uint64_t>(e);
+      shape.push_back(e);
+    }
+    return shape;
+  }
+
+  void build_array(std::uint32_t obj, std::uint32_t state) {
+    const std::vector<std::uint32_t> s = tuple(state, "the array state");
+    // (version, shape, dtype, is_fortran, data) or, from old numpy, without the version.
+    const std::size_t off = s.size() == 5 ? 1 : 0;
+    if (s.size() != 4 && s.size() != 5)
+      fail("array state has " + std::to_string(s.size()) + " fields (expected 4 or 5)");
+    NpyArray a;
+    a.shape = shape_of(s[off]);
+    const DtypeInfo* t = dtype_of(s[off + 1]);
+    if (!t) fail("array state without a dtype");
+    const bool fortran = integer(s[off + 2], "the array's Fortran flag") != 0;
+    fill_array(a, raw(s[off + 3], "the array data"), *t, fortran);
+    val(obj).array = std::move(a);
+    val(obj).kind = Kind::array;
+  }
+
+  void reduce() {
+    const std::uint32_t args = pop(), callable = pop();
+    const GlobalRef* g = global_of(callable);
+    if (!g) fail("call of a value that is not an allowed global");
+    const std::vector<std::uint32_t> a = tuple(args, "the call's arguments");
+    switch (g->g) {
+      case Global::reconstruct: {  // _reconstruct(ndarray, (0,), b'b'): an empty array, filled by BUILD
+        PickleValue v;
+        v.kind = Kind::object;
+        v.text = "numpy.ndarray";
+        push(make(std::move(v)));
+        return;
+      }
+      case Global::dtype: {  // dtype('f8', align, copy); BUILD sets the byte order
+        if (a.empty()) fail("numpy.dtype() without a type");
+        const DtypeInfo info = parse_dtype(text(a[0]));
+        PickleValue v;
+        v.kind = Kind::object;
+        v.text = "numpy.dtype";
+        const std::uint32_t id = make(std::move(v));
+        dtypes_.push_back({id, info});
+        push(id);
+        return;
+      }
+      case Global::frombuffer: {  // _frombuffer(buffer, dtype, shape, order)
+        if (a.size() != 4) fail("numpy _frombuffer with " + std::to_string(a.size()) + " arguments");
+        const DtypeInfo* t = dtype_of(a[1]);
+        if (!t) fail("numpy _frombuffer without a dtype");
+        PickleValue v;
+        v.kind = Kind::array;
+        v.array.shape = shape_of(a[2]);
+        fill_array(v.array, raw(a[0], "the array data"), *t, text(a[3]) == "F");
+        push(make(std::move(v)));
+        return;
+      }
+      case Global::scalar: {  // scalar(dtype, bytes): a number
+        if (a.size() != 2) fail("numpy scalar with " + std::to_string(a.size()) + " arguments");
+        const DtypeInfo* t = dtype_of(a[0]);
+        if (!t) fail("numpy scalar without a dtype");
+        const std::string data = raw(a[1], "the scalar's data");
+        if (data.size() != static_cast<std::size_t>(t->size)) fail("numpy scalar of the wrong size");
+        NpyArray one;
+        fill_array(one, data, *t, false);
+        PickleValue v;
+        const std::vector<double> d = one.to_doubles();
+        if (t->kind == 'f') {
+          v.kind = Kind::floating;
+          v.floating = d[0];
+        } else {
+          v.kind = Kind::integer;
+          v.integer = one.to_int64()[0];
+        }
+        push(make(std::move(v)));
+        return;
+      }
+      case Global::codecs_encode: {  // encode(str, 'latin1'): Python 3 bytes at protocol 2
+        if (a.size() != 2) fail("_codecs.encode with " + std::to_string(a.size()) + " arguments");
+        const std::string enc = text(a[1]);
+        if (enc != "latin1" && enc != "latin-1") fail("_codecs.encode to '" + enc + "' (expected latin1)");
+        const std::string s = text(a[0]);
+        std::string out;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          const auto c = static_cast<unsigned char>(s[i]);
+          if (c < 0x80) {
+            out += static_cast<char>(c);
+          } else if ((c & 0xE0) == 0xC0 && i + 1 < s.size() && c <= 0xC3) {
+            out += static_cast<char>(((c & 0x1F) << 6) | (static_cast<unsigned char>(s[++i]) & 0x3F));
+          } else {
+            fail("_codecs.encode: a character outside Latin-1");
+          }
+        }
+        push(make_text(std::move(out), Kind::bytes));
+        return;
+      }
+      case Global::reconstructor: {  // _reconstructor(cls, object, state)
+        if (a.size() < 2) fail("_reconstructor with too few arguments");
+        push(new_object(a[0]));
+        return;
+      }
+      case Global::set: {  // set(list) / set()
+        PickleValue v;
+        v.kind = Kind::list;
+        if (!a.empty()) v.items = tuple(a[0], "set's items");
+        push(make(std::move(v)));
+        return;
+      }
+      case Global::bytes: {
+        if (!a.empty()) fail("bytes() with arguments");
+        push(make_text("", Kind::bytes));
+        return;
+      }
+      case Global::ordered_dict: {
+        PickleValue v;
+        v.kind = Kind::dict;
+        if (!a.empty())
+          for (const std::uint32_t pair : tuple(a[0], "OrderedDict's items")) {
+            const std::vector<std::uint32_t> kv = tuple(pair, "an OrderedDict item");
+            if (kv.size() != 2) fail("an OrderedDict item is not a pair");
+            v.items.push_back(kv[0]);
+            v.items.push_back(kv[1]);
+          }
+        push(make(std::move(v)));
+        return;
+      }
+      default:
+        fail("call of '" + val(callable).text + "' (only numpy, scipy.sparse and chumpy objects are rebuilt)");
+    }
+  }
+
+  // A new, empty instance of an allowed class (NEWOBJ, _reconstructor); BUILD fills it.
+  std::uint32_t new_object(std::uint32_t cls) {
+    const GlobalRef* g = global_of(cls);
+    if (!g) fail("instance of a value that is not an allowed class");
+    PickleValue v;
+    v.text = val(cls).text;
+    switch (g->g) {
+      case Global::csc:
+      case Global::csr:
+        v.kind = Kind::sparse;
+        break;
+      case Global::chumpy:
+        v.kind = Kind::chumpy;
+        break;
+      case Global::ordered_dict:
+        v.kind = Kind::dict;
+        break;
+      case Global::ndarray:
+        v.kind = Kind::object;
+        break;
+      default:
+        fail("instance of '" + v.text + "' (not a class this reader rebuilds)");
+    }
+    return make(std::move(v));
+  }
+
+  void build() {
+    const std::uint32_t state = pop(), obj = top();
+    PickleValue& o = val(obj);
+    if (o.kind == Kind::object && o.text == "numpy.ndarray") return build_array(obj, state);
+    if (o.kind == Kind::object && o.text == "numpy.dtype") {
+      const std::vector<std::uint32_t> s = tuple(state, "the dtype state");
+      if (s.size() < 2) fail("dtype state too short");
+      const std::string order = text(s[1]);
+      for (DtypeRef& d : dtypes_)
+        if (d.id == obj) d.info.big_endian = order == ">";
+      return;
+    }
+    if (o.kind == Kind::sparse || o.kind == Kind::chumpy) {
+      // State: the instance's __dict__, or (dict, slots) from classes with __slots__.
+      std::uint32_t dict = state;
+      if (val(state).kind == Kind::tuple && !val(state).items.empty()) dict = val(state).items[0];
+      if (val(dict).kind != Kind::dict) fail("state of '" + o.text + "' is not a dict");
+      val(obj).state = dict;
+      return;
+    }
+    if (o.kind == Kind::dict && val(state).kind == Kind::dict) {
+      const std::vector<std::uint32_t> items = val(state).items;
+      for (const std::uint32_t i : items) val(obj).items.push_back(i);
+      return;
+    }
+    fail("BUILD of a value this reader does not rebuild");
+  }
+
+  std::int64_t long_bytes(std::uint64_t n) {
+    if (n > 8) fail("integer of " + std::to_string(n) + " bytes (at most 8 are read)");
+    need(n);
+    std::uint64_t v = 0;
+    for (std::uint64_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(d_[pos_ + i]) << (8 * i);
+    if (n > 0 && n < 8 && (d_[pos_ + n - 1] & 0x80)) v |= ~0ull << (8 * n);
+    pos_ += n;
+    return static_cast<std::int64_t>(v);
+  }
+};
+
+std::uint32_t Machine::run() {
+  values_.clear();
+  values_.push_back(PickleValue{});  // id 0: None
+  for (;;) {
+    op_pos_ = pos_;
+    if (pos_ >= d_.size()) throw InputError(what_ + ": truncated pickle (no STOP opcode)");
+    const std::uint8_t op = d_[pos_++];
+    switch (op) {
+      case 0x80:  // PROTO
+        if (const std::uint64_t p = uint_le(1); p > 5) fail("protocol " + std::to_string(p) + " (expected 2–5)");
+        break;
+      case 0x95:  // FRAME: an 8-byte length; the frame's opcodes follow inline
+        uint_le(8);
+        break;
+      case '.':  // STOP
+        if (stack_.size() != 1 || !marks_.empty())
+          fail("STOP with " + std::to_string(stack_.size()) + " values on the stack");
+        return stack_.back();
+      case '(':  // MARK
+        if (marks_.size() >= kMaxStack) fail("too many marks");
+        marks_.push_back(stack_.size());
+        break;
+      case '0':  // POP
+        pop();
+        break;
+      case '1':  // POP_MARK
+        pop_mark();
+        break;
+      case '2':  // DUP
+        push(top());
+        break;
+      case 'N':
+        push(0);
+        break;
+      case 0x88:
+      case 0x89: {  // NEWTRUE, NEWFALSE
+        PickleValue v;
+        v.kind = Kind::boolean;
+        v.integer = op == 0x88;
+        push(make(std::move(v)));
+        break;
+      }
+      case 'J':
+        push(make_int(static_cast<std::int32_t>(uint_le(4))));
+        break;
+      case 'K':
+        push(make_int(static_cast<std::int64_t>(uint_le(1))));
+        break;
+      case 'M':
+        push(make_int(static_cast<std::int64_t>(uint_le(2))));
+        break;
+      case 0x8a:  // LONG1
+        push(make_int(long_bytes(uint_le(1))));
+        break;
+      case 0x8b: {  // LONG4
+        const std::uint64_t n = uint_le(4);
+        push(make_int(long_bytes(n)));
+        break;
+      }
+      case 'I':
+      case 'L': {  // INT, LONG (text): decimal, "01"/"00" for True/False, LONG ends in L
+        std::string s = line();
+        if (!s.empty() && s.back() == 'L') s.pop_back();
+        try {
+          std::size_t used = 0;
+          const long long v = std::stoll(s, &used);
+          if (used != s.size()) throw std::invalid_argument(s);
+          push(make_int(v));
+        } catch (const std::exception&) {
+          fail("bad integer '" + s.substr(0, 32) + "'");
+        }
+        break;
+      }
+      case 'G': {  // BINFLOAT: big-endian double
+        need(8);
+        std::uint64_t bits = 0;
+        for (int i = 0; i < 8; ++i) bits = (bits << 8) | d_[pos_ + i];
+        pos_ += 8;
+        PickleValue v;
+        v.kind = Kind::floating;
+        std::memcpy(&v.floating, &bits, 8);
+        push(make(std::move(v)));
+        break;
+      }
+      case 'F': {  // FLOAT (text)
+        const std::string s = line();
+        PickleValue v;
+        v.kind = Kind::floating;
+        try {
+          v.floating = std::stod(s);
+        } catch (const std::exception&) {
+          fail("bad float '" + s.substr(0, 32) + "'");
+        }
+        push(make(std::move(v)));
+        break;
+      }
+      case 'U':  // SHORT_BINSTRING (Python 2 str)
+        push(make_text(bytes(uint_le(1)), Kind::text, true));
+        break;
+      case 'T':  // BINSTRING
+        push(make_text(bytes(uint_le(4)), Kind::text, true));
+        break;
+      case 0x8c:  // SHORT_BINUNICODE
+        push(make_text(bytes(uint_le(1)), Kind::text));
+        break;
+      case 'X':
+        push(make_text(bytes(uint_le(4)), Kind::text));
+        break;
+      case 0x8d:
+        push(make_text(bytes(uint_le(8)), Kind::text));
+        break;
+      case 'C':  // SHORT_BINBYTES
+        push(make_text(bytes(uint_le(1)), Kind::bytes));
+        break;
+      case 'B':
+        push(make_text(bytes(uint_le(4)), Kind::bytes));
+        break;
+      case 0x8e:  // BINBYTES8
+      case 0x96:  // BYTEARRAY8
+        push(make_text(bytes(uint_le(8)), Kind::bytes));
+        break;
+      case ']':
+      case ')':
+      case '}':
+      case 0x8f: {  // EMPTY_LIST, EMPTY_TUPLE, EMPTY_DICT, EMPTY_SET (a set is read as a list)
+        PickleValue v;
+        v.kind = op == ')' ? Kind::tuple : op == '}' ? Kind::dict : Kind::list;
+        push(make(std::move(v)));
+        break;
+      }
+      case 'l':
+      case 't':
+      case 0x91: {  // LIST, TUPLE, FROZENSET from the marked items
+        PickleValue v;
+        v.kind = op == 't' ? Kind::tuple : Kind::list;
+        v.items = pop_mark();
+        push(make(std::move(v)));
+        break;
+      }
+      case 0x85:
+      case 0x86:
+      case 0x87: {  // TUPLE1..3
+        PickleValue v;
+        v.kind = Kind::tuple;
+        v.items.resize(op - 0x84);
+        for (std::size_t i = v.items.size(); i-- > 0;) v.items[i] = pop();
+        push(make(std::move(v)));
+        break;
+      }
+      case 'd': {  // DICT from marked key, value pairs
+        PickleValue v;
+        v.kind = Kind::dict;
+        v.items = pop_mark();
+        if (v.items.size() % 2) fail("DICT with an odd number of items");
+        push(make(std::move(v)));
+        break;
+      }
+      case 'a': {  // APPEND
+        const std::uint32_t item = pop();
+        const std::uint32_t list = top();
+        if (val(list).kind != Kind::list) fail("APPEND to a value that is not a list");
+        val(list).items.push_back(item);
+        break;
+      }
+      case 'e':
+      case 0x90: {  // APPENDS, ADDITEMS
+        std::vector<std::uint32_t> items = pop_mark();
+        const std::uint32_t list = top();
+        if (val(list).kind != Kind::list) fail("APPENDS to a value that is not a list");
+        val(list).items.insert(val(list).items.end(), items.begin(), items.end());
+        break;
+      }
+      case 's': {  // SETITEM
+        const std::uint32_t value = pop(), key = pop();
+        const std::uint32_t dict = top();
+        if (val(dict).kind != Kind::dict) fail("SETITEM on a value that is not a dict");
+        val(dict).items.push_back(key);
+        val(dict).items.push_back(value);
+        break;
+      }
+      case 'u': {  // SETITEMS
+        std::vector<std::uint32_t> items = pop_mark();
+        if (items.size() % 2) fail("SETITEMS with an odd number of items");
+        const std::uint32_t dict = top();
+        if (val(dict).kind != Kind::dict) fail("SETITEMS on a value that is not a dict");
+        val(dict).items.insert(val(dict).items.end(), items.begin(), items.end());
+        break;
+      }
+      case 'c':
+      case 0x93: {  // GLOBAL (two lines), STACK_GLOBAL (two strings)
+        std::string module, name;
+        if (op == 'c') {
+          module = line();
+          name = line();
+        } else {
+          name = text(pop());
+          module = text(pop());
+        }
+        Global g;
+        if (!lookup_global(module, name, g))
+          fail("global '" + module + "." + name +
+               "' is not allowed (this reader rebuilds only numpy arrays, scipy.sparse matrices and chumpy objects)");
+        PickleValue v;
+        v.kind = Kind::object;
+        v.text = module + "." + name;
+        const std::uint32_t id = make(std::move(v));
+        globals_.push_back({id, g});
+        push(id);
+        break;
+      }
+      case 'R':
+        reduce();
+        break;
+      case 0x81: {  // NEWOBJ: cls.__new__(cls, *args)
+        pop();
+        const std::uint32_t cls = pop();
+        push(new_object(cls));
+        break;
+      }
+      case 0x92: {  // NEWOBJ_EX
+        pop();
+        pop();
+        const std::uint32_t cls = pop();
+        push(new_object(cls));
+        break;
+      }
+      case 'b':
+        build();
+        break;
+      case 'q':
+        put(uint_le(1));
+        break;
+      case 'r':
+        put(uint_le(4));
+        break;
+      case 0x94:  // MEMOIZE
+        put(memo_.size());
+        break;
+      case 'p':  // PUT (text)
+        put(memo_index_line());
+        break;
+      case 'h':
+        get(uint_le(1));
+        break;
+      case 'j':
+        get(uint_le(4));
+        break;
+      case 'g':  // GET (text)
+        get(memo_index_line());
+        break;
+      case 'P':
+      case 'Q':
+        fail("a persistent id (a torch.save file? read it with libtorch)");
+      case 0x97:
+      case 0x98:
+        fail("an out-of-band buffer (protocol 5 buffers are not read)");
+      case 'S':
+      case 'V':
+      case 'i':
+      case 'o':
+        fail(std::string("protocol 0/1 opcode '") + static_cast<char>(op) + "' (re-save with protocol 2 or later)");
+      default: {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", op);
+        fail(std::string("unknown opcode ") + hex);
+      }
+    }
+  }
+}
+
+std::string describe(const PickleValue& v) {
+  switch (v.kind) {
+    case Kind::none:
+      return "None";
+    case Kind::boolean:
+      return "a bool";
+    case Kind::integer:
+      return "an integer";
+    case Kind::floating:
+      return "a float";
+    case Kind::text:
+      return "a string";
+    case Kind::bytes:
+      return "bytes";
+    case Kind::list:
+      return "a list";
+    case Kind::tuple:
+      return "a tuple";
+    case Kind::dict:
+      return "a dict";
+    case Kind::array:
+      return "an array";
+    case Kind::sparse:
+      return "a sparse matrix";
+    case Kind::chumpy:
+      return "a chumpy object";
+    case Kind::object:
+      return "a " + v.text;
+  }
+  return "a value";
+}
+
+}  // namespace
+
+Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what) {
+  Machine m(data, what_, values_);
+  root_ = m.run();
+}
+
+std::string Pickle::text_of(const PickleValue& v) const {
+  if (v.kind != Kind::text) return "";
+  return v.latin1 ? latin1_to_utf8(v.text) : v.text;
+}
+
+const PickleValue* Pickle::find(const PickleValue& dict, const std::string& key) const {
+  if (dict.kind != Kind::dict) return nullptr;
+  const PickleValue* found = nullptr;
+  for (std::size_t i = 0; i + 1 < dict.items.size(); i += 2)
+    if (text_of(at(dict.items[i])) == key) found = &at(dict.items[i + 1]);  // the last one wins, as in Python
+  return found;
+}
+
+NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
+  const std::string where = what_ + ":" + key;
+  switch (v.kind) {
+    case Kind::array:
+      return v.array;
+    case Kind::integer:
+    case Kind::boolean:
+    case Kind::floating: {
+      const double x = v.kind == Kind::floating ? v.floating : static_cast<double>(v.integer);
+      return NpyArray::from_doubles(std::span<const double>(&x, 1), {});
+    }
+    case Kind::list:
+    case Kind::tuple: {
+      std::vector<double> xs;
+      for (const std::uint32_t i : v.items) {
+        const PickleValue& e = at(i);
+        if (e.kind == Kind::floating)
+          xs.push_back(e.floating);
+        else if (e.kind == Kind::integer || e.kind == Kind::boolean)
+          xs.push_back(static_cast<double>(e.integer));
+        else
+          throw InputError(where + ": a list holding " + describe(e) + " (expected numbers)");
+      }
+      return NpyArray::from_doubles(xs, {static_cast<std::int64_t>(xs.size())});
+    }
+    case Kind::chumpy: {
+      const PickleValue* x = v.state ? find(at(v.state), "x") : nullptr;
+      if (!x) throw InputError(where + ": a chumpy object without its array (state key 'x')");
+      return to_array(*x, key);
+    }
+    case Kind::sparse: {
+      const PickleValue* st = v.state ? &at(v.state) : nullptr;
+      const PickleValue* data = st ? find(*st, "data") : nullptr;
+      const PickleValue* indices = st ? find(*st, "indices") : nullptr;
+      const PickleValue* indptr = st ? find(*st, "indptr") : nullptr;
+      const PickleValue* shape = st ? find(*st, "_shape") : nullptr;
+      if (!shape && st) shape = find(*st, "shape");
+      if (!data || !indices || !indptr || !shape)
+        throw InputError(where + ": a sparse matrix without data, indices, indptr and _shape");
+      const std::vector<std::int64_t> dims = to_array(*shape, key + "._shape").to_int64();
+      if (dims.size() != 2 || dims[0] < 0 || dims[1] < 0)
+        throw InputError(where + ": a sparse matrix whose shape is not two sizes");
+      if (dims[0] > 0 && dims[1] > kMaxDenseElements / dims[0])
+        throw InputError(where + ": a sparse matrix of " + std::to_string(dims[0]) + "×" + std::to_string(dims[1]) +
+                         " is too large to make dense");
+      const bool csc = v.text.find("csc") != std::string::npos;
+      const std::int64_t outer = csc ? dims[1] : dims[0], inner = csc ? dims[0] : dims[1];
+      const std::vector<double> values = to_array(*data, key + ".data").to_doubles();
+      const std::vector<std::int64_t> idx = to_array(*indices, key + ".indices").to_int64();
+      const std::vector<std::int64_t> ptr = to_array(*indptr, key + ".indptr").to_int64();
+      if (static_cast<std::int64_t>(ptr.size()) != outer + 1 || values.size() != idx.size() || ptr.front() != 0 ||
+          ptr.back() != static_cast<std::int64_t>(idx.size()))
+        throw InputError(where + ": inconsistent sparse matrix (indptr, indices and data disagree)");
+      std::vector<double> dense(static_cast<std::size_t>(dims[0] * dims[1]), 0.0);
+      for (std::int64_t o = 0; o < outer; ++o) {
+        if (ptr[o] > ptr[o + 1]) throw InputError(where + ": sparse indptr is not increasing");
+        for (std::int64_t k = ptr[o]; k < ptr[o + 1]; ++k) {
+          if (idx[k] < 0 || idx[k] >= inner) throw InputError(where + ": sparse index out of range");
+          const std::int64_t r = csc ? idx[k] : o, c = csc ? o : idx[k];
+          dense[static_cast<std::size_t>(r * dims[1] + c)] += values[k];
+        }
+      }
+      return NpyArray::from_doubles(dense, {dims[0], dims[1]});
+    }
+    default:
+      throw InputError(where + ": " + describe(v) + " (expected an array)");
+  }
+}
+
+NpzArchive Pickle::arrays() const {
+  const PickleValue& r = root();
+  if (r.kind != Kind::dict) throw InputError(what_ + ": the pickle holds " + describe(r) + " (expected a dict)");
+  NpzArchive out;
+  for (std::size_t i = 0; i + 1 < r.items.size(); i += 2) {
+    const PickleValue& k = at(r.items[i]);
+    const PickleValue& v = at(r.items[i + 1]);
+    if (k.kind != Kind::text) continue;
+    const bool arrayish = v.kind == Kind::array || v.kind == Kind::chumpy || v.kind == Kind::sparse ||
+                          v.kind == Kind::integer || v.kind == Kind::floating;
+    if (arrayish) out[text_of(k)] = to_array(v, text_of(k));
+  }
+  return out;
+}
+
+bool looks_like_pickle(std::span<const std::uint8_t> data) {
+  return data.size() >= 2 && data[0] == 0x80 && data[1] >= 2 && data[1] <= 5;
+}
+
+Pickle read_pickle_file(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = read_binary_file(path, "pickle");
+  return Pickle(bytes, path);
+}
+
+}  // namespace imuposer

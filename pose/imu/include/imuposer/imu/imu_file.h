@@ -1,0 +1,20 @@
+// Recorded IMUs as a file (`predict --imu`, `dataset import`): an .npz with `acc` (N, 5, 3) free
+// acceleration in m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world rotations, row-major, for the
+// locations lw, rw, lp, rp, h in that order, in one world frame (Y up); `fps` (scalar, optional: 25).
+#pragma once
+#include <string>
+
+#include "imuposer/imu/imu_synthesis.h"
+
+namespace imuposer {
+
+// Throws InputError naming the file and key for a missing key, a wrong shape, NaN or a bad rate.
+ImuSequence read_imu_file(const std::string& path);
+// Writes atomically (float64, `ori` as (N, 5, 9)).
+void write_imu_file(const ImuSequence& imu, const std::string& path);
+
+// Resamples to `fps` on the time grid motions use (resample_grid.h): linear acceleration, slerped
+// orientation. Throws InputError for fps ≤ 0 or fewer than 2 frames.
+ImuSequence resample_imus(const ImuSequence& imu, double fps);
+
+}  // namespace imuposer

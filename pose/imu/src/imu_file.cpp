@@ -1,0 +1,89 @@
+#include "imuposer/imu/imu_file.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+#include "imuposer/core/error.h"
+#include "imuposer/core/npz.h"
+#include "imuposer/motion/motion.h"
+#include "imuposer/motion/resample_grid.h"
+
+namespace imuposer {
+
+ImuSequence read_imu_file(const std::string& path) {
+  const NpzArchive a = read_npz(path);
+  const NpyArray& acc = npz_get(a, "acc", path);
+  const NpyArray& ori = npz_get(a, "ori", path);
+  if (acc.shape.size() != 3 || acc.shape[1] != kLocationCount || acc.shape[2] != 3)
+    throw InputError(path + ":acc: expected shape (N, 5, 3)");
+  const std::int64_t n = acc.shape[0];
+  const bool ori_ok =
+      (ori.shape.size() == 3 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 9) ||
+      (ori.shape.size() == 4 && ori.shape[0] == n && ori.shape[1] == kLocationCount && ori.shape[2] == 3 &&
+       ori.shape[3] == 3);
+  if (!ori_ok) throw InputError(path + ":ori: expected shape (N, 5, 9) or (N, 5, 3, 3) with N = " + std::to_string(n));
+  ImuSequence imu;
+  imu.fps = 25.0;
+  if (a.count("fps")) {
+    const std::vector<double> f = a.at("fps").to_doubles();
+    if (f.size() != 1) throw InputError(path + ":fps: expected a scalar");
+    check_frame_rate(f[0], path + ":fps");
+    imu.fps = f[0];
+  }
+  const std::vector<double> av = acc.to_doubles(), ov = ori.to_doubles();
+  for (const double x : av)
+    if (!std::isfinite(x)) throw InputError(path + ":acc: holds NaN or infinite values");
+  for (const double x : ov)
+    if (!std::isfinite(x)) throw InputError(path + ":ori: holds NaN or infinite values");
+  imu.acceleration.resize(n);
+  imu.orientation.resize(n);
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      for (int c = 0; c < 3; ++c) imu.acceleration[f][l][c] = av[(f * kLocationCount + l) * 3 + c];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = ov[(f * kLocationCount + l) * 9 + 3 * r + c];
+    }
+  return imu;
+}
+
+void write_imu_file(const ImuSequence& imu, const std::string& path) {
+  const std::int64_t n = imu.frame_count();
+  std::vector<double> acc, ori;
+  acc.reserve(n * kLocationCount * 3);
+  ori.reserve(n * kLocationCount * 9);
+  for (std::int64_t f = 0; f < n; ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      for (int c = 0; c < 3; ++c) acc.push_back(imu.acceleration[f][l][c]);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) ori.push_back(imu.orientation[f][l](r, c));
+    }
+  NpzArchive a;
+  a["acc"] = NpyArray::from_doubles(acc, {n, kLocationCount, 3});
+  a["ori"] = NpyArray::from_doubles(ori, {n, kLocationCount, 9});
+  a["fps"] = NpyArray::from_doubles(std::span<const double>(&imu.fps, 1), {});
+  write_npz(path, a);
+}
+
+ImuSequence resample_imus(const ImuSequence& imu, double fps) {
+  if (!(fps > 0)) throw InputError("IMU resampling: the rate must be positive");
+  const long n = imu.frame_count();
+  if (n < 2) throw InputError("IMU resampling: fewer than 2 frames");
+  ImuSequence out;
+  out.fps = fps;
+  const long m = resampled_count(n, imu.fps, fps);
+  out.acceleration.resize(m);
+  out.orientation.resize(m);
+  for (long i = 0; i < m; ++i) {
+    const auto [k, u] = source_position(i, imu.fps, fps, n);
+    const long k1 = std::min(k + 1, n - 1);
+    for (int l = 0; l < kLocationCount; ++l) {
+      out.acceleration[i][l] = (1 - u) * imu.acceleration[k][l] + u * imu.acceleration[k1][l];
+      const Eigen::Quaterniond a(imu.orientation[k][l]), b(imu.orientation[k1][l]);
+      out.orientation[i][l] = a.normalized().slerp(u, b.normalized()).toRotationMatrix();
+    }
+  }
+  return out;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# End-to-end checks of the readers for files researchers hold, as a user runs them: `dataset import dip`
+# (DIP-IMU pickles → motions/ + imu/ by subject, NaN skipped, nothing written on a bad file), `predict`
+# on the imported recorded IMUs, and SMPL's .pkl through `body convert --smpl-pkl` and `--body`.
+# The pickles are written by tests/core/write_test_pickles.py (Debian's python3-numpy and python3-scipy).
+# Usage: dataset_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
+bin=$1
+src=$2
+source "$(dirname "$0")/lib.sh"
+
+if ! /usr/bin/python3 "$src/tests/core/write_test_pickles.py" "$src/assets/bodies/default_body.npz" "$tmp/pk" >/dev/null 2>&1; then
+  echo "SKIP: writing the test pickles needs Debian's python3-numpy and python3-scipy (bash scripts/setup.sh installs them)"
+  exit 0
+fi
+mkdir -p "$tmp/DIP/s_01" "$tmp/DIP/s_09"
+cp "$tmp/pk/dip_py2.pkl" "$tmp/DIP/s_01/01.pkl"
+cp "$tmp/pk/dip_gap.pkl" "$tmp/DIP/s_01/02.pkl"
+cp "$tmp/pk/dip_py2.pkl" "$tmp/DIP/s_09/05.pkl"
+
+"$bin" dataset import dip "$tmp/DIP" --out "$tmp/imported" --json >"$tmp/summary.json" 2>"$tmp/err"
+check "dataset import exits 0" test $? -eq 0
+check "two sequences imported" grep -q '"sequences": 2' "$tmp/summary.json"
+check "68 frames each (80 minus 6 at each end)" grep -q '"frames": 136' "$tmp/summary.json"
+check "the sequence with a long NaN run is skipped and why" grep -q 'NaN left after filling (in imu_acc)' "$tmp/summary.json"
+check "motions by subject" test -s "$tmp/imported/motions/s_01/01.npz" -a -s "$tmp/imported/motions/s_09/05.npz"
+check "recorded IMUs by subject" test -s "$tmp/imported/imu/s_01/01.npz" -a -s "$tmp/imported/imu/s_09/05.npz"
+check "nothing for the skipped one" test ! -e "$tmp/imported/motions/s_01/02.npz"
+check "no staging folder left" test -z "$(ls -A "$tmp/imported" | grep '^\.')"
+"$bin" motion info "$tmp/imported/motions/s_09/05.npz" >"$tmp/info"
+check "the motion is 68 frames at 60 fps" grep -q '^68 frames at 60 fps' "$tmp/info"
+"$bin" predict --imu "$tmp/imported/imu/s_01/01.npz" --combo lw_rp_h --out "$tmp/pred.npz" >"$tmp/log"
+check "predict on the recorded IMUs (60 Hz → 25 Hz)" grep -q '28 frames at 25 fps' "$tmp/log"
+"$bin" dataset import dip "$tmp/DIP" --out "$tmp/imported" >"$tmp/log" 2>"$tmp/err"
+check "text summary" grep -q "imported 2 sequences (136 frames at 60 Hz, 2 subjects)" "$tmp/log"
+check "skipped file named on stderr" grep -q "skipped $tmp/DIP/s_01/02.pkl: NaN left" "$tmp/err"
+
+# Bad input: one line naming it, exit 1 (2 for usage), nothing written.
+expect_exit "no such folder" 1 "$tmp/none: no such file or folder" "$bin" dataset import dip "$tmp/none" --out "$tmp/o2"
+expect_exit "unknown format" 1 "unknown dataset format 'amass'" "$bin" dataset import amass "$tmp/DIP" --out "$tmp/o2"
+expect_exit "no arguments" 2 "" "$bin" dataset import
+mkdir -p "$tmp/BAD/s_02"
+cp "$tmp/pk/dip_py2.pkl" "$tmp/BAD/s_02/01.pkl"
+cp "$tmp/pk/dip_missing_ori.pkl" "$tmp/BAD/s_02/02.pkl"
+mkdir -p "$tmp/o3"
+expect_exit "a file out of the layout" 1 "$tmp/BAD/s_02/02.pkl:imu_ori: missing" "$bin" dataset import dip "$tmp/BAD" --out "$tmp/o3"
+check "nothing written when a file is bad" test -z "$(ls -A "$tmp/o3")"
+printf 'not a pickle' >"$tmp/BAD/s_02/02.pkl"
+expect_exit "not a pickle" 1 "$tmp/BAD/s_02/02.pkl: pickle: unknown opcode" "$bin" dataset import dip "$tmp/BAD" --out "$tmp/o3"
+cp "$tmp/pk/os_system.pkl" "$tmp/BAD/s_02/02.pkl"
+expect_exit "a disallowed global" 1 "global 'posix.system' is not allowed" "$bin" dataset import dip "$tmp/BAD" --out "$tmp/o3"
+check "still nothing written" test -z "$(ls -A "$tmp/o3")"
+
+# SMPL's .pkl (Python 2 and 3 layouts) as a body.
+"$bin" body convert --smpl-pkl "$tmp/pk/smpl_py2.pkl" --out "$tmp/smpl.npz" >"$tmp/log"
+check "body convert --smpl-pkl" grep -q "8040 vertices, 24 joints" "$tmp/log"
+"$bin" body info --body "$tmp/smpl.npz" >/dev/null
+check "the converted body loads" test $? -eq 0
+"$bin" snapshot --body "$tmp/pk/smpl_py3.pkl" --size 160x120 --out "$tmp/smpl.png" >/dev/null
+check "--body accepts the .pkl directly" test -s "$tmp/smpl.png"
+expect_exit "--body with a disallowed global" 1 "global 'posix.system' is not allowed" "$bin" snapshot --body "$tmp/pk/os_system.pkl" --out "$tmp/x.png"
+expect_exit "--body .pkl without the keys" 1 "values.pkl: missing key 'v_template'" "$bin" snapshot --body "$tmp/pk/values.pkl" --out "$tmp/x.png"
+check "no image written on errors" test ! -e "$tmp/x.png"
+
+finish

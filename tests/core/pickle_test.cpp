@@ -1,0 +1,146 @@
+// The pickle reader on files Python writes in the published layouts (tests/core/write_test_pickles.py,
+// Debian's python3-numpy and python3-scipy): values read back exactly, the official SMPL .pkl (Python 2
+// and 3) loads into the body it was made from, and bad input is one InputError naming file and cause.
+#include "imuposer/core/pickle.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+#include "test_pickles.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::error_of;
+
+NpyArray npy(const std::string& name) {
+  return parse_npy(read_binary_file((test::python_pickle_dir() / name).string(), "npy"), name);
+}
+
+void expect_same_array(const NpyArray& got, const NpyArray& want, const std::string& key) {
+  EXPECT_EQ(got.shape, want.shape) << key;
+  ASSERT_EQ(got.size(), want.size()) << key;
+  if (want.dtype == DType::i64 || want.dtype == DType::u8) {
+    EXPECT_EQ(got.to_int64(), want.to_int64()) << key;
+  } else {
+    EXPECT_EQ(got.dtype, want.dtype) << key;
+    EXPECT_EQ(got.to_doubles(), want.to_doubles()) << key;  // exact: the same bits
+  }
+}
+
+const char* const kValueKeys[] = {"f4",
+                                  "f8",
+                                  "i1",
+                                  "i2",
+                                  "i4",
+                                  "i8",
+                                  "u1",
+                                  "u2",
+                                  "u4",
+                                  "u8",
+                                  "b1",
+                                  "big_endian_f8",
+                                  "big_endian_i4",
+                                  "fortran",
+                                  "fortran_3d",
+                                  "zero_d",
+                                  "empty",
+                                  "scalar_f8",
+                                  "scalar_i8",
+                                  "python_int",
+                                  "python_float",
+                                  "list_of_numbers"};
+
+TEST(Pickle, EveryDtypeOrderAndProtocolReadsBackExactly) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  for (const char* file : {"values.pkl", "values_py2.pkl", "values_p2.pkl"}) {
+    const Pickle p = read_pickle_file((test::python_pickle_dir() / file).string());
+    for (const char* key : kValueKeys) {
+      const PickleValue* v = p.find(p.root(), key);
+      ASSERT_NE(v, nullptr) << file << ":" << key;
+      expect_same_array(p.to_array(*v, key), npy(std::string("values.") + key + ".npy"), std::string(file) + ":" + key);
+    }
+    if (std::string(file) == "values_p2.pkl") continue;  // the others also hold non-array values
+    const PickleValue* nested = p.find(p.root(), "nested");
+    ASSERT_NE(nested, nullptr);
+    EXPECT_EQ(p.text_of(*p.find(*nested, "text")), "ünïcode") << file;  // Python 2: Latin-1 bytes → UTF-8
+    const PickleValue* inner = p.find(*nested, "inner");
+    ASSERT_EQ(inner->items.size(), 2u);
+    EXPECT_EQ(p.at(inner->items[0]).integer, 1);
+    EXPECT_EQ(p.at(inner->items[1]).kind, PickleValue::Kind::tuple);
+    EXPECT_EQ(p.find(p.root(), "none")->kind, PickleValue::Kind::none);
+  }
+}
+
+TEST(Pickle, OfficialSmplPklInPython2And3LoadsIntoTheBodyItWasMadeFrom) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  const BodyModel ref = load_default_body();
+  const NpyArray shapedirs = npy("smpl.shapedirs.npy"), posedirs = npy("smpl.posedirs.npy");
+  for (const char* file : {"smpl_py2.pkl", "smpl_py3.pkl"}) {
+    const BodyModel b = load_body_model((test::python_pickle_dir() / file).string());
+    EXPECT_EQ(b.v_template, ref.v_template) << file;
+    EXPECT_EQ(b.faces, ref.faces) << file;
+    EXPECT_EQ(b.parents, ref.parents) << file;
+    EXPECT_EQ((Eigen::MatrixXd(b.skinning_weights) - Eigen::MatrixXd(ref.skinning_weights)).cwiseAbs().maxCoeff(), 0.0)
+        << file;
+    EXPECT_EQ((Eigen::MatrixXd(b.joint_regressor) - Eigen::MatrixXd(ref.joint_regressor)).cwiseAbs().maxCoeff(), 0.0)
+        << file;                             // from scipy CSC (Python 2) and CSR (Python 3)
+    ASSERT_EQ(b.shape_count(), 10) << file;  // the chumpy Ch's array
+    const std::vector<double> sd = shapedirs.to_doubles(), pd = posedirs.to_doubles();
+    // shapedirs (V, 3, B) → shape_dirs (3V, B): row 3v + k, column b.
+    EXPECT_EQ(b.shape_dirs(3 * 5 + 1, 7), sd[(5 * 3 + 1) * 10 + 7]) << file;
+    EXPECT_EQ(b.pose_dirs(3 * 9 + 2, 200), pd[(9 * 3 + 2) * 207 + 200]) << file;
+    EXPECT_EQ(b.joint_names[1], "left_hip") << file;
+  }
+}
+
+TEST(Pickle, RefusesGlobalsObjectArraysAndBrokenFilesWithOneLine) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  const std::string sys = (test::python_pickle_dir() / "os_system.pkl").string();
+  EXPECT_NE(error_of([&] { read_pickle_file(sys); }).find(sys + ": pickle: global 'posix.system' is not allowed"),
+            std::string::npos)
+      << error_of([&] { read_pickle_file(sys); });
+  const std::string obj = (test::python_pickle_dir() / "object_array.pkl").string();
+  EXPECT_NE(error_of([&] { read_pickle_file(obj); }).find("object array"), std::string::npos)
+      << error_of([&] { read_pickle_file(obj); });
+  // Every truncation of a real file is an InputError naming it (never a crash or a partial read).
+  const std::vector<std::uint8_t> full =
+      read_binary_file((test::python_pickle_dir() / "values.pkl").string(), "pickle");
+  for (std::size_t n = 0; n < full.size(); n += 7) {
+    const std::string e = error_of([&] { Pickle(std::span(full.data(), n), "cut.pkl"); });
+    EXPECT_EQ(e.rfind("cut.pkl: ", 0), 0u) << n << ": " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  const auto run = [](std::vector<std::uint8_t> b) { return error_of([&] { Pickle(b, "x.pkl"); }); };
+  EXPECT_NE(run({0x80, 0x02, 0xff}).find("unknown opcode 0xff"), std::string::npos);
+  EXPECT_NE(run({0x80, 0x09, '.'}).find("protocol 9"), std::string::npos);
+  // A declared size far beyond the file is refused before allocating.
+  EXPECT_NE(run({0x80, 0x04, 0x8e, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x7f}).find("truncated pickle"),
+            std::string::npos);
+  EXPECT_NE(run({0x80, 0x02, 'h', 0x05, '.'}).find("memo entry 5 was never stored"), std::string::npos);
+  EXPECT_NE(run({0x80, 0x02, 'a', '.'}).find("stack underflow"), std::string::npos);
+  // A nesting bomb: a million nested lists cost a million values, no recursion.
+  std::vector<std::uint8_t> bomb = {0x80, 0x02};
+  for (int i = 0; i < 1000000; ++i) bomb.push_back(']');
+  for (int i = 0; i < 999999; ++i) bomb.push_back('a');
+  bomb.push_back('.');
+  EXPECT_EQ(run(bomb), "");
+  // A persistent id: a torch.save file, which libtorch reads.
+  EXPECT_NE(run({0x80, 0x02, 'N', 'Q', '.'}).find("persistent id"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_pickle_file("/nonexistent/x.pkl"); }).find("/nonexistent/x.pkl"), std::string::npos);
+  // A SMPL pickle without a key the body needs names the key.
+  const fs::path dir = test::scratch_dir();
+  write_text_file((dir / "empty.pkl").string(), std::string("\x80\x02}.", 4));
+  EXPECT_NE(error_of([&] { load_body_model((dir / "empty.pkl").string()); }).find("v_template"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imuposer

@@ -1,0 +1,206 @@
+#!/usr/bin/python3
+"""Writes pickles in the published layouts for the pickle reader's tests (Debian's python3-numpy and
+python3-scipy), with .npy files of the values they must read back as.
+
+Usage: write_test_pickles.py BODY.npz OUTDIR
+
+  smpl_py2.pkl   the official SMPL model .pkl as Python 2 wrote it (protocol 2, str as BINSTRING bytes,
+                 copy_reg/__builtin__ names, scipy.sparse.csc.csc_matrix, a chumpy.ch.Ch shapedirs), from BODY
+  smpl_py3.pkl   the same, as Python 3 writes it (protocol 4, scipy.sparse._csc), J_regressor as CSR
+  values.pkl     every supported dtype, big-endian, Fortran order, 0-d and empty arrays, numpy scalars,
+                 nested containers, protocol 5; values.<key>.npy hold what each key must read as
+  dip_py2.pkl    a DIP-IMU sequence (imu_acc (N,17,3), imu_ori (N,17,3,3), gt (N,72)) with NaN runs that
+                 the official fill closes; dip_gap.pkl one it cannot (skipped); dip_missing_ori.pkl and
+                 dip_16_sensors.pkl out of the layout
+  object_array.pkl, os_system.pkl   must be refused
+"""
+import io
+import os
+import pickle
+import struct
+import sys
+
+import numpy as np
+import scipy.sparse
+
+
+def throwaway_chumpy(outdir):
+    """A stand-in `chumpy` package: Ch objects pickle their __dict__, the array under 'x', as chumpy does."""
+    pkg = os.path.join(outdir, "pymods", "chumpy")
+    os.makedirs(pkg, exist_ok=True)
+    with open(os.path.join(pkg, "__init__.py"), "w") as f:
+        f.write("from .ch import Ch\n")
+    with open(os.path.join(pkg, "ch.py"), "w") as f:
+        f.write(
+            "class Ch(object):\n"
+            "    def __init__(self, x):\n"
+            "        self.x = x\n"
+            "        self._dirty_vars = set()\n"
+            "        self._itr = None\n"
+            "        self._depends_on_deps = {}\n"
+        )
+    sys.path.insert(0, os.path.join(outdir, "pymods"))
+    import chumpy  # noqa: E402
+
+    return chumpy
+
+
+class Py2Pickler(pickle._Pickler):
+    """Protocol 2 as Python 2's cPickle wrote it: str and bytes both as BINSTRING (Latin-1 bytes), and
+    Python 2 module names (fix_imports maps builtins/copyreg; scipy's private modules mapped here)."""
+
+    dispatch = pickle._Pickler.dispatch.copy()
+
+    def _binstring(self, data):
+        if len(data) < 256:
+            self.write(pickle.SHORT_BINSTRING + bytes([len(data)]) + data)
+        else:
+            self.write(pickle.BINSTRING + struct.pack("<i", len(data)) + data)
+
+    def save_str(self, obj):
+        self._binstring(obj.encode("latin-1"))
+        self.memoize(obj)
+
+    def save_bytes(self, obj):
+        self._binstring(obj)
+        self.memoize(obj)
+
+    dispatch[str] = save_str
+    dispatch[bytes] = save_bytes
+
+    def save_global(self, obj, name=None):
+        module = getattr(obj, "__module__", None)
+        renamed = {"scipy.sparse._csc": "scipy.sparse.csc", "scipy.sparse._csr": "scipy.sparse.csr"}
+        if module in renamed:
+            self.write(pickle.GLOBAL + (renamed[module] + "\n" + obj.__name__ + "\n").encode("ascii"))
+            self.memoize(obj)
+            return
+        super().save_global(obj, name)
+
+    dispatch[type] = save_global
+
+
+def py2_dumps(obj):
+    buf = io.BytesIO()
+    Py2Pickler(buf, protocol=2, fix_imports=True).dump(obj)
+    return buf.getvalue()
+
+
+def smpl_dict(body, chumpy, sparse_format):
+    J = body["kintree_table"].shape[1]
+    kintree = body["kintree_table"].astype(np.int64)
+    kintree[0, 0] = 4294967295  # the root's parent as the official files store it
+    regressor = body["J_regressor"].astype(np.float64)
+    V = body["v_template"].shape[0]
+    # The shipped body has no blend shapes: seeded ones in SMPL's shapes (10 betas, 9 × 23 pose terms).
+    r = np.random.default_rng(3)
+    shapedirs = body.get("shapedirs", 0.01 * r.standard_normal((V, 3, 10)))
+    posedirs = body.get("posedirs", 0.001 * r.standard_normal((V, 3, 9 * (J - 1))))
+    sparse = scipy.sparse.csc_matrix(regressor) if sparse_format == "csc" else scipy.sparse.csr_matrix(regressor)
+    return {
+        "v_template": body["v_template"].astype(np.float64),
+        "f": body["f"].astype(np.uint32),
+        "J_regressor": sparse,
+        "weights": body["weights"].astype(np.float64),
+        "kintree_table": kintree,
+        "shapedirs": chumpy.Ch(shapedirs.astype(np.float64)),
+        "posedirs": posedirs.astype(np.float64),
+        "J": np.zeros((J, 3)),
+        "bs_style": "lbs",
+        "bs_type": "lrotmin",
+        "vert_sym_idxs": np.arange(body["v_template"].shape[0], dtype=np.int64),
+    }
+
+
+def values_dict():
+    r = np.random.default_rng(5)
+    v = {
+        "f4": r.standard_normal((3, 4)).astype(np.float32),
+        "f8": r.standard_normal((2, 3, 2)),
+        "i1": np.array([-128, -1, 0, 127], dtype=np.int8),
+        "i2": np.array([-32768, -2, 3, 32767], dtype=np.int16),
+        "i4": np.array([[-(2**31), 7], [2**31 - 1, 0]], dtype=np.int32),
+        "i8": np.array([-(2**62), 2**62, -1], dtype=np.int64),
+        "u1": np.array([0, 200, 255], dtype=np.uint8),
+        "u2": np.array([0, 65535], dtype=np.uint16),
+        "u4": np.array([0, 4294967295], dtype=np.uint32),
+        "u8": np.array([0, 2**63 - 1], dtype=np.uint64),
+        "b1": np.array([True, False, True]),
+        "big_endian_f8": r.standard_normal((2, 3)).astype(">f8"),
+        "big_endian_i4": np.array([1, -2, 300000], dtype=">i4"),
+        "fortran": np.asfortranarray(r.standard_normal((3, 5))),
+        "fortran_3d": np.asfortranarray(np.arange(24, dtype=np.float64).reshape(2, 3, 4)),
+        "zero_d": np.array(2.5),
+        "empty": np.zeros((0, 3)),
+        "scalar_f8": np.float64(-1.25),
+        "scalar_i8": np.int64(-7),
+        "python_int": 42,
+        "python_float": 0.1,
+        "list_of_numbers": [1, 2.5, -3],
+    }
+    return v
+
+
+def main():
+    body_path, outdir = sys.argv[1], sys.argv[2]
+    os.makedirs(outdir, exist_ok=True)
+    chumpy = throwaway_chumpy(outdir)
+    body = dict(np.load(body_path))
+
+    with open(os.path.join(outdir, "smpl_py2.pkl"), "wb") as f:
+        f.write(py2_dumps(smpl_dict(body, chumpy, "csc")))
+    with open(os.path.join(outdir, "smpl_py3.pkl"), "wb") as f:
+        pickle.dump(smpl_dict(body, chumpy, "csr"), f, protocol=4)
+    d = smpl_dict(body, chumpy, "csc")
+    np.save(os.path.join(outdir, "smpl.shapedirs.npy"), d["shapedirs"].x)
+    np.save(os.path.join(outdir, "smpl.posedirs.npy"), d["posedirs"])
+
+    values = values_dict()
+    extra = {"nested": {"inner": [1, (2, 3)], "text": "ünïcode"}, "bytes": b"\x00\xff", "none": None}
+    with open(os.path.join(outdir, "values.pkl"), "wb") as f:
+        pickle.dump({**values, **extra}, f, protocol=5)
+    with open(os.path.join(outdir, "values_py2.pkl"), "wb") as f:
+        f.write(py2_dumps({**values, **extra}))
+    with open(os.path.join(outdir, "values_p2.pkl"), "wb") as f:
+        pickle.dump(values, f, protocol=2)  # Python 3 at protocol 2: bytes through _codecs.encode
+    for k, x in values.items():
+        a = np.asarray(x)
+        if a.dtype.kind == "b" or a.dtype == np.uint8:
+            a = a.astype(np.uint8)
+        elif a.dtype.kind == "f":
+            a = a.astype("<f4" if a.dtype.itemsize == 4 else "<f8")
+        elif a.dtype.kind in "iu":
+            a = a.astype(np.int64)
+        np.save(os.path.join(outdir, "values." + k + ".npy"), np.array(a, order="C"))  # keeps 0-d as 0-d
+
+    # DIP-IMU: 60 Hz, 17 sensors; NaN runs of 3 frames (filled) and, in sensor 8, of 20 (left).
+    n = 80
+    t = np.arange(n) / 60.0
+    acc = np.stack([np.sin(t[:, None] * (1 + np.arange(17)[None, :])) for _ in range(3)], axis=-1)
+    ori = np.tile(np.eye(3), (n, 17, 1, 1))
+    ori[:, :, 0, 1] = 0.01 * t[:, None]
+    gt = 0.01 * np.tile(np.arange(72, dtype=np.float64), (n, 1)) * np.cos(t)[:, None]
+    acc[30:33, 7, :] = np.nan
+    ori[50:53, 0, :, :] = np.nan
+    with open(os.path.join(outdir, "dip_py2.pkl"), "wb") as f:
+        f.write(py2_dumps({"imu_acc": acc, "imu_ori": ori, "gt": gt}))
+    acc_gap = acc.copy()
+    acc_gap[20:40, 8, :] = np.nan
+    with open(os.path.join(outdir, "dip_gap.pkl"), "wb") as f:
+        f.write(py2_dumps({"imu_acc": acc_gap, "imu_ori": ori, "gt": gt}))
+    with open(os.path.join(outdir, "dip_missing_ori.pkl"), "wb") as f:
+        f.write(py2_dumps({"imu_acc": acc, "gt": gt}))
+    with open(os.path.join(outdir, "dip_16_sensors.pkl"), "wb") as f:
+        f.write(py2_dumps({"imu_acc": acc[:, :16], "imu_ori": ori, "gt": gt}))
+    np.save(os.path.join(outdir, "dip.acc.npy"), acc)
+    np.save(os.path.join(outdir, "dip.ori.npy"), ori)
+    np.save(os.path.join(outdir, "dip.gt.npy"), gt)
+
+    with open(os.path.join(outdir, "object_array.pkl"), "wb") as f:
+        pickle.dump({"x": np.array([1, "a"], dtype=object)}, f, protocol=2)
+    with open(os.path.join(outdir, "os_system.pkl"), "wb") as f:
+        pickle.dump({"x": os.system}, f, protocol=2)
+
+
+if __name__ == "__main__":
+    main()
