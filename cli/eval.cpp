@@ -1,4 +1,4 @@
-// `imuposer eval --motions DIR --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
+// `imuposer eval --motions DIR [--imu DIR] --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
 //                [--refine [--refine-smoothing W]] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body
 //                FILE] [--record NAME]`
 #include <nlohmann/json.hpp>
@@ -25,6 +25,9 @@ void add_eval(CLI::App& app) {
   auto combos = std::make_shared<std::vector<std::string>>();
   auto record = std::make_shared<std::string>();
   cmd->add_option("--motions", o->motions_dir, "Test motions (.npz, AMASS schema) below this folder")->required();
+  cmd->add_option("--imu", o->imu_dir,
+                  "Recorded IMUs below this folder at the motions' relative paths (`dataset import`'s imu/), "
+                  "instead of virtual ones");
   cmd->add_option("--out", *out, "results.json to write")->required();
   add_model_option(*cmd, *model_path);
   cmd->add_option("--combos", *combos, "Combinations, comma-separated (default: all 24)")->delimiter(',');
@@ -64,6 +67,7 @@ void add_eval(CLI::App& app) {
       nlohmann::ordered_json meta = nlohmann::ordered_json::parse(current.metadata_json());
       meta["evaluation"][*record] = nlohmann::ordered_json::parse(results_json(r));
       meta["evaluation"][*record]["motions"] = o->motions_dir;
+      if (!o->imu_dir.empty()) meta["evaluation"][*record]["recorded_imus"] = o->imu_dir;
       current.save(*model_path, meta.dump());
     }
     std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.frames << " frames per combination";

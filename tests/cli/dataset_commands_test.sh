@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of the readers for files researchers hold, as a user runs them: `dataset import dip`
 # (DIP-IMU pickles → motions/ + imu/ by subject, NaN skipped, nothing written on a bad file), `predict`
-# on the imported recorded IMUs, and SMPL's .pkl through `body convert --smpl-pkl` and `--body`.
+# and `eval --imu` on the imported recorded IMUs, and SMPL's .pkl through `body convert --smpl-pkl` and `--body`.
 # The pickles are written by tests/core/write_test_pickles.py (Debian's python3-numpy and python3-scipy).
 # Usage: dataset_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
 bin=$1
@@ -30,6 +30,10 @@ check "no staging folder left" test -z "$(ls -A "$tmp/imported" | grep '^\.')"
 check "the motion is 68 frames at 60 fps" grep -q '^68 frames at 60 fps' "$tmp/info"
 "$bin" predict --imu "$tmp/imported/imu/s_01/01.npz" --combo lw_rp_h --out "$tmp/pred.npz" >"$tmp/log"
 check "predict on the recorded IMUs (60 Hz → 25 Hz)" grep -q '28 frames at 25 fps' "$tmp/log"
+"$bin" eval --motions "$tmp/imported/motions" --imu "$tmp/imported/imu" --combos lw_rp_h,h --out "$tmp/dip.json" >"$tmp/log"
+check "eval on the recorded IMUs" grep -q '"imus": "recorded"' "$tmp/dip.json"
+check "eval scored both sequences" grep -q '"sequences": 2' "$tmp/dip.json"
+expect_exit "eval --imu without the IMU files" 1 "no recorded IMUs for" "$bin" eval --motions "$tmp/imported/motions" --imu "$tmp/imported/motions/s_01" --combos h --out "$tmp/x.json"
 "$bin" dataset import dip "$tmp/DIP" --out "$tmp/imported" >"$tmp/log" 2>"$tmp/err"
 check "text summary" grep -q "imported 2 sequences (136 frames at 60 Hz, 2 subjects)" "$tmp/log"
 check "skipped file named on stderr" grep -q "skipped $tmp/DIP/s_01/02.pkl: NaN left" "$tmp/err"

@@ -6,9 +6,12 @@
 
 #include <filesystem>
 
+#include "imuposer/core/error.h"
 #include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/motion/heading.h"
 #include "imuposer/scoring/metrics.h"
 #include "imuposer/scoring/model_input.h"
 #include "test_support.h"
@@ -38,6 +41,56 @@ TEST(Evaluation, NoiseIsSeededAndChangesTheErrors) {
   EXPECT_NE(mpjve(n1), mpjve(n3));
   EXPECT_TRUE(nlohmann::json::parse(results_json(n1))["noise"].get<bool>());
   EXPECT_FALSE(nlohmann::json::parse(results_json(clean))["noise"].get<bool>());
+}
+
+// eval --imu: recorded IMUs at the motions' relative paths. IMUs recorded from a motion facing 40° off
+// score as the virtual ones of its calibrated framing (the IMUs are turned with it), to float rounding.
+TEST(Evaluation, RecordedImusAreTurnedWithTheirMotionAndScoreAsVirtualOnes) {
+  const fs::path dir = test::scratch_dir();
+  for (const char* sub : {"motions/s", "imu/s", "turned/s", "short/s"}) fs::create_directories(dir / sub);
+  const Motion m = rotate_heading(test::walking_motion(240, 60, 0.3), 0.7);
+  write_amass_motion(m, (dir / "motions/s/clip.npz").string());
+  const ImuSequence recorded = synthesize_imus(test::default_body(), m, kModelFps);
+  write_imu_file(recorded, (dir / "imu/s/clip.npz").string());
+  write_imu_file(synthesize_imus(test::default_body(), rotate_heading(m, 0.5), kModelFps),
+                 (dir / "turned/s/clip.npz").string());
+  ImuSequence cut = recorded;
+  cut.acceleration.pop_back();
+  cut.orientation.pop_back();
+  write_imu_file(cut, (dir / "short/s/clip.npz").string());
+  PoseModel({16, 2, 0.0}, 4).save((dir / "cal.npz").string(), R"({"input_heading": "calibrated"})");
+  const PoseModel model = PoseModel::load((dir / "cal.npz").string());
+  ASSERT_EQ(model.input_heading(), HeadingMode::calibrated);
+  EvalOptions o;
+  o.motions_dir = (dir / "motions").string();
+  o.combinations = {parse_location_set("lw_rp_h"), parse_location_set("h")};
+  const EvalResults virt = evaluate_model(model, test::default_body(), o);
+  o.imu_dir = (dir / "imu").string();
+  const EvalResults rec = evaluate_model(model, test::default_body(), o);
+  for (const char* c : {"lw_rp_h", "h"}) {
+    EXPECT_NEAR(rec.combinations.at(c).mpjve_cm, virt.combinations.at(c).mpjve_cm, 1e-3) << c;
+    EXPECT_NEAR(rec.combinations.at(c).mpjre_deg, virt.combinations.at(c).mpjre_deg, 1e-3) << c;
+  }
+  EXPECT_EQ(rec.frames, virt.frames);
+  EXPECT_TRUE(rec.recorded_imus);
+  EXPECT_EQ(nlohmann::json::parse(results_json(rec))["imus"], "recorded");
+  EXPECT_EQ(nlohmann::json::parse(results_json(virt))["imus"], "virtual");
+  o.imu_dir = (dir / "turned").string();  // IMUs of another heading: the scores move
+  EXPECT_GT(std::abs(evaluate_model(model, test::default_body(), o).combinations.at("h").mpjre_deg -
+                     virt.combinations.at("h").mpjre_deg),
+            0.01);
+  o.imu_dir = (dir / "short").string();
+  EXPECT_NE(test::error_of([&] { evaluate_model(model, test::default_body(), o); }).find("not the same recording?"),
+            std::string::npos);
+  o.imu_dir = (dir / "none").string();
+  EXPECT_NE(test::error_of([&] {
+              evaluate_model(model, test::default_body(), o);
+            }).find((dir / "none/s/clip.npz").string() + ": no recorded IMUs"),
+            std::string::npos);
+  o.imu_dir = (dir / "imu").string();
+  o.noise = true;
+  EXPECT_NE(test::error_of([&] { evaluate_model(model, test::default_body(), o); }).find("noise is for virtual IMUs"),
+            std::string::npos);
 }
 
 // Online evaluation (run by the Eigen path) scores what PoseModel::predict_online predicts.

@@ -7,17 +7,46 @@
 #include <fstream>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/motion_estimator.h"
+#include "imuposer/motion/heading.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
+
+namespace {
+
+// The recorded IMUs of `clip` at 25 Hz, turned about the vertical by `radians` as its motion was.
+ImuSequence recorded_imus(const EvalOptions& o, const std::string& clip, double radians, int frames) {
+  const fs::path path = fs::path(o.imu_dir) / fs::relative(clip, o.motions_dir);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path.string() + ": no recorded IMUs for " + clip + " (--imu mirrors --motions' layout)");
+  ImuSequence imu = read_imu_file(path.string());
+  if (imu.frame_count() >= 2 && std::abs(imu.fps - kModelFps) > 1e-9) imu = resample_imus(imu, kModelFps);
+  if (imu.frame_count() != frames)
+    throw InputError(path.string() + ": " + std::to_string(imu.frame_count()) + " frames at 25 Hz, its motion " +
+                     std::to_string(frames) + " (not the same recording?)");
+  const Eigen::Matrix3d R = axis_angle_to_matrix(Eigen::Vector3d(0, radians, 0));
+  for (int f = 0; f < imu.frame_count(); ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      imu.acceleration[f][l] = R * imu.acceleration[f][l];
+      imu.orientation[f][l] = R * imu.orientation[f][l];
+    }
+  return imu;
+}
+
+}  // namespace
 
 EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
                            const std::function<void(int, int)>& progress) {
   const std::vector<std::string> clips = list_motions(o.motions_dir);
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
+  if (!o.imu_dir.empty() && o.noise)
+    throw InputError("noise is for virtual IMUs: recorded IMUs (--imu) carry their devices' own");
   require_distinct(o.combinations, "evaluation");
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement});
@@ -25,18 +54,23 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
   r.online = o.online;
   r.refined = o.refine;
   r.noise = o.noise;
+  r.recorded_imus = !o.imu_dir.empty();
   int clip_index = -1;
   const int total = static_cast<int>(clips.size() * o.combinations.size());
   int done = 0;
   for (const std::string& clip : clips) {
     ++clip_index;
-    const Motion m = estimator.frame_motion(read_amass_motion(clip));
+    const Motion recorded = read_amass_motion(clip);
+    const Motion m = estimator.frame_motion(recorded);
     if (m.frame_count() < 3) {
       done += static_cast<int>(o.combinations.size());
       continue;  // too short for IMU synthesis (as in `synth`)
     }
-    const ImuSequence imu = synthesize_imus(body, m, kModelFps);
     const Motion truth = resample(m, kModelFps);
+    // The turn frame_motion gave (0 for models that take motions as recorded).
+    const double turn = facing_angle(m, 0) - facing_angle(recorded, 0);
+    const ImuSequence imu =
+        o.imu_dir.empty() ? synthesize_imus(body, m, kModelFps) : recorded_imus(o, clip, turn, truth.frame_count());
     ++r.sequences;
     r.frames += truth.frame_count();
     for (std::size_t k = 0; k < o.combinations.size(); ++k) {

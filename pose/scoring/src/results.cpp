@@ -157,6 +157,7 @@ EvalResults parse_results_json(const std::string& text, const std::string& what)
   r.online = j.value("mode", std::string("offline")) == "online";
   r.refined = j.value("refined", false);
   r.noise = j.value("noise", false);
+  r.recorded_imus = j.value("imus", std::string("virtual")) == "recorded";
   compute_device_use(r);
   return r;
 }
@@ -174,6 +175,7 @@ std::string results_json(const EvalResults& r) {
   j["mode"] = r.online ? "online" : "offline";
   j["refined"] = r.refined;
   j["noise"] = r.noise;
+  j["imus"] = r.recorded_imus ? "recorded" : "virtual";
   j["units"] = {{"mpjre_deg", "degrees"},
                 {"mpjpe_cm", "cm"},
                 {"mpjve_cm", "cm"},

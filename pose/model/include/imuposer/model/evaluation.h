@@ -18,6 +18,10 @@ namespace imuposer {
 
 struct EvalOptions {
   std::string motions_dir;  // AMASS-schema .npz below it (sorted)
+  // Recorded IMUs instead of virtual ones: the IMU file (imu/imu_file.h) at each motion's path relative
+  // to motions_dir, below this folder (`dataset import` writes imu/ beside motions/). Both are turned
+  // by the same heading when the model is calibrated; lengths must agree at 25 Hz. Empty: synthesized.
+  std::string imu_dir;
   std::vector<LocationSet> combinations = supported_combinations();
   bool online = false;  // rolling-window inference (pose_model.h; the Eigen path runs it where it can); else offline
   int batch = 64;       // online windows per forward

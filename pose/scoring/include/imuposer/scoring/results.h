@@ -29,6 +29,7 @@ struct EvalResults {
   int sequences = 0;
   long frames = 0;  // per combination
   bool online = false, refined = false, noise = false;
+  bool recorded_imus = false;  // scored on recorded IMUs (eval --imu), not virtual ones
 };
 
 // Fills `r`'s combinations (frame-weighted means over their sequences), groups and devices from
@@ -43,7 +44,7 @@ void compute_device_use(EvalResults& r);
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}, "bone_rotation_deg": {"lw", ...}}, ...},
 // "groups": {...}, "devices": {"1", "2", "3"}, "device_use": {"lw": {"bone", "region",
 // "bone_rotation_deg": {"present", "absent"}, "region_mpjve_cm": {"present", "absent"},
-// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise"};
+// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" | "recorded"};
 // keys stable, NaN written as null. Written atomically.
 std::string results_json(const EvalResults& results);
 // results.json back (figures, reports); InputError naming `what` for missing keys.
