@@ -2,13 +2,18 @@
 // PATH: the DIP-IMU folder (subject folders s_01 … s_10 of per-sequence .pkl files) or one .pkl.
 // → DIR/motions/SUBJECT/NAME.npz (AMASS schema, the ground truth at 60 Hz; `synth`, `eval` and
 // `report` read this tree by subject) and DIR/imu/SUBJECT/NAME.npz (the recorded IMUs of lw rw lp rp h,
-// imu/imu_file.h, 60 Hz; `predict --imu` resamples them to 25 Hz). Everything is written under a
-// staging folder first and moved into place only when every file has been read: a bad file is one
-// line naming it, exit 1, and nothing in DIR changes. Sequences left with NaN are skipped and listed.
+// imu/imu_file.h, 60 Hz; `predict --imu` and `eval --imu` resample them to 25 Hz). Everything is written
+// under a staging folder beside DIR (.DIR.dataset-import-PID; those of killed runs are removed by the
+// next) and moved into place only when every file has been read and every destination checked: a bad
+// file is one line naming it, exit 1, and DIR is left as it was (not even created). Sequences left
+// with NaN are skipped and listed.
 #include <nlohmann/json.hpp>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -30,15 +35,25 @@ struct Source {
   std::string subject, name;
 };
 
-std::vector<Source> dip_sources(const fs::path& in) {
+bool is_pickle_file(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e == ".pkl";
+}
+
+// SUBJECT/…/NAME.pkl below `in` → subject SUBJECT, name …/NAME; a file directly in `in` (or `in`
+// itself) takes the name of its folder as the subject (paths made canonical first: "s_01/", ".").
+std::vector<Source> dip_sources(const fs::path& given) {
   std::error_code ec;
+  if (!fs::exists(given, ec)) throw InputError(given.string() + ": no such file or folder");
+  const fs::path in = fs::canonical(given, ec);
+  if (ec) throw InputError(given.string() + ": cannot open (" + ec.message() + ")");
   if (fs::is_regular_file(in, ec)) return {{in, in.parent_path().filename().string(), in.stem().string()}};
-  if (!fs::is_directory(in, ec)) throw InputError(in.string() + ": no such file or folder");
+  if (!fs::is_directory(in, ec)) throw InputError(given.string() + ": not a file or folder");
   std::vector<Source> out;
   for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (!it->is_regular_file() || it->path().extension() != ".pkl") continue;
-    // SUBJECT/…/NAME.pkl → subject SUBJECT, name …/NAME; a file directly in PATH: subject PATH's name.
+    if (!it->is_regular_file() || !is_pickle_file(it->path())) continue;
     const fs::path rel = fs::relative(it->path(), in);
     if (!rel.has_parent_path()) {
       out.push_back({it->path(), in.filename().string(), rel.stem().string()});
@@ -48,23 +63,39 @@ std::vector<Source> dip_sources(const fs::path& in) {
     for (auto part = std::next(rel.begin()); part != rel.end(); ++part) rest /= *part;
     out.push_back({it->path(), rel.begin()->string(), (rest.parent_path() / rest.stem()).string()});
   }
-  if (ec) throw InputError(in.string() + ": cannot list (" + ec.message() + ")");
-  if (out.empty()) throw InputError(in.string() + ": no .pkl files (expected DIP-IMU's s_01 … s_10 folders)");
+  if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
+  if (out.empty()) throw InputError(given.string() + ": no .pkl files (expected DIP-IMU's s_01 … s_10 folders)");
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
 
-// Moves every file below `from` to the same place below `to` (replacing), then removes `from`.
-void move_tree(const fs::path& from, const fs::path& to) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(from))
-    if (e.is_regular_file()) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) {
-    const fs::path dest = to / fs::relative(f, from);
-    fs::create_directories(dest.parent_path());
-    rename_into_place(f.string(), dest.string());
+// Staging folders of imports into `out` whose process is gone (killed): removed.
+void remove_stale_staging(const fs::path& parent, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(n.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
   }
+}
+
+// The files below `from`, and where each goes below `to`; refused before anything moves when a
+// destination is not a file (a folder of the same name).
+std::vector<std::pair<fs::path, fs::path>> planned_moves(const fs::path& from, const fs::path& to) {
+  std::vector<std::pair<fs::path, fs::path>> moves;
+  for (const auto& e : fs::recursive_directory_iterator(from))
+    if (e.is_regular_file()) moves.emplace_back(e.path(), to / fs::relative(e.path(), from));
+  std::sort(moves.begin(), moves.end());
+  std::error_code ec;
+  for (const auto& [src, dest] : moves) {
+    if (fs::exists(dest, ec) && !fs::is_regular_file(dest, ec))
+      throw InputError(dest.string() + ": exists and is not a file (nothing was written)");
+    for (fs::path p = dest.parent_path(); p != to && !p.empty(); p = p.parent_path())
+      if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+        throw InputError(p.string() + ": exists and is not a folder (nothing was written)");
+  }
+  return moves;
 }
 
 }  // namespace
@@ -85,9 +116,18 @@ void add_dataset_import(CLI::App& dataset) {
       throw InputError("unknown dataset format '" + a->format +
                        "' (expected dip; the IMUPoser dataset and the official processed .pt files are not read yet)");
     const std::vector<Source> sources = dip_sources(a->in);
-    ensure_directory(a->out);
-    const fs::path staging = fs::path(a->out) / (".dataset-import-" + std::to_string(::getpid()));
-    fs::remove_all(staging);
+    // Staged beside the output folder (same file system, so the final moves are renames); the output
+    // folder itself is created only when everything has been read.
+    const fs::path out = fs::absolute(a->out).lexically_normal();
+    const fs::path parent = out.has_filename() ? out.parent_path() : out.parent_path().parent_path();
+    const std::string name = out.has_filename() ? out.filename().string() : out.parent_path().filename().string();
+    std::error_code ec;
+    if (!fs::is_directory(parent, ec)) throw InputError(a->out + ": no such folder " + parent.string());
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(a->out + ": exists and is not a folder");
+    const std::string prefix = "." + name + ".dataset-import-";
+    remove_stale_staging(parent, prefix);
+    const fs::path staging = parent / (prefix + std::to_string(::getpid()));
+    fs::remove_all(staging, ec);
     nlohmann::ordered_json summary;
     summary["format"] = a->format;
     summary["input"] = a->in;
@@ -96,7 +136,9 @@ void add_dataset_import(CLI::App& dataset) {
     std::map<std::string, int> subjects;
     long frames = 0;
     int sequences = 0;
+    std::string report;
     try {
+      fs::create_directories(staging);
       for (const Source& s : sources) {
         std::string why;
         const auto seq = read_dip_imu_sequence(s.file.string(), why);
@@ -114,26 +156,32 @@ void add_dataset_import(CLI::App& dataset) {
         frames += seq->motion.frame_count();
         ++sequences;
       }
-      move_tree(staging, a->out);
+      summary["sequences"] = sequences;
+      summary["frames"] = frames;
+      summary["fps"] = kDipFps;
+      summary["subjects"] = subjects;
+      // The report is made before anything moves (a path that is not UTF-8 is shown with U+FFFD).
+      if (a->json) {
+        report = summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+      } else {
+        report = "imported " + std::to_string(sequences) + " sequences (" + std::to_string(frames) +
+                 " frames at 60 Hz, " + std::to_string(subjects.size()) + " subjects) into " + a->out +
+                 "/motions and " + a->out + "/imu";
+        if (!summary["skipped"].empty()) report += "; skipped " + std::to_string(summary["skipped"].size());
+        report += "\n";
+      }
+      const auto moves = planned_moves(staging, out);
+      fs::create_directories(out);
+      for (const auto& [src, dest] : moves) {
+        fs::create_directories(dest.parent_path());
+        rename_into_place(src.string(), dest.string());
+      }
     } catch (...) {
-      std::error_code ec;
       fs::remove_all(staging, ec);
       throw;
     }
-    std::error_code ec;
     fs::remove_all(staging, ec);
-    summary["sequences"] = sequences;
-    summary["frames"] = frames;
-    summary["fps"] = kDipFps;
-    summary["subjects"] = subjects;
-    if (a->json) {
-      std::cout << summary.dump(2) << "\n";
-    } else {
-      std::cout << "imported " << sequences << " sequences (" << frames << " frames at " << kDipFps << " Hz, "
-                << subjects.size() << " subjects) into " << a->out << "/motions and " << a->out << "/imu";
-      if (!summary["skipped"].empty()) std::cout << "; skipped " << summary["skipped"].size();
-      std::cout << "\n";
-    }
+    std::cout << report;
   });
 }
 

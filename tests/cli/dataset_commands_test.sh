@@ -38,6 +38,19 @@ expect_exit "eval --imu without the IMU files" 1 "no recorded IMUs for" "$bin" e
 check "text summary" grep -q "imported 2 sequences (136 frames at 60 Hz, 2 subjects)" "$tmp/log"
 check "skipped file named on stderr" grep -q "skipped $tmp/DIP/s_01/02.pkl: NaN left" "$tmp/err"
 
+# A subject folder given directly (trailing slash), an upper-case .PKL, and a run killed mid-import.
+mkdir -p "$tmp/DIP2/s_03"
+cp "$tmp/pk/dip_py2.pkl" "$tmp/DIP2/s_03/07.PKL"
+mkdir -p "$tmp/.imported.dataset-import-999999/motions"  # left by a killed run (no such process)
+"$bin" dataset import dip "$tmp/DIP2/s_03/" --out "$tmp/imported" >/dev/null 2>&1
+check "subject from the folder given, .PKL read" test -s "$tmp/imported/motions/s_03/07.npz"
+check "the other subjects kept" test -s "$tmp/imported/motions/s_01/01.npz"
+check "a killed run's staging folder removed" test ! -e "$tmp/.imported.dataset-import-999999"
+mkdir -p "$tmp/ALLNAN/s_04"
+cp "$tmp/pk/dip_gap.pkl" "$tmp/ALLNAN/s_04/01.pkl"
+"$bin" dataset import dip "$tmp/ALLNAN" --out "$tmp/o4" --json >"$tmp/s4.json" 2>"$tmp/err"
+check "every sequence skipped: exit 0, zero sequences" grep -q '"sequences": 0' "$tmp/s4.json"
+
 # Bad input: one line naming it, exit 1 (2 for usage), nothing written.
 expect_exit "no such folder" 1 "$tmp/none: no such file or folder" "$bin" dataset import dip "$tmp/none" --out "$tmp/o2"
 expect_exit "unknown format" 1 "unknown dataset format 'amass'" "$bin" dataset import amass "$tmp/DIP" --out "$tmp/o2"
@@ -53,6 +66,9 @@ expect_exit "not a pickle" 1 "$tmp/BAD/s_02/02.pkl: pickle: unknown opcode" "$bi
 cp "$tmp/pk/os_system.pkl" "$tmp/BAD/s_02/02.pkl"
 expect_exit "a disallowed global" 1 "global 'posix.system' is not allowed" "$bin" dataset import dip "$tmp/BAD" --out "$tmp/o3"
 check "still nothing written" test -z "$(ls -A "$tmp/o3")"
+expect_exit "a bad file, output folder not created" 1 "is not allowed" "$bin" dataset import dip "$tmp/BAD" --out "$tmp/o5"
+check "the output folder was not created" test ! -e "$tmp/o5"
+check "no staging folders left" test -z "$(ls -A "$tmp" | grep 'dataset-import')"
 
 # SMPL's .pkl (Python 2 and 3 layouts) as a body.
 "$bin" body convert --smpl-pkl "$tmp/pk/smpl_py2.pkl" --out "$tmp/smpl.npz" >"$tmp/log"

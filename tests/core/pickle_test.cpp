@@ -133,6 +133,18 @@ TEST(Pickle, RefusesGlobalsObjectArraysAndBrokenFilesWithOneLine) {
   for (int i = 0; i < 999999; ++i) bomb.push_back('a');
   bomb.push_back('.');
   EXPECT_EQ(run(bomb), "");
+  // A dict BUILT from itself doubles each time: refused at the item cap, not after gigabytes.
+  std::vector<std::uint8_t> doubling = {0x80, 0x02, '}', 'K', 1, 'K', 2, 's'};
+  for (int i = 0; i < 40; ++i) doubling.insert(doubling.end(), {'2', 'b'});
+  doubling.push_back('.');
+  EXPECT_NE(run(doubling).find("container items"), std::string::npos) << run(doubling);
+  // A chumpy object holding itself: an error, not a stack overflow.
+  const Pickle cycle(read_binary_file((test::python_pickle_dir() / "chumpy_cycle.pkl").string(), "pickle"), "c.pkl");
+  EXPECT_NE(error_of([&] { cycle.arrays(); }).find("c.pkl:shapedirs: arrays nested too deeply"), std::string::npos);
+  // One huge empty sparse matrix under 40 keys: the dense copies stop at the file's budget.
+  const Pickle keys(read_binary_file((test::python_pickle_dir() / "sparse_keys.pkl").string(), "pickle"), "k.pkl");
+  EXPECT_NE(error_of([&] { keys.arrays(); }).find("more memory than the file allows"), std::string::npos);
+  EXPECT_NE(run({'P', 'K', 3, 4, 0, 0}).find("a zip archive"), std::string::npos);
   // A persistent id: a torch.save file, which libtorch reads.
   EXPECT_NE(run({0x80, 0x02, 'N', 'Q', '.'}).find("persistent id"), std::string::npos);
   EXPECT_NE(error_of([&] { read_pickle_file("/nonexistent/x.pkl"); }).find("/nonexistent/x.pkl"), std::string::npos);

@@ -12,7 +12,7 @@ Usage: write_test_pickles.py BODY.npz OUTDIR
   dip_py2.pkl    a DIP-IMU sequence (imu_acc (N,17,3), imu_ori (N,17,3,3), gt (N,72)) with NaN runs that
                  the official fill closes; dip_gap.pkl one it cannot (skipped); dip_missing_ori.pkl and
                  dip_16_sensors.pkl out of the layout
-  object_array.pkl, os_system.pkl   must be refused
+  object_array.pkl, os_system.pkl, chumpy_cycle.pkl, sparse_keys.pkl   must be refused
 """
 import io
 import os
@@ -196,6 +196,14 @@ def main():
     np.save(os.path.join(outdir, "dip.ori.npy"), ori)
     np.save(os.path.join(outdir, "dip.gt.npy"), gt)
 
+    # Hostile: a chumpy object holding itself; one empty 6000×6000 sparse matrix under 40 keys.
+    cycle = chumpy.Ch(None)
+    cycle.x = cycle
+    with open(os.path.join(outdir, "chumpy_cycle.pkl"), "wb") as f:
+        pickle.dump({"shapedirs": cycle}, f, protocol=2)
+    big = scipy.sparse.csc_matrix((6000, 6000))
+    with open(os.path.join(outdir, "sparse_keys.pkl"), "wb") as f:
+        pickle.dump({"k%d" % i: big for i in range(40)}, f, protocol=4)
     with open(os.path.join(outdir, "object_array.pkl"), "wb") as f:
         pickle.dump({"x": np.array([1, "a"], dtype=object)}, f, protocol=2)
     with open(os.path.join(outdir, "os_system.pkl"), "wb") as f:

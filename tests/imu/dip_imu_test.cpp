@@ -81,7 +81,7 @@ TEST(DipImu, SkipsSequencesWithNaNLeftAndNamesKeysOutOfTheLayout) {
             missing + ":imu_ori: missing (a DIP-IMU file holds imu_acc, imu_ori and gt)");
   const std::string sixteen = (test::python_pickle_dir() / "dip_16_sensors.pkl").string();
   EXPECT_EQ(error_of([&] { read_dip_imu_sequence(sixteen, why); }),
-            sixteen + ":imu_acc: wrong shape (expected (N, 17, 3))");
+            sixteen + ":imu_acc: shape (80, 16, 3) (expected (N, 17, 3))");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <unordered_map>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
@@ -110,16 +111,15 @@ class Machine {
   std::vector<std::uint32_t> memo_;  // value ids
   std::vector<bool> memo_set_;
   // Globals and dtypes: the value ids that stand for them (kind object, text "module.name").
-  struct GlobalRef {
-    std::uint32_t id;
-    Global g;
-  };
-  std::vector<GlobalRef> globals_;
-  struct DtypeRef {
-    std::uint32_t id;
-    DtypeInfo info;
-  };
-  std::vector<DtypeRef> dtypes_;
+  std::unordered_map<std::uint32_t, Global> globals_;
+  std::unordered_map<std::uint32_t, DtypeInfo> dtypes_;
+  // Bounds on what the program may build beyond its own bytes: container items added (BUILD can copy a
+  // dict into itself, doubling it each time) and array bytes (one bytes value may fill many arrays).
+  std::uint64_t items_added_ = 0, array_bytes_ = 0;
+  void add_items(std::size_t n) {
+    items_added_ += n;
+    if (items_added_ > kMaxValues) fail("more than " + std::to_string(kMaxValues) + " container items");
+  }
 
   [[noreturn]] void fail(const std::string& why) const {
     throw InputError(what_ + ": pickle: " + why + " (at byte " + std::to_string(op_pos_) + ")");
@@ -218,15 +218,13 @@ class Machine {
   }
   PickleValue& val(std::uint32_t id) { return values_[id]; }
 
-  const GlobalRef* global_of(std::uint32_t id) const {
-    for (const GlobalRef& g : globals_)
-      if (g.id == id) return &g;
-    return nullptr;
+  const Global* global_of(std::uint32_t id) const {
+    const auto it = globals_.find(id);
+    return it == globals_.end() ? nullptr : &it->second;
   }
   const DtypeInfo* dtype_of(std::uint32_t id) const {
-    for (const DtypeRef& d : dtypes_)
-      if (d.id == id) return &d.info;
-    return nullptr;
+    const auto it = dtypes_.find(id);
+    return it == dtypes_.end() ? nullptr : &it->second;
   }
   std::string text(std::uint32_t id) {
     const PickleValue& v = val(id);
@@ -301,6 +299,9 @@ class Machine {
       out = DType::i64;
     a.dtype = out;
     const std::size_t es = dtype_size(out);
+    array_bytes_ += static_cast<std::uint64_t>(n) * es;
+    if (array_bytes_ > 8 * static_cast<std::uint64_t>(d_.size()) + (std::uint64_t{64} << 20))
+      fail("its arrays would take more than 8× the file's size");
     a.bytes.assign(static_cast<std::size_t>(n) * es, 0);
     // Fortran order: element k of the data is at C index with the axes reversed.
     const std::size_t rank = a.shape.size();
@@ -356,10 +357,10 @@ class Machine {
 
   void reduce() {
     const std::uint32_t args = pop(), callable = pop();
-    const GlobalRef* g = global_of(callable);
+    const Global* g = global_of(callable);
     if (!g) fail("call of a value that is not an allowed global");
     const std::vector<std::uint32_t> a = tuple(args, "the call's arguments");
-    switch (g->g) {
+    switch (*g) {
       case Global::reconstruct: {  // _reconstruct(ndarray, (0,), b'b'): an empty array, filled by BUILD
         PickleValue v;
         v.kind = Kind::object;
@@ -374,7 +375,7 @@ class Machine {
         v.kind = Kind::object;
         v.text = "numpy.dtype";
         const std::uint32_t id = make(std::move(v));
-        dtypes_.push_back({id, info});
+        dtypes_[id] = info;
         push(id);
         return;
       }
@@ -437,6 +438,7 @@ class Machine {
         PickleValue v;
         v.kind = Kind::list;
         if (!a.empty()) v.items = tuple(a[0], "set's items");
+        add_items(v.items.size());
         push(make(std::move(v)));
         return;
       }
@@ -450,6 +452,7 @@ class Machine {
         v.kind = Kind::dict;
         if (!a.empty())
           for (const std::uint32_t pair : tuple(a[0], "OrderedDict's items")) {
+            add_items(2);
             const std::vector<std::uint32_t> kv = tuple(pair, "an OrderedDict item");
             if (kv.size() != 2) fail("an OrderedDict item is not a pair");
             v.items.push_back(kv[0]);
@@ -465,11 +468,11 @@ class Machine {
 
   // A new, empty instance of an allowed class (NEWOBJ, _reconstructor); BUILD fills it.
   std::uint32_t new_object(std::uint32_t cls) {
-    const GlobalRef* g = global_of(cls);
+    const Global* g = global_of(cls);
     if (!g) fail("instance of a value that is not an allowed class");
     PickleValue v;
     v.text = val(cls).text;
-    switch (g->g) {
+    switch (*g) {
       case Global::csc:
       case Global::csr:
         v.kind = Kind::sparse;
@@ -497,8 +500,7 @@ class Machine {
       const std::vector<std::uint32_t> s = tuple(state, "the dtype state");
       if (s.size() < 2) fail("dtype state too short");
       const std::string order = text(s[1]);
-      for (DtypeRef& d : dtypes_)
-        if (d.id == obj) d.info.big_endian = order == ">";
+      if (const auto it = dtypes_.find(obj); it != dtypes_.end()) it->second.big_endian = order == ">";
       return;
     }
     if (o.kind == Kind::sparse || o.kind == Kind::chumpy) {
@@ -511,6 +513,7 @@ class Machine {
     }
     if (o.kind == Kind::dict && val(state).kind == Kind::dict) {
       const std::vector<std::uint32_t> items = val(state).items;
+      add_items(items.size());
       for (const std::uint32_t i : items) val(obj).items.push_back(i);
       return;
     }
@@ -697,6 +700,7 @@ std::uint32_t Machine::run() {
         std::vector<std::uint32_t> items = pop_mark();
         const std::uint32_t list = top();
         if (val(list).kind != Kind::list) fail("APPENDS to a value that is not a list");
+        add_items(items.size());
         val(list).items.insert(val(list).items.end(), items.begin(), items.end());
         break;
       }
@@ -713,6 +717,7 @@ std::uint32_t Machine::run() {
         if (items.size() % 2) fail("SETITEMS with an odd number of items");
         const std::uint32_t dict = top();
         if (val(dict).kind != Kind::dict) fail("SETITEMS on a value that is not a dict");
+        add_items(items.size());
         val(dict).items.insert(val(dict).items.end(), items.begin(), items.end());
         break;
       }
@@ -734,7 +739,7 @@ std::uint32_t Machine::run() {
         v.kind = Kind::object;
         v.text = module + "." + name;
         const std::uint32_t id = make(std::move(v));
-        globals_.push_back({id, g});
+        globals_[id] = g;
         push(id);
         break;
       }
@@ -832,7 +837,9 @@ std::string describe(const PickleValue& v) {
 
 }  // namespace
 
-Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what) {
+Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what), size_(data.size()) {
+  if (data.size() >= 4 && data[0] == 'P' && data[1] == 'K' && data[2] == 3 && data[3] == 4)
+    throw InputError(what + ": a zip archive (an .npz, or a torch.save file), not a pickle");
   Machine m(data, what_, values_);
   root_ = m.run();
 }
@@ -851,9 +858,21 @@ const PickleValue* Pickle::find(const PickleValue& dict, const std::string& key)
 }
 
 NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
+  std::uint64_t budget = kMaxDenseElements * sizeof(double);
+  return to_array(v, key, 0, budget);
+}
+
+NpyArray Pickle::to_array(const PickleValue& v, const std::string& key, int depth, std::uint64_t& budget) const {
   const std::string where = what_ + ":" + key;
+  // A chumpy object holds an array; a sparse matrix holds arrays; nothing deeper is read (a cycle ends here).
+  if (depth > 4) throw InputError(where + ": arrays nested too deeply (a cycle?)");
+  const auto spend = [&](std::uint64_t bytes) {
+    if (bytes > budget) throw InputError(where + ": the arrays would take more memory than the file allows");
+    budget -= bytes;
+  };
   switch (v.kind) {
     case Kind::array:
+      spend(v.array.bytes.size());
       return v.array;
     case Kind::integer:
     case Kind::boolean:
@@ -873,12 +892,13 @@ NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
         else
           throw InputError(where + ": a list holding " + describe(e) + " (expected numbers)");
       }
+      spend(xs.size() * sizeof(double));
       return NpyArray::from_doubles(xs, {static_cast<std::int64_t>(xs.size())});
     }
     case Kind::chumpy: {
       const PickleValue* x = v.state ? find(at(v.state), "x") : nullptr;
       if (!x) throw InputError(where + ": a chumpy object without its array (state key 'x')");
-      return to_array(*x, key);
+      return to_array(*x, key, depth + 1, budget);
     }
     case Kind::sparse: {
       const PickleValue* st = v.state ? &at(v.state) : nullptr;
@@ -889,7 +909,7 @@ NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
       if (!shape && st) shape = find(*st, "shape");
       if (!data || !indices || !indptr || !shape)
         throw InputError(where + ": a sparse matrix without data, indices, indptr and _shape");
-      const std::vector<std::int64_t> dims = to_array(*shape, key + "._shape").to_int64();
+      const std::vector<std::int64_t> dims = to_array(*shape, key + "._shape", depth + 1, budget).to_int64();
       if (dims.size() != 2 || dims[0] < 0 || dims[1] < 0)
         throw InputError(where + ": a sparse matrix whose shape is not two sizes");
       if (dims[0] > 0 && dims[1] > kMaxDenseElements / dims[0])
@@ -897,12 +917,13 @@ NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
                          " is too large to make dense");
       const bool csc = v.text.find("csc") != std::string::npos;
       const std::int64_t outer = csc ? dims[1] : dims[0], inner = csc ? dims[0] : dims[1];
-      const std::vector<double> values = to_array(*data, key + ".data").to_doubles();
-      const std::vector<std::int64_t> idx = to_array(*indices, key + ".indices").to_int64();
-      const std::vector<std::int64_t> ptr = to_array(*indptr, key + ".indptr").to_int64();
+      const std::vector<double> values = to_array(*data, key + ".data", depth + 1, budget).to_doubles();
+      const std::vector<std::int64_t> idx = to_array(*indices, key + ".indices", depth + 1, budget).to_int64();
+      const std::vector<std::int64_t> ptr = to_array(*indptr, key + ".indptr", depth + 1, budget).to_int64();
       if (static_cast<std::int64_t>(ptr.size()) != outer + 1 || values.size() != idx.size() || ptr.front() != 0 ||
           ptr.back() != static_cast<std::int64_t>(idx.size()))
         throw InputError(where + ": inconsistent sparse matrix (indptr, indices and data disagree)");
+      spend(static_cast<std::uint64_t>(dims[0] * dims[1]) * sizeof(double));
       std::vector<double> dense(static_cast<std::size_t>(dims[0] * dims[1]), 0.0);
       for (std::int64_t o = 0; o < outer; ++o) {
         if (ptr[o] > ptr[o + 1]) throw InputError(where + ": sparse indptr is not increasing");
@@ -923,13 +944,15 @@ NpzArchive Pickle::arrays() const {
   const PickleValue& r = root();
   if (r.kind != Kind::dict) throw InputError(what_ + ": the pickle holds " + describe(r) + " (expected a dict)");
   NpzArchive out;
+  // All arrays together: at most 8× the file plus what one dense sparse matrix may take.
+  std::uint64_t budget = 8 * size_ + kMaxDenseElements * sizeof(double);
   for (std::size_t i = 0; i + 1 < r.items.size(); i += 2) {
     const PickleValue& k = at(r.items[i]);
     const PickleValue& v = at(r.items[i + 1]);
     if (k.kind != Kind::text) continue;
     const bool arrayish = v.kind == Kind::array || v.kind == Kind::chumpy || v.kind == Kind::sparse ||
                           v.kind == Kind::integer || v.kind == Kind::floating;
-    if (arrayish) out[text_of(k)] = to_array(v, text_of(k));
+    if (arrayish) out[text_of(k)] = to_array(v, text_of(k), 0, budget);
   }
   return out;
 }

@@ -23,23 +23,36 @@ void fill_nan_from_neighbours(std::vector<double>& x, std::size_t frames, std::s
 
 namespace {
 
-// The array under `key` with `shape` (−1: any size, the same N for every key); throws naming the key.
+std::string shape_text(const std::vector<std::int64_t>& shape) {
+  std::string t = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) t += (i ? ", " : "") + std::to_string(shape[i]);
+  return t + (shape.size() == 1 ? ",)" : ")");
+}
+
+// The array under `key` with `shape` (−1 first: N frames, the same for every key; `frames_of` names
+// the key N came from); throws naming the key, its shape and what was expected.
 std::vector<double> get(const Pickle& p, const std::string& key, const std::vector<std::int64_t>& shape,
-                        std::int64_t& frames) {
+                        std::int64_t& frames, std::string& frames_of) {
+  if (p.root().kind != PickleValue::Kind::dict)
+    throw InputError(p.what() + ": not a dict of arrays (a DIP-IMU file holds imu_acc, imu_ori and gt)");
   const PickleValue* v = p.find(p.root(), key);
   if (!v) throw InputError(p.what() + ":" + key + ": missing (a DIP-IMU file holds imu_acc, imu_ori and gt)");
   const NpyArray a = p.to_array(*v, key);
   bool ok = a.shape.size() == shape.size();
-  for (std::size_t i = 0; ok && i < shape.size(); ++i) ok = shape[i] < 0 || a.shape[i] == shape[i];
-  if (ok && frames >= 0) ok = a.shape[0] == frames;
-  if (!ok) {
-    std::string want = "(N";
-    for (std::size_t i = 1; i < shape.size(); ++i) want += ", " + std::to_string(shape[i]);
-    throw InputError(p.what() + ":" + key + ": wrong shape (expected " + want + "))" +
-                     (frames >= 0 ? " with N = " + std::to_string(frames) : ""));
-  }
+  for (std::size_t i = 1; ok && i < shape.size(); ++i) ok = a.shape[i] == shape[i];
+  std::string want = "(N";
+  for (std::size_t i = 1; i < shape.size(); ++i) want += ", " + std::to_string(shape[i]);
+  want += ")";
+  if (!ok) throw InputError(p.what() + ":" + key + ": shape " + shape_text(a.shape) + " (expected " + want + ")");
+  if (frames >= 0 && a.shape[0] != frames)
+    throw InputError(p.what() + ":" + key + ": " + std::to_string(a.shape[0]) + " frames, " + frames_of + " " +
+                     std::to_string(frames));
   frames = a.shape[0];
-  return a.to_doubles();
+  frames_of = key;
+  std::vector<double> d = a.to_doubles();
+  for (const double x : d)
+    if (std::isinf(x)) throw InputError(p.what() + ":" + key + ": holds infinite values");
+  return d;
 }
 
 bool has_nan(const std::vector<double>& v) {
@@ -53,11 +66,10 @@ bool has_nan(const std::vector<double>& v) {
 std::optional<RecordedSequence> read_dip_imu_sequence(const std::string& path, std::string& skipped) {
   const Pickle p = read_pickle_file(path);
   std::int64_t n = -1;
-  const std::vector<double> acc17 = get(p, "imu_acc", {-1, kDipSensorCount, 3}, n);
-  const std::vector<double> ori17 = get(p, "imu_ori", {-1, kDipSensorCount, 3, 3}, n);
-  std::vector<double> gt = get(p, "gt", {-1, 72}, n);
-  for (const double x : gt)
-    if (std::isinf(x)) throw InputError(path + ":gt: holds infinite values");
+  std::string n_of;
+  const std::vector<double> acc17 = get(p, "imu_acc", {-1, kDipSensorCount, 3}, n, n_of);
+  const std::vector<double> ori17 = get(p, "imu_ori", {-1, kDipSensorCount, 3, 3}, n, n_of);
+  std::vector<double> gt = get(p, "gt", {-1, 72}, n, n_of);
   const std::size_t N = static_cast<std::size_t>(n);
   std::vector<double> acc(N * kLocationCount * 3), ori(N * kLocationCount * 9);
   for (std::size_t t = 0; t < N; ++t)

@@ -13,8 +13,10 @@
 //   objects rebuilt through copy_reg/copyreg._reconstructor or NEWOBJ.
 // Every other global is a one-line error naming it. Python 2 `str` (BINSTRING) is kept as its bytes and
 // read as Latin-1 text where text is needed. Bounds: declared lengths are checked against the bytes
-// left before anything is allocated, the stack and memo are capped, and values live in one arena
-// (no recursion, so nesting and cycles cost nothing).
+// left before anything is allocated; the stack, memo, container items (a dict BUILT from itself
+// doubles) and array bytes (one bytes value may fill many arrays) are capped; values live in one
+// arena of indices (reading them does not recurse); to_array follows at most 4 levels (chumpy → x,
+// sparse → data), so a cycle is an error, not a crash.
 #pragma once
 #include <cstdint>
 #include <span>
@@ -57,11 +59,16 @@ class Pickle {
   NpyArray to_array(const PickleValue& v, const std::string& key) const;
 
   // The root dict's entries that are arrays by to_array (others — strings, nested dicts — left out),
-  // keyed by their text. Throws when the root is not a dict.
+  // keyed by their text; together at most 8× the file's size plus one dense 2^26-element matrix.
+  // Throws when the root is not a dict.
   NpzArchive arrays() const;
 
  private:
+  // `depth`: chumpy/sparse nesting so far (bounded: cycles end); `budget`: bytes the results may still take.
+  NpyArray to_array(const PickleValue& v, const std::string& key, int depth, std::uint64_t& budget) const;
+
   std::string what_;
+  std::uint64_t size_ = 0;           // the pickle's bytes
   std::vector<PickleValue> values_;  // the arena; values_[0] is None
   std::uint32_t root_ = 0;
 };
