@@ -51,7 +51,7 @@ inline constexpr std::array kCommands = {
     Command{"report",
             "Videos for sequences × combinations, results.json, figures and index.html (resumable, shardable)",
             Program::model},
-    Command{"figure", "The paper's figures and table from results.json files (SVG + PNG, Markdown/LaTeX/CSV)",
+    Command{"figure", "The paper's figures and table from results.json files (SVG, PDF, PNG; Markdown/LaTeX/CSV)",
             Program::core},
     Command{"demo", "The full pipeline on the embedded defaults → a report (index.html)", Program::model},
 };

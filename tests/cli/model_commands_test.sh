@@ -134,6 +134,7 @@ check "report wrote results.json" grep -qF '"lw_rp_h"' "$tmp/report/results.json
 check "a rerun skips finished items" grep -qF "0 rendered, 2 already done" "$tmp/report2.out"
 "$bin" figure "$tmp/report/results.json" "$tmp/results.json" --labels mine,eval --out "$tmp/figs" >/dev/null
 check "figure → SVG" grep -qF "<svg" "$tmp/figs/accuracy_by_group.svg"
+check "figure → PDF" grep -q "^%PDF-1" "$tmp/figs/accuracy_by_region.pdf"
 check "figure → CSV table" grep -qF "eval,lw_rp_h," "$tmp/figs/table.csv"
 echo '{"sequences": ["walk.npz"], "combinations": ["lw_rw_lp_rp"]}' >"$tmp/motions/a/spec.json"
 expect_error "spec: unsupported combination" "'lw_rw_lp_rp' is not one of the 24" "$bin" report "$tmp/motions/a/spec.json" --out "$tmp/r2"

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "fixed_results.h"
 #include "golden.h"
@@ -26,6 +27,25 @@ TEST(Figures, ChartsMatchTheirGoldenImages) {
   test::update_or_compare(read_png((dir / "accuracy_by_region.png").string()), "figure_accuracy_by_region");
 }
 
+// Issue 14: each figure also as PDF (what LaTeX users include): vector, its font embedded, the same
+// bytes every time (a fixed creation date).
+TEST(Figures, PdfsRepeatByteForByteWithTheirFontEmbedded) {
+  const fs::path dir = test::scratch_dir();
+  const auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  write_figures({{"ours", test::fixed_results()}}, (dir / "a").string());
+  write_figures({{"ours", test::fixed_results()}}, (dir / "b").string());
+  for (const char* name : {"accuracy_by_group.pdf", "accuracy_by_region.pdf"}) {
+    const std::string a = slurp(dir / "a" / name);
+    EXPECT_EQ(a.rfind("%PDF-1.", 0), 0u) << name;
+    EXPECT_NE(a.find("DejaVuSans"), std::string::npos) << name;  // the font's subset is embedded
+    EXPECT_NE(a.find("/MediaBox [ 0 0 "), std::string::npos) << name;
+    EXPECT_EQ(a, slurp(dir / "b" / name)) << name;
+  }
+}
+
 TEST(Figures, MeshGridMatchesItsGoldenImage) {
   const fs::path dir = test::scratch_dir();
   std::vector<std::vector<std::string>> images(2);
@@ -43,6 +63,7 @@ TEST(Figures, MeshGridMatchesItsGoldenImage) {
   write_mesh_grid({"walking, 1.5 s", "squats, 3.0 s"}, {"lw", "lw_rp_h"}, images, ColourMap::white_red, 1.0,
                   dir.string());
   test::update_or_compare(read_png((dir / "sample_meshes.png").string()), "figure_sample_meshes");
+  EXPECT_TRUE(fs::is_regular_file(dir / "sample_meshes.pdf"));
 }
 
 }  // namespace

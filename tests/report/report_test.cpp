@@ -54,7 +54,7 @@ TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
   EXPECT_TRUE(s.complete);
   for (const char* f : {"index.html", "results.json", "figures/accuracy_by_group.svg", "figures/accuracy_by_group.png",
                         "figures/accuracy_by_region.svg", "figures/accuracy_by_region.png", "figures/sample_meshes.png",
-                        "figures/sample_meshes.svg", "figures/table.md", "figures/table.tex", "figures/table.csv",
+                        "figures/sample_meshes.svg", "figures/sample_meshes.pdf", "figures/accuracy_by_group.pdf", "figures/table.md", "figures/table.tex", "figures/table.csv",
                         "videos/walk_b/rp_h.mp4", "thumbs/walk_a/lw.png", "thumbs/walk_a/lw@200.png",
                         "thumbs/walk_b/rp_h@800.png", "items/walk_a/lw_rp_h.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;

@@ -1,5 +1,6 @@
 #include "imuposer/figures/figures.h"
 
+#include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 
@@ -28,7 +29,7 @@ const std::vector<std::string> kRegions = {"arms", "legs", "torso", "head"};
 const double kColours[][3] = {{0.0, 0.45, 0.70}, {0.90, 0.62, 0.0},  {0.0, 0.62, 0.45},
                               {0.80, 0.40, 0.0}, {0.80, 0.60, 0.70}, {0.34, 0.71, 0.91}};
 
-// Collects cairo's stream output (SVG, PNG) in memory, to be written through the atomic writer.
+// Collects cairo's stream output (SVG, PDF, PNG) in memory, to be written through the atomic writer.
 cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
@@ -125,9 +126,9 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
   }
 }
 
-// Draws with `draw(cr, W, H)` into DIR/NAME.svg and DIR/NAME.png.
-void write_svg_and_png(const fs::path& dir, const std::string& name, double W, double H,
-                       const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
+// Draws with `draw(cr, W, H)` into DIR/NAME.svg, DIR/NAME.pdf (vector, for LaTeX) and DIR/NAME.png.
+void write_figure_files(const fs::path& dir, const std::string& name, double W, double H,
+                        const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
   const fs::path svg = dir / (name + ".svg"), png = dir / (name + ".png");
   {
     std::string content;
@@ -157,6 +158,24 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
     renumbered.append(last, content.cend());
     write_text_file(svg.string(), renumbered);
   }
+  const fs::path pdf = dir / (name + ".pdf");
+  {
+    std::string content;
+    cairo_surface_t* s = cairo_pdf_surface_create_for_stream(append_to_string, &content, W, H);
+    // A fixed creation date (cairo writes the clock's otherwise): the same figure, the same bytes.
+    cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00Z");
+    cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "imuposer");
+    cairo_t* cr = cairo_create(s);
+    cairo_set_font_face(cr, overlay_font_face());
+    draw(cr, W, H);
+    cairo_destroy(cr);
+    cairo_surface_finish(s);
+    const cairo_status_t st = cairo_surface_status(s);
+    cairo_surface_destroy(s);
+    if (st != CAIRO_STATUS_SUCCESS)
+      throw InputError(pdf.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
+    write_text_file(pdf.string(), content);
+  }
   {
     cairo_surface_t* s =
         cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(2 * W), static_cast<int>(2 * H));
@@ -173,6 +192,7 @@ void write_svg_and_png(const fs::path& dir, const std::string& name, double W, d
     write_text_file(png.string(), bytes);
   }
   written.push_back(svg.string());
+  written.push_back(pdf.string());
   written.push_back(png.string());
 }
 
@@ -227,7 +247,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
     for (std::size_t g = 0; g < groups.size(); ++g)
       if (const auto it = series[s].results.groups.find(groups[g]); it != series[s].results.groups.end())
         sds[s][g] = it->second.mpjve_cm_sd;
-  write_svg_and_png(
+  write_figure_files(
       dir, "accuracy_by_group", 900, 480,
       [&](cairo_t* cr, double W, double H) {
         bar_chart(cr, W, H, "Accuracy across device-location combinations", "MPJVE (cm)", groups, labels, values, sds);
@@ -239,7 +259,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
       if (const auto it = series[0].results.groups.find(groups[g]); it != series[0].results.groups.end())
         if (const auto jt = it->second.region_mpjve_cm.find(kRegions[r]); jt != it->second.region_mpjve_cm.end())
           region[r][g] = jt->second;
-  write_svg_and_png(
+  write_figure_files(
       dir, "accuracy_by_region", 900, 480,
       [&](cairo_t* cr, double W, double H) {
         bar_chart(cr, W, H, "Accuracy across body regions (" + series[0].label + ")", "MPJVE (cm)", groups, kRegions,
@@ -316,7 +336,7 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
   const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
   std::vector<std::string> written;
   try {
-    write_svg_and_png(
+    write_figure_files(
         dir, "sample_meshes", W, H,
         [&](cairo_t* cr, double, double) {
           cairo_set_source_rgb(cr, 1, 1, 1);

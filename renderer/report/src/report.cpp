@@ -247,9 +247,11 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
   h << "</table>\n<h2>Figures</h2>\n";
   for (const char* f : {"accuracy_by_group", "accuracy_by_region"})
     h << "<figure><a href=\"figures/" << f << ".svg\"><img src=\"figures/" << f << ".png\" width=\"450\" alt=\"" << f
-      << "\"></a></figure>\n";
+      << "\"></a><figcaption><a href=\"figures/" << f << ".svg\">SVG</a> · <a href=\"figures/" << f
+      << ".pdf\">PDF</a></figcaption></figure>\n";
   h << "<figure><a href=\"figures/sample_meshes.svg\"><img src=\"figures/sample_meshes.png\" width=\"900\" "
-       "alt=\"sample mesh predictions\"></a></figure>\n<h2>Videos</h2>\n";
+       "alt=\"sample mesh predictions\"></a><figcaption><a href=\"figures/sample_meshes.svg\">SVG</a> · <a "
+       "href=\"figures/sample_meshes.pdf\">PDF</a></figcaption></figure>\n<h2>Videos</h2>\n";
   for (const LocationSet& c : o.combinations) {
     h << "<h3 id=\"" << c.name() << "\">" << c.name() << "</h3>\n<div class=\"grid\">\n";
     for (const Item& it : items)

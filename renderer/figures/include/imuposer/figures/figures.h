@@ -1,10 +1,10 @@
 // The paper's figures and table from results.json files (scoring/results.h), one series per dataset:
-//   accuracy_by_group.svg/.png   MPJVE per device-location group (the 12, fewest devices first), bars
+//   accuracy_by_group.svg/.pdf/.png   MPJVE per device-location group (the 12, fewest devices first), bars
 //                                per series with ± one standard deviation (over the group's members)
-//   accuracy_by_region.svg/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
+//   accuracy_by_region.svg/.pdf/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
 //   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination and 1/2/3-device means
-//   sample_meshes.svg/.png       (write_mesh_grid) meshes coloured by error, frames × combinations, with the colour bar
-// Drawn with cairo (SVG and PNG from the same drawing), DejaVu Sans. Every file is written to a
+//   sample_meshes.svg/.pdf/.png       (write_mesh_grid) meshes coloured by error, frames × combinations, with the colour bar
+// Drawn with cairo (SVG, PDF and PNG from the same drawing), DejaVu Sans. Every file is written to a
 // temporary name and renamed. The numbers drawn are exactly those of the results (tests read them back).
 #pragma once
 #include <string>
@@ -28,7 +28,7 @@ std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
 // Writes the files above into `dir` (created); returns their paths. InputError for an unwritable folder.
 std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir);
 
-// sample_meshes.svg/.png in `dir`: images[row][column] (PNG files, all one size) under column labels
+// sample_meshes.svg/.pdf/.png in `dir`: images[row][column] (PNG files, all one size) under column labels
 // and beside row labels, with the colour bar of `map` over 0 … max_m metres. Returns the paths.
 std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
                                          const std::vector<std::vector<std::string>>& images, ColourMap map,
