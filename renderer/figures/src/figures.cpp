@@ -126,22 +126,27 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
   }
 }
 
+// Runs `draw` on a vector surface (`s`, streaming into `content`), finishes it; throws naming `path`.
+void draw_vector(cairo_surface_t* s, const fs::path& path, double W, double H,
+                 const std::function<void(cairo_t*, double, double)>& draw) {
+  cairo_t* cr = cairo_create(s);
+  cairo_set_font_face(cr, overlay_font_face());
+  draw(cr, W, H);
+  cairo_destroy(cr);
+  cairo_surface_finish(s);
+  const cairo_status_t st = cairo_surface_status(s);
+  cairo_surface_destroy(s);
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw InputError(path.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
+}
+
 // Draws with `draw(cr, W, H)` into DIR/NAME.svg, DIR/NAME.pdf (vector, for LaTeX) and DIR/NAME.png.
 void write_figure_files(const fs::path& dir, const std::string& name, double W, double H,
                         const std::function<void(cairo_t*, double, double)>& draw, std::vector<std::string>& written) {
-  const fs::path svg = dir / (name + ".svg"), png = dir / (name + ".png");
+  const fs::path svg = dir / (name + ".svg"), pdf = dir / (name + ".pdf"), png = dir / (name + ".png");
   {
     std::string content;
-    cairo_surface_t* s = cairo_svg_surface_create_for_stream(append_to_string, &content, W, H);
-    cairo_t* cr = cairo_create(s);
-    cairo_set_font_face(cr, overlay_font_face());
-    draw(cr, W, H);
-    cairo_destroy(cr);
-    cairo_surface_finish(s);
-    const cairo_status_t st = cairo_surface_status(s);
-    cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS)
-      throw InputError(svg.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
+    draw_vector(cairo_svg_surface_create_for_stream(append_to_string, &content, W, H), svg, W, H, draw);
     // cairo numbers surfaces, images and gradients per process ("surface18432", "image57"): renumber
     // them in order of appearance, so the same figure gives the same bytes in any process.
     // Only ids and references to them (id="…", href="#…", url(#…)), never inside embedded image data.
@@ -158,22 +163,13 @@ void write_figure_files(const fs::path& dir, const std::string& name, double W, 
     renumbered.append(last, content.cend());
     write_text_file(svg.string(), renumbered);
   }
-  const fs::path pdf = dir / (name + ".pdf");
   {
     std::string content;
     cairo_surface_t* s = cairo_pdf_surface_create_for_stream(append_to_string, &content, W, H);
     // A fixed creation date (cairo writes the clock's otherwise): the same figure, the same bytes.
     cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00Z");
     cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "imuposer");
-    cairo_t* cr = cairo_create(s);
-    cairo_set_font_face(cr, overlay_font_face());
-    draw(cr, W, H);
-    cairo_destroy(cr);
-    cairo_surface_finish(s);
-    const cairo_status_t st = cairo_surface_status(s);
-    cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS)
-      throw InputError(pdf.string() + ": cannot draw (" + cairo_status_to_string(st) + ")");
+    draw_vector(s, pdf, W, H, draw);
     write_text_file(pdf.string(), content);
   }
   {
