@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "imuposer/model/eigen_pose_network.h"
 #include "imuposer/model/pose_model.h"
@@ -49,7 +50,10 @@ Models& models(int hidden) {
 
 int main(int argc, char** argv) {
   const int shipped = shipped_hidden();
-  for (const int h : {512, shipped}) {
+  // H = 256 beside the shipped size and the paper's 512: the sizes issue 13 compares.
+  std::vector<int> sizes = {512, 256};
+  if (shipped != 256 && shipped != 512) sizes.push_back(shipped);
+  for (const int h : sizes) {
     benchmark::RegisterBenchmark(("LibtorchWindow_H" + std::to_string(h)).c_str(),
                                  [h](benchmark::State& state) {
                                    Models& m = models(h);
@@ -67,7 +71,10 @@ int main(int argc, char** argv) {
   }
   return imuposer::bench::run_with_summary(argc, argv, [shipped](imuposer::bench::Results& r) {
     std::printf("\nsummary (online, batch 1, one 125-frame window per frame)\n");
-    for (const auto& [h, target] : {std::pair{512, 20.0}, std::pair{shipped, 5.0}}) {
+    // Targets: 5 ms at the shipped H = 128, 20 ms for any larger size up to the paper's 512.
+    std::vector<std::pair<int, double>> targets = {{512, 20.0}, {256, 20.0}};
+    if (shipped != 256 && shipped != 512) targets.emplace_back(shipped, 5.0);
+    for (const auto& [h, target] : targets) {
       const double torch = r["LibtorchWindow_H" + std::to_string(h)].real_time,
                    eigen = r["EigenOnlineFrame_H" + std::to_string(h)].real_time;
       std::printf(

@@ -17,6 +17,7 @@
 #include "imuposer/gl/colour_map.h"
 #include "imuposer/imu/device_model.h"
 #include "imuposer/motion/motion.h"
+#include "imuposer/motion/prediction_file.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -31,7 +32,10 @@ void add_render(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--truth", a->truth, "Ground-truth motion (AMASS-schema .npz, any rate)")->required();
-  cmd->add_option("--pred", a->pred, "Predicted motion (`imuposer predict` output)")->required();
+  cmd->add_option("--pred", a->pred,
+                  "Predicted motion: `imuposer predict` output, or a .npy from the official model ((N,72), (N,24,3), "
+                  "(N,24,3,3), (N,216); 25 Hz)")
+      ->required();
   cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
   add_body_option(*cmd, a->body);
   cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h");
@@ -59,7 +63,7 @@ void add_render(CLI::App& app) {
     if (!a->combo.empty()) parse_location_set(a->combo);  // a clear error for a typo
     o.combination = a->combo;
     const BodyModel body = load_body_or_default(a->body);
-    const Motion pred = read_amass_motion(a->pred);
+    const Motion pred = read_prediction(a->pred);
     const Motion truth = resample(read_amass_motion(a->truth), pred.fps);
     if (truth.frame_count() != pred.frame_count())
       throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " +

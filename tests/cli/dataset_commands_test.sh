@@ -70,6 +70,24 @@ expect_exit "a bad file, output folder not created" 1 "is not allowed" "$bin" da
 check "the output folder was not created" test ! -e "$tmp/o5"
 check "no staging folders left" test -z "$(ls -A "$tmp" | grep 'dataset-import')"
 
+# Predictions saved from the official Python model as .npy, rendered against the imported truth.
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, numpy as np
+t = sys.argv[1]
+r = np.random.default_rng(1)
+np.save(t + "/pred_aa.npy", 0.1 * r.standard_normal((28, 72)))
+np.save(t + "/pred_rot.npy", np.tile(np.eye(3), (28, 24, 1, 1)).astype(np.float32))
+np.save(t + "/pred_bad.npy", np.zeros((28, 71)))
+np.save(t + "/pred_notrot.npy", np.ones((28, 24, 3, 3)))
+PY
+for p in aa rot; do
+  "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_$p.npy" --combo lw_rp_h --size 160x90 --out "$tmp/pred_$p.mp4" >/dev/null 2>&1
+  check "render an official-model .npy prediction ($p)" test -s "$tmp/pred_$p.mp4"
+done
+expect_exit "a .npy of the wrong shape" 1 "pred_bad.npy: predictions of shape (N, 72)" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_bad.npy" --out "$tmp/x.mp4"
+expect_exit "a .npy of non-rotations" 1 "joint 0: not a rotation matrix" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_notrot.npy" --out "$tmp/x.mp4"
+check "no video on errors" test ! -e "$tmp/x.mp4"
+
 # SMPL's .pkl (Python 2 and 3 layouts) as a body.
 "$bin" body convert --smpl-pkl "$tmp/pk/smpl_py2.pkl" --out "$tmp/smpl.npz" >"$tmp/log"
 check "body convert --smpl-pkl" grep -q "8040 vertices, 24 joints" "$tmp/log"

@@ -1,0 +1,54 @@
+#include "imuposer/motion/prediction_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "imuposer/core/error.h"
+#include "imuposer/core/npy.h"
+#include "imuposer/core/rotation.h"
+#include "imuposer/core/text_file.h"
+
+namespace imuposer {
+
+Motion read_prediction(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".npy") return read_amass_motion(path);
+  const NpyArray a = parse_npy(read_binary_file(path, "prediction"), path);
+  const auto& s = a.shape;
+  const bool axis_angle = (s.size() == 2 && s[1] == 72) || (s.size() == 3 && s[1] == 24 && s[2] == 3);
+  const bool matrices = (s.size() == 2 && s[1] == 216) || (s.size() == 4 && s[1] == 24 && s[2] == 3 && s[3] == 3);
+  if (!axis_angle && !matrices)
+    throw InputError(path + ": predictions of shape (N, 72), (N, 24, 3), (N, 24, 3, 3) or (N, 216) expected");
+  const std::vector<double> v = a.to_doubles();
+  for (const double x : v)
+    if (!std::isfinite(x)) throw InputError(path + ": holds NaN or infinite values");
+  const std::int64_t n = s[0];
+  if (n < 1) throw InputError(path + ": no frames");
+  Motion m;
+  m.fps = kOfficialPredictionFps;
+  m.frames.resize(static_cast<std::size_t>(n));
+  for (std::int64_t f = 0; f < n; ++f) {
+    Pose& p = m.frames[static_cast<std::size_t>(f)];
+    p.rotations.resize(24);
+    for (int j = 0; j < 24; ++j) {
+      if (axis_angle) {
+        const double* x = &v[static_cast<std::size_t>((f * 24 + j) * 3)];
+        p.rotations[j] = axis_angle_to_matrix(Eigen::Vector3d(x[0], x[1], x[2]));
+      } else {
+        const double* x = &v[static_cast<std::size_t>((f * 24 + j) * 9)];
+        Eigen::Matrix3d R;
+        R << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
+        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || R.determinant() < 0)
+          throw InputError(path + ": frame " + std::to_string(f) + ", joint " + std::to_string(j) +
+                           ": not a rotation matrix");
+        p.rotations[j] = R;
+      }
+    }
+  }
+  return m;
+}
+
+}  // namespace imuposer
