@@ -34,6 +34,18 @@ check "predict on the recorded IMUs (60 Hz → 25 Hz)" grep -q '28 frames at 25 
 check "eval on the recorded IMUs" grep -q '"imus": "recorded"' "$tmp/dip.json"
 check "eval scored both sequences" grep -q '"sequences": 2' "$tmp/dip.json"
 expect_exit "eval --imu without the IMU files" 1 "no recorded IMUs for" "$bin" eval --motions "$tmp/imported/motions" --imu "$tmp/imported/motions/s_01" --combos h --out "$tmp/x.json"
+# Recorded IMU files a user got wrong: a text fps, an orientation that is no rotation.
+mkdir -p "$tmp/badimu/s_01"
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, numpy as np
+t = sys.argv[1]
+d = dict(np.load(t + "/imported/imu/s_01/01.npz"))
+np.savez(t + "/badimu/s_01/01.npz", **{**d, "fps": np.array("60")})
+d["ori"][3, 0] = 0
+np.savez(t + "/badimu/s_01/zero_ori.npz", **d)
+PY
+expect_exit "eval --imu: a text fps" 1 "badimu/s_01/01.npz" "$bin" eval --motions "$tmp/imported/motions/s_01" --imu "$tmp/badimu/s_01" --combos h --out "$tmp/x.json"
+expect_exit "predict --imu: an orientation of zeros" 1 "zero_ori.npz:ori: frame 3, lw: not a rotation matrix" "$bin" predict --imu "$tmp/badimu/s_01/zero_ori.npz" --combo h --out "$tmp/x.npz"
 "$bin" dataset import dip "$tmp/DIP" --out "$tmp/imported" >"$tmp/log" 2>"$tmp/err"
 check "text summary" grep -q "imported 2 sequences (136 frames at 60 Hz, 2 subjects)" "$tmp/log"
 check "skipped file named on stderr" grep -q "skipped $tmp/DIP/s_01/02.pkl: NaN left" "$tmp/err"

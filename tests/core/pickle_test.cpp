@@ -80,6 +80,21 @@ TEST(Pickle, EveryDtypeOrderAndProtocolReadsBackExactly) {
   }
 }
 
+// Torch tensors pickled with pickle.dump (each storage a legacy torch.save blob), as the IMUPoser
+// dataset is: values, strides and offsets read back exactly.
+TEST(Pickle, TorchTensorsInAPlainPickleReadBackExactly) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  if (!fs::exists(test::python_pickle_dir() / "tensors_p2.pkl"))
+    GTEST_SKIP() << "writing torch tensors needs Debian's python3-torch (bash scripts/setup.sh installs it)";
+  for (const char* file : {"tensors_p2.pkl", "tensors_p4.pkl"}) {
+    const NpzArchive a = read_pickle_file((test::python_pickle_dir() / file).string()).arrays();
+    for (const char* key : {"imu", "pose", "view", "transposed", "flags"}) {
+      ASSERT_TRUE(a.count(key)) << file << ":" << key;
+      expect_same_array(a.at(key), npy(std::string("tensors.") + key + ".npy"), std::string(file) + ":" + key);
+    }
+  }
+}
+
 TEST(Pickle, OfficialSmplPklInPython2And3LoadsIntoTheBodyItWasMadeFrom) {
   if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
   const BodyModel ref = load_default_body();

@@ -204,6 +204,27 @@ def main():
     big = scipy.sparse.csc_matrix((6000, 6000))
     with open(os.path.join(outdir, "sparse_keys.pkl"), "wb") as f:
         pickle.dump({"k%d" % i: big for i in range(40)}, f, protocol=4)
+    # torch tensors in a plain pickle (the IMUPoser dataset's way): Debian's python3-torch, when present.
+    try:
+        import torch
+    except ImportError:
+        torch = None
+    if torch is not None:
+        g = torch.Generator().manual_seed(4)
+        tensors = {
+            "imu": torch.randn(10, 60, generator=g),
+            "pose": torch.randn(10, 72, generator=g, dtype=torch.float64),
+            "view": torch.arange(24).reshape(4, 6)[:, 1:4],  # strided, offset into its storage
+            "transposed": torch.arange(6, dtype=torch.int32).reshape(2, 3).t(),
+            "flags": torch.tensor([True, False, True]),
+        }
+        for protocol in (2, 4):
+            with open(os.path.join(outdir, "tensors_p%d.pkl" % protocol), "wb") as f:
+                pickle.dump(tensors, f, protocol=protocol)
+        for k, t in tensors.items():
+            a = t.numpy()
+            a = a.astype(np.uint8) if a.dtype == np.bool_ else a
+            np.save(os.path.join(outdir, "tensors." + k + ".npy"), np.array(a, order="C"))
     with open(os.path.join(outdir, "object_array.pkl"), "wb") as f:
         pickle.dump({"x": np.array([1, "a"], dtype=object)}, f, protocol=2)
     with open(os.path.join(outdir, "os_system.pkl"), "wb") as f:

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <unordered_map>
 
 #include "imuposer/core/error.h"
@@ -45,7 +46,14 @@ enum class Global {
   ordered_dict,
   set,
   bytes,
-  frombuffer
+  frombuffer,
+  rebuild_tensor,
+  load_from_bytes,
+  storage_f32,
+  storage_f64,
+  storage_i64,
+  storage_i32,
+  storage_u8
 };
 
 bool lookup_global(const std::string& module, const std::string& name, Global& out) {
@@ -78,6 +86,16 @@ bool lookup_global(const std::string& module, const std::string& name, Global& o
       {"builtins.set", Global::set},
       {"__builtin__.bytes", Global::bytes},  // bytes() at protocol 2: b''
       {"builtins.bytes", Global::bytes},
+      // torch tensors in a plain pickle (pickle.dump of torch tensors, as the IMUPoser dataset is saved):
+      // each storage is a legacy torch.save blob, read by load_torch_storage.
+      {"torch._utils._rebuild_tensor_v2", Global::rebuild_tensor},
+      {"torch.storage._load_from_bytes", Global::load_from_bytes},
+      {"torch.FloatStorage", Global::storage_f32},
+      {"torch.DoubleStorage", Global::storage_f64},
+      {"torch.LongStorage", Global::storage_i64},
+      {"torch.IntStorage", Global::storage_i32},
+      {"torch.ByteStorage", Global::storage_u8},
+      {"torch.BoolStorage", Global::storage_u8},
   };
   for (const Entry& e : entries)
     if (g == e.name) {
@@ -96,16 +114,23 @@ struct DtypeInfo {
 
 class Machine {
  public:
-  Machine(std::span<const std::uint8_t> data, const std::string& what, std::vector<PickleValue>& values)
-      : d_(data), what_(what), values_(values) {}
+  Machine(std::span<const std::uint8_t> data, const std::string& what, std::vector<PickleValue>& values,
+          bool torch_blob = false)
+      : d_(data), what_(what), values_(values), torch_blob_(torch_blob) {}
 
-  std::uint32_t run();
+  // Runs one pickle from `start` to its STOP; the root value's id. end() is the byte after STOP.
+  std::uint32_t run(std::size_t start = 0);
+  std::size_t end() const { return pos_; }
+  // Storages a legacy torch.save blob's pickle named by persistent id: key → value id (a 1-D array).
+  std::map<std::string, std::uint32_t> storages;
 
  private:
   std::span<const std::uint8_t> d_;
   std::size_t pos_ = 0, op_pos_ = 0;
   const std::string& what_;
   std::vector<PickleValue>& values_;
+  bool torch_blob_ = false;
+  std::string big_integer_;  // the bytes of the last integer wider than 8 bytes
   std::vector<std::uint32_t> stack_;
   std::vector<std::size_t> marks_;
   std::vector<std::uint32_t> memo_;  // value ids
@@ -355,6 +380,73 @@ class Machine {
     val(obj).kind = Kind::array;
   }
 
+  // A legacy torch.save blob of one storage: pickles of the magic number, the protocol version
+  // (1001), the system info and the storage (a persistent id), then the list of storage keys, then per
+  // key its element count (int64) and raw little-endian elements.
+  std::uint32_t load_torch_storage(const std::string& blob) {
+    const std::span<const std::uint8_t> b(reinterpret_cast<const std::uint8_t*>(blob.data()), blob.size());
+    Machine m(b, what_, values_, true);
+    m.run(0);
+    static const std::string magic("\x6c\xfc\x9c\x46\xf9\x20\x6a\xa8\x50\x19", 10);
+    if (m.big_integer_ != magic) fail("a torch storage without torch.save's magic number");
+    const std::uint32_t version = m.run(m.end());
+    if (values_[version].kind != Kind::integer || values_[version].integer != 1001)
+      fail("a torch storage of an unknown legacy version");
+    m.run(m.end());  // system info
+    const std::uint32_t storage = m.run(m.end());
+    const std::uint32_t keys = m.run(m.end());
+    std::size_t pos = m.end();
+    for (const std::uint32_t k : values_[keys].items) {
+      const auto it = m.storages.find(values_[k].text);
+      if (it == m.storages.end()) fail("a torch storage key without its storage");
+      if (pos + 8 > b.size()) fail("a torch storage cut short");
+      std::uint64_t count = 0;
+      for (int i = 0; i < 8; ++i) count |= static_cast<std::uint64_t>(b[pos + i]) << (8 * i);
+      pos += 8;
+      PickleValue& st = values_[it->second];
+      const std::size_t es = dtype_size(st.array.dtype);
+      if (count != static_cast<std::uint64_t>(st.array.shape[0]) || count > (b.size() - pos) / es)
+        fail("a torch storage whose data does not match its size");
+      st.array.bytes.assign(b.begin() + static_cast<std::ptrdiff_t>(pos),
+                            b.begin() + static_cast<std::ptrdiff_t>(pos + count * es));
+      pos += count * es;
+    }
+    if (values_[storage].kind != Kind::array || values_[storage].text != "torch.storage")
+      fail("a torch storage blob holding something else");
+    return storage;
+  }
+
+  // BINPERSID in a storage blob: ('storage', type, key, location, count, view) → an empty 1-D array.
+  std::uint32_t persistent_storage(std::uint32_t pid) {
+    const std::vector<std::uint32_t> t = tuple(pid, "a persistent id");
+    if (t.size() < 5 || text(t[0]) != "storage") fail("a persistent id that is not a storage");
+    const Global* g = global_of(t[1]);
+    DType dt;
+    if (g && *g == Global::storage_f32)
+      dt = DType::f32;
+    else if (g && *g == Global::storage_f64)
+      dt = DType::f64;
+    else if (g && *g == Global::storage_i64)
+      dt = DType::i64;
+    else if (g && *g == Global::storage_i32)
+      dt = DType::i32;
+    else if (g && *g == Global::storage_u8)
+      dt = DType::u8;
+    else
+      fail("a torch storage of a type this reader does not know (float, double, long, int, byte, bool)");
+    const std::int64_t count = integer(t[4], "a storage's size");
+    if (count < 0 || static_cast<std::uint64_t>(count) > d_.size()) fail("a torch storage larger than its file");
+    PickleValue v;
+    v.kind = Kind::array;
+    v.text = "torch.storage";
+    v.array.dtype = dt;
+    v.array.shape = {count};
+    const std::string key = text(t[2]);
+    const std::uint32_t id = make(std::move(v));
+    storages[key] = id;
+    return id;
+  }
+
   void reduce() {
     const std::uint32_t args = pop(), callable = pop();
     const Global* g = global_of(callable);
@@ -387,6 +479,45 @@ class Machine {
         v.kind = Kind::array;
         v.array.shape = shape_of(a[2]);
         fill_array(v.array, raw(a[0], "the array data"), *t, text(a[3]) == "F");
+        push(make(std::move(v)));
+        return;
+      }
+      case Global::load_from_bytes: {  // _load_from_bytes(blob): a storage (legacy torch.save layout)
+        if (a.size() != 1) fail("_load_from_bytes with " + std::to_string(a.size()) + " arguments");
+        push(load_torch_storage(raw(a[0], "the storage's bytes")));
+        return;
+      }
+      case Global::rebuild_tensor: {  // _rebuild_tensor_v2(storage, offset, size, stride, requires_grad, hooks, …)
+        if (a.size() < 4) fail("_rebuild_tensor_v2 with " + std::to_string(a.size()) + " arguments");
+        const PickleValue& st = val(a[0]);
+        if (st.kind != Kind::array || st.text != "torch.storage") fail("a tensor without a storage");
+        const std::int64_t offset = integer(a[1], "the tensor's storage offset");
+        PickleValue v;
+        v.kind = Kind::array;
+        v.array.dtype = st.array.dtype;
+        v.array.shape = shape_of(a[2]);
+        const std::vector<std::uint32_t> strides = tuple(a[3], "the tensor's strides");
+        if (strides.size() != v.array.shape.size()) fail("a tensor whose strides and sizes differ in number");
+        const std::size_t es = dtype_size(st.array.dtype);
+        const std::int64_t numel = st.array.size(), n = v.array.size();
+        array_bytes_ += static_cast<std::uint64_t>(n) * es;
+        if (array_bytes_ > 8 * static_cast<std::uint64_t>(d_.size()) + (std::uint64_t{64} << 20))
+          fail("its arrays would take more than 8× the file's size");
+        std::vector<std::int64_t> stride(strides.size());
+        for (std::size_t k = 0; k < strides.size(); ++k) stride[k] = integer(strides[k], "a tensor stride");
+        v.array.bytes.resize(static_cast<std::size_t>(n) * es);
+        std::vector<std::int64_t> idx(v.array.shape.size(), 0);
+        for (std::int64_t i = 0; i < n; ++i) {
+          std::int64_t src = offset;
+          for (std::size_t k = 0; k < idx.size(); ++k) src += idx[k] * stride[k];
+          if (src < 0 || src >= numel) fail("a tensor reaching outside its storage");
+          std::memcpy(v.array.bytes.data() + static_cast<std::size_t>(i) * es,
+                      st.array.bytes.data() + static_cast<std::size_t>(src) * es, es);
+          for (std::size_t k = idx.size(); k-- > 0;) {  // next C index: the last axis varies fastest
+            if (++idx[k] < v.array.shape[k]) break;
+            idx[k] = 0;
+          }
+        }
         push(make(std::move(v)));
         return;
       }
@@ -521,7 +652,13 @@ class Machine {
   }
 
   std::int64_t long_bytes(std::uint64_t n) {
-    if (n > 8) fail("integer of " + std::to_string(n) + " bytes (at most 8 are read)");
+    if (n > 8) {  // kept only as a marker (torch.save's 10-byte magic number); its value is not read
+      if (n > 16) fail("integer of " + std::to_string(n) + " bytes (at most 16 are read)");
+      need(n);
+      big_integer_ = std::string(reinterpret_cast<const char*>(d_.data() + pos_), n);
+      pos_ += n;
+      return 0;
+    }
     need(n);
     std::uint64_t v = 0;
     for (std::uint64_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(d_[pos_ + i]) << (8 * i);
@@ -531,9 +668,12 @@ class Machine {
   }
 };
 
-std::uint32_t Machine::run() {
-  values_.clear();
-  values_.push_back(PickleValue{});  // id 0: None
+std::uint32_t Machine::run(std::size_t start) {
+  pos_ = start;
+  stack_.clear();  // each pickle of a sequence (a torch.save blob) starts afresh
+  marks_.clear();
+  memo_.clear();
+  memo_set_.clear();
   for (;;) {
     op_pos_ = pos_;
     if (pos_ >= d_.size()) throw InputError(what_ + ": truncated pickle (no STOP opcode)");
@@ -783,8 +923,13 @@ std::uint32_t Machine::run() {
       case 'g':  // GET (text)
         get(memo_index_line());
         break;
-      case 'P':
       case 'Q':
+        if (torch_blob_) {
+          push(persistent_storage(pop()));
+          break;
+        }
+        fail("a persistent id (a torch.save file? read it with libtorch)");
+      case 'P':
         fail("a persistent id (a torch.save file? read it with libtorch)");
       case 0x97:
       case 0x98:
@@ -840,6 +985,7 @@ std::string describe(const PickleValue& v) {
 Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what), size_(data.size()) {
   if (data.size() >= 4 && data[0] == 'P' && data[1] == 'K' && data[2] == 3 && data[3] == 4)
     throw InputError(what + ": a zip archive (an .npz, or a torch.save file), not a pickle");
+  values_.push_back(PickleValue{});  // id 0: None
   Machine m(data, what_, values_);
   root_ = m.run();
 }

@@ -26,7 +26,11 @@ ImuSequence read_imu_file(const std::string& path) {
   ImuSequence imu;
   imu.fps = 25.0;
   if (a.count("fps")) {
-    const std::vector<double> f = a.at("fps").to_doubles();
+    const NpyArray& fa = npz_get(a, "fps", path);  // refuses element types the project does not read
+    if (fa.dtype != DType::f32 && fa.dtype != DType::f64 && fa.dtype != DType::i32 && fa.dtype != DType::i64 &&
+        fa.dtype != DType::u32)
+      throw InputError(path + ":fps: expected a number (Hz)");
+    const std::vector<double> f = fa.to_doubles();
     if (f.size() != 1) throw InputError(path + ":fps: expected a scalar");
     check_frame_rate(f[0], path + ":fps");
     imu.fps = f[0];
@@ -43,6 +47,12 @@ ImuSequence read_imu_file(const std::string& path) {
       for (int c = 0; c < 3; ++c) imu.acceleration[f][l][c] = av[(f * kLocationCount + l) * 3 + c];
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = ov[(f * kLocationCount + l) * 9 + 3 * r + c];
+      // A sensor's orientation is a rotation (float32 device data: to ~1e-6; 0.05 leaves room for drift
+      // in stored quaternion→matrix conversions, and catches zeros, scalings and reflections).
+      const Eigen::Matrix3d& R = imu.orientation[f][l];
+      if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 0.05 || R.determinant() < 0)
+        throw InputError(path + ":ori: frame " + std::to_string(f) + ", " + kLocationNames[l] +
+                         ": not a rotation matrix");
     }
   return imu;
 }

@@ -1,5 +1,6 @@
 // Python pickles (protocols 2–5, as Python 2 and 3 write them) read into a tree of values, for the
-// files researchers hold: the official SMPL model .pkl, DIP-IMU's per-sequence .pkl.
+// files researchers hold: the official SMPL model .pkl, DIP-IMU's per-sequence .pkl, and pickles of
+// torch tensors (the IMUPoser dataset's layout).
 //
 // Written by hand because no Debian C++ library reads pickles (libtorch's reader handles only the
 // torch.save layout). A pickle is a program for a stack machine that may call any Python global; this
@@ -9,6 +10,8 @@
 //     little/big endian, C/Fortran order; dtypes f4 f8 i1 i2 i4 i8 u1 u2 u4 u8 b1; object arrays refused),
 //   scipy.sparse CSC/CSR matrices (scipy.sparse.csc / _csc / csr / _csr),
 //   chumpy Ch objects (chumpy.ch.Ch: the array they hold, state key `x`),
+//   torch tensors pickled with pickle.dump (torch._utils._rebuild_tensor_v2 over storages that are legacy
+//     torch.save blobs, torch.storage._load_from_bytes; float, double, long, int, byte, bool; any strides),
 //   collections.OrderedDict, sets (as lists), bytes through _codecs.encode (Python 3 at protocol 2),
 //   objects rebuilt through copy_reg/copyreg._reconstructor or NEWOBJ.
 // Every other global is a one-line error naming it. Python 2 `str` (BINSTRING) is kept as its bytes and
