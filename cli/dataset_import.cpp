@@ -1,8 +1,9 @@
-// `imuposer dataset import dip PATH --out DIR [--json]`
-// PATH: the DIP-IMU folder (subject folders s_01 … s_10 of per-sequence .pkl files) or one .pkl.
-// → DIR/motions/SUBJECT/NAME.npz (AMASS schema, the ground truth at 60 Hz; `synth`, `eval` and
-// `report` read this tree by subject) and DIR/imu/SUBJECT/NAME.npz (the recorded IMUs of lw rw lp rp h,
-// imu/imu_file.h, 60 Hz; `predict --imu` and `eval --imu` resample them to 25 Hz). Everything is written
+// `imuposer dataset import dip|imuposer PATH --out DIR [--fps F] [--json]`
+// PATH: the DIP-IMU folder (subject folders s_01 … s_10 of per-sequence .pkl files), the IMUPoser
+// dataset's folder (P1 … P10 of per-activity .pkl files of torch tensors; its rate given by --fps), or
+// one .pkl. → DIR/motions/SUBJECT/NAME.npz (AMASS schema, the ground truth at the source rate; `synth`,
+// `eval` and `report` read this tree by subject) and DIR/imu/SUBJECT/NAME.npz (the recorded IMUs of lw
+// rw lp rp h, imu/imu_file.h; `predict --imu` and `eval --imu` resample them to 25 Hz). Everything is written
 // under a staging folder beside DIR (.DIR.dataset-import-PID; those of killed runs are removed by the
 // next) and moved into place only when every file has been read and every destination checked: a bad
 // file is one line naming it, exit 1, and DIR is left as it was (not even created). Sequences left
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "command_table.h"
 #include "commands.h"
@@ -24,6 +26,7 @@
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/dip_imu.h"
 #include "imuposer/imu/imu_file.h"
+#include "imuposer/imu/imuposer_dataset.h"
 
 namespace imuposer::cli {
 namespace fs = std::filesystem;
@@ -104,17 +107,29 @@ void add_dataset_import(CLI::App& dataset) {
   auto* cmd = add_command(dataset, "dataset import");
   struct Args {
     std::string format, in, out;
+    double fps = 0;
     bool json = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("FORMAT", a->format, "dip (DIP-IMU's per-sequence .pkl files)")->required();
+  cmd->add_option(
+         "FORMAT", a->format,
+         "dip (DIP-IMU's per-sequence .pkl files) or imuposer (the IMUPoser dataset's per-activity .pkl files)")
+      ->required();
   cmd->add_option("PATH", a->in, "The dataset's folder (or one file)")->required();
   cmd->add_option("--out", a->out, "Output folder: motions/SUBJECT/NAME.npz and imu/SUBJECT/NAME.npz")->required();
+  cmd->add_option("--fps", a->fps,
+                  "The recording's frame rate in Hz (imuposer: required, its files carry none; dip: 60, fixed)");
   cmd->add_flag("--json", a->json, "Print a JSON summary (sequences, frames, subjects, skipped and why)");
   cmd->callback([a] {
-    if (a->format != "dip")
+    if (a->format != "dip" && a->format != "imuposer")
       throw InputError("unknown dataset format '" + a->format +
-                       "' (expected dip; the IMUPoser dataset and the official processed .pt files are not read yet)");
+                       "' (expected dip or imuposer; the official processed .pt files are not read yet)");
+    const bool dip = a->format == "dip";
+    if (dip && a->fps != 0 && a->fps != kDipFps) throw InputError("--fps: DIP-IMU is recorded at 60 Hz");
+    if (!dip && a->fps == 0)
+      throw InputError("--fps is needed for the IMUPoser dataset (its files carry no frame rate: see its README)");
+    const double fps = dip ? kDipFps : a->fps;
+    if (!dip) check_frame_rate(fps, "--fps");
     const std::vector<Source> sources = dip_sources(a->in);
     // Staged beside the output folder (same file system, so the final moves are renames); the output
     // folder itself is created only when everything has been read.
@@ -141,7 +156,8 @@ void add_dataset_import(CLI::App& dataset) {
       fs::create_directories(staging);
       for (const Source& s : sources) {
         std::string why;
-        const auto seq = read_dip_imu_sequence(s.file.string(), why);
+        const auto seq =
+            dip ? read_dip_imu_sequence(s.file.string(), why) : read_imuposer_sequence(s.file.string(), fps, why);
         if (!seq) {
           summary["skipped"].push_back({{"file", s.file.string()}, {"reason", why}});
           if (!a->json) std::cerr << "imuposer: skipped " << s.file.string() << ": " << why << "\n";
@@ -158,15 +174,18 @@ void add_dataset_import(CLI::App& dataset) {
       }
       summary["sequences"] = sequences;
       summary["frames"] = frames;
-      summary["fps"] = kDipFps;
+      summary["fps"] = fps;
       summary["subjects"] = subjects;
       // The report is made before anything moves (a path that is not UTF-8 is shown with U+FFFD).
       if (a->json) {
         report = summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
       } else {
-        report = "imported " + std::to_string(sequences) + " sequences (" + std::to_string(frames) +
-                 " frames at 60 Hz, " + std::to_string(subjects.size()) + " subjects) into " + a->out +
-                 "/motions and " + a->out + "/imu";
+        std::ostringstream rate;
+        rate << fps;
+        const std::string hz = rate.str();
+        report = "imported " + std::to_string(sequences) + " sequences (" + std::to_string(frames) + " frames at " +
+                 hz + " Hz, " + std::to_string(subjects.size()) + " subjects) into " + a->out + "/motions and " +
+                 a->out + "/imu";
         if (!summary["skipped"].empty()) report += "; skipped " + std::to_string(summary["skipped"].size());
         report += "\n";
       }

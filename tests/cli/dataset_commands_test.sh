@@ -82,6 +82,28 @@ expect_exit "a bad file, output folder not created" 1 "is not allowed" "$bin" da
 check "the output folder was not created" test ! -e "$tmp/o5"
 check "no staging folders left" test -z "$(ls -A "$tmp" | grep 'dataset-import')"
 
+# The IMUPoser dataset (torch tensors pickled with pickle.dump; Debian's python3-torch writes them).
+if [ -f "$tmp/pk/imuposer_p1_walking.pkl" ]; then
+  mkdir -p "$tmp/IMUPOSER/P1"
+  cp "$tmp/pk/imuposer_p1_walking.pkl" "$tmp/IMUPOSER/P1/walking.pkl"
+  expect_exit "imuposer format needs --fps" 1 "--fps is needed for the IMUPoser dataset" "$bin" dataset import imuposer "$tmp/IMUPOSER" --out "$tmp/ip"
+  "$bin" dataset import imuposer "$tmp/IMUPOSER" --out "$tmp/ip" --fps 25 --json >"$tmp/ip.json"
+  check "IMUPoser dataset imported" grep -q '"sequences": 1' "$tmp/ip.json"
+  check "its motion and IMUs by participant" test -s "$tmp/ip/motions/P1/walking.npz" -a -s "$tmp/ip/imu/P1/walking.npz"
+  /usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: IMUPoser IMUs equal the source"; }
+import sys, numpy as np
+t = sys.argv[1]
+d = np.load(t + "/ip/imu/P1/walking.npz")
+assert np.array_equal(d["acc"], np.load(t + "/pk/imuposer.acc.npy").astype(np.float64))
+assert np.array_equal(d["ori"].reshape(-1, 5, 3, 3), np.load(t + "/pk/imuposer.ori.npy").astype(np.float64))
+assert float(d["fps"]) == 25.0
+PY
+  "$bin" eval --motions "$tmp/ip/motions" --imu "$tmp/ip/imu" --combos lw_rp_h --out "$tmp/ip_results.json" >/dev/null
+  check "eval on the IMUPoser dataset's recorded IMUs" grep -q '"imus": "recorded"' "$tmp/ip_results.json"
+else
+  echo "SKIP: the IMUPoser dataset checks need Debian's python3-torch"
+fi
+
 # Predictions saved from the official Python model as .npy, rendered against the imported truth.
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, numpy as np

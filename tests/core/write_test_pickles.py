@@ -221,6 +221,21 @@ def main():
         for protocol in (2, 4):
             with open(os.path.join(outdir, "tensors_p%d.pkl" % protocol), "wb") as f:
                 pickle.dump(tensors, f, protocol=protocol)
+        # The IMUPoser dataset: imu (N, 60) = 5 × acc then 5 × 3×3 orientation, pose (N, 72), trans, betas.
+        n = 50
+        acc5 = torch.randn(n, 5, 3, generator=g)
+        ori5 = torch.eye(3).repeat(n, 5, 1, 1)
+        ori5[:, :, 0, 1] = 0.001 * torch.arange(n).unsqueeze(1)
+        imuposer = {
+            "imu": torch.cat([acc5.reshape(n, 15), ori5.reshape(n, 45)], dim=1),
+            "pose": 0.1 * torch.randn(n, 72, generator=g),
+            "trans": torch.randn(n, 3, generator=g),
+            "betas": torch.zeros(10),
+        }
+        with open(os.path.join(outdir, "imuposer_p1_walking.pkl"), "wb") as f:
+            pickle.dump(imuposer, f)
+        np.save(os.path.join(outdir, "imuposer.acc.npy"), acc5.numpy())
+        np.save(os.path.join(outdir, "imuposer.ori.npy"), ori5.numpy())
         for k, t in tensors.items():
             a = t.numpy()
             a = a.astype(np.uint8) if a.dtype == np.bool_ else a
