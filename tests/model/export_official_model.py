@@ -62,6 +62,8 @@ def export(out):
     frames = 40
     rng = np.random.default_rng(3)
     x = rng.normal(0, 0.5, (frames, 60)).astype(np.float32)
+    # Orientations must be rotations (imuposer refuses others): random ones, the network sees them as given.
+    x[:, 15:] = axis_angle_to_matrices(rng.normal(0, 1.0, (frames, 5, 3))).reshape(frames, 45).astype(np.float32)
     np.savez(f"{out}/imu.npz", acc=(x[:, :15] * 30).reshape(frames, 5, 3), ori=x[:, 15:].reshape(frames, 5, 9))
     with torch.no_grad():
         y = Export(net).eval()(torch.from_numpy(x)[None])[0].numpy()
