@@ -85,4 +85,8 @@ Eigen::Matrix3d rotation_between_directions(const Eigen::Vector3d& from, const E
   return q.toRotationMatrix();
 }
 
+bool is_rotation(const Eigen::Matrix3d& R, double tolerance) {
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= tolerance && R.determinant() > 0;
+}
+
 }  // namespace imuposer

@@ -6,6 +6,7 @@
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
+#include "imuposer/core/rotation.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/motion/resample_grid.h"
 
@@ -50,7 +51,7 @@ ImuSequence read_imu_file(const std::string& path) {
       // A sensor's orientation is a rotation (float32 device data: to ~1e-6; 0.05 leaves room for drift
       // in stored quaternion→matrix conversions, and catches zeros, scalings and reflections).
       const Eigen::Matrix3d& R = imu.orientation[f][l];
-      if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 0.05 || R.determinant() < 0)
+      if (!is_rotation(R, 0.05))
         throw InputError(path + ":ori: frame " + std::to_string(f) + ", " + kLocationNames[l] +
                          ": not a rotation matrix");
     }

@@ -41,7 +41,7 @@ Motion read_prediction(const std::string& path) {
         const double* x = &v[static_cast<std::size_t>((f * 24 + j) * 9)];
         Eigen::Matrix3d R;
         R << x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8];
-        if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || R.determinant() < 0)
+        if (!is_rotation(R, 1e-3))
           throw InputError(path + ": frame " + std::to_string(f) + ", joint " + std::to_string(j) +
                            ": not a rotation matrix");
         p.rotations[j] = R;

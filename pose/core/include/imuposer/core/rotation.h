@@ -9,6 +9,8 @@ namespace imuposer {
 
 // Rodrigues' formula; exact to machine precision for small angles (series below 1e-8 rad).
 Eigen::Matrix3d axis_angle_to_matrix(const Eigen::Vector3d& axis_angle);
+// True when R is a proper rotation within `tolerance`: |RᵀR − I| ≤ tolerance element-wise, det R > 0.
+bool is_rotation(const Eigen::Matrix3d& R, double tolerance);
 // Inverse of the above; angle in [0, π]; stable near 0 and π.
 Eigen::Vector3d matrix_to_axis_angle(const Eigen::Matrix3d& R);
 
