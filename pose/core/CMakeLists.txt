@@ -4,6 +4,7 @@ imuposer_part(core
   src/npy.cpp
   src/npz.cpp
   src/pickle.cpp
+  src/zip_reader.cpp
   src/rotation.cpp
   src/text_file.cpp
   src/file_lock.cpp

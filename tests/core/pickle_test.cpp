@@ -11,6 +11,7 @@
 
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/npz.h"
 #include "imuposer/core/text_file.h"
 #include "test_pickles.h"
 #include "test_support.h"
@@ -95,6 +96,33 @@ TEST(Pickle, TorchTensorsInAPlainPickleReadBackExactly) {
   }
 }
 
+// torch.save files (zip: archive/data.pkl over archive/data/KEY), as the official preprocessing writes
+// pose.pt, vacc.pt, … and its 25 fps dicts: a dict, a list and a bare tensor at the root read back exactly.
+TEST(Pickle, TorchSaveFilesReadBackExactly) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  if (!fs::exists(test::python_pickle_dir() / "tensors.pt"))
+    GTEST_SKIP() << "writing torch.save files needs Debian's python3-torch (bash scripts/setup.sh installs it)";
+  const NpzArchive a = read_pickle_file((test::python_pickle_dir() / "tensors.pt").string()).arrays();
+  for (const char* key : {"imu", "pose", "view", "transposed", "flags"}) {
+    ASSERT_TRUE(a.count(key)) << key;
+    expect_same_array(a.at(key), npy(std::string("tensors.") + key + ".npy"), std::string("tensors.pt:") + key);
+  }
+  const Pickle list = read_pickle_file((test::python_pickle_dir() / "tensor_list.pt").string());
+  ASSERT_EQ(list.root().kind, PickleValue::Kind::list);
+  ASSERT_EQ(list.root().items.size(), 2u);
+  expect_same_array(list.to_array(list.at(list.root().items[0]), "0"), npy("tensors.imu.npy"), "tensor_list.pt:0");
+  expect_same_array(list.to_array(list.at(list.root().items[1]), "1"), npy("tensors.view.npy"), "tensor_list.pt:1");
+  const Pickle bare = read_pickle_file((test::python_pickle_dir() / "tensor.pt").string());
+  expect_same_array(bare.to_array(bare.root(), "root"), npy("tensors.pose.npy"), "tensor.pt");
+  const std::string legacy = (test::python_pickle_dir() / "tensors_legacy.pt").string();
+  EXPECT_NE(error_of([&] { read_pickle_file(legacy); }).find(legacy + ": a legacy torch.save file"), std::string::npos)
+      << error_of([&] { read_pickle_file(legacy); });
+  // An .npz is a zip without data.pkl; a storage member cut short is named.
+  const fs::path dir = test::scratch_dir();
+  write_npz((dir / "a.npz").string(), {{"x", NpyArray::from_doubles(std::vector<double>{1, 2}, {2})}});
+  EXPECT_NE(error_of([&] { read_pickle_file((dir / "a.npz").string()); }).find("without data.pkl"), std::string::npos);
+}
+
 TEST(Pickle, OfficialSmplPklInPython2And3LoadsIntoTheBodyItWasMadeFrom) {
   if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
   const BodyModel ref = load_default_body();
@@ -159,8 +187,13 @@ TEST(Pickle, RefusesGlobalsObjectArraysAndBrokenFilesWithOneLine) {
   // One huge empty sparse matrix under 40 keys: the dense copies stop at the file's budget.
   const Pickle keys(read_binary_file((test::python_pickle_dir() / "sparse_keys.pkl").string(), "pickle"), "k.pkl");
   EXPECT_NE(error_of([&] { keys.arrays(); }).find("more memory than the file allows"), std::string::npos);
-  EXPECT_NE(run({'P', 'K', 3, 4, 0, 0}).find("a zip archive"), std::string::npos);
-  // A persistent id: a torch.save file, which libtorch reads.
+  const Pickle indptr(read_binary_file((test::python_pickle_dir() / "sparse_indptr.pkl").string(), "pickle"), "i.pkl");
+  EXPECT_NE(error_of([&] { indptr.arrays(); }).find("i.pkl:J_regressor: sparse indptr is not increasing"),
+            std::string::npos)
+      << error_of([&] { indptr.arrays(); });
+  EXPECT_NE(run({'P', 'K', 3, 4, 0, 0}).find("not a valid torch.save (zip) archive"), std::string::npos)
+      << run({'P', 'K', 3, 4, 0, 0});
+  // A persistent id outside a torch.save file.
   EXPECT_NE(run({0x80, 0x02, 'N', 'Q', '.'}).find("persistent id"), std::string::npos);
   EXPECT_NE(error_of([&] { read_pickle_file("/nonexistent/x.pkl"); }).find("/nonexistent/x.pkl"), std::string::npos);
   // A SMPL pickle without a key the body needs names the key.

@@ -196,14 +196,19 @@ def main():
     np.save(os.path.join(outdir, "dip.ori.npy"), ori)
     np.save(os.path.join(outdir, "dip.gt.npy"), gt)
 
-    # Hostile: a chumpy object holding itself; one empty 6000×6000 sparse matrix under 40 keys.
+    # Hostile: a chumpy object holding itself; one empty 3000×3000 sparse matrix under 40 keys.
     cycle = chumpy.Ch(None)
     cycle.x = cycle
     with open(os.path.join(outdir, "chumpy_cycle.pkl"), "wb") as f:
         pickle.dump({"shapedirs": cycle}, f, protocol=2)
-    big = scipy.sparse.csc_matrix((6000, 6000))
+    big = scipy.sparse.csc_matrix((3000, 3000))
     with open(os.path.join(outdir, "sparse_keys.pkl"), "wb") as f:
         pickle.dump({"k%d" % i: big for i in range(40)}, f, protocol=4)
+    # indptr [0, 5, 0] over no indices: rises past the indices before it falls (found by pickle_fuzz in CI).
+    bad = scipy.sparse.csc_matrix((3, 2))
+    bad.indptr = np.array([0, 5, 0], dtype=np.int32)
+    with open(os.path.join(outdir, "sparse_indptr.pkl"), "wb") as f:
+        pickle.dump({"J_regressor": bad}, f, protocol=4)
     # torch tensors in a plain pickle (the IMUPoser dataset's way): Debian's python3-torch, when present.
     try:
         import torch
@@ -221,6 +226,12 @@ def main():
         for protocol in (2, 4):
             with open(os.path.join(outdir, "tensors_p%d.pkl" % protocol), "wb") as f:
                 pickle.dump(tensors, f, protocol=protocol)
+        # torch.save itself: the zip layout (archive/data.pkl + archive/data/KEY), a dict, a list and a bare
+        # tensor at the root; and the legacy layout (refused with a message).
+        torch.save(tensors, os.path.join(outdir, "tensors.pt"))
+        torch.save([tensors["imu"], tensors["view"]], os.path.join(outdir, "tensor_list.pt"))
+        torch.save(tensors["pose"], os.path.join(outdir, "tensor.pt"))
+        torch.save(tensors, os.path.join(outdir, "tensors_legacy.pt"), _use_new_zipfile_serialization=False)
         # The IMUPoser dataset: imu (N, 60) = 5 × acc then 5 × 3×3 orientation, pose (N, 72), trans, betas.
         n = 50
         acc5 = torch.randn(n, 5, 3, generator=g)

@@ -1,4 +1,4 @@
-// libFuzzer target: arbitrary bytes as a Python pickle, read as the official SMPL .pkl would be (the
+// libFuzzer target: arbitrary bytes as a Python pickle or torch.save zip, read as the official SMPL .pkl would be (the
 // root dict's arrays, then a body model). Every input must either load or throw InputError; a crash,
 // leak, sanitizer report, timeout or any other exception is a bug. Seeds: tests/core/write_test_pickles.py.
 #include <cstddef>

@@ -1,6 +1,7 @@
 // A bounded unpickler: see pickle.h for why it is hand-written and what it reads.
 #include "imuposer/core/pickle.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -9,13 +10,14 @@
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/core/zip_reader.h"
 
 namespace imuposer {
 namespace {
 
 using Kind = PickleValue::Kind;
 constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 24;
-constexpr std::int64_t kMaxDenseElements = 1 << 26;
+constexpr std::int64_t kMaxDenseElements = 1 << 24;  // 128 MB of doubles; SMPL-X J_regressor is 0.6M
 
 // A Python 2 str's bytes read as Latin-1, as UTF-8.
 std::string latin1_to_utf8(const std::string& s) {
@@ -123,6 +125,13 @@ class Machine {
   std::size_t end() const { return pos_; }
   // Storages a legacy torch.save blob's pickle named by persistent id: key → value id (a 1-D array).
   std::map<std::string, std::uint32_t> storages;
+  // torch.save's zip layout: persistent ids name the archive's members PREFIX + "data/" + key, and the
+  // arrays may take 8× the whole file (not only data.pkl). `zip` must outlive run().
+  void read_storages_from(const ZipReader* zip, std::string prefix, std::uint64_t file_bytes) {
+    zip_ = zip;
+    zip_prefix_ = std::move(prefix);
+    budget_bytes_ = file_bytes;
+  }
 
  private:
   std::span<const std::uint8_t> d_;
@@ -130,7 +139,10 @@ class Machine {
   const std::string& what_;
   std::vector<PickleValue>& values_;
   bool torch_blob_ = false;
-  std::string big_integer_;  // the bytes of the last integer wider than 8 bytes
+  const ZipReader* zip_ = nullptr;
+  std::string zip_prefix_;
+  std::uint64_t budget_bytes_ = d_.size();  // arrays may take 8× this plus 64 MiB
+  std::string big_integer_;                 // the bytes of the last integer wider than 8 bytes
   std::vector<std::uint32_t> stack_;
   std::vector<std::size_t> marks_;
   std::vector<std::uint32_t> memo_;  // value ids
@@ -435,13 +447,27 @@ class Machine {
     else
       fail("a torch storage of a type this reader does not know (float, double, long, int, byte, bool)");
     const std::int64_t count = integer(t[4], "a storage's size");
-    if (count < 0 || static_cast<std::uint64_t>(count) > d_.size()) fail("a torch storage larger than its file");
+    const std::string key = text(t[2]);
+    if (const auto it = storages.find(key); it != storages.end()) {  // tensors sharing one storage
+      if (values_[it->second].array.dtype != dt || values_[it->second].array.shape[0] != count)
+        fail("torch storage '" + key + "' named twice with different types or sizes");
+      return it->second;
+    }
     PickleValue v;
     v.kind = Kind::array;
     v.text = "torch.storage";
     v.array.dtype = dt;
+    if (zip_) {
+      const ZipEntry* e = zip_->find(zip_prefix_ + "data/" + key);
+      if (!e) fail("torch storage '" + key + "' is not in the archive");
+      if (count < 0 || e->size != static_cast<std::uint64_t>(count) * dtype_size(dt))
+        fail("torch storage '" + key + "' holds " + std::to_string(e->size) + " bytes, not " + std::to_string(count) +
+             " elements");
+      v.array.bytes = zip_->read(*e);
+    } else if (count < 0 || static_cast<std::uint64_t>(count) > d_.size()) {
+      fail("a torch storage larger than its file");
+    }
     v.array.shape = {count};
-    const std::string key = text(t[2]);
     const std::uint32_t id = make(std::move(v));
     storages[key] = id;
     return id;
@@ -500,8 +526,12 @@ class Machine {
         if (strides.size() != v.array.shape.size()) fail("a tensor whose strides and sizes differ in number");
         const std::size_t es = dtype_size(st.array.dtype);
         const std::int64_t numel = st.array.size(), n = v.array.size();
+        // A storage's elements follow the pickle in the legacy layout: a tensor rebuilt inside it would
+        // read bytes not yet there.
+        if (st.array.bytes.size() != static_cast<std::size_t>(numel) * es)
+          fail("a tensor over a storage whose elements are not read yet");
         array_bytes_ += static_cast<std::uint64_t>(n) * es;
-        if (array_bytes_ > 8 * static_cast<std::uint64_t>(d_.size()) + (std::uint64_t{64} << 20))
+        if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
           fail("its arrays would take more than 8× the file's size");
         std::vector<std::int64_t> stride(strides.size());
         for (std::size_t k = 0; k < strides.size(); ++k) stride[k] = integer(strides[k], "a tensor stride");
@@ -924,13 +954,13 @@ std::uint32_t Machine::run(std::size_t start) {
         get(memo_index_line());
         break;
       case 'Q':
-        if (torch_blob_) {
+        if (torch_blob_ || zip_) {
           push(persistent_storage(pop()));
           break;
         }
-        fail("a persistent id (a torch.save file? read it with libtorch)");
+        fail("a persistent id outside a torch.save file");
       case 'P':
-        fail("a persistent id (a torch.save file? read it with libtorch)");
+        fail("a text persistent id (protocol 0)");
       case 0x97:
       case 0x98:
         fail("an out-of-band buffer (protocol 5 buffers are not read)");
@@ -983,10 +1013,38 @@ std::string describe(const PickleValue& v) {
 }  // namespace
 
 Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what), size_(data.size()) {
-  if (data.size() >= 4 && data[0] == 'P' && data[1] == 'K' && data[2] == 3 && data[3] == 4)
-    throw InputError(what + ": a zip archive (an .npz, or a torch.save file), not a pickle");
   values_.push_back(PickleValue{});  // id 0: None
-  Machine m(data, what_, values_);
+  static const std::uint8_t legacy[] = {0x80, 0x02, 0x8a, 0x0a, 0x6c, 0xfc, 0x9c, 0x46, 0xf9, 0x20, 0x6a, 0xa8};
+  if (data.size() >= sizeof legacy && std::equal(legacy, legacy + sizeof legacy, data.begin()))
+    throw InputError(
+        what + ": a legacy torch.save file (PyTorch before 1.6): re-save it with torch.save in a current PyTorch");
+  if (!looks_like_zip(data)) {
+    Machine m(data, what_, values_);
+    root_ = m.run();
+    return;
+  }
+  // torch.save's zip layout (PyTorch ≥ 1.6): ARCHIVE/data.pkl, whose persistent ids name the storages
+  // ARCHIVE/data/KEY (raw elements, in the byte order ARCHIVE/byteorder names; little when absent).
+  const ZipReader zip(data, what, "torch.save (zip) archive");
+  const ZipEntry* pkl = nullptr;
+  for (const ZipEntry& e : zip.entries()) {
+    const std::size_t slash = e.name.find('/');
+    if (e.name == "data.pkl" || (slash != std::string::npos && e.name.substr(slash) == "/data.pkl")) {
+      pkl = &e;
+      break;
+    }
+  }
+  if (!pkl) throw InputError(what + ": a zip archive without data.pkl (an .npz?), not a torch.save file");
+  const std::string prefix = pkl->name.substr(0, pkl->name.size() - 8);
+  if (const ZipEntry* order = zip.find(prefix + "byteorder")) {
+    const std::vector<std::uint8_t> b = zip.read(*order);
+    if (std::string(b.begin(), b.end()) != "little")
+      throw InputError(what + ": a torch.save file in big-endian byte order (re-save it on a little-endian machine)");
+  }
+  const std::vector<std::uint8_t> program = zip.read(*pkl);
+  const std::string where = what_ + ":" + pkl->name;  // Machine keeps a reference
+  Machine m(program, where, values_);
+  m.read_storages_from(&zip, prefix, data.size());
   root_ = m.run();
 }
 
@@ -1069,10 +1127,13 @@ NpyArray Pickle::to_array(const PickleValue& v, const std::string& key, int dept
       if (static_cast<std::int64_t>(ptr.size()) != outer + 1 || values.size() != idx.size() || ptr.front() != 0 ||
           ptr.back() != static_cast<std::int64_t>(idx.size()))
         throw InputError(where + ": inconsistent sparse matrix (indptr, indices and data disagree)");
+      // Every indptr step checked before any index is read: with [0, 5, 0] the first row would read past
+      // indices before the second step's decrease is seen.
+      for (std::int64_t o = 0; o < outer; ++o)
+        if (ptr[o] > ptr[o + 1]) throw InputError(where + ": sparse indptr is not increasing");
       spend(static_cast<std::uint64_t>(dims[0] * dims[1]) * sizeof(double));
       std::vector<double> dense(static_cast<std::size_t>(dims[0] * dims[1]), 0.0);
       for (std::int64_t o = 0; o < outer; ++o) {
-        if (ptr[o] > ptr[o + 1]) throw InputError(where + ": sparse indptr is not increasing");
         for (std::int64_t k = ptr[o]; k < ptr[o + 1]; ++k) {
           if (idx[k] < 0 || idx[k] >= inner) throw InputError(where + ": sparse index out of range");
           const std::int64_t r = csc ? idx[k] : o, c = csc ? o : idx[k];

@@ -2,9 +2,11 @@
 // files researchers hold: the official SMPL model .pkl, DIP-IMU's per-sequence .pkl, and pickles of
 // torch tensors (the IMUPoser dataset's layout).
 //
-// Written by hand because no Debian C++ library reads pickles (libtorch's reader handles only the
-// torch.save layout). A pickle is a program for a stack machine that may call any Python global; this
-// reader runs none: it knows an allow-list of globals and builds their results itself —
+// Written by hand because no Debian C++ library reads pickles. libtorch's unpickler reads torch.save
+// files, but only inside imuposer-model (the `imuposer` program links no libtorch, by design) and it
+// trusts its input (it aborts or allocates what a hostile file declares); this reader is bounded and fuzzed. A pickle
+// is a program for a stack machine that may call any Python global; this reader runs none: it knows an allow-list of
+// globals and builds their results itself —
 //   numpy arrays (numpy.core.multiarray._reconstruct / numpy._core…, _frombuffer (protocol 5), numpy.dtype,
 //     numpy scalars;
 //     little/big endian, C/Fortran order; dtypes f4 f8 i1 i2 i4 i8 u1 u2 u4 u8 b1; object arrays refused),
@@ -12,6 +14,8 @@
 //   chumpy Ch objects (chumpy.ch.Ch: the array they hold, state key `x`),
 //   torch tensors pickled with pickle.dump (torch._utils._rebuild_tensor_v2 over storages that are legacy
 //     torch.save blobs, torch.storage._load_from_bytes; float, double, long, int, byte, bool; any strides),
+//     and torch.save files themselves (a zip: ARCHIVE/data.pkl over storages ARCHIVE/data/KEY) — the
+//     official preprocessing's pose.pt, vacc.pt, … and its 25 fps dicts,
 //   collections.OrderedDict, sets (as lists), bytes through _codecs.encode (Python 3 at protocol 2),
 //   objects rebuilt through copy_reg/copyreg._reconstructor or NEWOBJ.
 // Every other global is a one-line error naming it. Python 2 `str` (BINSTRING) is kept as its bytes and
@@ -45,7 +49,8 @@ struct PickleValue {
 
 class Pickle {
  public:
-  // Runs the pickle in `data`. `what` names the source in errors ("s_01/01.pkl"). Throws InputError.
+  // Runs the pickle in `data`, or a torch.save zip's data.pkl. `what` names the source in errors
+  // ("s_01/01.pkl"). Throws InputError.
   Pickle(std::span<const std::uint8_t> data, const std::string& what);
 
   const PickleValue& root() const { return values_[root_]; }
