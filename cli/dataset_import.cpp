@@ -1,23 +1,27 @@
-// `imuposer dataset import dip|imuposer PATH --out DIR [--fps F] [--json]`
+// `imuposer dataset import dip|imuposer|processed PATH --out DIR [--fps F] [--json]`
 // PATH: the DIP-IMU folder (subject folders s_01 … s_10 of per-sequence .pkl files), the IMUPoser
 // dataset's folder (P1 … P10 of per-activity .pkl files of torch tensors; its rate given by --fps), or
-// one .pkl. → DIR/motions/SUBJECT/NAME.npz (AMASS schema, the ground truth at the source rate; `synth`,
-// `eval` and `report` read this tree by subject) and DIR/imu/SUBJECT/NAME.npz (the recorded IMUs of lw
-// rw lp rp h, imu/imu_file.h; `predict --imu` and `eval --imu` resample them to 25 Hz). Everything is written
-// under a staging folder beside DIR (.DIR.dataset-import-PID; those of killed runs are removed by the
-// next) and moved into place only when every file has been read and every destination checked: a bad
-// file is one line naming it, exit 1, and DIR is left as it was (not even created). Sequences left
-// with NaN are skipped and listed.
+// one .pkl; processed: the official preprocessing's output (imu/processed_dataset.h) — a set folder
+// (pose.pt, …), a 25 fps .pt dict, or a folder above them (every set below; SUBJECT is the set's path
+// with '/' as '_', NAME its index in the set, 0000 …). → DIR/motions/SUBJECT/NAME.npz (AMASS schema, the ground truth
+// at the source rate; `synth`, `eval` and `report` read this tree by subject) and DIR/imu/SUBJECT/NAME.npz (the
+// recorded IMUs of lw rw lp rp h, imu/imu_file.h; `predict --imu` and `eval --imu` resample them to 25 Hz). Everything
+// is written under a staging folder beside DIR (.DIR.dataset-import-PID; those of killed runs are removed by the next)
+// and moved into place only when every file has been read and every destination checked: a bad file is one line naming
+// it, exit 1, and DIR is left as it was (not even created). Sequences left with NaN are skipped and listed.
 #include <nlohmann/json.hpp>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <set>
 #include <sstream>
 
 #include "command_table.h"
@@ -27,6 +31,7 @@
 #include "imuposer/imu/dip_imu.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imuposer_dataset.h"
+#include "imuposer/imu/processed_dataset.h"
 
 namespace imuposer::cli {
 namespace fs = std::filesystem;
@@ -38,10 +43,10 @@ struct Source {
   std::string subject, name;
 };
 
-bool is_pickle_file(const fs::path& p) {
+bool has_extension(const fs::path& p, const std::string& ext) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ".pkl";
+  return e == ext;
 }
 
 // SUBJECT/…/NAME.pkl below `in` → subject SUBJECT, name …/NAME; a file directly in `in` (or `in`
@@ -56,7 +61,7 @@ std::vector<Source> dip_sources(const fs::path& given) {
   std::vector<Source> out;
   for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (!it->is_regular_file() || !is_pickle_file(it->path())) continue;
+    if (!it->is_regular_file() || !has_extension(it->path(), ".pkl")) continue;
     const fs::path rel = fs::relative(it->path(), in);
     if (!rel.has_parent_path()) {
       out.push_back({it->path(), in.filename().string(), rel.stem().string()});
@@ -68,6 +73,39 @@ std::vector<Source> dip_sources(const fs::path& given) {
   }
   if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
   if (out.empty()) throw InputError(given.string() + ": no .pkl files (expected DIP-IMU's s_01 … s_10 folders)");
+  std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
+  return out;
+}
+
+// The official preprocessing's sets below `given`: folders holding pose.pt, and .pt files outside
+// them (25 fps dicts); subject = the path below `given` with '/' as '_' (a file: without ".pt").
+std::vector<Source> processed_sources(const fs::path& given) {
+  std::error_code ec;
+  if (!fs::exists(given, ec)) throw InputError(given.string() + ": no such file or folder");
+  const fs::path in = fs::canonical(given, ec);
+  if (ec) throw InputError(given.string() + ": cannot open (" + ec.message() + ")");
+  if (fs::is_regular_file(in, ec)) return {{in, in.stem().string(), ""}};
+  if (is_processed_set_folder(in.string())) return {{in, in.filename().string(), ""}};
+  if (!fs::is_directory(in, ec)) throw InputError(given.string() + ": not a file or folder");
+  const auto subject_of = [&](const fs::path& p) {
+    std::string s = fs::relative(p, in).string();
+    std::replace(s.begin(), s.end(), '/', '_');
+    return s;
+  };
+  std::vector<Source> out;
+  for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (it->is_directory() && is_processed_set_folder(it->path().string())) {
+      out.push_back({it->path(), subject_of(it->path()), ""});
+      it.disable_recursion_pending();
+    } else if (it->is_regular_file() && has_extension(it->path(), ".pt")) {
+      out.push_back({it->path(), subject_of(it->path().parent_path() / it->path().stem()), ""});
+    }
+  }
+  if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
+  if (out.empty())
+    throw InputError(given.string() +
+                     ": no processed sets (folders with pose.pt, or .pt files: the official preprocessing's output)");
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
@@ -113,24 +151,25 @@ void add_dataset_import(CLI::App& dataset) {
   auto a = std::make_shared<Args>();
   cmd->add_option(
          "FORMAT", a->format,
-         "dip (DIP-IMU's per-sequence .pkl files) or imuposer (the IMUPoser dataset's per-activity .pkl files)")
+         "dip (DIP-IMU's per-sequence .pkl files), imuposer (the IMUPoser dataset's per-activity .pkl files) or "
+         "processed (the official preprocessing's .pt files: set folders of pose.pt, … or 25 fps dicts)")
       ->required();
   cmd->add_option("PATH", a->in, "The dataset's folder (or one file)")->required();
   cmd->add_option("--out", a->out, "Output folder: motions/SUBJECT/NAME.npz and imu/SUBJECT/NAME.npz")->required();
   cmd->add_option("--fps", a->fps,
-                  "The recording's frame rate in Hz (imuposer: required, its files carry none; dip: 60, fixed)");
+                  "The recording's frame rate in Hz (imuposer: required, its files carry none; dip: 60, fixed; "
+                  "processed: 60 for set folders, 25 for the 25 fps dicts)");
   cmd->add_flag("--json", a->json, "Print a JSON summary (sequences, frames, subjects, skipped and why)");
   cmd->callback([a] {
-    if (a->format != "dip" && a->format != "imuposer")
-      throw InputError("unknown dataset format '" + a->format +
-                       "' (expected dip or imuposer; the official processed .pt files are not read yet)");
-    const bool dip = a->format == "dip";
+    if (a->format != "dip" && a->format != "imuposer" && a->format != "processed")
+      throw InputError("unknown dataset format '" + a->format + "' (expected dip, imuposer or processed)");
+    const bool dip = a->format == "dip", processed = a->format == "processed";
     if (dip && a->fps != 0 && a->fps != kDipFps) throw InputError("--fps: DIP-IMU is recorded at 60 Hz");
-    if (!dip && a->fps == 0)
+    if (a->format == "imuposer" && a->fps == 0)
       throw InputError("--fps is needed for the IMUPoser dataset (its files carry no frame rate: see its README)");
     const double fps = dip ? kDipFps : a->fps;
-    if (!dip) check_frame_rate(fps, "--fps");
-    const std::vector<Source> sources = dip_sources(a->in);
+    if (!dip && fps != 0) check_frame_rate(fps, "--fps");
+    const std::vector<Source> sources = processed ? processed_sources(a->in) : dip_sources(a->in);
     // Staged beside the output folder (same file system, so the final moves are renames); the output
     // folder itself is created only when everything has been read.
     const fs::path out = fs::absolute(a->out).lexically_normal();
@@ -149,39 +188,69 @@ void add_dataset_import(CLI::App& dataset) {
     summary["output"] = a->out;
     summary["skipped"] = nlohmann::ordered_json::array();
     std::map<std::string, int> subjects;
+    std::map<std::string, std::string> imus;  // processed: per set, where its IMUs came from
+    std::map<std::string, double> rates;      // per set
     long frames = 0;
     int sequences = 0;
     std::string report;
     try {
       fs::create_directories(staging);
-      for (const Source& s : sources) {
-        std::string why;
-        const auto seq =
-            dip ? read_dip_imu_sequence(s.file.string(), why) : read_imuposer_sequence(s.file.string(), fps, why);
+      const auto stage = [&](const std::string& subject, const std::string& name, const std::string& file,
+                             const std::optional<RecordedSequence>& seq, const std::string& why) {
         if (!seq) {
-          summary["skipped"].push_back({{"file", s.file.string()}, {"reason", why}});
-          if (!a->json) std::cerr << "imuposer: skipped " << s.file.string() << ": " << why << "\n";
-          continue;
+          summary["skipped"].push_back({{"file", file}, {"reason", why}});
+          if (!a->json) std::cerr << "imuposer: skipped " << file << ": " << why << "\n";
+          return;
         }
-        const fs::path rel = fs::path(s.subject) / (s.name + ".npz");
+        const fs::path rel = fs::path(subject) / (name + ".npz");
         fs::create_directories((staging / "motions" / rel).parent_path());
         fs::create_directories((staging / "imu" / rel).parent_path());
         write_amass_motion(seq->motion, (staging / "motions" / rel).string());
         write_imu_file(seq->imu, (staging / "imu" / rel).string());
-        ++subjects[s.subject];
+        ++subjects[subject];
         frames += seq->motion.frame_count();
         ++sequences;
+      };
+      for (const Source& s : sources) {
+        if (processed) {
+          ProcessedSet set = read_processed_set(s.file.string(), fps);
+          imus[s.subject] = set.imus;
+          rates[s.subject] = set.fps;
+          for (std::size_t i = 0; i < set.sequences.size(); ++i) {
+            char name[24];
+            std::snprintf(name, sizeof name, "%04zu", i);
+            stage(s.subject, name, s.file.string() + ": sequence " + std::to_string(i), set.sequences[i].data,
+                  set.sequences[i].skipped);
+            set.sequences[i].data.reset();  // one sequence's memory at a time beside the set's arrays
+          }
+          continue;
+        }
+        std::string why;
+        const auto seq =
+            dip ? read_dip_imu_sequence(s.file.string(), why) : read_imuposer_sequence(s.file.string(), fps, why);
+        stage(s.subject, s.name, s.file.string(), seq, why);
       }
       summary["sequences"] = sequences;
       summary["frames"] = frames;
-      summary["fps"] = fps;
+      if (processed) {
+        summary["fps"] = rates;
+        summary["imus"] = imus;
+      } else {
+        summary["fps"] = fps;
+      }
       summary["subjects"] = subjects;
       // The report is made before anything moves (a path that is not UTF-8 is shown with U+FFFD).
       if (a->json) {
         report = summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
       } else {
         std::ostringstream rate;
-        rate << fps;
+        if (!processed) {
+          rate << fps;
+        } else {  // the sets' rates, each once
+          std::set<double> distinct;
+          for (const auto& [set, hz] : rates) distinct.insert(hz);
+          for (const double hz : distinct) rate << (rate.tellp() > 0 ? "/" : "") << hz;
+        }
         const std::string hz = rate.str();
         report = "imported " + std::to_string(sequences) + " sequences (" + std::to_string(frames) + " frames at " +
                  hz + " Hz, " + std::to_string(subjects.size()) + " subjects) into " + a->out + "/motions and " +

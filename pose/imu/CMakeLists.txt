@@ -8,5 +8,6 @@ imuposer_part(imu
   src/imu_file.cpp
   src/dip_imu.cpp
   src/imuposer_dataset.cpp
+  src/processed_dataset.cpp
 )
 target_link_libraries(imuposer_imu PUBLIC imuposer::motion)

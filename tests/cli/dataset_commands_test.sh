@@ -104,6 +104,67 @@ else
   echo "SKIP: the IMUPoser dataset checks need Debian's python3-torch"
 fi
 
+# The official preprocessing's .pt files (torch.save of lists; python3-torch writes them).
+if [ -d "$tmp/pk/processed" ]; then
+  P=$tmp/pk/processed
+  "$bin" dataset import processed "$P/processed_imuposer" --out "$tmp/pp" --json >"$tmp/pp.json"
+  check "processed sets imported" grep -q '"sequences": 3' "$tmp/pp.json"
+  check "subjects are the sets' paths" test -s "$tmp/pp/motions/DIP_IMU_test/0001.npz" -a -s "$tmp/pp/imu/AMASS_ACCAD/0000.npz"
+  check "DIP's recorded IMUs taken over the virtual ones" grep -q '"DIP_IMU_test": "accs.pt, oris.pt (recorded)"' "$tmp/pp.json"
+  check "AMASS sets keep the official virtual IMUs" grep -q '"AMASS_ACCAD": "vacc.pt, vrot.pt' "$tmp/pp.json"
+  "$bin" dataset import processed "$P/processed_imuposer_25fps/dip_test.pt" --out "$tmp/p25" --json >"$tmp/p25.json" 2>/dev/null
+  check "a 25 fps dict: one sequence, one skipped for NaN" grep -q '"sequences": 1' "$tmp/p25.json"
+  check "the NaN one named" grep -q 'dip_test.pt: sequence 1' "$tmp/p25.json"
+  /usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: processed sets equal their source"; }
+import sys, numpy as np
+from scipy.spatial.transform import Rotation
+t = sys.argv[1]
+e = t + "/pk/processed/expect/"
+for s, i, acc, ori, fps in (("DIP_IMU_test", 1, "accs", "oris", 60), ("AMASS_ACCAD", 0, "vacc", "vrot", 60)):
+    m = np.load("%s/pp/motions/%s/%04d.npz" % (t, s, i))
+    u = np.load("%s/pp/imu/%s/%04d.npz" % (t, s, i))
+    pose = np.load(e + "%s.%d.pose.npy" % (s, i)).reshape(-1, 24, 3)
+    # axis-angle round trip through rotations: equal rotations (SMPL's pose), to float32 precision
+    got = Rotation.from_rotvec(m["poses"].reshape(-1, 3)).as_matrix()
+    want = Rotation.from_rotvec(pose.reshape(-1, 3).astype(np.float64)).as_matrix()
+    assert np.abs(got - want).max() < 1e-6, (s, np.abs(got - want).max())
+    assert np.array_equal(m["trans"], np.load(e + "%s.%d.tran.npy" % (s, i)).astype(np.float64))
+    assert float(m["mocap_framerate"]) == fps and float(u["fps"]) == fps
+    assert np.array_equal(u["acc"], np.load(e + "%s.%d.%s.npy" % (s, i, acc))[:, :5].astype(np.float64))
+    assert np.array_equal(u["ori"].reshape(-1, 5, 3, 3), np.load(e + "%s.%d.%s.npy" % (s, i, ori))[:, :5].astype(np.float64))
+u = np.load(t + "/p25/imu/dip_test/0000.npz")
+assert float(u["fps"]) == 25 and np.array_equal(u["acc"], np.load(e + "dip_test.0.accs.npy")[:, :5].astype(np.float64))
+m = np.load(t + "/p25/motions/dip_test/0000.npz")
+got = Rotation.from_rotvec(m["poses"].reshape(-1, 3)).as_matrix()
+assert np.abs(got - np.load(e + "dip_test.0.pose.npy").reshape(-1, 3, 3)).max() < 1e-5
+PY
+  "$bin" eval --motions "$tmp/pp/motions/DIP_IMU_test" --imu "$tmp/pp/imu/DIP_IMU_test" --combos lw_rp_h --online --out "$tmp/pp_results.json" >/dev/null
+  check "eval --imu --online on the imported DIP-IMU test set" grep -q '"imus": "recorded"' "$tmp/pp_results.json"
+  # Files out of the layout: one line naming file and key, exit 1, nothing written.
+  cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/ppbad"
+  rm "$tmp/ppbad/oris.pt"
+  expect_exit "accs.pt without oris.pt" 1 "ppbad/oris.pt: missing" "$bin" dataset import processed "$tmp/ppbad" --out "$tmp/ppo"
+  cp "$P/processed_imuposer/AMASS/ACCAD/tran.pt" "$tmp/ppbad/tran.pt"
+  cp "$P/processed_imuposer/DIP_IMU/test/oris.pt" "$tmp/ppbad/oris.pt"
+  expect_exit "lists of different lengths" 1 "ppbad/tran.pt: 1 sequences, but pose has 2" "$bin" dataset import processed "$tmp/ppbad" --out "$tmp/ppo"
+  cp "$P/processed_imuposer/DIP_IMU/test/tran.pt" "$tmp/ppbad/tran.pt"
+  cp "$P/processed_imuposer/DIP_IMU/test/vacc.pt" "$tmp/ppbad/oris.pt"
+  expect_exit "accelerations where orientations belong" 1 "sequence 0: ori of shape" "$bin" dataset import processed "$tmp/ppbad" --out "$tmp/ppo"
+  printf 'PK\003\004 cut' >"$tmp/ppbad/oris.pt"
+  expect_exit "a damaged .pt" 1 "ppbad/oris.pt: not a valid torch.save (zip) archive" "$bin" dataset import processed "$tmp/ppbad" --out "$tmp/ppo"
+  cp "$tmp/pk/tensors_legacy.pt" "$tmp/ppbad/oris.pt"
+  expect_exit "a legacy torch.save file" 1 "a legacy torch.save file" "$bin" dataset import processed "$tmp/ppbad" --out "$tmp/ppo"
+  check "no output on bad processed input" test ! -e "$tmp/ppo"
+  mkdir -p "$tmp/empty_pt"
+  expect_exit "a folder without sets" 1 "no processed sets" "$bin" dataset import processed "$tmp/empty_pt" --out "$tmp/ppo"
+  # A prediction saved with torch.save, rendered against its truth.
+  "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/pred_rot.pt" --combo lw_rp_h --size 160x90 --out "$tmp/pred_pt.mp4" >/dev/null 2>&1
+  check "render an official-model .pt prediction" test -s "$tmp/pred_pt.mp4"
+  expect_exit "a .pt holding a dict" 1 "tensors.pt:tensor: a dict (expected an array)" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/tensors.pt" --out "$tmp/x.mp4"
+else
+  echo "SKIP: the processed .pt checks need Debian's python3-torch"
+fi
+
 # Predictions saved from the official Python model as .npy, rendered against the imported truth.
 /usr/bin/python3 - "$tmp" <<'PY'
 import sys, numpy as np
@@ -118,7 +179,7 @@ for p in aa rot; do
   "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_$p.npy" --combo lw_rp_h --size 160x90 --out "$tmp/pred_$p.mp4" >/dev/null 2>&1
   check "render an official-model .npy prediction ($p)" test -s "$tmp/pred_$p.mp4"
 done
-expect_exit "a .npy of the wrong shape" 1 "pred_bad.npy: predictions of shape (N, 72)" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_bad.npy" --out "$tmp/x.mp4"
+expect_exit "a .npy of the wrong shape" 1 "pred_bad.npy: poses of shape (N, 72)" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_bad.npy" --out "$tmp/x.mp4"
 expect_exit "a .npy of non-rotations" 1 "joint 0: not a rotation matrix" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pred_notrot.npy" --out "$tmp/x.mp4"
 check "no video on errors" test ! -e "$tmp/x.mp4"
 

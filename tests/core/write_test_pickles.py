@@ -141,6 +141,67 @@ def values_dict():
     return v
 
 
+def rotations(torch, n, sites, g):
+    """(n, sites, 3, 3) rotation matrices (Rodrigues of random axis-angles), float32 as torch computes."""
+    aa = 0.5 * torch.randn(n, sites, 3, generator=g, dtype=torch.float64)
+    th = aa.norm(dim=-1, keepdim=True).unsqueeze(-1)
+    k = aa / aa.norm(dim=-1, keepdim=True)
+    kx = torch.zeros(n, sites, 3, 3, dtype=torch.float64)
+    kx[..., 0, 1], kx[..., 0, 2], kx[..., 1, 2] = -k[..., 2], k[..., 1], -k[..., 0]
+    kx = kx - kx.transpose(-1, -2)
+    return (torch.eye(3, dtype=torch.float64) + th.sin() * kx + (1 - th.cos()) * kx @ kx).float()
+
+
+def write_processed(torch, root, g):
+    """The official preprocessing's outputs (torch.save of lists, one item per sequence):
+    processed_imuposer/DIP_IMU/test (pose (N,72), recorded accs/oris of 6 sites, virtual vacc/vrot),
+    processed_imuposer/AMASS/ACCAD (pose (N,24,3), vacc/vrot only), and a 25 fps dict
+    processed_imuposer_25fps/dip_test.pt (pose (N,24,3,3)) whose second sequence holds NaN.
+    Each sequence's arrays are also saved as .npy (ROOT/expect/SET.I.KEY.npy) for the checks."""
+    exp = os.path.join(root, "expect")
+    os.makedirs(exp, exist_ok=True)
+
+    def save_set(folder, name, lists):
+        os.makedirs(folder, exist_ok=True)
+        for key, items in lists.items():
+            torch.save(items, os.path.join(folder, key + ".pt"))
+            for i, t in enumerate(items):
+                np.save(os.path.join(exp, "%s.%d.%s.npy" % (name, i, key)), t.numpy())
+
+    def seq(n, pose_shape):
+        return {
+            "pose": 0.2 * torch.randn(n, *pose_shape, generator=g),
+            "tran": torch.randn(n, 3, generator=g),
+            "shape": torch.ones(10),
+            "joint": torch.randn(n, 24, 3, generator=g),
+            "vacc": torch.randn(n, 6, 3, generator=g),
+            "vrot": rotations(torch, n, 6, g),
+            "accs": 5 * torch.randn(n, 6, 3, generator=g),
+            "oris": rotations(torch, n, 6, g),
+        }
+
+    dip = [seq(n, (72,)) for n in (40, 33)]
+    save_set(os.path.join(root, "processed_imuposer", "DIP_IMU", "test"), "DIP_IMU_test",
+             {k: [s[k] for s in dip] for k in dip[0]})
+    amass = [seq(n, (24, 3)) for n in (30,)]
+    save_set(os.path.join(root, "processed_imuposer", "AMASS", "ACCAD"), "AMASS_ACCAD",
+             {k: [s[k] for s in amass] for k in ("pose", "tran", "shape", "joint", "vacc", "vrot")})
+    d25 = [seq(n, (24, 3, 3)) for n in (26, 12)]
+    for s_ in d25:
+        s_["pose"] = rotations(torch, s_["pose"].shape[0], 24, g)
+    d25[1]["accs"][4, 2, 1] = float("nan")
+    os.makedirs(os.path.join(root, "processed_imuposer_25fps"), exist_ok=True)
+    torch.save({"joint": [s_["joint"] for s_ in d25], "pose": [s_["pose"] for s_ in d25],
+                "shape": [s_["shape"] for s_ in d25], "tran": [s_["tran"] for s_ in d25],
+                "acc": [s_["accs"] for s_ in d25], "ori": [s_["oris"] for s_ in d25]},
+               os.path.join(root, "processed_imuposer_25fps", "dip_test.pt"))
+    for i, s_ in enumerate(d25):
+        for key in ("pose", "tran", "accs", "oris"):
+            np.save(os.path.join(exp, "dip_test.%d.%s.npy" % (i, key)), s_[key].numpy())
+    # Predictions saved from the official model with torch.save: (N, 24, 3, 3) rotations.
+    torch.save(rotations(torch, 28, 24, g), os.path.join(os.path.dirname(root), "pred_rot.pt"))
+
+
 def main():
     body_path, outdir = sys.argv[1], sys.argv[2]
     os.makedirs(outdir, exist_ok=True)
@@ -245,6 +306,7 @@ def main():
         }
         with open(os.path.join(outdir, "imuposer_p1_walking.pkl"), "wb") as f:
             pickle.dump(imuposer, f)
+        write_processed(torch, os.path.join(outdir, "processed"), g)
         np.save(os.path.join(outdir, "imuposer.acc.npy"), acc5.numpy())
         np.save(os.path.join(outdir, "imuposer.ori.npy"), ori5.numpy())
         for k, t in tensors.items():
