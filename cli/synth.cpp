@@ -1,4 +1,5 @@
-// `imuposer synth --motions DIR --out DIR [--body FILE] [--val-fraction F | --val-subjects A,B] [--no-mirror]
+// `imuposer synth --motions DIR --out DIR [--imu DIR] [--body FILE] [--val-fraction F | --val-subjects A,B]
+// [--no-mirror]
 //                 [--heading calibrated|random|as-recorded] [--heading-error DEG] [--seed N] [--shard-frames N]`
 #include <iostream>
 
@@ -21,6 +22,9 @@ void add_synth(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out_dir, "Output folder for shards and manifest.json")->required();
   add_body_option(*cmd, *body_path);
+  cmd->add_option("--imu", o->imu_dir,
+                  "Recorded IMUs (`dataset import` output: the same layout as --motions) instead of virtual ones, "
+                  "to fine-tune on real devices; no mirrored copies");
   cmd->add_option("--val-fraction", o->val_fraction, "Share of subjects held out for validation")->default_val(0.1);
   cmd->add_option("--val-subjects", o->val_subjects,
                   "Exactly these subjects (folder names) for validation, comma-separated")

@@ -33,6 +33,23 @@ check "predict on the recorded IMUs (60 Hz → 25 Hz)" grep -q '28 frames at 25 
 "$bin" eval --motions "$tmp/imported/motions" --imu "$tmp/imported/imu" --combos lw_rp_h,h --out "$tmp/dip.json" >"$tmp/log"
 check "eval on the recorded IMUs" grep -q '"imus": "recorded"' "$tmp/dip.json"
 check "eval scored both sequences" grep -q '"sequences": 2' "$tmp/dip.json"
+# The paper's fine-tuning on real devices: shards from the recorded IMUs, the shipped model trained on, resumed.
+"$bin" synth --motions "$tmp/imported/motions" --imu "$tmp/imported/imu" --val-subjects s_09 --out "$tmp/ftshards" >/dev/null 2>&1
+check "synth --imu: shards from the recorded IMUs, no mirrors" grep -q '"imus": "recorded"' "$tmp/ftshards/manifest.json"
+"$bin" train --data "$tmp/ftshards" --finetune "$src/assets/models/imuposer_default.npz" --out "$tmp/ft.npz" --epochs 1 --lr 1e-3 --threads 1 >/dev/null 2>&1
+check "train --finetune on them" test -s "$tmp/ft.npz"
+"$bin" predict --imu "$tmp/imported/imu/s_09/05.npz" --combo lw_rp_h --out "$tmp/p_shipped.npz" >/dev/null
+"$bin" predict --model "$tmp/ft.npz" --imu "$tmp/imported/imu/s_09/05.npz" --combo lw_rp_h --out "$tmp/p_tuned.npz" >/dev/null
+/usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: fine-tuning changes the predictions"; }
+import sys, numpy as np
+t = sys.argv[1]
+a, b = np.load(t + "/p_shipped.npz")["poses"], np.load(t + "/p_tuned.npz")["poses"]
+assert a.shape == b.shape and np.abs(a - b).max() > 1e-3, np.abs(a - b).max()
+PY
+"$bin" train --data "$tmp/ftshards" --finetune "$src/assets/models/imuposer_default.npz" --out "$tmp/ft.npz" --epochs 2 --lr 1e-3 --threads 1 --resume >"$tmp/log" 2>&1
+check "fine-tuning resumes from its checkpoint" grep -q "trained 2 epochs" "$tmp/log"
+check "… at epoch 2, not from the start" test "$(grep -c '^epoch 1:' "$tmp/log")" -eq 0
+expect_exit "synth --imu without the IMU files" 1 "no recorded IMUs for" "$bin" synth --motions "$tmp/imported/motions" --imu "$tmp/imported/motions/s_01" --out "$tmp/x_shards"
 expect_exit "eval --imu without the IMU files" 1 "no recorded IMUs for" "$bin" eval --motions "$tmp/imported/motions" --imu "$tmp/imported/motions/s_01" --combos h --out "$tmp/x.json"
 # Recorded IMU files a user got wrong: a text fps, an orientation that is no rotation.
 mkdir -p "$tmp/badimu/s_01"

@@ -10,6 +10,8 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
 #include "imuposer/core/rotation.h"
+#include "imuposer/imu/imu_file.h"
+#include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/motion/heading.h"
 #include "test_support.h"
 
@@ -158,6 +160,62 @@ TEST(TrainingData, CalibratedHeadingsFaceForwardAtTheStartWithinTheError) {
   bad.out_dir = (dir / "bad").string();
   bad.heading_error_deg = -1;
   EXPECT_NE(test::error_of([&] { synthesize_dataset(body, bad); }).find("must be in [0, 180]"), std::string::npos);
+}
+
+// Recorded IMUs (fine-tuning on real devices): taken instead of synthesized, turned with their motion
+// to the calibrated heading, never mirrored. Recorded IMUs that are the virtual ones of the recorded
+// (unturned) motion must give the shards synthesis gives for the turned motion.
+TEST(TrainingData, RecordedImusAreTurnedWithTheirMotionAndNotMirrored) {
+  const auto dir = test::scratch_dir();
+  const BodyModel body = load_default_body();
+  fs::create_directories(dir / "motions" / "s1");
+  fs::create_directories(dir / "imu" / "s1");
+  for (int k = 0; k < 2; ++k) {
+    const Motion m = rotate_heading(walkish(60, 25, k), 0.9 + 1.7 * k);
+    const std::string name = "c" + std::to_string(k) + ".npz";
+    write_amass_motion(m, (dir / "motions" / "s1" / name).string());
+    write_imu_file(synthesize_imus(body, m, 25), (dir / "imu" / "s1" / name).string());
+  }
+  SynthOptions o;
+  o.motions_dir = (dir / "motions").string();
+  o.val_fraction = 0;
+  o.heading_error_deg = 0;
+  o.out_dir = (dir / "virtual").string();
+  o.mirror = false;
+  synthesize_dataset(body, o);
+  o.out_dir = (dir / "recorded").string();
+  o.imu_dir = (dir / "imu").string();
+  o.mirror = true;  // ignored with recorded IMUs
+  const SynthSummary s = synthesize_dataset(body, o);
+  EXPECT_EQ(s.sequences, 2);
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "recorded" / "manifest.json"));
+  EXPECT_EQ(m["imus"], "recorded");
+  EXPECT_EQ(m["mirror"], false);
+  const NpzArchive v = read_npz((dir / "virtual" / "train_0000.npz").string());
+  const NpzArchive r = read_npz((dir / "recorded" / "train_0000.npz").string());
+  for (const char* key : {"acc", "ori", "pose", "trans"}) {
+    const auto a = v.at(key).to_doubles(), b = r.at(key).to_doubles();
+    ASSERT_EQ(a.size(), b.size()) << key;
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+    EXPECT_LT(worst, 1e-9) << key;
+  }
+  // Without the turn the recorded orientations would be off by the clips' headings.
+  const auto ori = r.at("ori").to_doubles();
+  const ImuSequence raw = read_imu_file((dir / "imu" / "s1" / "c0.npz").string());
+  double off = 0;
+  for (int c = 0; c < 9; ++c) off = std::max(off, std::abs(ori[c] - raw.orientation[0][0](c / 3, c % 3)));
+  EXPECT_GT(off, 0.1);
+  // A clip without its IMU file, and one of another length, are named.
+  write_amass_motion(walkish(30, 25, 5), (dir / "motions" / "s1" / "c2.npz").string());
+  o.out_dir = (dir / "bad").string();
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("c2.npz: no recorded IMUs for"),
+            std::string::npos);
+  write_imu_file(synthesize_imus(body, walkish(40, 25, 5), 25), (dir / "imu" / "s1" / "c2.npz").string());
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("c2.npz: 40 frames at 25 Hz, its motion 30"),
+            std::string::npos);
+  o.imu_dir = (dir / "nowhere").string();
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, o); }).find("nowhere: no such folder"), std::string::npos);
 }
 
 TEST(TrainingData, BadInputIsNamed) {

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
@@ -11,6 +13,33 @@
 #include "imuposer/motion/resample_grid.h"
 
 namespace imuposer {
+
+ImuSequence read_recorded_imus(const std::string& imu_dir, const std::string& motions_dir, const std::string& clip,
+                               double fps, int frames) {
+  namespace fs = std::filesystem;
+  const fs::path path = fs::path(imu_dir) / fs::relative(clip, motions_dir);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path.string() + ": no recorded IMUs for " + clip + " (--imu mirrors --motions' layout)");
+  ImuSequence imu = read_imu_file(path.string());
+  if (imu.frame_count() >= 2 && std::abs(imu.fps - fps) > 1e-9) imu = resample_imus(imu, fps);
+  if (imu.frame_count() != frames) {
+    std::ostringstream hz;
+    hz << fps;
+    throw InputError(path.string() + ": " + std::to_string(imu.frame_count()) + " frames at " + hz.str() +
+                     " Hz, its motion " + std::to_string(frames) + " (not the same recording?)");
+  }
+  return imu;
+}
+
+void turn_imus(ImuSequence& imu, double radians) {
+  const Eigen::Matrix3d R = axis_angle_to_matrix(Eigen::Vector3d(0, radians, 0));
+  for (int f = 0; f < imu.frame_count(); ++f)
+    for (int l = 0; l < kLocationCount; ++l) {
+      imu.acceleration[f][l] = R * imu.acceleration[f][l];
+      imu.orientation[f][l] = R * imu.orientation[f][l];
+    }
+}
 
 ImuSequence read_imu_file(const std::string& path) {
   const NpzArchive a = read_npz(path);

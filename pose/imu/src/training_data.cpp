@@ -15,6 +15,7 @@
 #include "imuposer/core/option_error.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
 
 namespace imuposer {
@@ -106,6 +107,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
                                 const std::function<void(int, int, long)>& progress) {
   std::error_code ec;
   if (!fs::is_directory(o.motions_dir, ec)) throw InputError(o.motions_dir + ": no such folder");
+  if (!o.imu_dir.empty() && !fs::is_directory(o.imu_dir, ec)) throw InputError(o.imu_dir + ": no such folder");
+  const bool recorded = !o.imu_dir.empty(), mirror = o.mirror && !recorded;
   if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
     throw InputError(o.out_dir + ": exists and is not a folder");
   if (!(o.val_fraction >= 0 && o.val_fraction < 1)) throw OptionError("val_fraction", "\x1f must be in [0, 1)");
@@ -156,14 +159,20 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
     }
     const std::string subject = subject_of(clips[i]);
     ShardWriter& w = val.count(subject) ? valw : train;
-    for (int mirrored = 0; mirrored <= (o.mirror ? 1 : 0); ++mirrored) {
+    for (int mirrored = 0; mirrored <= (mirror ? 1 : 0); ++mirrored) {
       Motion seq = mirrored ? mirror_motion(m) : m;
       double yaw = 0.0;  // the turn applied (radians)
       if (o.heading == HeadingMode::random) yaw = random_turn(rng);
       if (o.heading == HeadingMode::calibrated) yaw = -facing_angle(seq, 0) + calibration_error(rng);
       if (yaw != 0.0) seq = rotate_heading(seq, yaw);
-      const ImuSequence imu = synthesize_imus(body, seq, kFps);
       const Motion targets = resample(seq, kFps);
+      ImuSequence imu;
+      if (recorded) {
+        imu = read_recorded_imus(o.imu_dir, o.motions_dir, path, kFps, targets.frame_count());
+        turn_imus(imu, yaw);
+      } else {
+        imu = synthesize_imus(body, seq, kFps);
+      }
       summary.frames += w.add(imu, targets,
                               {{"source", fs::relative(clips[i], o.motions_dir).string()},
                                {"subject", subject},
@@ -186,7 +195,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
       {"sequences", summary.sequences},
       {"frames", summary.frames},
       {"seed", o.seed},
-      {"mirror", o.mirror},
+      {"mirror", mirror},
+      {"imus", recorded ? "recorded" : "virtual"},
       {"heading", heading_mode_name(o.heading)},
       {"heading_error_deg", o.heading == HeadingMode::calibrated ? o.heading_error_deg : 0.0}};
   const fs::path mpath = fs::path(o.out_dir) / "manifest.json";

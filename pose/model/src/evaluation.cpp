@@ -17,30 +17,6 @@
 namespace imuposer {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The recorded IMUs of `clip` at 25 Hz, turned about the vertical by `radians` as its motion was.
-ImuSequence recorded_imus(const EvalOptions& o, const std::string& clip, double radians, int frames) {
-  const fs::path path = fs::path(o.imu_dir) / fs::relative(clip, o.motions_dir);
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(path.string() + ": no recorded IMUs for " + clip + " (--imu mirrors --motions' layout)");
-  ImuSequence imu = read_imu_file(path.string());
-  if (imu.frame_count() >= 2 && std::abs(imu.fps - kModelFps) > 1e-9) imu = resample_imus(imu, kModelFps);
-  if (imu.frame_count() != frames)
-    throw InputError(path.string() + ": " + std::to_string(imu.frame_count()) + " frames at 25 Hz, its motion " +
-                     std::to_string(frames) + " (not the same recording?)");
-  const Eigen::Matrix3d R = axis_angle_to_matrix(Eigen::Vector3d(0, radians, 0));
-  for (int f = 0; f < imu.frame_count(); ++f)
-    for (int l = 0; l < kLocationCount; ++l) {
-      imu.acceleration[f][l] = R * imu.acceleration[f][l];
-      imu.orientation[f][l] = R * imu.orientation[f][l];
-    }
-  return imu;
-}
-
-}  // namespace
-
 EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
                            const std::function<void(int, int)>& progress) {
   const std::vector<std::string> clips = list_motions(o.motions_dir);
@@ -69,8 +45,13 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
     const Motion truth = resample(m, kModelFps);
     // The turn frame_motion gave (0 for models that take motions as recorded).
     const double turn = facing_angle(m, 0) - facing_angle(recorded, 0);
-    const ImuSequence imu =
-        o.imu_dir.empty() ? synthesize_imus(body, m, kModelFps) : recorded_imus(o, clip, turn, truth.frame_count());
+    ImuSequence imu;
+    if (o.imu_dir.empty()) {
+      imu = synthesize_imus(body, m, kModelFps);
+    } else {
+      imu = read_recorded_imus(o.imu_dir, o.motions_dir, clip, kModelFps, truth.frame_count());
+      turn_imus(imu, turn);
+    }
     ++r.sequences;
     r.frames += truth.frame_count();
     for (std::size_t k = 0; k < o.combinations.size(); ++k) {

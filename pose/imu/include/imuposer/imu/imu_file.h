@@ -13,6 +13,16 @@ ImuSequence read_imu_file(const std::string& path);
 // Writes atomically (float64, `ori` as (N, 5, 9)).
 void write_imu_file(const ImuSequence& imu, const std::string& path);
 
+// The recorded IMUs of the motion file `clip` (below `motions_dir`): the IMU file at the same relative
+// path below `imu_dir`, resampled to `fps`; it must then have `frames` frames (its motion's count at
+// `fps`). Throws InputError naming the IMU file when it is missing, unreadable or of another length.
+ImuSequence read_recorded_imus(const std::string& imu_dir, const std::string& motions_dir, const std::string& clip,
+                               double fps, int frames);
+
+// Turns every acceleration and orientation about the vertical (Y) by `radians` (world ← world), as
+// rotate_heading turns a motion: recorded IMUs follow their motion's turn.
+void turn_imus(ImuSequence& imu, double radians);
+
 // Resamples to `fps` on the time grid motions use (resample_grid.h): linear acceleration, slerped
 // orientation. Throws InputError for fps ≤ 0 or fewer than 2 frames.
 ImuSequence resample_imus(const ImuSequence& imu, double fps);

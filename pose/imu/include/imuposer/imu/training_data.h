@@ -11,6 +11,12 @@
 // heading_deg: the turn applied). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
 // for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
 // still counts in the split).
+//
+// With `imu_dir` the IMUs are not synthesized: each clip's recorded IMU file (imu/imu_file.h; the same
+// relative path below imu_dir, as `dataset import` writes them) is resampled to 25 Hz and turned about
+// the vertical with its motion (the heading mode applies to both). Recorded IMUs cannot be mirrored (a
+// left device's data is not a right device's), so no mirrored copies are made. This is how a model is
+// fine-tuned on real devices (the paper: DIP-IMU subjects 1–8).
 #pragma once
 #include <functional>
 #include <string>
@@ -26,7 +32,8 @@ struct SynthOptions {
   std::string motions_dir, out_dir;
   double val_fraction = 0.1;  // share of subjects, rounded (at least one when > 0 and there are two or more)
   std::vector<std::string> val_subjects;  // when not empty: exactly these subjects are validation (val_fraction unused)
-  bool mirror = true;                     // also write each clip mirrored left ↔ right
+  bool mirror = true;                     // also write each clip mirrored left ↔ right (not with imu_dir)
+  std::string imu_dir;                    // recorded IMUs instead of virtual ones (empty: synthesize)
   // Each sequence (a clip and its mirror) turned about the vertical: calibrated = to face +Z at its
   // first frame, then by a uniform calibration error in ±heading_error_deg; random = by a uniform angle.
   HeadingMode heading = HeadingMode::calibrated;
