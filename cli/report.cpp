@@ -1,5 +1,5 @@
 // `imuposer report SPEC.json [--out DIR] [--shard K/N]`, or flags for the common case:
-// `imuposer report --motions DIR|FILE... --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
+// `imuposer report --motions DIR|FILE... [--imu DIR] --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
 //                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
 // See imuposer/report/report.h for the outputs, resuming and sharding.
 #include "imuposer/report/report.h"
@@ -33,7 +33,7 @@ void add_report(CLI::App& app) {
   auto* cmd = add_command(app, "report");
   struct Args {
     std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1",
-                                  body;
+                                  body, imu;
     std::vector<std::string> motions;
     int crf = 20;
     bool no_refine = false;
@@ -41,6 +41,9 @@ void add_report(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("spec", a->spec, "Report spec (JSON; report/report.h)");
   cmd->add_option("--motions", a->motions, "Ground-truth motions (.npz files or folders of them), instead of a spec");
+  cmd->add_option(
+      "--imu", a->imu,
+      "Recorded IMUs (`dataset import` output: the layout of the --motions folder) instead of virtual ones");
   cmd->add_option("--out", a->out, "Output folder (overrides the spec's)");
   cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (with --motions)")->default_val("all");
   add_model_option(*cmd, a->model, /*torchscript=*/true);
@@ -56,19 +59,19 @@ void add_report(CLI::App& app) {
     ReportOptions o;
     if (!a->spec.empty()) {
       if (!a->motions.empty()) throw InputError("give a spec or --motions, not both");
+      if (!a->imu.empty()) throw InputError("--imu goes with --motions (a spec names its IMUs itself)");
       o = read_report_spec(a->spec, body);
     } else {
       if (a->motions.empty()) throw InputError("give a report spec (SPEC.json) or --motions");
       for (const std::string& m : a->motions) {
-        std::vector<fs::path> files;
         if (fs::is_directory(m)) {
-          for (const std::string& f : list_motions(m)) files.emplace_back(f);
+          for (ReportSequence& s : sequences_from_folder(m, a->imu)) o.sequences.push_back(std::move(s));
         } else if (fs::is_regular_file(m)) {
-          files.push_back(m);
+          if (!a->imu.empty()) throw InputError("--imu DIR goes with --motions DIR (folders of the same layout)");
+          o.sequences.push_back({fs::path(m).stem().string(), read_amass_motion(m), std::nullopt, ""});
         } else {
           throw InputError("--motions " + m + ": no such file or folder");
         }
-        for (const fs::path& f : files) o.sequences.push_back({f.stem().string(), read_amass_motion(f.string())});
       }
       if (a->combos != "all") {
         std::vector<std::string> names;

@@ -157,6 +157,26 @@ assert np.abs(got - np.load(e + "dip_test.0.pose.npy").reshape(-1, 3, 3)).max() 
 PY
   "$bin" eval --motions "$tmp/pp/motions/DIP_IMU_test" --imu "$tmp/pp/imu/DIP_IMU_test" --combos lw_rp_h --online --out "$tmp/pp_results.json" >/dev/null
   check "eval --imu --online on the imported DIP-IMU test set" grep -q '"imus": "recorded"' "$tmp/pp_results.json"
+  # The report on recorded IMUs: its numbers are eval --imu's; a spec names the same folders.
+  "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/imu" --combos lw_rp_h,h --no-refine --size 160x90 --out "$tmp/pprep" >/dev/null 2>&1
+  check "report --imu: one video per sequence (named by set and index) and combination" test -s "$tmp/pprep/videos/DIP_IMU_test_0001/lw_rp_h.mp4" -a -s "$tmp/pprep/videos/AMASS_ACCAD_0000/h.mp4"
+  "$bin" eval --motions "$tmp/pp/motions" --imu "$tmp/pp/imu" --combos lw_rp_h,h --out "$tmp/pp_eval.json" >/dev/null
+  /usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: report --imu scores as eval --imu"; }
+import sys, json
+t = sys.argv[1]
+a, b = json.load(open(t + "/pprep/results.json")), json.load(open(t + "/pp_eval.json"))
+assert a["imus"] == b["imus"] == "recorded" and a["sequences"] == b["sequences"] == 3
+for c in ("lw_rp_h", "h"):
+    for k in ("mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter"):
+        assert abs(a["combinations"][c][k] - b["combinations"][c][k]) < 1e-9, (c, k)
+PY
+  printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}], "combinations": ["h"], "size": "160x90", "refine": false}' >"$tmp/ppspec.json"
+  "$bin" report "$tmp/ppspec.json" --out "$tmp/ppspecrep" >/dev/null 2>&1
+  check "a report spec with recorded IMUs" grep -q '"imus": "recorded"' "$tmp/ppspecrep/results.json"
+  check "its videos equal the flag form's" cmp -s "$tmp/ppspecrep/videos/0000/h.mp4" "$tmp/pprep/videos/DIP_IMU_test_0000/h.mp4"
+  printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}, {"name": "accad", "motion": "pp/motions/AMASS_ACCAD/0000.npz"}], "combinations": ["h"]}' >"$tmp/ppmixed.json"
+  expect_exit "a report mixing recorded and virtual IMUs" 1 "'accad': virtual IMUs, but '0000' has recorded ones" "$bin" report "$tmp/ppmixed.json" --out "$tmp/ppmixedrep"
+  expect_exit "report --imu without the IMU files" 1 "no recorded IMUs for" "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/motions/DIP_IMU_test" --out "$tmp/ppx"
   # Files out of the layout: one line naming file and key, exit 1, nothing written.
   cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/ppbad"
   rm "$tmp/ppbad/oris.pt"

@@ -19,10 +19,12 @@
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
 #include "imuposer/gl/body_scene.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/evaluation.h"
 #include "imuposer/model/motion_estimator.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/motion/heading.h"
 #include "imuposer/motion/keyframe_motion.h"
 #include "imuposer/scoring/model_input.h"
 #include "imuposer/video/video_reader.h"
@@ -303,6 +305,11 @@ void check_report_options(const ReportOptions& o) {
         throw InputError("sequence name '" + o.sequences[i].name + "' appears twice");
     if (o.sequences[i].motion.frame_count() < 3)
       throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
+    if (o.sequences[i].imu.has_value() != o.sequences[0].imu.has_value())
+      throw InputError("sequence '" + o.sequences[i].name + "': " +
+                       (o.sequences[i].imu ? "recorded IMUs, but '" : "virtual IMUs, but '") + o.sequences[0].name +
+                       "' has " + (o.sequences[0].imu ? "recorded" : "virtual") +
+                       " ones (a report's results are on one kind: make two reports)");
   }
 }
 
@@ -325,6 +332,15 @@ std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const 
   for (const ReportSequence& s : o.sequences) {
     Digest md;
     digest_motion(md, s.motion);
+    if (s.imu) {  // recorded IMUs are an input too
+      md.text("recorded");
+      md.number(s.imu->fps);
+      for (int f = 0; f < s.imu->frame_count(); ++f)
+        for (int l = 0; l < kLocationCount; ++l) {
+          md.bytes(s.imu->acceleration[f][l].data(), sizeof(double) * 3);
+          md.bytes(s.imu->orientation[f][l].data(), sizeof(double) * 9);
+        }
+    }
     for (const LocationSet& c : o.combinations) {
       Item it;
       it.sequence = &s;
@@ -360,7 +376,19 @@ struct ItemRenderer {
     auto& prep = prepared[&s];
     if (prep.second.frame_count() == 0) {
       const Motion framed = estimator.frame_motion(s.motion);
-      prep = {synthesize_imus(body, framed, kModelFps), resample(framed, kModelFps)};
+      Motion truth = resample(framed, kModelFps);
+      if (!s.imu) {
+        prep = {synthesize_imus(body, framed, kModelFps), std::move(truth)};
+      } else {  // recorded: at 25 Hz, turned as frame_motion turned the motion (as `eval --imu`)
+        ImuSequence imu = s.imu->frame_count() >= 2 && std::abs(s.imu->fps - kModelFps) > 1e-9
+                              ? resample_imus(*s.imu, kModelFps)
+                              : *s.imu;
+        if (imu.frame_count() != truth.frame_count())
+          throw InputError(s.imu_path + ": " + std::to_string(imu.frame_count()) + " frames at 25 Hz, its motion " +
+                           std::to_string(truth.frame_count()) + " (not the same recording?)");
+        turn_imus(imu, facing_angle(framed, 0) - facing_angle(s.motion, 0));
+        prep = {std::move(imu), std::move(truth)};
+      }
     }
     return prep;
   }
@@ -418,6 +446,7 @@ bool write_summary(const std::vector<Item>& items, const ReportOptions& o, ItemR
   EvalResults r;
   r.sequences = static_cast<int>(o.sequences.size());
   r.refined = o.refine;
+  r.recorded_imus = !o.sequences.empty() && o.sequences.front().imu.has_value();  // all or none (checked)
   std::vector<int> frames_25hz;
   for (const ReportSequence& s : o.sequences) {
     const auto it = renderer.prepared.find(&s);
@@ -480,6 +509,27 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
   return summary;
 }
 
+std::vector<ReportSequence> sequences_from_folder(const std::string& motions_dir, const std::string& imu_dir) {
+  std::error_code ec;
+  if (!imu_dir.empty() && !fs::is_directory(imu_dir, ec)) throw InputError(imu_dir + ": no such folder");
+  std::vector<ReportSequence> out;
+  for (const std::string& f : list_motions(motions_dir)) {
+    ReportSequence s;
+    std::string name = fs::relative(f, motions_dir).replace_extension().string();
+    std::replace(name.begin(), name.end(), '/', '_');
+    s.name = name;
+    s.motion = read_amass_motion(f);
+    if (!imu_dir.empty()) {
+      s.imu_path = (fs::path(imu_dir) / fs::relative(f, motions_dir)).string();
+      if (!fs::is_regular_file(s.imu_path, ec))
+        throw InputError(s.imu_path + ": no recorded IMUs for " + f + " (the IMU folder mirrors the motions' layout)");
+      s.imu = read_imu_file(s.imu_path);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
   const std::string text = read_text_file(path, "report spec (JSON)", 64 << 20);
   nlohmann::json j;
@@ -522,6 +572,18 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
       const nlohmann::json& s = j["sequences"][i];
       const std::string where = path + ":sequences[" + std::to_string(i) + "]";
       ReportSequence seq;
+      const auto add_folder = [&](const std::string& dir, const std::string& imu_dir) {
+        for (ReportSequence& f : sequences_from_folder(dir, imu_dir)) o.sequences.push_back(std::move(f));
+      };
+      if (s.is_string() && fs::is_directory(resolve(s.get<std::string>()))) {
+        add_folder(resolve(s.get<std::string>()), "");
+        continue;
+      }
+      if (s.is_object() && s.contains("motions")) {
+        add_folder(resolve(s["motions"].get<std::string>()),
+                   s.contains("imu") ? resolve(s["imu"].get<std::string>()) : "");
+        continue;
+      }
       if (s.is_string()) {
         const std::string file = resolve(s.get<std::string>());
         if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
@@ -532,13 +594,21 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
         if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
         seq.name = s.value("name", fs::path(file).stem().string());
         seq.motion = read_amass_motion(file);
+        if (s.contains("imu")) {
+          seq.imu_path = resolve(s["imu"].get<std::string>());
+          if (!fs::exists(seq.imu_path)) throw InputError(where + ": " + seq.imu_path + ": no such file");
+          seq.imu = read_imu_file(seq.imu_path);
+        }
       } else if (s.is_object() && s.contains("keyframes")) {
         const std::string file = resolve(s["keyframes"].get<std::string>());
         if (!fs::exists(file)) throw InputError(where + ": " + file + ": no such file");
         seq.name = s.value("name", fs::path(file).stem().string());
         seq.motion = read_keyframe_motion(file, body);
       } else {
-        throw InputError(where + ": expected a motion path or {\"name\", \"motion\" | \"keyframes\"}");
+        throw InputError(
+            where +
+            ": expected a motion path, a folder, {\"name\", \"motion\", \"imu\"}, {\"motions\", \"imu\"} or "
+            "{\"name\", \"keyframes\"}");
       }
       check_sequence_name(seq.name, where + ": sequence name");
       o.sequences.push_back(std::move(seq));

@@ -16,12 +16,14 @@
 // the item files — two shards together give exactly one unsharded run's outputs.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "imuposer/body/body_model.h"
 #include "imuposer/figures/comparison_video.h"
 #include "imuposer/imu/device_model.h"
+#include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/motion/motion.h"
 
 namespace imuposer {
@@ -29,7 +31,16 @@ namespace imuposer {
 struct ReportSequence {
   std::string name;  // [A-Za-z0-9_.-]+, unique: the folder name of its outputs
   Motion motion;     // ground truth, any rate (resampled to 25 Hz)
+  // Recorded IMUs of the same recording (imu/imu_file.h; resampled to 25 Hz and turned with the motion as
+  // `eval --imu` does); nullopt: virtual IMUs synthesized from the motion.
+  std::optional<ImuSequence> imu;
+  std::string imu_path;  // where `imu` came from (for errors)
 };
+
+// Every motion below `motions_dir` (list_motions' order) as a sequence named by its path below it ('/' as
+// '_', without ".npz"); with `imu_dir`, each with the recorded IMUs at the same relative path below it
+// (`dataset import`'s layout). InputError naming a missing or bad file.
+std::vector<ReportSequence> sequences_from_folder(const std::string& motions_dir, const std::string& imu_dir = "");
 
 struct ReportOptions {
   std::string title = "imuposer report";
@@ -58,9 +69,11 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
                          const std::function<void(int, int, long)>& progress = {});
 
 // A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" |
-// {"name", "motion": "a.npz"} | {"name", "keyframes": "k.json"}], "combinations": "all" | ["lw_rp_h", …], "model",
-// "refine", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths relative to the spec's folder.
-// InputError naming the spec and the field for a missing file, an unknown combination or key, a bad name or value.
+// "DIR" (every motion below, sequences_from_folder) | {"name", "motion": "a.npz", "imu": "a_imu.npz" (recorded IMUs,
+// optional)} | {"motions": "DIR", "imu": "DIR" (optional)} | {"name", "keyframes": "k.json"}], "combinations": "all" |
+// ["lw_rp_h", …], "model", "refine", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths relative
+// to the spec's folder. InputError naming the spec and the field for a missing file, an unknown combination or key, a
+// bad name or value.
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
 
 // InputError "WHAT 'NAME': use letters, digits, _ . - …" unless `name` is a plain file-name component
