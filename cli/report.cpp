@@ -1,5 +1,6 @@
 // `imuposer report SPEC.json [--out DIR] [--shard K/N]`, or flags for the common case:
 // `imuposer report --motions DIR|FILE... [--imu DIR] --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
+// [--online]
 //                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
 // See imuposer/report/report.h for the outputs, resuming and sharding.
 #include "imuposer/report/report.h"
@@ -36,7 +37,7 @@ void add_report(CLI::App& app) {
                                   body, imu;
     std::vector<std::string> motions;
     int crf = 20;
-    bool no_refine = false;
+    bool no_refine = false, online = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("spec", a->spec, "Report spec (JSON; report/report.h)");
@@ -48,6 +49,8 @@ void add_report(CLI::App& app) {
   cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (with --motions)")->default_val("all");
   add_model_option(*cmd, a->model, /*torchscript=*/true);
   cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement (with --motions)");
+  cmd->add_flag("--online", a->online,
+                "Each frame from its 125-frame window's end, as the live system (with --motions; default offline)");
   add_size_option(*cmd, a->size, "1280x720", "with --motions");
   add_crf_option(*cmd, a->crf, "with --motions");
   cmd->add_option("--preset", a->preset, "x264 preset (with --motions)")->default_val("veryfast");
@@ -81,6 +84,7 @@ void add_report(CLI::App& app) {
       }
       o.model = a->model;
       o.refine = !a->no_refine;
+      o.online = a->online;
       parse_size(a->size, o.video.width, o.video.height);
       o.video.video.crf = a->crf;
       o.video.video.preset = a->preset;

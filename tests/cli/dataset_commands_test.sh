@@ -170,6 +170,17 @@ for c in ("lw_rp_h", "h"):
     for k in ("mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter"):
         assert abs(a["combinations"][c][k] - b["combinations"][c][k]) < 1e-9, (c, k)
 PY
+  "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/imu" --combos lw_rp_h --online --size 160x90 --out "$tmp/pponline" >/dev/null 2>&1
+  "$bin" eval --motions "$tmp/pp/motions" --imu "$tmp/pp/imu" --combos lw_rp_h --online --refine --out "$tmp/pp_online.json" >/dev/null
+  /usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: report --online scores as eval --online"; }
+import sys, json
+t = sys.argv[1]
+a, b = json.load(open(t + "/pponline/results.json")), json.load(open(t + "/pp_online.json"))
+assert a["mode"] == b["mode"] == "online" and a["refined"] and b["refined"], (a["mode"], b["mode"])
+for k in ("mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter"):
+    assert abs(a["combinations"]["lw_rp_h"][k] - b["combinations"]["lw_rp_h"][k]) < 1e-9, k
+PY
+  check "the report page says online, recorded" grep -q "online inference (each frame from its 125-frame window); recorded IMUs" "$tmp/pponline/index.html"
   printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}], "combinations": ["h"], "size": "160x90", "refine": false}' >"$tmp/ppspec.json"
   "$bin" report "$tmp/ppspec.json" --out "$tmp/ppspecrep" >/dev/null 2>&1
   check "a report spec with recorded IMUs" grep -q '"imus": "recorded"' "$tmp/ppspecrep/results.json"

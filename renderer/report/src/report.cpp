@@ -226,7 +226,10 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
        "1em 1em 0}</style></head><body>\n"
     << "<h1>" << html_escape(o.title) << "</h1>\n<p>" << o.sequences.size() << " sequences × " << o.combinations.size()
     << " device-location combinations; " << (o.refine ? "refined" : "not refined")
-    << "; offline inference. Metrics: <a href=\"results.json\">results.json</a>, "
+    << (o.online ? "; online inference (each frame from its 125-frame window)" : "; offline inference") << "; "
+    << (!o.sequences.empty() && o.sequences.front().imu ? "recorded IMUs"
+                                                        : "virtual IMUs (synthesized from the motion)")
+    << ". Metrics: <a href=\"results.json\">results.json</a>, "
     << "table: <a href=\"figures/table.md\">Markdown</a>, <a href=\"figures/table.tex\">LaTeX</a>, <a "
        "href=\"figures/table.csv\">CSV</a>.</p>\n";
   h << "<h2>Combinations</h2>\n<table><tr><th>combination</th><th>devices</th><th>MPJVE cm</th><th>MPJPE "
@@ -306,9 +309,9 @@ void check_report_options(const ReportOptions& o) {
     if (o.sequences[i].motion.frame_count() < 3)
       throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
     if (o.sequences[i].imu.has_value() != o.sequences[0].imu.has_value())
-      throw InputError("sequence '" + o.sequences[i].name + "': " +
-                       (o.sequences[i].imu ? "recorded IMUs, but '" : "virtual IMUs, but '") + o.sequences[0].name +
-                       "' has " + (o.sequences[0].imu ? "recorded" : "virtual") +
+      throw InputError("sequence '" + o.sequences[i].name +
+                       "': " + (o.sequences[i].imu ? "recorded IMUs, but '" : "virtual IMUs, but '") +
+                       o.sequences[0].name + "' has " + (o.sequences[0].imu ? "recorded" : "virtual") +
                        " ones (a report's results are on one kind: make two reports)");
   }
 }
@@ -446,6 +449,7 @@ bool write_summary(const std::vector<Item>& items, const ReportOptions& o, ItemR
   EvalResults r;
   r.sequences = static_cast<int>(o.sequences.size());
   r.refined = o.refine;
+  r.online = o.online;
   r.recorded_imus = !o.sequences.empty() && o.sequences.front().imu.has_value();  // all or none (checked)
   std::vector<int> frames_25hz;
   for (const ReportSequence& s : o.sequences) {
@@ -470,11 +474,12 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
   const fs::path out(o.out_dir);
   prepare_output_folder(out);
   const PoseModel model = PoseModel::load_or_default(o.model);
-  EstimateOptions estimate_options;  // offline, default refinement weights
+  EstimateOptions estimate_options;  // default refinement weights
   estimate_options.refine = o.refine;
+  estimate_options.online = o.online;
   const MotionEstimator estimator(model, estimate_options);
   std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" +
-                       video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+                       (o.online ? "online/" : "") + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
   const std::vector<Item> items = make_items(o, out, common);
   ReportSummary summary;
@@ -542,8 +547,9 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
   static const std::vector<std::string> keys = {"title",        "label",        "grid_combinations",
                                                 "grid_frames",  "thumbnail_at", "sequences",
                                                 "combinations", "model",        "refine",
-                                                "size",         "crf",          "preset",
-                                                "view",         "second_row",   "out"};
+                                                "online",       "size",         "crf",
+                                                "preset",       "view",         "second_row",
+                                                "out"};
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
@@ -624,6 +630,7 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
     }
     if (j.contains("model")) o.model = resolve(j["model"].get<std::string>());
     o.refine = j.value("refine", true);
+    o.online = j.value("online", false);
     if (j.contains("size")) {
       const std::string size = j["size"].get<std::string>();
       parse_image_size(size, path + ":size", o.video.width, o.video.height);

@@ -52,6 +52,8 @@ struct ReportOptions {
   std::vector<LocationSet> combinations = supported_combinations();
   std::string model;   // model file or TorchScript module; "" = the shipped model
   bool refine = true;  // joint-rotation refinement on the predictions
+  bool online =
+      false;  // each frame from its 125-frame window's end, as a live system (the paper's table); else offline
   ComparisonOptions video;
   std::string out_dir;
   int shard = 1, shards = 1;  // this run's part: 1 … shards
@@ -71,9 +73,9 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
 // A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" |
 // "DIR" (every motion below, sequences_from_folder) | {"name", "motion": "a.npz", "imu": "a_imu.npz" (recorded IMUs,
 // optional)} | {"motions": "DIR", "imu": "DIR" (optional)} | {"name", "keyframes": "k.json"}], "combinations": "all" |
-// ["lw_rp_h", …], "model", "refine", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths relative
-// to the spec's folder. InputError naming the spec and the field for a missing file, an unknown combination or key, a
-// bad name or value.
+// ["lw_rp_h", …], "model", "refine", "online", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths
+// relative to the spec's folder. InputError naming the spec and the field for a missing file, an unknown combination or
+// key, a bad name or value.
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
 
 // InputError "WHAT 'NAME': use letters, digits, _ . - …" unless `name` is a plain file-name component
