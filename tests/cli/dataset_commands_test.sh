@@ -188,6 +188,16 @@ PY
   printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}, {"name": "accad", "motion": "pp/motions/AMASS_ACCAD/0000.npz"}], "combinations": ["h"]}' >"$tmp/ppmixed.json"
   expect_exit "a report mixing recorded and virtual IMUs" 1 "'accad': virtual IMUs, but '0000' has recorded ones" "$bin" report "$tmp/ppmixed.json" --out "$tmp/ppmixedrep"
   expect_exit "report --imu without the IMU files" 1 "no recorded IMUs for" "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/motions/DIP_IMU_test" --out "$tmp/ppx"
+  # The README's protocol spec, as shipped, on these files (one shard of it: 3 of its 72 items).
+  mkdir -p "$tmp/proto/docs/specs" "$tmp/proto/out/dip/test" "$tmp/proto/out/imuposer_data"
+  cp "$src/docs/specs/paper_protocol.json" "$tmp/proto/docs/specs/"
+  cp -r "$tmp/pp/motions/DIP_IMU_test" "$tmp/proto/out/dip/test/motions"
+  cp -r "$tmp/pp/imu/DIP_IMU_test" "$tmp/proto/out/dip/test/imu"
+  cp -r "$tmp/ip/motions" "$tmp/ip/imu" "$tmp/proto/out/imuposer_data/"
+  cp "$tmp/ft.npz" "$tmp/proto/out/dip_finetuned.npz"
+  "$bin" report "$tmp/proto/docs/specs/paper_protocol.json" --shard 1/24 >"$tmp/log" 2>&1
+  check "the protocol's report spec runs (one shard)" grep -q "3 items in this run, 3 rendered" "$tmp/log"
+  check "… into out/paper/report" test -s "$tmp/proto/out/paper/report/videos/P1_walking/lw.mp4"
   # Files out of the layout: one line naming file and key, exit 1, nothing written.
   cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/ppbad"
   rm "$tmp/ppbad/oris.pt"

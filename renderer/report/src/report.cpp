@@ -553,7 +553,9 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
-  const auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
+  const auto resolve = [&](const std::string& p) {
+    return fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+  };
   ReportOptions o;
   try {
     o.title = j.value("title", o.title);
