@@ -4,6 +4,7 @@
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/pickle.h"
+#include "imuposer/imu/imu_file.h"
 
 namespace imuposer {
 
@@ -105,15 +106,8 @@ std::optional<RecordedSequence> read_dip_imu_sequence(const std::string& path, s
   m["poses"] = NpyArray::from_doubles(gt, {static_cast<std::int64_t>(count), 72});
   m["mocap_framerate"] = NpyArray::from_doubles(std::span<const double>(&kDipFps, 1), {});
   r.motion = amass_motion_from_archive(m, path);
-  r.imu.fps = kDipFps;
-  r.imu.acceleration.resize(count);
-  r.imu.orientation.resize(count);
-  for (std::size_t t = 0; t < count; ++t)
-    for (int l = 0; l < kLocationCount; ++l) {
-      for (int c = 0; c < 3; ++c) r.imu.acceleration[t][l][c] = acc[(t * kLocationCount + l) * 3 + c];
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) r.imu.orientation[t][l](a, c) = ori[(t * kLocationCount + l) * 9 + 3 * a + c];
-    }
+  r.imu = imus_from_arrays(acc, {kLocationCount * 3, 0}, ori, {kLocationCount * 9, 0}, kSitesInOrder, count, kDipFps,
+                           path + ":imu_ori");
   return r;
 }
 

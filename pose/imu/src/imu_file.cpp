@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
@@ -41,6 +42,30 @@ void turn_imus(ImuSequence& imu, double radians) {
     }
 }
 
+ImuSequence imus_from_arrays(const std::vector<double>& acc, ImuArrayLayout acc_layout, const std::vector<double>& ori,
+                             ImuArrayLayout ori_layout, const std::array<int, kLocationCount>& site, std::size_t frames,
+                             double fps, const std::string& what) {
+  ImuSequence imu;
+  imu.fps = fps;
+  imu.acceleration.resize(frames);
+  imu.orientation.resize(frames);
+  for (std::size_t t = 0; t < frames; ++t)
+    for (int l = 0; l < kLocationCount; ++l) {
+      const std::size_t ai = t * acc_layout.stride + acc_layout.offset + 3 * static_cast<std::size_t>(site[l]);
+      const std::size_t oi = t * ori_layout.stride + ori_layout.offset + 9 * static_cast<std::size_t>(site[l]);
+      if (ai + 3 > acc.size() || oi + 9 > ori.size())
+        throw std::invalid_argument("imus_from_arrays: the layout reaches outside the arrays");
+      const double* a = acc.data() + ai;
+      const double* o = ori.data() + oi;
+      imu.acceleration[t][l] = Eigen::Vector3d(a[0], a[1], a[2]);
+      Eigen::Matrix3d& R = imu.orientation[t][l];
+      R << o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8];
+      if (!is_rotation(R, 0.05))
+        throw InputError(what + ": frame " + std::to_string(t) + ", " + kLocationNames[l] + ": not a rotation matrix");
+    }
+  return imu;
+}
+
 ImuSequence read_imu_file(const std::string& path) {
   const NpzArchive a = read_npz(path);
   const NpyArray& acc = npz_get(a, "acc", path);
@@ -70,20 +95,9 @@ ImuSequence read_imu_file(const std::string& path) {
     if (!std::isfinite(x)) throw InputError(path + ":acc: holds NaN or infinite values");
   for (const double x : ov)
     if (!std::isfinite(x)) throw InputError(path + ":ori: holds NaN or infinite values");
-  imu.acceleration.resize(n);
-  imu.orientation.resize(n);
-  for (std::int64_t f = 0; f < n; ++f)
-    for (int l = 0; l < kLocationCount; ++l) {
-      for (int c = 0; c < 3; ++c) imu.acceleration[f][l][c] = av[(f * kLocationCount + l) * 3 + c];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) imu.orientation[f][l](r, c) = ov[(f * kLocationCount + l) * 9 + 3 * r + c];
-      // A sensor's orientation is a rotation (float32 device data: to ~1e-6; 0.05 leaves room for drift
-      // in stored quaternion→matrix conversions, and catches zeros, scalings and reflections).
-      const Eigen::Matrix3d& R = imu.orientation[f][l];
-      if (!is_rotation(R, 0.05))
-        throw InputError(path + ":ori: frame " + std::to_string(f) + ", " + kLocationNames[l] +
-                         ": not a rotation matrix");
-    }
+  const double fps = imu.fps;
+  imu = imus_from_arrays(av, {kLocationCount * 3, 0}, ov, {kLocationCount * 9, 0}, kSitesInOrder,
+                         static_cast<std::size_t>(n), fps, path + ":ori");
   return imu;
 }
 

@@ -4,6 +4,7 @@
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/pickle.h"
+#include "imuposer/imu/imu_file.h"
 
 namespace imuposer {
 
@@ -51,16 +52,7 @@ std::optional<RecordedSequence> read_imuposer_sequence(const std::string& path, 
   m["mocap_framerate"] = NpyArray::from_doubles(std::span<const double>(&fps, 1), {});
   if (const PickleValue* b = p.find(p.root(), "betas")) m["betas"] = p.to_array(*b, "betas");
   r.motion = amass_motion_from_archive(m, path);
-  r.imu.fps = fps;
-  r.imu.acceleration.resize(static_cast<std::size_t>(n));
-  r.imu.orientation.resize(static_cast<std::size_t>(n));
-  for (std::int64_t t = 0; t < n; ++t)
-    for (int l = 0; l < kLocationCount; ++l) {
-      const double* row = &iv[static_cast<std::size_t>(t * 60)];
-      for (int c = 0; c < 3; ++c) r.imu.acceleration[t][l][c] = row[3 * l + c];
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) r.imu.orientation[t][l](a, c) = row[15 + 9 * l + 3 * a + c];
-    }
+  r.imu = imus_from_arrays(iv, {60, 0}, iv, {60, 15}, kSitesInOrder, static_cast<std::size_t>(n), fps, path + ":imu");
   return r;
 }
 

@@ -5,7 +5,7 @@
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/pickle.h"
-#include "imuposer/core/rotation.h"
+#include "imuposer/imu/imu_file.h"
 #include "imuposer/motion/prediction_file.h"
 
 namespace imuposer {
@@ -72,21 +72,9 @@ ProcessedSequence make_sequence(const NpyArray& pose, const NpyArray* tran, cons
     const std::vector<double> b = shape->to_doubles();
     r.motion.betas = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
   }
-  r.imu.fps = fps;
-  r.imu.acceleration.resize(static_cast<std::size_t>(n));
-  r.imu.orientation.resize(static_cast<std::size_t>(n));
-  for (std::int64_t t = 0; t < n; ++t)
-    for (int l = 0; l < kLocationCount; ++l) {
-      const double* a = &av[static_cast<std::size_t>((t * acc_sites + l) * 3)];
-      const double* o = &ov[static_cast<std::size_t>((t * ori_sites + l) * 9)];
-      r.imu.acceleration[t][l] = Eigen::Vector3d(a[0], a[1], a[2]);
-      Eigen::Matrix3d R;
-      R << o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8];
-      if (!is_rotation(R, 0.05))
-        throw InputError(what + ": ori, frame " + std::to_string(t) + ", site " + std::to_string(l) +
-                         ": not a rotation matrix");
-      r.imu.orientation[t][l] = R;
-    }
+  r.imu = imus_from_arrays(av, {static_cast<std::size_t>(acc_sites) * 3, 0}, ov,
+                           {static_cast<std::size_t>(ori_sites) * 9, 0}, kSitesInOrder, static_cast<std::size_t>(n),
+                           fps, what + ": ori");
   out.data = std::move(r);
   return out;
 }

@@ -2,7 +2,9 @@
 // acceleration in m/s² and `ori` (N, 5, 9) or (N, 5, 3, 3) sensor → world rotations, row-major, for the
 // locations lw, rw, lp, rp, h in that order, in one world frame (Y up); `fps` (scalar, optional: 25).
 #pragma once
+#include <array>
 #include <string>
+#include <vector>
 
 #include "imuposer/imu/imu_synthesis.h"
 
@@ -10,6 +12,19 @@ namespace imuposer {
 
 // Throws InputError naming the file and key for a missing key, a wrong shape, NaN or a bad rate.
 ImuSequence read_imu_file(const std::string& path);
+
+// Where one location's values sit in a row-major array of recorded IMU data: frame t, site s, component
+// c at t·stride + offset + s·width + c (width 3 for accelerations, 9 for row-major orientations).
+struct ImuArrayLayout {
+  std::size_t stride = 0, offset = 0;
+};
+// Recorded IMU arrays → an ImuSequence of `frames` frames at `fps`, location l taken from site `site[l]`.
+// Orientations must be rotations within 0.05 (float32 device data is within ~1e-6; the bound catches
+// zeros, scalings and reflections): InputError "WHAT: frame T, LOC: not a rotation matrix" otherwise.
+ImuSequence imus_from_arrays(const std::vector<double>& acc, ImuArrayLayout acc_layout, const std::vector<double>& ori,
+                             ImuArrayLayout ori_layout, const std::array<int, kLocationCount>& site, std::size_t frames,
+                             double fps, const std::string& what);
+inline constexpr std::array<int, kLocationCount> kSitesInOrder = {0, 1, 2, 3, 4};
 // Writes atomically (float64, `ori` as (N, 5, 9)).
 void write_imu_file(const ImuSequence& imu, const std::string& path);
 
