@@ -30,7 +30,7 @@ void add_demo(CLI::App& app) {
     ReportOptions o;
     o.title = "imuposer demo: motion capture × 24 device-location combinations (shipped model, refined)";
     o.label = "sample clips";
-    for (auto& [name, motion] : sample_clips()) o.sequences.push_back({name, std::move(motion)});
+    for (auto& [name, motion] : sample_clips()) o.sequences.push_back({name, std::move(motion), std::nullopt, ""});
     if (o.sequences.empty()) throw InputError("this build has no sample clips (samples/mocap/*.npz)");
     parse_size(*size, o.video.width, o.video.height);
     o.out_dir = *out;

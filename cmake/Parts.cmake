@@ -8,11 +8,12 @@
 #   level 1  body  video      body model, kinematics, skinning, builders | MP4/PNG video files
 #   level 2  motion  gl       motion, readers, retargeting | off-screen GL rendering of bodies
 #   level 3  imu              virtual IMUs, device model, noise, training shards
-#   level 4  scoring          model input, metrics, results.json, refinement (no libtorch)
+#   level 4  scoring  live    model input, metrics, results.json, refinement (no libtorch) | live
+#                             mode without the network: UDP messages, device tracking, calibration, clock
 #   level 5  model  figures   the libtorch network | compositor, comparison videos, figures: on one
 #                             level, so the figures (and `render`, `figure`) can never pull libtorch in
 #   level 6  report           sequences × combinations predicted, rendered and summarized
-set(IMUPOSER_PART_LEVELS core=0 body=1 video=1 motion=2 gl=2 imu=3 scoring=4 model=5 figures=5 report=6)
+set(IMUPOSER_PART_LEVELS core=0 body=1 video=1 motion=2 gl=2 imu=3 scoring=4 live=4 model=5 figures=5 report=6)
 
 # imuposer_part(NAME [STATIC|INTERFACE] SOURCES...): library imuposer_NAME (alias imuposer::NAME) with
 # public headers in include/imuposer/NAME/ and private ones in src/, on NAME's level.

@@ -61,5 +61,5 @@ case "$mode" in
   fuzz)
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_FUZZ=ON \
       -DIMUPOSER_BUILD_TESTS=OFF -DIMUPOSER_BUILD_BENCH=OFF
-    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds pickle_fuzz bvh_fuzz asf_amc_fuzz ;;
+    cmake --build build-fuzz -j "$jobs" --target npz_fuzz npz_fuzz_seeds pickle_fuzz bvh_fuzz asf_amc_fuzz packet_fuzz ;;
 esac

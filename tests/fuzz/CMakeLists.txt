@@ -22,3 +22,9 @@ foreach(target bvh_fuzz asf_amc_fuzz)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${target} PRIVATE imuposer::motion)
 endforeach()
+
+# Live-mode UDP datagrams (seeds written by .ci/run).
+add_executable(packet_fuzz packet_fuzz.cpp)
+target_compile_options(packet_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(packet_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(packet_fuzz PRIVATE imuposer::live)

@@ -36,7 +36,8 @@ std::string slurp(const fs::path& p) {
 
 ReportOptions small_report(const fs::path& out) {
   ReportOptions o;
-  o.sequences = {{"walk_a", test::walking_motion(60, 30, 0.0)}, {"walk_b", test::walking_motion(45, 30, 0.9)}};
+  o.sequences = {{"walk_a", test::walking_motion(60, 30, 0.0), std::nullopt, ""},
+                 {"walk_b", test::walking_motion(45, 30, 0.9), std::nullopt, ""}};
   o.combinations = {parse_location_set("lw"), parse_location_set("rp_h"), parse_location_set("lw_rp_h")};
   o.video.width = 160;
   o.video.height = 90;
@@ -190,7 +191,7 @@ TEST(Report, TwentyFourItemsRepeatByteForByteAndMatchTheirItemsRenderedAlone) {
   const fs::path dir = test::scratch_dir();
   const auto report = [&](const fs::path& out, std::vector<LocationSet> combos) {
     ReportOptions o;
-    o.sequences = {{"walk", test::walking_motion(12, 25, 0.3)}};
+    o.sequences = {{"walk", test::walking_motion(12, 25, 0.3), std::nullopt, ""}};
     o.combinations = std::move(combos);
     o.video.width = 192;
     o.video.height = 108;

@@ -1,0 +1,245 @@
+#include "imuposer/live/packet.h"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+namespace imuposer {
+
+const std::array<const char*, kDeviceKinds> kDeviceKindNames = {"phone", "watch", "earbuds"};
+
+const char* packet_error_name(PacketError e) {
+  static const char* names[kPacketErrorKinds] = {"none",        "empty",        "too_long",       "not_text",
+                                                 "no_header",   "unknown_side", "unknown_device", "bad_number",
+                                                 "wrong_count", "not_finite",   "bad_quaternion", "bad_status"};
+  const auto i = static_cast<std::size_t>(e);
+  return i < kPacketErrorKinds ? names[i] : "unknown";
+}
+
+namespace {
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// UTF-8 byte structure (lead and continuation bytes) without control bytes other than whitespace.
+bool is_text(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && !is_space(static_cast<char>(c))) || c == 0x7f) return false;
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;  // continuation bytes
+    if (c >= 0xc2 && c <= 0xdf)
+      n = 1;
+    else if (c >= 0xe0 && c <= 0xef)
+      n = 2;
+    else if (c >= 0xf0 && c <= 0xf4)
+      n = 3;
+    else
+      return false;
+    if (s.size() - i <= n) return false;
+    for (std::size_t k = 1; k <= n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
+    i += n + 1;
+  }
+  return true;
+}
+
+bool parse_side(std::string_view s, Side& out) {
+  const std::string l = lower(trim(s));
+  if (l == "left")
+    out = Side::left;
+  else if (l == "right")
+    out = Side::right;
+  else
+    return false;
+  return true;
+}
+
+bool parse_device(std::string_view s, DeviceKind& out) {
+  const std::string l = lower(trim(s));
+  if (l == "phone")
+    out = DeviceKind::phone;
+  else if (l == "watch")
+    out = DeviceKind::watch;
+  else if (l == "headphone" || l == "headphones" || l == "earbuds")
+    out = DeviceKind::earbuds;
+  else
+    return false;
+  return true;
+}
+
+// A decimal number ("1.5", "-2e-3", "nan", "inf"): false when `s` is not one whole number.
+bool parse_double(std::string_view s, double& out) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc() && end == s.data() + s.size();
+}
+
+std::vector<std::string_view> split_spaces(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && is_space(s[i])) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !is_space(s[i])) ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
+
+bool parse_on_off(std::string_view v, const char* on, const char* off, std::optional<bool>& out) {
+  const std::string l = lower(v);
+  if (l == on || l == "1" || l == "true")
+    out = true;
+  else if (l == off || l == "0" || l == "false")
+    out = false;
+  else
+    return false;
+  return true;
+}
+
+ParseResult fail(PacketError e) {
+  ParseResult r;
+  r.error = e;
+  return r;
+}
+
+ParseResult parse_status(Side side, DeviceKind device, std::string_view body) {
+  Packet p;
+  p.kind = Packet::Kind::status;
+  p.status.side = side;
+  p.status.device = device;
+  for (const std::string_view pair : split_spaces(body)) {
+    const std::size_t eq = pair.find('=');
+    if (eq == std::string_view::npos || eq == 0) return fail(PacketError::bad_status);
+    const std::string key = lower(pair.substr(0, eq));
+    const std::string_view value = pair.substr(eq + 1);
+    StatusPacket& s = p.status;
+    bool ok = false;
+    if (key == "t" || key == "uwb") {
+      double x = 0;
+      if (!parse_double(value, x)) return fail(PacketError::bad_status);
+      if (!std::isfinite(x)) return fail(PacketError::not_finite);
+      if (key == "t") {
+        s.unix_time = x;
+        ok = true;
+      } else {
+        ok = x >= 0;
+        if (ok) s.uwb_m = x;
+      }
+    } else if (key == "screen") {
+      ok = parse_on_off(value, "on", "off", s.screen_on);
+    } else if (key == "proximity") {
+      ok = parse_on_off(value, "near", "far", s.proximity_near);
+    } else if (key == "call") {
+      ok = parse_on_off(value, "on", "off", s.in_call);
+    } else if (key == "connected") {
+      ok = parse_on_off(value, "on", "off", s.connected);
+    } else if (key == "moving") {
+      ok = parse_on_off(value, "on", "off", s.moving);
+    }
+    if (!ok) return fail(PacketError::bad_status);
+  }
+  ParseResult r;
+  r.packet = std::move(p);
+  return r;
+}
+
+}  // namespace
+
+ParseResult parse_packet(std::string_view datagram) {
+  if (datagram.size() > kMaxPacketBytes) return fail(PacketError::too_long);
+  if (!is_text(datagram)) return fail(PacketError::not_text);
+  const std::string_view msg = trim(datagram);
+  if (msg.empty()) return fail(PacketError::empty);
+  if (lower(msg) == "stop") {
+    ParseResult r;
+    r.packet = Packet{Packet::Kind::stop, {}, {}};
+    return r;
+  }
+  const std::size_t semi = msg.find(';'), colon = msg.find(':');
+  if (semi == std::string_view::npos || colon == std::string_view::npos || colon < semi)
+    return fail(PacketError::no_header);
+  Side side;
+  if (!parse_side(msg.substr(0, semi), side)) return fail(PacketError::unknown_side);
+  std::string_view device_text = msg.substr(semi + 1, colon - semi - 1);
+  bool status = false;
+  if (const std::size_t semi2 = device_text.find(';'); semi2 != std::string_view::npos) {
+    if (lower(trim(device_text.substr(semi2 + 1))) != "status") return fail(PacketError::no_header);
+    status = true;
+    device_text = device_text.substr(0, semi2);
+  }
+  DeviceKind device;
+  if (!parse_device(device_text, device)) return fail(PacketError::unknown_device);
+  const std::string_view body = msg.substr(colon + 1);
+  if (status) return parse_status(side, device, body);
+  const std::vector<std::string_view> fields = split_spaces(body);
+  if (fields.size() != 9 && fields.size() != 12) {
+    // A number that is not one is the better-named error when the count is also off.
+    for (const std::string_view f : fields) {
+      double x;
+      if (!parse_double(f, x)) return fail(PacketError::bad_number);
+    }
+    return fail(PacketError::wrong_count);
+  }
+  double v[12];
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (!parse_double(fields[i], v[i])) return fail(PacketError::bad_number);
+    if (!std::isfinite(v[i])) return fail(PacketError::not_finite);
+  }
+  Packet p;
+  p.kind = Packet::Kind::imu;
+  ImuPacket& m = p.imu;
+  m.side = side;
+  m.device = device;
+  m.unix_time = v[0];
+  m.sensor_time = v[1];
+  m.acceleration = Eigen::Vector3d(v[2], v[3], v[4]);
+  Eigen::Quaterniond q(v[8], v[5], v[6], v[7]);  // Eigen: (w, x, y, z)
+  const double norm = q.norm();
+  if (!(norm >= 0.9 && norm <= 1.1)) return fail(PacketError::bad_quaternion);
+  q.normalize();
+  m.orientation = q;
+  ParseResult r;
+  r.packet = std::move(p);
+  return r;
+}
+
+void earbuds_to_phone_axes(ImuPacket& p) {
+  // scipy's "xyz" Euler angles are extrinsic: R = Rz(c) · Ry(b) · Rx(a); Eigen's eulerAngles(2, 1, 0)
+  // gives (c, b, a) of that product.
+  const Eigen::Matrix3d R = p.orientation.toRotationMatrix();
+  const Eigen::Vector3d cba = R.eulerAngles(2, 1, 0);
+  const double a = cba[2], b = cba[1], c = cba[0];
+  const double a2 = -a, b2 = c, c2 = b;  // (x, y, z) → (−x, z, y)
+  const Eigen::Matrix3d R2 =
+      (Eigen::AngleAxisd(c2, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b2, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(a2, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  p.orientation = Eigen::Quaterniond(R2).normalized();
+  p.acceleration = Eigen::Vector3d(-p.acceleration.x(), p.acceleration.z(), p.acceleration.y());
+}
+
+std::string official_slot_name(Side side, DeviceKind device) {
+  static const char* devices[kDeviceKinds] = {"phone", "watch", "headphone"};
+  return std::string(side == Side::left ? "Left_" : "Right_") + devices[static_cast<int>(device)];
+}
+
+}  // namespace imuposer

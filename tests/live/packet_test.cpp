@@ -1,0 +1,95 @@
+#include "imuposer/live/packet.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace imuposer {
+namespace {
+
+TEST(Packet, TheOfficialAppsMessagesParse) {
+  const ParseResult r = parse_packet(
+      "left;phone:1700000000.25 812.5 0.1 -0.2 9.5 0.25130195 -0.13286839 0.53227058 0.79742169 0.3 -0.5 1.1\n");
+  ASSERT_TRUE(r.packet) << packet_error_name(r.error);
+  ASSERT_EQ(r.packet->kind, Packet::Kind::imu);
+  const ImuPacket& p = r.packet->imu;
+  EXPECT_EQ(p.side, Side::left);
+  EXPECT_EQ(p.device, DeviceKind::phone);
+  EXPECT_DOUBLE_EQ(p.unix_time, 1700000000.25);
+  EXPECT_DOUBLE_EQ(p.sensor_time, 812.5);
+  EXPECT_TRUE(p.acceleration.isApprox(Eigen::Vector3d(0.1, -0.2, 9.5)));
+  EXPECT_NEAR(p.orientation.x(), 0.25130195, 1e-7);
+  EXPECT_NEAR(p.orientation.w(), 0.79742169, 1e-7);
+  // The 9-number form; the headphone app's name for earbuds; sides in any case; extra spaces.
+  const ParseResult nine = parse_packet("Right;headphone:  1 2  0 0 0  0 0 0 1");
+  ASSERT_TRUE(nine.packet) << packet_error_name(nine.error);
+  EXPECT_EQ(nine.packet->imu.device, DeviceKind::earbuds);
+  EXPECT_EQ(nine.packet->imu.side, Side::right);
+  EXPECT_EQ(parse_packet("right;watch:1 2 0 0 0 0 0 0 1").packet->imu.device, DeviceKind::watch);
+  EXPECT_EQ(parse_packet("stop").packet->kind, Packet::Kind::stop);
+  EXPECT_EQ(official_slot_name(Side::left, DeviceKind::earbuds), "Left_headphone");
+  // A slightly unnormalized quaternion is normalized (float32 on the device).
+  const ParseResult q = parse_packet("left;phone:1 2 0 0 0 0 0 0 1.02");
+  ASSERT_TRUE(q.packet);
+  EXPECT_NEAR(q.packet->imu.orientation.norm(), 1.0, 1e-12);
+}
+
+TEST(Packet, StatusMessagesSetOnlyWhatTheyName) {
+  const ParseResult r = parse_packet("left;phone;status: t=12.5 screen=off proximity=near uwb=0.42");
+  ASSERT_TRUE(r.packet) << packet_error_name(r.error);
+  ASSERT_EQ(r.packet->kind, Packet::Kind::status);
+  const StatusPacket& s = r.packet->status;
+  EXPECT_EQ(*s.unix_time, 12.5);
+  EXPECT_EQ(*s.screen_on, false);
+  EXPECT_EQ(*s.proximity_near, true);
+  EXPECT_DOUBLE_EQ(*s.uwb_m, 0.42);
+  EXPECT_FALSE(s.in_call);
+  EXPECT_FALSE(s.connected);
+  const StatusPacket w = parse_packet("right;watch;status:connected=on moving=1").packet->status;
+  EXPECT_EQ(w.device, DeviceKind::watch);
+  EXPECT_EQ(*w.connected, true);
+  EXPECT_EQ(*w.moving, true);
+  EXPECT_EQ(parse_packet("left;phone;status:").packet->kind, Packet::Kind::status);  // a keep-alive
+}
+
+TEST(Packet, EveryMalformedDatagramIsOneErrorKind) {
+  const auto err = [](std::string_view d) { return parse_packet(d).error; };
+  EXPECT_EQ(err(""), PacketError::empty);
+  EXPECT_EQ(err(" \n"), PacketError::empty);
+  EXPECT_EQ(err(std::string(1025, 'a')), PacketError::too_long);
+  EXPECT_EQ(err(std::string("left;phone:1 2\0 0 0 0 0 0 0 1", 29)), PacketError::not_text);
+  EXPECT_EQ(err("left;phone:\xff 2 0 0 0 0 0 0 1"), PacketError::not_text);
+  EXPECT_EQ(err("left;phone:\xc3"), PacketError::not_text);  // a UTF-8 lead byte cut off
+  EXPECT_EQ(err("1 2 0 0 0 0 0 0 1"), PacketError::no_header);
+  EXPECT_EQ(err("left:phone;1 2 0 0 0 0 0 0 1"), PacketError::no_header);
+  EXPECT_EQ(err("up;phone:1 2 0 0 0 0 0 0 1"), PacketError::unknown_side);
+  EXPECT_EQ(err("left;ring:1 2 0 0 0 0 0 0 1"), PacketError::unknown_device);
+  EXPECT_EQ(err("left;phone:1 2 0 0 x 0 0 0 1"), PacketError::bad_number);
+  EXPECT_EQ(err("left;phone:1 2 0 0 0 0 0 0"), PacketError::wrong_count);
+  EXPECT_EQ(err("left;phone:1 2 0 0 0 0 0 0 1 0"), PacketError::wrong_count);
+  EXPECT_EQ(err("left;phone:1 2 0 nan 0 0 0 0 1"), PacketError::not_finite);
+  EXPECT_EQ(err("left;phone:1 2 0 inf 0 0 0 0 1"), PacketError::not_finite);
+  EXPECT_EQ(err("left;phone:1 2 0 0 0 0 0 0 0"), PacketError::bad_quaternion);
+  EXPECT_EQ(err("left;phone:1 2 0 0 0 0 0 0 5"), PacketError::bad_quaternion);
+  EXPECT_EQ(err("left;phone;status:screen=maybe"), PacketError::bad_status);
+  EXPECT_EQ(err("left;phone;status:colour=red"), PacketError::bad_status);
+  EXPECT_EQ(err("left;phone;status:uwb=-1"), PacketError::bad_status);
+  EXPECT_EQ(err("left;phone;status:t=nan"), PacketError::not_finite);
+  EXPECT_EQ(err("left;phone;nonsense:1"), PacketError::no_header);
+  for (int e = 0; e < kPacketErrorKinds; ++e) EXPECT_STRNE(packet_error_name(static_cast<PacketError>(e)), "unknown");
+}
+
+// The official receiver turns the headphone app's readings into the phone's axes (Euler xyz (x, y, z) →
+// (−x, z, y); acceleration likewise). Expected values from scipy's Rotation as that receiver uses it.
+TEST(Packet, EarbudsAxesAsTheOfficialReceiverFixesThem) {
+  ImuPacket p;
+  p.orientation = Eigen::Quaterniond(0.79742169, 0.25130195, -0.13286839, 0.53227058);  // euler xyz (0.3, −0.5, 1.1)
+  p.acceleration = Eigen::Vector3d(1, 2, 3);
+  earbuds_to_phone_axes(p);
+  const Eigen::Quaterniond want(0.83607084, 0.0044237, 0.53227058, -0.13286839);
+  EXPECT_NEAR(std::abs(p.orientation.dot(want)), 1.0, 1e-7);
+  EXPECT_TRUE(p.acceleration.isApprox(Eigen::Vector3d(-1, 3, 2)));
+}
+
+}  // namespace
+}  // namespace imuposer
