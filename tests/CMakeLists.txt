@@ -41,6 +41,7 @@ add_executable(imuposer_tests
   figures/figures_test.cpp
   report/report_test.cpp
   live/packet_test.cpp
+  live/device_tracker_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile

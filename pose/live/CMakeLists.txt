@@ -2,5 +2,6 @@
 # tracking), device tracking, calibration, and the 25 Hz clock. No sockets and no libtorch here.
 imuposer_part(live
   src/packet.cpp
+  src/device_tracker.cpp
 )
 target_link_libraries(imuposer_live PUBLIC imuposer::imu)

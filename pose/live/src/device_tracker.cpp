@@ -1,0 +1,105 @@
+#include "imuposer/live/device_tracker.h"
+
+namespace imuposer {
+
+DeviceTracker::DeviceTracker(TrackingOptions options) : o_(options) {}
+
+DeviceTracker::Device* DeviceTracker::device_for(DeviceKind kind, Side side) {
+  Device& d = devices_[static_cast<int>(kind)];
+  if (!d.known) {
+    d.known = true;
+    d.side = side;
+  }
+  if (d.side != side) {
+    ++ignored_;
+    return nullptr;
+  }
+  return &d;
+}
+
+void DeviceTracker::on_imu(const ImuPacket& p, double now) {
+  if (Device* d = device_for(p.device, p.side)) d->last_imu = now;
+}
+
+void DeviceTracker::on_status(const StatusPacket& s, double now) {
+  (void)now;
+  Device* d = device_for(s.device, s.side);
+  if (!d) return;
+  d->status_seen = true;
+  StatusPacket& m = d->status;
+  const auto keep = [](auto& into, const auto& from) {
+    if (from) into = from;
+  };
+  keep(m.unix_time, s.unix_time);
+  keep(m.screen_on, s.screen_on);
+  keep(m.proximity_near, s.proximity_near);
+  keep(m.in_call, s.in_call);
+  keep(m.connected, s.connected);
+  keep(m.moving, s.moving);
+  keep(m.uwb_m, s.uwb_m);
+}
+
+TrackingResult DeviceTracker::locate(double now) const {
+  const auto present = [&](const Device& d) {
+    return d.known && now - d.last_imu <= o_.timeout_s && d.status.connected.value_or(true);
+  };
+  const Device& phone = devices_[static_cast<int>(DeviceKind::phone)];
+  const Device& watch = devices_[static_cast<int>(DeviceKind::watch)];
+  const Device& earbuds = devices_[static_cast<int>(DeviceKind::earbuds)];
+  TrackingResult r;
+  const bool buds = present(earbuds);
+  if (buds) r.arrangement.earbuds = Earbuds::head;
+  const bool worn = present(watch) && watch.status.moving.value_or(true);
+  if (worn) r.arrangement.watch = watch.side == Side::left ? Watch::left_wrist : Watch::right_wrist;
+  if (present(phone)) {
+    const StatusPacket& s = phone.status;
+    enum { none, hand, pocket, head } where = pocket;  // no status: a pocket
+    if (phone.status_seen) {
+      if (s.in_call.value_or(false) && s.proximity_near.value_or(false) && !buds)
+        where = head;
+      else if (s.screen_on.value_or(false))
+        where = hand;
+      else if (s.proximity_near.value_or(false))
+        where = pocket;
+      else if (s.screen_on.has_value() || s.proximity_near.has_value())
+        where = none;  // screen off, nothing near: not on the body
+    }
+    Side side = phone.side;
+    if (worn && s.uwb_m && (where == hand || where == pocket)) {
+      const bool near = *s.uwb_m <= (where == hand ? o_.hand_uwb_m : o_.pocket_uwb_m);
+      side = near ? watch.side : (watch.side == Side::left ? Side::right : Side::left);
+    }
+    const bool left = side == Side::left;
+    if (where == head) r.arrangement.phone = Phone::head;
+    if (where == hand) r.arrangement.phone = left ? Phone::left_hand : Phone::right_hand;
+    if (where == pocket) r.arrangement.phone = left ? Phone::left_pocket : Phone::right_pocket;
+  }
+  r.locations = r.arrangement.locations();
+  // Feeds: the phone first, then the watch and earbuds, which take over a location they share.
+  const auto feed = [&](Location l, DeviceKind k, Side side) { r.feeds[static_cast<int>(l)] = DeviceSlot{k, side}; };
+  switch (r.arrangement.phone) {
+    case Phone::left_pocket:
+      feed(Location::lp, DeviceKind::phone, phone.side);
+      break;
+    case Phone::right_pocket:
+      feed(Location::rp, DeviceKind::phone, phone.side);
+      break;
+    case Phone::left_hand:
+      feed(Location::lw, DeviceKind::phone, phone.side);
+      break;
+    case Phone::right_hand:
+      feed(Location::rw, DeviceKind::phone, phone.side);
+      break;
+    case Phone::head:
+      feed(Location::h, DeviceKind::phone, phone.side);
+      break;
+    case Phone::none:
+      break;
+  }
+  if (r.arrangement.watch != Watch::none)
+    feed(watch.side == Side::left ? Location::lw : Location::rw, DeviceKind::watch, watch.side);
+  if (buds) feed(Location::h, DeviceKind::earbuds, earbuds.side);
+  return r;
+}
+
+}  // namespace imuposer

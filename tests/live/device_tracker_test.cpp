@@ -1,0 +1,152 @@
+#include "imuposer/live/device_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace imuposer {
+namespace {
+
+ImuPacket imu(DeviceKind k, Side s) {
+  ImuPacket p;
+  p.device = k;
+  p.side = s;
+  return p;
+}
+
+StatusPacket status(DeviceKind k, Side s) {
+  StatusPacket p;
+  p.device = k;
+  p.side = s;
+  return p;
+}
+
+std::string where(const DeviceTracker& t, double now) {
+  return t.locate(now).locations.name();
+}
+
+TEST(DeviceTracker, EachDeviceByItselfFollowsTheRules) {
+  DeviceTracker none;
+  EXPECT_EQ(none.locate(0).locations.bits, 0);
+
+  DeviceTracker watch;
+  watch.on_imu(imu(DeviceKind::watch, Side::left), 0);
+  EXPECT_EQ(where(watch, 0.1), "lw");
+  EXPECT_EQ(watch.locate(0.1).feeds[0]->device, DeviceKind::watch);
+  EXPECT_EQ(where(watch, 0.6), "none");  // no IMU for more than 0.5 s: gone
+  StatusPacket off = status(DeviceKind::watch, Side::left);
+  off.moving = false;  // the watch's off-wrist report
+  watch.on_imu(imu(DeviceKind::watch, Side::left), 1);
+  watch.on_status(off, 1);
+  EXPECT_EQ(where(watch, 1), "none");
+
+  DeviceTracker buds;
+  buds.on_imu(imu(DeviceKind::earbuds, Side::right), 0);
+  EXPECT_EQ(where(buds, 0), "h");
+  StatusPacket gone = status(DeviceKind::earbuds, Side::right);
+  gone.connected = false;
+  buds.on_status(gone, 0);
+  EXPECT_EQ(where(buds, 0), "none");
+}
+
+TEST(DeviceTracker, ThePhoneIsPlacedByItsScreenProximityAndCall) {
+  const auto phone = [](std::optional<bool> screen, std::optional<bool> near, std::optional<bool> call, bool buds) {
+    DeviceTracker t;
+    t.on_imu(imu(DeviceKind::phone, Side::right), 0);
+    if (buds) t.on_imu(imu(DeviceKind::earbuds, Side::left), 0);
+    if (screen || near || call) {
+      StatusPacket s = status(DeviceKind::phone, Side::right);
+      s.screen_on = screen;
+      s.proximity_near = near;
+      s.in_call = call;
+      t.on_status(s, 0);
+    }
+    return t.locate(0);
+  };
+  EXPECT_EQ(phone({}, {}, {}, false).locations.name(), "rp");          // no status: its pocket
+  EXPECT_EQ(phone(true, false, {}, false).locations.name(), "rw");     // screen on: its hand
+  EXPECT_EQ(phone(false, true, {}, false).locations.name(), "rp");     // screen off, near: pocket
+  EXPECT_EQ(phone(false, false, {}, false).locations.name(), "none");  // screen off, far: on a table
+  EXPECT_EQ(phone(false, true, true, false).locations.name(), "h");    // at the ear in a call
+  // A call with earbuds in goes through them: they feed the head, the phone is where its status says.
+  const TrackingResult b = phone(false, true, true, true);
+  EXPECT_EQ(b.locations.name(), "rp_h");
+  EXPECT_EQ(b.feeds[static_cast<int>(Location::h)]->device, DeviceKind::earbuds);
+  EXPECT_EQ(b.feeds[static_cast<int>(Location::rp)]->device, DeviceKind::phone);
+}
+
+TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
+  const auto with_uwb = [](bool screen, double uwb) {
+    DeviceTracker t;
+    t.on_imu(imu(DeviceKind::watch, Side::left), 0);
+    t.on_imu(imu(DeviceKind::phone, Side::right), 0);  // set up for the right side
+    StatusPacket s = status(DeviceKind::phone, Side::right);
+    s.screen_on = screen;
+    s.proximity_near = !screen;
+    s.uwb_m = uwb;
+    t.on_status(s, 0);
+    return t.locate(0);
+  };
+  EXPECT_EQ(with_uwb(false, 0.30).locations.name(), "lw_lp");  // the watch side's pocket
+  EXPECT_EQ(with_uwb(false, 0.60).locations.name(), "lw_rp");  // the other pocket
+  EXPECT_EQ(with_uwb(true, 0.50).locations.name(), "lw_rw");   // held in the other hand
+  // Held in the watch's hand: one location, fed by the watch (strapped to the wrist).
+  const TrackingResult same = with_uwb(true, 0.10);
+  EXPECT_EQ(same.locations.name(), "lw");
+  EXPECT_EQ(same.arrangement.phone, Phone::left_hand);
+  EXPECT_EQ(same.feeds[static_cast<int>(Location::lw)]->device, DeviceKind::watch);
+  // Without a worn watch the distance means nothing: the setup's side.
+  DeviceTracker t;
+  t.on_imu(imu(DeviceKind::phone, Side::right), 0);
+  StatusPacket s = status(DeviceKind::phone, Side::right);
+  s.uwb_m = 0.1;
+  t.on_status(s, 0);
+  EXPECT_EQ(where(t, 0), "rp");
+}
+
+TEST(DeviceTracker, StatusFieldsPersistAndExtraDevicesAreIgnored) {
+  DeviceTracker t;
+  t.on_imu(imu(DeviceKind::phone, Side::left), 0);
+  StatusPacket a = status(DeviceKind::phone, Side::left);
+  a.screen_on = true;
+  t.on_status(a, 0);
+  t.on_status(status(DeviceKind::phone, Side::left), 0.1);  // a keep-alive changes nothing
+  EXPECT_EQ(where(t, 0.1), "lw");
+  t.on_imu(imu(DeviceKind::phone, Side::right), 0.2);  // a second phone
+  EXPECT_EQ(t.ignored_devices(), 1);
+  EXPECT_EQ(where(t, 0.2), "lw");
+}
+
+// Every state the rules can reach is one of the model's 24 location combinations.
+TEST(DeviceTracker, EveryOutcomeIsASupportedCombination) {
+  const std::vector<LocationSet> supported = supported_combinations();
+  int outcomes = 0;
+  for (int mask = 0; mask < 8; ++mask)
+    for (int screen = 0; screen < 3; ++screen)
+      for (int near = 0; near < 3; ++near)
+        for (int call = 0; call < 2; ++call)
+          for (const double uwb : {-1.0, 0.1, 0.35, 0.8})
+            for (int moving = 0; moving < 2; ++moving) {
+              DeviceTracker t;
+              if (mask & 1) t.on_imu(imu(DeviceKind::phone, Side::right), 0);
+              if (mask & 2) t.on_imu(imu(DeviceKind::watch, Side::left), 0);
+              if (mask & 4) t.on_imu(imu(DeviceKind::earbuds, Side::left), 0);
+              StatusPacket s = status(DeviceKind::phone, Side::right);
+              if (screen) s.screen_on = screen == 2;
+              if (near) s.proximity_near = near == 2;
+              s.in_call = call == 1;
+              if (uwb >= 0) s.uwb_m = uwb;
+              if (mask & 1) t.on_status(s, 0);
+              StatusPacket w = status(DeviceKind::watch, Side::left);
+              w.moving = moving == 1;
+              if (mask & 2) t.on_status(w, 0);
+              const LocationSet l = t.locate(0).locations;
+              if (l.bits == 0) continue;  // nothing on the body: no pose to estimate
+              ++outcomes;
+              EXPECT_NE(std::find(supported.begin(), supported.end(), l), supported.end()) << l.name();
+            }
+  EXPECT_GT(outcomes, 500);
+}
+
+}  // namespace
+}  // namespace imuposer
