@@ -42,6 +42,8 @@ add_executable(imuposer_tests
   report/report_test.cpp
   live/packet_test.cpp
   live/device_tracker_test.cpp
+  live/calibration_test.cpp
+  live/device_stream_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile

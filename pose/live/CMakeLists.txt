@@ -3,5 +3,7 @@
 imuposer_part(live
   src/packet.cpp
   src/device_tracker.cpp
+  src/calibration.cpp
+  src/device_stream.cpp
 )
 target_link_libraries(imuposer_live PUBLIC imuposer::imu)

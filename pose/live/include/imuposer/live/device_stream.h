@@ -1,0 +1,56 @@
+// One device's samples, placed on the receiver's clock and resampled to its ticks (25 Hz).
+//
+// Time: a sample's receiver time is its sensor time plus the device's clock offset, the smallest
+// (arrival − sensor time) seen so far — the least-delayed packet's — so network jitter does not move the
+// samples, only a packet that came faster than all before it does (and then the offset only shrinks).
+// Drift between the clocks is not modelled (ppm: well under a frame in a session). A sensor time that
+// jumps back by more than `restart_s` is a restarted app: the stream starts over.
+//
+// Samples are kept in sensor-time order (late packets are inserted where they belong; an exact duplicate
+// is dropped) and values between them are interpolated: orientation by slerp, acceleration linearly.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <deque>
+#include <optional>
+
+namespace imuposer {
+
+struct StreamSample {
+  double sensor_time = 0;  // seconds, the device's monotonic clock
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+};
+
+struct StreamOptions {
+  double max_gap_s = 0.2;  // samples further apart than this are not interpolated across (a dropout)
+  double keep_s = 2.0;     // samples older than this behind the newest are dropped (bounded memory)
+  double restart_s = 1.0;  // a sensor time this far behind the newest: the app restarted
+};
+
+class DeviceStream {
+ public:
+  explicit DeviceStream(StreamOptions options = {});
+
+  // A sample with the receiver's clock at its arrival (seconds).
+  void add(const StreamSample& s, double arrival_time);
+  // The value at receiver time `t`: nullopt before the first sample, after the newest, or inside a
+  // dropout (the samples around `t` more than max_gap_s apart).
+  std::optional<StreamSample> at(double t) const;
+  // Receiver time of the newest sample (nullopt when empty).
+  std::optional<double> newest_time() const;
+
+  long duplicates() const { return duplicates_; }
+  long late() const { return late_; }  // arrived after a newer sample (inserted in place)
+  long restarts() const { return restarts_; }
+  std::size_t size() const { return samples_.size(); }
+
+ private:
+  StreamOptions o_;
+  std::deque<StreamSample> samples_;  // sensor-time order
+  std::optional<double> offset_;      // receiver time − sensor time
+  long duplicates_ = 0, late_ = 0, restarts_ = 0;
+};
+
+}  // namespace imuposer

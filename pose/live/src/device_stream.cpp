@@ -1,0 +1,52 @@
+#include "imuposer/live/device_stream.h"
+
+#include <algorithm>
+
+namespace imuposer {
+
+DeviceStream::DeviceStream(StreamOptions options) : o_(options) {}
+
+void DeviceStream::add(const StreamSample& s, double arrival_time) {
+  if (!samples_.empty() && s.sensor_time < samples_.back().sensor_time - o_.restart_s) {
+    samples_.clear();  // the app restarted: its sensor clock began again
+    offset_.reset();
+    ++restarts_;
+  }
+  const double offset = arrival_time - s.sensor_time;
+  if (!offset_ || offset < *offset_) offset_ = offset;
+  const auto it = std::lower_bound(samples_.begin(), samples_.end(), s.sensor_time,
+                                   [](const StreamSample& a, double t) { return a.sensor_time < t; });
+  if (it != samples_.end() && it->sensor_time == s.sensor_time) {
+    ++duplicates_;
+    return;
+  }
+  if (it != samples_.end()) ++late_;
+  samples_.insert(it, s);
+  while (samples_.size() > 2 && samples_.front().sensor_time < samples_.back().sensor_time - o_.keep_s)
+    samples_.pop_front();
+}
+
+std::optional<double> DeviceStream::newest_time() const {
+  if (samples_.empty()) return std::nullopt;
+  return samples_.back().sensor_time + *offset_;
+}
+
+std::optional<StreamSample> DeviceStream::at(double t) const {
+  if (samples_.empty()) return std::nullopt;
+  const double st = t - *offset_;  // in sensor time
+  if (st < samples_.front().sensor_time || st > samples_.back().sensor_time) return std::nullopt;
+  auto hi = std::lower_bound(samples_.begin(), samples_.end(), st,
+                             [](const StreamSample& a, double x) { return a.sensor_time < x; });
+  if (hi->sensor_time == st) return *hi;
+  const auto lo = std::prev(hi);
+  const double span = hi->sensor_time - lo->sensor_time;
+  if (span > o_.max_gap_s) return std::nullopt;
+  const double u = (st - lo->sensor_time) / span;
+  StreamSample out;
+  out.sensor_time = st;
+  out.orientation = lo->orientation.slerp(u, hi->orientation);
+  out.acceleration = (1 - u) * lo->acceleration + u * hi->acceleration;
+  return out;
+}
+
+}  // namespace imuposer
