@@ -89,6 +89,16 @@ TEST(Packet, EarbudsAxesAsTheOfficialReceiverFixesThem) {
   const Eigen::Quaterniond want(0.83607084, 0.0044237, 0.53227058, -0.13286839);
   EXPECT_NEAR(std::abs(p.orientation.dot(want)), 1.0, 1e-7);
   EXPECT_TRUE(p.acceleration.isApprox(Eigen::Vector3d(-1, 3, 2)));
+  // Angles outside Eigen's Euler ranges: scipy's decomposition (middle angle in [−π/2, π/2]) decides.
+  const std::pair<Eigen::Quaterniond, Eigen::Quaterniond> cases[] = {
+      {{0.56329283, -0.08236551, -0.79897824, -0.19378051}, {-0.50057192, -0.27112847, -0.19378051, -0.79897824}},
+      {{0.08615199, -0.63909681, 0.08364363, 0.75969523}, {0.02191837, -0.64450484, 0.75969523, 0.08364363}}};
+  for (const auto& [in, out] : cases) {
+    ImuPacket e;
+    e.orientation = in;
+    earbuds_to_phone_axes(e);
+    EXPECT_NEAR(std::abs(e.orientation.dot(out)), 1.0, 1e-7);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "imuposer/live/packet.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -223,11 +224,11 @@ ParseResult parse_packet(std::string_view datagram) {
 }
 
 void earbuds_to_phone_axes(ImuPacket& p) {
-  // scipy's "xyz" Euler angles are extrinsic: R = Rz(c) · Ry(b) · Rx(a); Eigen's eulerAngles(2, 1, 0)
-  // gives (c, b, a) of that product.
+  // scipy's "xyz" Euler angles are extrinsic, R = Rz(c) · Ry(b) · Rx(a), with b in [−π/2, π/2] (the
+  // decomposition the official receiver's as_euler returns; another one would map to another rotation).
   const Eigen::Matrix3d R = p.orientation.toRotationMatrix();
-  const Eigen::Vector3d cba = R.eulerAngles(2, 1, 0);
-  const double a = cba[2], b = cba[1], c = cba[0];
+  const double b = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double a = std::atan2(R(2, 1), R(2, 2)), c = std::atan2(R(1, 0), R(0, 0));
   const double a2 = -a, b2 = c, c2 = b;  // (x, y, z) → (−x, z, y)
   const Eigen::Matrix3d R2 =
       (Eigen::AngleAxisd(c2, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b2, Eigen::Vector3d::UnitY()) *

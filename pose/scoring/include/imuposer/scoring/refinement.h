@@ -10,6 +10,9 @@
 // fixed number of Adam steps from zero instead: Adam's normalized steps stop wherever the last step
 // lands, ±learning rate from the minimum, different for each frame, which multiplied jitter by 8.
 #pragma once
+#include <Eigen/Core>
+
+#include <array>
 #include <vector>
 
 #include "imuposer/body/pose.h"
@@ -25,6 +28,19 @@ struct RefineOptions {
   // Weight of |correction − previous frame's correction|²: 3 kept refined jitter within 1.16× the
   // unrefined one on 18 test clips (0: 1.4–1.5×) with the device bones within 4° (0: 1.3°) and the same MPJVE.
   double smoothing_weight = 3;
+};
+
+// Refinement frame by frame, as a live system runs it: each call refines one pose against that frame's
+// device orientations (sensor → world, lw rw lp rp h) for the locations in `present`, warm-started from
+// the previous call's corrections (a location absent in between starts again from none).
+class PoseRefiner {
+ public:
+  explicit PoseRefiner(const RefineOptions& options = {});  // OptionError for negative weights
+  void refine(Pose& pose, const std::array<Eigen::Matrix3d, kLocationCount>& orientation, LocationSet present);
+
+ private:
+  RefineOptions o_;
+  std::array<Eigen::VectorXd, kLocationCount> previous_;
 };
 
 // `poses` (24 SMPL local rotations each) and `imu` frame by frame (same count: InputError otherwise).
