@@ -12,8 +12,9 @@
 #                             mode without the network: UDP messages, device tracking, calibration, clock
 #   level 5  model  figures   the libtorch network | compositor, comparison videos, figures: on one
 #                             level, so the figures (and `render`, `figure`) can never pull libtorch in
-#   level 6  report           sequences × combinations predicted, rendered and summarized
-set(IMUPOSER_PART_LEVELS core=0 body=1 video=1 motion=2 gl=2 imu=3 scoring=4 live=4 model=5 figures=5 report=6)
+#   level 6  report  live_pose  sequences × combinations predicted, rendered and summarized | the
+#                             live system per tick: tracking → online network → refinement
+set(IMUPOSER_PART_LEVELS core=0 body=1 video=1 motion=2 gl=2 imu=3 scoring=4 live=4 model=5 figures=5 report=6 live_pose=6)
 
 # imuposer_part(NAME [STATIC|INTERFACE] SOURCES...): library imuposer_NAME (alias imuposer::NAME) with
 # public headers in include/imuposer/NAME/ and private ones in src/, on NAME's level.

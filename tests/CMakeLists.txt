@@ -44,6 +44,7 @@ add_executable(imuposer_tests
   live/device_tracker_test.cpp
   live/calibration_test.cpp
   live/device_stream_test.cpp
+  live/live_poser_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile
@@ -56,7 +57,7 @@ target_sources(imuposer_tests PRIVATE $<TARGET_OBJECTS:imuposer_torchscript_test
 set(torch_link_only ${TORCH_LIBRARIES})
 list(TRANSFORM torch_link_only REPLACE "^(.+)$" "$<LINK_ONLY:\\1>")
 target_link_libraries(imuposer_tests PRIVATE ${torch_link_only})
-target_link_libraries(imuposer_tests PRIVATE imuposer::report imuposer::live GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
+target_link_libraries(imuposer_tests PRIVATE imuposer::report imuposer::live_pose GTest::gtest_main nlohmann_json::nlohmann_json assimp::assimp PkgConfig::LIBZIP)
 set(test_definitions
   IMUPOSER_SHARED_DATA_DIR="${IMUPOSER_SHARED_DATA}"
   IMUPOSER_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

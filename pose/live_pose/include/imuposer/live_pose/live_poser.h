@@ -1,0 +1,97 @@
+// The live system's core without the network: datagrams in (live/packet.h), a pose out per tick.
+//
+// Per tick at receiver time `now` (25 Hz): the device tracker says which device is where; each present
+// location takes its device's sample at now − delay_s (live/device_stream.h: interpolated on the
+// devices' own clocks), calibrated into the model's frames (live/calibration.h); the 125-tick window
+// of model input ends with that row; the network's last frame of the window (the online path,
+// model/eigen_pose_network.h) gives the pose, refined against the same orientations (PoseRefiner).
+//
+// The window and changing locations: each tick's row is kept per location, and the window is rebuilt
+// every tick masked to the current locations. A device that leaves contributes nothing from that tick on,
+// its past rows included (the model was trained on windows of one combination: a window half with,
+// half without a location is not what it saw); one that joins contributes from when it joined (zeros
+// before, as a location without data). Absent locations are zeros, as in training.
+#pragma once
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string_view>
+
+#include "imuposer/body/pose.h"
+#include "imuposer/live/calibration.h"
+#include "imuposer/live/device_stream.h"
+#include "imuposer/live/device_tracker.h"
+#include "imuposer/model/pose_model.h"
+#include "imuposer/scoring/refinement.h"
+
+namespace imuposer {
+
+class EigenPoseNetwork;
+
+struct LivePoseOptions {
+  double delay_s = 0.06;  // how far behind `now` the devices are read, so samples around it have arrived
+  bool refine = true;
+  RefineOptions refinement;
+  TrackingOptions tracking;
+  StreamOptions stream;
+  double calibration_s = 1.5;  // the still interval calibrate() takes (the official receiver: 30 samples)
+};
+
+struct LiveFrame {
+  long tick = 0;
+  double time = 0;  // receiver seconds
+  LocationSet locations;
+  std::array<std::optional<DeviceSlot>, kLocationCount> feeds;
+  // The calibrated input of this tick per location (acceleration m/s² and orientation in the model's
+  // world), for locations in `locations`.
+  std::array<Eigen::Vector3d, kLocationCount> acceleration;
+  std::array<Eigen::Matrix3d, kLocationCount> orientation;
+  Pose pose;  // 24 SMPL local rotations (no translation: the network predicts none); identity without devices
+};
+
+struct LiveCounters {
+  long datagrams = 0, imu = 0, status = 0, stops = 0;
+  std::array<long, kPacketErrorKinds> errors{};  // by PacketError
+  long ticks = 0, ticks_without_devices = 0;
+};
+
+class LivePoser {
+ public:
+  // Keeps a reference to `model`.
+  LivePoser(const PoseModel& model, LivePoseOptions options = {});
+  ~LivePoser();
+  LivePoser(const LivePoser&) = delete;
+  LivePoser& operator=(const LivePoser&) = delete;
+
+  // One datagram received at receiver time `now`. Never throws for bad bytes: counted by kind.
+  // Returns the error (PacketError::none for a packet).
+  PacketError on_datagram(std::string_view datagram, double now);
+  // Reference calibration of every device with samples: its mean orientation over the last calibration_s
+  // becomes its rest orientation (the user stands still in the rest pose, facing forward). Returns the
+  // number of devices calibrated; `spread_deg` gets the largest spread (a moving device shows here).
+  int calibrate(double now, double* spread_deg = nullptr);
+  void set_calibration(DeviceSlot slot, const DeviceCalibration& c);
+
+  LiveFrame tick(double now);
+
+  const LiveCounters& counters() const { return counters_; }
+  const DeviceTracker& tracker() const { return tracker_; }
+
+ private:
+  struct Row {  // one tick's calibrated input per location (nullopt: no device there)
+    std::array<std::optional<std::pair<Eigen::Vector3d, Eigen::Matrix3d>>, kLocationCount> at;
+  };
+  static int key(DeviceSlot s) { return static_cast<int>(s.device) * 2 + static_cast<int>(s.side); }
+  const PoseModel& model_;
+  LivePoseOptions o_;
+  std::unique_ptr<EigenPoseNetwork> net_;
+  DeviceTracker tracker_;
+  PoseRefiner refiner_;
+  std::map<int, DeviceStream> streams_;
+  std::map<int, DeviceCalibration> calibrations_;
+  std::deque<Row> window_;
+  LiveCounters counters_;
+};
+
+}  // namespace imuposer

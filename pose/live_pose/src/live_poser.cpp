@@ -1,0 +1,115 @@
+#include "imuposer/live_pose/live_poser.h"
+
+#include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/scoring/model_input.h"
+
+namespace imuposer {
+
+LivePoser::LivePoser(const PoseModel& model, LivePoseOptions options)
+    : model_(model),
+      o_(options),
+      net_(std::make_unique<EigenPoseNetwork>(model)),
+      tracker_(options.tracking),
+      refiner_(options.refinement) {}
+
+LivePoser::~LivePoser() = default;
+
+PacketError LivePoser::on_datagram(std::string_view datagram, double now) {
+  ++counters_.datagrams;
+  const ParseResult r = parse_packet(datagram);
+  if (!r.packet) {
+    ++counters_.errors[static_cast<int>(r.error)];
+    return r.error;
+  }
+  switch (r.packet->kind) {
+    case Packet::Kind::imu: {
+      ImuPacket p = r.packet->imu;
+      if (p.device == DeviceKind::earbuds) earbuds_to_phone_axes(p);
+      ++counters_.imu;
+      tracker_.on_imu(p, now);
+      auto [it, fresh] = streams_.try_emplace(key({p.device, p.side}), o_.stream);
+      it->second.add({p.sensor_time, p.orientation, p.acceleration}, now);
+      break;
+    }
+    case Packet::Kind::status:
+      ++counters_.status;
+      tracker_.on_status(r.packet->status, now);
+      break;
+    case Packet::Kind::stop:
+      ++counters_.stops;
+      break;
+  }
+  return PacketError::none;
+}
+
+int LivePoser::calibrate(double now, double* spread_deg) {
+  int n = 0;
+  double worst = 0;
+  for (auto& [k, stream] : streams_) {
+    std::vector<Eigen::Quaterniond> still;
+    for (double t = now - o_.calibration_s; t <= now + 1e-9; t += 0.02)
+      if (const auto s = stream.at(t - o_.delay_s)) still.push_back(s->orientation);
+    if (still.size() < 3) continue;
+    double spread = 0;
+    mean_orientation(still, &spread);
+    worst = std::max(worst, spread);
+    calibrations_[k] = calibrate_reference(still);
+    ++n;
+  }
+  if (spread_deg) *spread_deg = worst;
+  return n;
+}
+
+void LivePoser::set_calibration(DeviceSlot slot, const DeviceCalibration& c) {
+  calibrations_[key(slot)] = c;
+}
+
+LiveFrame LivePoser::tick(double now) {
+  LiveFrame f;
+  f.tick = counters_.ticks++;
+  f.time = now;
+  const TrackingResult where = tracker_.locate(now);
+  Row row;
+  for (int l = 0; l < kLocationCount; ++l) {
+    f.acceleration[l].setZero();
+    f.orientation[l].setZero();
+    if (!where.locations.has(static_cast<Location>(l)) || !where.feeds[l]) continue;
+    const int k = key(*where.feeds[l]);
+    const auto s = streams_.count(k) ? streams_.at(k).at(now - o_.delay_s) : std::nullopt;
+    if (!s) continue;  // tracked but no sample at this time (a dropout): as absent for this tick
+    const auto c = calibrations_.find(k);
+    const DeviceCalibration cal = c == calibrations_.end() ? DeviceCalibration{} : c->second;
+    f.acceleration[l] = cal.acceleration(s->orientation, s->acceleration);
+    f.orientation[l] = cal.bone_orientation(s->orientation);
+    f.locations.bits |= static_cast<std::uint8_t>(1u << l);
+    f.feeds[l] = where.feeds[l];
+    row.at[l] = std::make_pair(f.acceleration[l], f.orientation[l]);
+  }
+  window_.push_back(row);
+  while (window_.size() > static_cast<std::size_t>(kModelWindowFrames)) window_.pop_front();
+  if (f.locations.bits == 0) {
+    ++counters_.ticks_without_devices;
+    f.pose.rotations.assign(24, Eigen::Matrix3d::Identity());
+    return f;
+  }
+  // The window masked to this tick's locations (model_input's layout: zeros where no data).
+  ImuSequence imu;
+  imu.fps = kModelFps;
+  imu.acceleration.resize(window_.size());
+  imu.orientation.resize(window_.size());
+  for (std::size_t t = 0; t < window_.size(); ++t)
+    for (int l = 0; l < kLocationCount; ++l) {
+      const auto& v = window_[t].at[l];
+      const bool use = v && f.locations.has(static_cast<Location>(l));
+      imu.acceleration[t][l] = use ? v->first : Eigen::Vector3d::Zero();
+      imu.orientation[t][l] = use ? v->second : Eigen::Matrix3d::Zero();
+    }
+  const ModelMatrix in = model_input(imu, f.locations, model_.acc_scale());
+  ModelMatrix out(1, kModelOutputWidth);
+  out.row(0) = net_->last_frame(in).transpose();
+  f.pose = poses_from_model_output(out).front();
+  if (o_.refine) refiner_.refine(f.pose, f.orientation, f.locations);
+  return f;
+}
+
+}  // namespace imuposer

@@ -1,0 +1,92 @@
+#include "imuposer/live_pose/live_poser.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/model/motion_estimator.h"
+#include "test_support.h"
+
+namespace imuposer {
+namespace {
+
+// The app's message for one sample: a device at `bone` orientation (device axes along the bone) with
+// world acceleration `a_world` (so the device frame's is S⁻¹ a).
+std::string message(const char* slot, double t, const Eigen::Matrix3d& bone, const Eigen::Vector3d& a_world) {
+  const Eigen::Quaterniond q(bone);
+  const Eigen::Vector3d a = bone.transpose() * a_world;
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s:%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g", slot, 1.7e9 + t, t, a.x(),
+                a.y(), a.z(), q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+
+double max_difference(const Pose& a, const Pose& b) {
+  double d = 0;
+  for (int j = 0; j < 24; ++j) d = std::max(d, (a.rotations[j] - b.rotations[j]).cwiseAbs().maxCoeff());
+  return d;
+}
+
+// Streamed through packets, tracking and the per-tick window, the live poses are the online estimate
+// of the same IMUs (MotionEstimator: online; refined too) — and once the watch leaves, the online
+// estimate with the pocket alone (the window re-masked: nothing of the watch is left in it; compared
+// unrefined, as refinement's warm start carries the earlier frames' corrections by design).
+TEST(LivePoser, StreamedDevicesGiveTheOnlineEstimateAndALeavingDeviceLeavesNothing) {
+  const PoseModel model = PoseModel::load_default();
+  const Motion motion = test::walking_motion(240, 25, 0.4);
+  const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
+  const int n = imu.frame_count(), leave = 150;
+  const int lw = static_cast<int>(Location::lw), rp = static_cast<int>(Location::rp);
+  const auto stream = [&](bool refine) {
+    LivePoseOptions lo;
+    lo.refine = refine;
+    LivePoser live(model, lo);
+    std::vector<LiveFrame> frames;
+    for (int f = 0; f < n; ++f) {
+      const double t = f / 25.0;
+      if (f < leave)
+        live.on_datagram(message("left;watch", t, imu.orientation[f][lw], imu.acceleration[f][lw]), t + 0.01);
+      live.on_datagram(message("right;phone", t, imu.orientation[f][rp], imu.acceleration[f][rp]), t + 0.01);
+      frames.push_back(live.tick(t + 0.01 + lo.delay_s));  // the sample at sensor time t, on the receiver clock
+    }
+    EXPECT_EQ(live.counters().ticks, n);
+    EXPECT_EQ(live.counters().imu, leave + n);
+    return frames;
+  };
+  const auto estimate = [&](bool refine, const char* set) {
+    EstimateOptions eo;
+    eo.online = true;
+    eo.refine = refine;
+    return MotionEstimator(model, eo).estimate(imu, parse_location_set(set), set);
+  };
+  const std::vector<LiveFrame> refined = stream(true), raw = stream(false);
+  const Motion both = estimate(true, "lw_rp"), both_raw = estimate(false, "lw_rp"), pocket_raw = estimate(false, "rp");
+  double worst_refined = 0, worst_raw = 0;
+  for (int f = 0; f < n; ++f) {
+    ASSERT_EQ(raw[f].locations.name(), f < leave ? "lw_rp" : "rp") << f;  // gone at once: no sample at its time
+    worst_raw = std::max(worst_raw, max_difference(raw[f].pose, (f < leave ? both_raw : pocket_raw).frames[f]));
+    if (f < leave) worst_refined = std::max(worst_refined, max_difference(refined[f].pose, both.frames[f]));
+  }
+  EXPECT_LT(worst_raw, 1e-4);
+  EXPECT_LT(worst_refined, 2e-3);
+  // Which is a real test: the estimate with the watch is another one.
+  EXPECT_GT(max_difference(both_raw.frames[leave + 5], pocket_raw.frames[leave + 5]), 1e-2);
+}
+
+TEST(LivePoser, BadDatagramsAreCountedAndNoDeviceGivesTheRestPose) {
+  LivePoser live(PoseModel::load_default());
+  EXPECT_EQ(live.on_datagram("left;phone:1 2 nan 0 0 0 0 0 1", 0), PacketError::not_finite);
+  EXPECT_EQ(live.on_datagram(std::string(2000, 'x'), 0), PacketError::too_long);
+  EXPECT_EQ(live.on_datagram("stop", 0), PacketError::none);
+  const LiveFrame f = live.tick(1.0);
+  EXPECT_EQ(f.locations.bits, 0);
+  EXPECT_TRUE(f.pose.rotations[0].isIdentity());
+  EXPECT_EQ(live.counters().errors[static_cast<int>(PacketError::not_finite)], 1);
+  EXPECT_EQ(live.counters().errors[static_cast<int>(PacketError::too_long)], 1);
+  EXPECT_EQ(live.counters().ticks_without_devices, 1);
+}
+
+}  // namespace
+}  // namespace imuposer
