@@ -10,23 +10,23 @@
 // and moved into place only when every file has been read and every destination checked: a bad file is one line naming
 // it, exit 1, and DIR is left as it was (not even created). Sequences left with NaN are skipped and listed.
 #include <nlohmann/json.hpp>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
 #include "command_table.h"
 #include "commands.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_lock.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/dip_imu.h"
 #include "imuposer/imu/imu_file.h"
@@ -62,7 +62,7 @@ std::vector<Source> dip_sources(const fs::path& given) {
   for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (!it->is_regular_file() || !has_extension(it->path(), ".pkl")) continue;
-    const fs::path rel = fs::relative(it->path(), in);
+    const fs::path rel = it->path().lexically_relative(in);  // as walked: a symlink is its own name
     if (!rel.has_parent_path()) {
       out.push_back({it->path(), in.filename().string(), rel.stem().string()});
       continue;
@@ -88,17 +88,18 @@ std::vector<Source> processed_sources(const fs::path& given) {
   if (is_processed_set_folder(in.string())) return {{in, in.filename().string(), ""}};
   if (!fs::is_directory(in, ec)) throw InputError(given.string() + ": not a file or folder");
   const auto subject_of = [&](const fs::path& p) {
-    std::string s = fs::relative(p, in).string();
+    std::string s = p.lexically_relative(in).string();
     std::replace(s.begin(), s.end(), '/', '_');
     return s;
   };
   std::vector<Source> out;
   for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (it->is_directory() && is_processed_set_folder(it->path().string())) {
+    std::error_code st;
+    if (it->is_directory(st) && is_processed_set_folder(it->path().string())) {
       out.push_back({it->path(), subject_of(it->path()), ""});
       it.disable_recursion_pending();
-    } else if (it->is_regular_file() && has_extension(it->path(), ".pt")) {
+    } else if (it->is_regular_file(st) && has_extension(it->path(), ".pt")) {
       out.push_back({it->path(), subject_of(it->path().parent_path() / it->path().stem()), ""});
     }
   }
@@ -110,15 +111,39 @@ std::vector<Source> processed_sources(const fs::path& given) {
   return out;
 }
 
-// Staging folders of imports into `out` whose process is gone (killed): removed.
+// Staging folders of imports into `out` that no run holds (their run was killed): removed. A run holds
+// STAGING.lock (flock) from before it creates STAGING until it is gone — a lock, not a PID, so runs in
+// other PID namespaces or on other hosts sharing the folder are never mistaken for dead ones.
 void remove_stale_staging(const fs::path& parent, const std::string& prefix) {
   std::error_code ec;
+  std::vector<fs::path> found;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind(prefix, 0) != 0) continue;
-    const long pid = std::strtol(n.c_str() + prefix.size(), nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    if (n.rfind(prefix, 0) == 0 && !(n.size() > 5 && n.compare(n.size() - 5, 5, ".lock") == 0))
+      found.push_back(e.path());
   }
+  for (const fs::path& staging : found) {
+    const fs::path lock = staging.string() + ".lock";
+    if (const std::optional<FileLock> held = FileLock::try_acquire(lock.string())) {
+      fs::remove_all(staging, ec);
+      fs::remove(lock, ec);
+    }
+  }
+}
+
+// A staging name no other run uses: the process id and random bits.
+std::string staging_token() {
+  std::random_device rd;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%ld-%08x%08x", static_cast<long>(::getpid()), rd(), rd());
+  return buf;
+}
+
+// A subject (a folder name below motions/ and imu/): refused when empty, "." or "..", or holding a '/'.
+void check_subject(const std::string& subject, const fs::path& source) {
+  if (subject.empty() || subject == "." || subject == ".." || subject.find('/') != std::string::npos ||
+      subject.rfind("../", 0) == 0)
+    throw InputError(source.string() + ": would import as subject '" + subject + "' (not a folder name)");
 }
 
 // The files below `from`, and where each goes below `to`; refused before anything moves when a
@@ -153,7 +178,8 @@ void add_dataset_import(CLI::App& dataset) {
          "FORMAT", a->format,
          "dip (DIP-IMU's per-sequence .pkl files), imuposer (the IMUPoser dataset's per-activity .pkl files) or "
          "processed (the official preprocessing's .pt files: set folders of pose.pt, … or 25 fps dicts)")
-      ->required();
+      ->required()
+      ->check(CLI::IsMember({"dip", "imuposer", "processed"}));
   cmd->add_option("PATH", a->in, "The dataset's folder (or one file)")->required();
   cmd->add_option("--out", a->out, "Output folder: motions/SUBJECT/NAME.npz and imu/SUBJECT/NAME.npz")->required();
   cmd->add_option("--fps", a->fps,
@@ -180,8 +206,15 @@ void add_dataset_import(CLI::App& dataset) {
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(a->out + ": exists and is not a folder");
     const std::string prefix = "." + name + ".dataset-import-";
     remove_stale_staging(parent, prefix);
-    const fs::path staging = parent / (prefix + std::to_string(::getpid()));
-    fs::remove_all(staging, ec);
+    const fs::path staging = parent / (prefix + staging_token());
+    const FileLock held = FileLock::acquire(staging.string() + ".lock");  // before the folder exists
+    struct Unlock {  // the lock file goes after the staging folder (which is gone by then)
+      fs::path lock;
+      ~Unlock() {
+        std::error_code e;
+        fs::remove(lock, e);
+      }
+    } unlock{staging.string() + ".lock"};
     nlohmann::ordered_json summary;
     summary["format"] = a->format;
     summary["input"] = a->in;
@@ -192,17 +225,21 @@ void add_dataset_import(CLI::App& dataset) {
     std::map<std::string, double> rates;      // per set
     long frames = 0;
     int sequences = 0;
-    std::string report;
+    std::string report, skipped_lines;
+    std::map<fs::path, std::string> written;  // staged file → the source it came from
     try {
       fs::create_directories(staging);
       const auto stage = [&](const std::string& subject, const std::string& name, const std::string& file,
                              const std::optional<RecordedSequence>& seq, const std::string& why) {
         if (!seq) {
           summary["skipped"].push_back({{"file", file}, {"reason", why}});
-          if (!a->json) std::cerr << "imuposer: skipped " << file << ": " << why << "\n";
+          if (!a->json) skipped_lines += "imuposer: skipped " + file + ": " + why + "\n";
           return;
         }
         const fs::path rel = fs::path(subject) / (name + ".npz");
+        if (const auto [it, fresh] = written.try_emplace(rel, file); !fresh)
+          throw InputError(file + " and " + it->second + " would both import as motions/" + rel.string() +
+                           " (rename one; nothing was written)");
         fs::create_directories((staging / "motions" / rel).parent_path());
         fs::create_directories((staging / "imu" / rel).parent_path());
         write_amass_motion(seq->motion, (staging / "motions" / rel).string());
@@ -212,6 +249,7 @@ void add_dataset_import(CLI::App& dataset) {
         ++sequences;
       };
       for (const Source& s : sources) {
+        check_subject(s.subject, s.file);
         if (processed) {
           ProcessedSet set = read_processed_set(s.file.string(), fps);
           imus[s.subject] = set.imus;
@@ -258,17 +296,24 @@ void add_dataset_import(CLI::App& dataset) {
         if (!summary["skipped"].empty()) report += "; skipped " + std::to_string(summary["skipped"].size());
         report += "\n";
       }
-      const auto moves = planned_moves(staging, out);
-      fs::create_directories(out);
-      for (const auto& [src, dest] : moves) {
-        fs::create_directories(dest.parent_path());
-        rename_into_place(src.string(), dest.string());
+      std::error_code renamed;  // a new output folder appears whole, in one step
+      if (!fs::exists(out, ec))
+        fs::rename(staging, out, renamed);
+      else
+        renamed = std::make_error_code(std::errc::file_exists);
+      if (renamed) {  // merged file by file: each file whole; a run killed now leaves those moved so far
+        const auto moves = planned_moves(staging, out);
+        for (const auto& [src, dest] : moves) {
+          fs::create_directories(dest.parent_path());
+          rename_into_place(src.string(), dest.string());
+        }
       }
     } catch (...) {
       fs::remove_all(staging, ec);
       throw;
     }
     fs::remove_all(staging, ec);
+    std::cerr << skipped_lines;
     std::cout << report;
   });
 }

@@ -62,7 +62,7 @@ void add_report(CLI::App& app) {
     ReportOptions o;
     if (!a->spec.empty()) {
       if (!a->motions.empty()) throw InputError("give a spec or --motions, not both");
-      if (!a->imu.empty()) throw InputError("--imu goes with --motions (a spec names its IMUs itself)");
+      if (!a->imu.empty()) throw CLI::ValidationError("--imu", "goes with --motions (a spec names its IMUs itself)");
       o = read_report_spec(a->spec, body);
     } else {
       if (a->motions.empty()) throw InputError("give a report spec (SPEC.json) or --motions");
@@ -70,7 +70,8 @@ void add_report(CLI::App& app) {
         if (fs::is_directory(m)) {
           for (ReportSequence& s : sequences_from_folder(m, a->imu)) o.sequences.push_back(std::move(s));
         } else if (fs::is_regular_file(m)) {
-          if (!a->imu.empty()) throw InputError("--imu DIR goes with --motions DIR (folders of the same layout)");
+          if (!a->imu.empty())
+            throw CLI::ValidationError("--imu", "DIR goes with --motions DIR (folders of the same layout)");
           o.sequences.push_back({fs::path(m).stem().string(), read_amass_motion(m), std::nullopt, ""});
         } else {
           throw InputError("--motions " + m + ": no such file or folder");

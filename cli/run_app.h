@@ -4,6 +4,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -22,6 +23,20 @@ inline int refuse_unknown_command(CLI::App& app, int argc, char** argv) {
   return 2;
 }
 
+// `message` on one line: a path holding a newline must not split the error into two.
+inline std::string one_line(std::string message) {
+  std::string out;
+  for (const char c : message) {
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else
+      out += c;
+  }
+  return out;
+}
+
 inline int run_app(CLI::App& app, int argc, char** argv) {
   if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
   try {
@@ -32,10 +47,13 @@ inline int run_app(CLI::App& app, int argc, char** argv) {
     const int rc = app.exit(e);  // prints the message (or the help)
     return rc == 0 ? 0 : 2;
   } catch (const imuposer::InputError& e) {
-    std::cerr << "imuposer: error: " << user_message(e) << "\n";
+    std::cerr << "imuposer: error: " << one_line(user_message(e)) << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // names the path and why (a loop, permissions…)
+    std::cerr << "imuposer: error: " << one_line(e.what()) << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "imuposer: internal error: " << e.what() << "\n";
+    std::cerr << "imuposer: internal error: " << one_line(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -82,7 +82,8 @@ check "every sequence skipped: exit 0, zero sequences" grep -q '"sequences": 0' 
 
 # Bad input: one line naming it, exit 1 (2 for usage), nothing written.
 expect_exit "no such folder" 1 "$tmp/none: no such file or folder" "$bin" dataset import dip "$tmp/none" --out "$tmp/o2"
-expect_exit "unknown format" 1 "unknown dataset format 'amass'" "$bin" dataset import amass "$tmp/DIP" --out "$tmp/o2"
+expect_exit "unknown format (usage)" 2 "" "$bin" dataset import amass "$tmp/DIP" --out "$tmp/o2"
+check "… naming the formats" grep -qF "FORMAT: amass not in {dip,imuposer,processed}" "$tmp/err"
 expect_exit "no arguments" 2 "" "$bin" dataset import
 mkdir -p "$tmp/BAD/s_02"
 cp "$tmp/pk/dip_py2.pkl" "$tmp/BAD/s_02/01.pkl"
@@ -215,6 +216,21 @@ PY
   check "no output on bad processed input" test ! -e "$tmp/ppo"
   mkdir -p "$tmp/empty_pt"
   expect_exit "a folder without sets" 1 "no processed sets" "$bin" dataset import processed "$tmp/empty_pt" --out "$tmp/ppo"
+  # Two sets that would land in one subject folder; a set reached through a symlink to its parent.
+  mkdir -p "$tmp/coll/a"
+  cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/coll/a_b"
+  cp -r "$P/processed_imuposer/AMASS/ACCAD" "$tmp/coll/a/b"
+  expect_exit "two sets, one subject" 1 "would both import as motions/a_b/0000.npz" "$bin" dataset import processed "$tmp/coll" --out "$tmp/ppo"
+  check "nothing written on a collision" test ! -e "$tmp/ppo"
+  mkdir -p "$tmp/lnk/sub"
+  cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/lnk/set"
+  ln -s ../set "$tmp/lnk/sub/up"
+  "$bin" dataset import processed "$tmp/lnk/sub" --out "$tmp/ppl" >/dev/null 2>&1
+  check "a linked set is named by its link" test -s "$tmp/ppl/motions/up/0000.npz" -a -s "$tmp/ppl/imu/up/0000.npz"
+  ln -s tran.pt "$tmp/lnk/set/tran_loop.pt" && rm "$tmp/lnk/set/tran.pt" && ln -s tran.pt "$tmp/lnk/set/tran.pt"
+  expect_exit "a looping tran.pt is an error, not zero translation" 1 "tran.pt" "$bin" dataset import processed "$tmp/lnk/set" --out "$tmp/ppo"
+  expect_exit "report --imu with a spec is usage" 2 "" "$bin" report "$tmp/ppspec.json" --imu "$tmp/pp/imu"
+  check "… saying why" grep -q "goes with --motions" "$tmp/err"
   # A prediction saved with torch.save, rendered against its truth.
   "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/pred_rot.pt" --combo lw_rp_h --size 160x90 --out "$tmp/pred_pt.mp4" >/dev/null 2>&1
   check "render an official-model .pt prediction" test -s "$tmp/pred_pt.mp4"

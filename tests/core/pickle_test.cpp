@@ -117,6 +117,19 @@ TEST(Pickle, TorchSaveFilesReadBackExactly) {
   const std::string legacy = (test::python_pickle_dir() / "tensors_legacy.pt").string();
   EXPECT_NE(error_of([&] { read_pickle_file(legacy); }).find(legacy + ": a legacy torch.save file"), std::string::npos)
       << error_of([&] { read_pickle_file(legacy); });
+  // Hostile torch.save zips: one line each, before the memory they declare is taken.
+  const std::pair<const char*, const char*> hostile[] = {
+      {"pt_count_overflow.pt", "torch storage '0' holds 0 bytes, not 2305843009213693952 elements"},
+      {"pt_wide_stride.pt", "a tensor stride is an integer wider than 64 bits"},
+      {"pt_same_tensor.pt", "the arrays would take more memory than the file allows"},
+      {"pt_big_datapkl.pt", "archive/data.pkl declares 83886083 bytes, more than the file allows"}};
+  for (const auto& [file, want] : hostile) {
+    const std::string e = error_of([&] {
+      const Pickle p = read_pickle_file((test::python_pickle_dir() / file).string());
+      for (const std::uint32_t id : p.root().items) p.to_array(p.at(id), "item");
+    });
+    EXPECT_NE(e.find(want), std::string::npos) << file << ": " << e;
+  }
   // An .npz is a zip without data.pkl; a storage member cut short is named.
   const fs::path dir = test::scratch_dir();
   write_npz((dir / "a.npz").string(), {{"x", NpyArray::from_doubles(std::vector<double>{1, 2}, {2})}});

@@ -152,6 +152,44 @@ def rotations(torch, n, sites, g):
     return (torch.eye(3, dtype=torch.float64) + th.sin() * kx + (1 - th.cos()) * kx @ kx).float()
 
 
+def write_hostile_pt(torch, outdir):
+    """torch.save-layout zips a hostile writer makes (found by a review): a storage count whose byte size
+    wraps to 0, a stride wider than 64 bits, one broadcast tensor listed 40 times, a data.pkl that
+    inflates to 80 MB. Each must end in an InputError, within the file's memory budget."""
+    import collections, io, zipfile
+
+    class Storage:
+        def __init__(self, cls, key, count):
+            self.cls, self.key, self.count = cls, key, count
+
+    class Tensor:
+        def __init__(self, st, offset, size, stride):
+            self.args = (st, offset, tuple(size), tuple(stride), False, collections.OrderedDict())
+
+        def __reduce__(self):
+            return (torch._utils._rebuild_tensor_v2, self.args)
+
+    class Pickler(pickle.Pickler):
+        def persistent_id(self, obj):
+            return ("storage", obj.cls, obj.key, "cpu", obj.count) if isinstance(obj, Storage) else None
+
+    def write(name, obj, members, pkl=None, compression=zipfile.ZIP_STORED):
+        b = io.BytesIO()
+        Pickler(b, protocol=2).dump(obj)
+        with zipfile.ZipFile(os.path.join(outdir, name), "w", compression) as z:
+            z.writestr("archive/data.pkl", pkl if pkl is not None else b.getvalue())
+            z.writestr("archive/byteorder", "little")
+            for k, v in members.items():
+                z.writestr("archive/data/" + k, v)
+
+    write("pt_count_overflow.pt", [Tensor(Storage(torch.DoubleStorage, "0", 2**61), 0, (40, 72), (72, 1))], {"0": b""})
+    f72 = np.zeros(72, dtype=np.float32).tobytes()
+    write("pt_wide_stride.pt", [Tensor(Storage(torch.FloatStorage, "0", 72), 0, (40, 72), (2**64, 1))], {"0": f72})
+    t = Tensor(Storage(torch.FloatStorage, "0", 72), 0, (200000, 72), (0, 1))
+    write("pt_same_tensor.pt", [t] * 40, {"0": f72})
+    write("pt_big_datapkl.pt", None, {}, pkl=b"\x80\x02]" + b"\x00" * (80 << 20), compression=zipfile.ZIP_DEFLATED)
+
+
 def write_processed(torch, root, g):
     """The official preprocessing's outputs (torch.save of lists, one item per sequence):
     processed_imuposer/DIP_IMU/test (pose (N,72), recorded accs/oris of 6 sites, virtual vacc/vrot),
@@ -307,6 +345,7 @@ def main():
         with open(os.path.join(outdir, "imuposer_p1_walking.pkl"), "wb") as f:
             pickle.dump(imuposer, f)
         write_processed(torch, os.path.join(outdir, "processed"), g)
+        write_hostile_pt(torch, outdir)
         np.save(os.path.join(outdir, "imuposer.acc.npy"), acc5.numpy())
         np.save(os.path.join(outdir, "imuposer.ori.npy"), ori5.numpy())
         for k, t in tensors.items():

@@ -16,7 +16,8 @@ namespace imuposer {
 namespace {
 
 using Kind = PickleValue::Kind;
-constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 24;
+// Values cost ~200 bytes each (2^20: ~200 MB at most); container items 4 (2^24: 64 MB).
+constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 20, kMaxItems = 1u << 24;
 constexpr std::int64_t kMaxDenseElements = 1 << 24;  // 128 MB of doubles; SMPL-X J_regressor is 0.6M
 
 // A Python 2 str's bytes read as Latin-1, as UTF-8.
@@ -153,9 +154,15 @@ class Machine {
   // Bounds on what the program may build beyond its own bytes: container items added (BUILD can copy a
   // dict into itself, doubling it each time) and array bytes (one bytes value may fill many arrays).
   std::uint64_t items_added_ = 0, array_bytes_ = 0;
+  // Storage bytes read (zip members, legacy blobs) count against the same bound as the arrays.
+  void spend_storage(std::uint64_t bytes) {
+    array_bytes_ += bytes;
+    if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
+      fail("its storages and arrays would take more than 8× the file's size");
+  }
   void add_items(std::size_t n) {
     items_added_ += n;
-    if (items_added_ > kMaxValues) fail("more than " + std::to_string(kMaxValues) + " container items");
+    if (items_added_ > kMaxItems) fail("more than " + std::to_string(kMaxItems) + " container items");
   }
 
   [[noreturn]] void fail(const std::string& why) const {
@@ -277,6 +284,7 @@ class Machine {
   }
   std::int64_t integer(std::uint32_t id, const std::string& role) {
     const PickleValue& v = val(id);
+    if (v.kind == Kind::object && v.text == "int") fail(role + " is an integer wider than 64 bits");
     if (v.kind != Kind::integer && v.kind != Kind::boolean) fail(role + " is not an integer");
     return v.integer;
   }
@@ -460,9 +468,11 @@ class Machine {
     if (zip_) {
       const ZipEntry* e = zip_->find(zip_prefix_ + "data/" + key);
       if (!e) fail("torch storage '" + key + "' is not in the archive");
-      if (count < 0 || e->size != static_cast<std::uint64_t>(count) * dtype_size(dt))
+      const std::uint64_t es = dtype_size(dt);
+      if (count < 0 || e->size % es != 0 || e->size / es != static_cast<std::uint64_t>(count))
         fail("torch storage '" + key + "' holds " + std::to_string(e->size) + " bytes, not " + std::to_string(count) +
              " elements");
+      spend_storage(e->size);
       v.array.bytes = zip_->read(*e);
     } else if (count < 0 || static_cast<std::uint64_t>(count) > d_.size()) {
       fail("a torch storage larger than its file");
@@ -510,7 +520,9 @@ class Machine {
       }
       case Global::load_from_bytes: {  // _load_from_bytes(blob): a storage (legacy torch.save layout)
         if (a.size() != 1) fail("_load_from_bytes with " + std::to_string(a.size()) + " arguments");
-        push(load_torch_storage(raw(a[0], "the storage's bytes")));
+        const std::uint32_t storage = load_torch_storage(raw(a[0], "the storage's bytes"));
+        spend_storage(values_[storage].array.bytes.size());  // each call is a new copy
+        push(storage);
         return;
       }
       case Global::rebuild_tensor: {  // _rebuild_tensor_v2(storage, offset, size, stride, requires_grad, hooks, …)
@@ -528,7 +540,7 @@ class Machine {
         const std::int64_t numel = st.array.size(), n = v.array.size();
         // A storage's elements follow the pickle in the legacy layout: a tensor rebuilt inside it would
         // read bytes not yet there.
-        if (st.array.bytes.size() != static_cast<std::size_t>(numel) * es)
+        if (st.array.bytes.size() % es != 0 || st.array.bytes.size() / es != static_cast<std::uint64_t>(numel))
           fail("a tensor over a storage whose elements are not read yet");
         array_bytes_ += static_cast<std::uint64_t>(n) * es;
         if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
@@ -538,8 +550,8 @@ class Machine {
         v.array.bytes.resize(static_cast<std::size_t>(n) * es);
         std::vector<std::int64_t> idx(v.array.shape.size(), 0);
         for (std::int64_t i = 0; i < n; ++i) {
-          std::int64_t src = offset;
-          for (std::size_t k = 0; k < idx.size(); ++k) src += idx[k] * stride[k];
+          __int128 src = offset;  // 64-bit strides times 40-bit indices: no overflow in 128 bits
+          for (std::size_t k = 0; k < idx.size(); ++k) src += static_cast<__int128>(idx[k]) * stride[k];
           if (src < 0 || src >= numel) fail("a tensor reaching outside its storage");
           std::memcpy(v.array.bytes.data() + static_cast<std::size_t>(i) * es,
                       st.array.bytes.data() + static_cast<std::size_t>(src) * es, es);
@@ -681,14 +693,17 @@ class Machine {
     fail("BUILD of a value this reader does not rebuild");
   }
 
+  // An integer of n little-endian bytes as a value: wider than 8 bytes it is kept only as a marker
+  // (torch.save's 10-byte magic number), a value that no integer role accepts.
+  std::uint32_t long_value(std::uint64_t n) {
+    if (n <= 8) return make_int(long_bytes(n));
+    if (n > 16) fail("integer of " + std::to_string(n) + " bytes (at most 16 are read)");
+    need(n);
+    big_integer_ = std::string(reinterpret_cast<const char*>(d_.data() + pos_), n);
+    pos_ += n;
+    return make_text("int", Kind::object);
+  }
   std::int64_t long_bytes(std::uint64_t n) {
-    if (n > 8) {  // kept only as a marker (torch.save's 10-byte magic number); its value is not read
-      if (n > 16) fail("integer of " + std::to_string(n) + " bytes (at most 16 are read)");
-      need(n);
-      big_integer_ = std::string(reinterpret_cast<const char*>(d_.data() + pos_), n);
-      pos_ += n;
-      return 0;
-    }
     need(n);
     std::uint64_t v = 0;
     for (std::uint64_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(d_[pos_ + i]) << (8 * i);
@@ -753,11 +768,11 @@ std::uint32_t Machine::run(std::size_t start) {
         push(make_int(static_cast<std::int64_t>(uint_le(2))));
         break;
       case 0x8a:  // LONG1
-        push(make_int(long_bytes(uint_le(1))));
+        push(long_value(uint_le(1)));
         break;
       case 0x8b: {  // LONG4
         const std::uint64_t n = uint_le(4);
-        push(make_int(long_bytes(n)));
+        push(long_value(n));
         break;
       }
       case 'I':
@@ -1012,7 +1027,8 @@ std::string describe(const PickleValue& v) {
 
 }  // namespace
 
-Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : what_(what), size_(data.size()) {
+Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what)
+    : what_(what), size_(data.size()), array_budget_(8 * size_ + kMaxDenseElements * sizeof(double)) {
   values_.push_back(PickleValue{});  // id 0: None
   static const std::uint8_t legacy[] = {0x80, 0x02, 0x8a, 0x0a, 0x6c, 0xfc, 0x9c, 0x46, 0xf9, 0x20, 0x6a, 0xa8};
   if (data.size() >= sizeof legacy && std::equal(legacy, legacy + sizeof legacy, data.begin()))
@@ -1037,10 +1053,14 @@ Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what) : wh
   if (!pkl) throw InputError(what + ": a zip archive without data.pkl (an .npz?), not a torch.save file");
   const std::string prefix = pkl->name.substr(0, pkl->name.size() - 8);
   if (const ZipEntry* order = zip.find(prefix + "byteorder")) {
+    if (order->size > 16) throw InputError(what + ": " + order->name + " is not a byte order");
     const std::vector<std::uint8_t> b = zip.read(*order);
     if (std::string(b.begin(), b.end()) != "little")
       throw InputError(what + ": a torch.save file in big-endian byte order (re-save it on a little-endian machine)");
   }
+  if (pkl->size > 8 * static_cast<std::uint64_t>(data.size()) + (std::uint64_t{64} << 20))
+    throw InputError(what + ": " + pkl->name + " declares " + std::to_string(pkl->size) +
+                     " bytes, more than the file allows");
   const std::vector<std::uint8_t> program = zip.read(*pkl);
   const std::string where = what_ + ":" + pkl->name;  // Machine keeps a reference
   Machine m(program, where, values_);
@@ -1062,8 +1082,7 @@ const PickleValue* Pickle::find(const PickleValue& dict, const std::string& key)
 }
 
 NpyArray Pickle::to_array(const PickleValue& v, const std::string& key) const {
-  std::uint64_t budget = kMaxDenseElements * sizeof(double);
-  return to_array(v, key, 0, budget);
+  return to_array(v, key, 0, array_budget_);
 }
 
 NpyArray Pickle::to_array(const PickleValue& v, const std::string& key, int depth, std::uint64_t& budget) const {
@@ -1151,8 +1170,7 @@ NpzArchive Pickle::arrays() const {
   const PickleValue& r = root();
   if (r.kind != Kind::dict) throw InputError(what_ + ": the pickle holds " + describe(r) + " (expected a dict)");
   NpzArchive out;
-  // All arrays together: at most 8× the file plus what one dense sparse matrix may take.
-  std::uint64_t budget = 8 * size_ + kMaxDenseElements * sizeof(double);
+  std::uint64_t& budget = array_budget_;
   for (std::size_t i = 0; i + 1 < r.items.size(); i += 2) {
     const PickleValue& k = at(r.items[i]);
     const PickleValue& v = at(r.items[i + 1]);

@@ -82,6 +82,7 @@ ZipReader::ZipReader(std::span<const std::uint8_t> data, const std::string& what
     const std::string name = st.name;
     if (!name.empty() && name.back() == '/') continue;  // folder entry
     check_declared_size(st, data.size(), what + ":" + name);
+    by_name_.try_emplace(name, entries_.size());
     entries_.push_back({name, st.size, static_cast<std::uint64_t>(i)});
   }
 }
@@ -89,9 +90,8 @@ ZipReader::ZipReader(std::span<const std::uint8_t> data, const std::string& what
 ZipReader::~ZipReader() = default;
 
 const ZipEntry* ZipReader::find(const std::string& name) const {
-  for (const ZipEntry& e : entries_)
-    if (e.name == name) return &e;
-  return nullptr;
+  const auto it = by_name_.find(name);
+  return it == by_name_.end() ? nullptr : &entries_[it->second];
 }
 
 ZipReader::Member::Member(std::unique_ptr<State> s) : s_(std::move(s)) {}

@@ -107,7 +107,7 @@ std::optional<RecordedSequence> read_dip_imu_sequence(const std::string& path, s
   m["mocap_framerate"] = NpyArray::from_doubles(std::span<const double>(&kDipFps, 1), {});
   r.motion = amass_motion_from_archive(m, path);
   r.imu = imus_from_arrays(acc, {kLocationCount * 3, 0}, ori, {kLocationCount * 9, 0}, kSitesInOrder, count, kDipFps,
-                           path + ":imu_ori");
+                           path + ":imu_acc", path + ":imu_ori");
   return r;
 }
 

@@ -44,7 +44,7 @@ void turn_imus(ImuSequence& imu, double radians) {
 
 ImuSequence imus_from_arrays(const std::vector<double>& acc, ImuArrayLayout acc_layout, const std::vector<double>& ori,
                              ImuArrayLayout ori_layout, const std::array<int, kLocationCount>& site, std::size_t frames,
-                             double fps, const std::string& what) {
+                             double fps, const std::string& acc_what, const std::string& ori_what) {
   ImuSequence imu;
   imu.fps = fps;
   imu.acceleration.resize(frames);
@@ -58,10 +58,14 @@ ImuSequence imus_from_arrays(const std::vector<double>& acc, ImuArrayLayout acc_
       const double* a = acc.data() + ai;
       const double* o = ori.data() + oi;
       imu.acceleration[t][l] = Eigen::Vector3d(a[0], a[1], a[2]);
+      if (!(imu.acceleration[t][l].cwiseAbs().maxCoeff() <= kMaxRecordedAcceleration))
+        throw InputError(acc_what + ": frame " + std::to_string(t) + ", " + kLocationNames[l] +
+                         ": acceleration beyond ±2000 m/s² (or not a number)");
       Eigen::Matrix3d& R = imu.orientation[t][l];
       R << o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8];
       if (!is_rotation(R, 0.05))
-        throw InputError(what + ": frame " + std::to_string(t) + ", " + kLocationNames[l] + ": not a rotation matrix");
+        throw InputError(ori_what + ": frame " + std::to_string(t) + ", " + kLocationNames[l] +
+                         ": not a rotation matrix");
     }
   return imu;
 }
@@ -97,7 +101,7 @@ ImuSequence read_imu_file(const std::string& path) {
     if (!std::isfinite(x)) throw InputError(path + ":ori: holds NaN or infinite values");
   const double fps = imu.fps;
   imu = imus_from_arrays(av, {kLocationCount * 3, 0}, ov, {kLocationCount * 9, 0}, kSitesInOrder,
-                         static_cast<std::size_t>(n), fps, path + ":ori");
+                         static_cast<std::size_t>(n), fps, path + ":acc", path + ":ori");
   return imu;
 }
 

@@ -52,7 +52,8 @@ std::optional<RecordedSequence> read_imuposer_sequence(const std::string& path, 
   m["mocap_framerate"] = NpyArray::from_doubles(std::span<const double>(&fps, 1), {});
   if (const PickleValue* b = p.find(p.root(), "betas")) m["betas"] = p.to_array(*b, "betas");
   r.motion = amass_motion_from_archive(m, path);
-  r.imu = imus_from_arrays(iv, {60, 0}, iv, {60, 15}, kSitesInOrder, static_cast<std::size_t>(n), fps, path + ":imu");
+  r.imu = imus_from_arrays(iv, {60, 0}, iv, {60, 15}, kSitesInOrder, static_cast<std::size_t>(n), fps, path + ":imu",
+                           path + ":imu");
   return r;
 }
 

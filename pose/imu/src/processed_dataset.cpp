@@ -70,11 +70,15 @@ ProcessedSequence make_sequence(const NpyArray& pose, const NpyArray* tran, cons
     r.motion.frames[static_cast<std::size_t>(t)].translation = Eigen::Vector3d(tv[3 * t], tv[3 * t + 1], tv[3 * t + 2]);
   if (shape) {
     const std::vector<double> b = shape->to_doubles();
+    if (shape->shape.size() != 1 || b.empty() || b.size() > 300)
+      throw InputError(what + ": shape (betas) of 1 to 300 numbers expected (one vector per sequence)");
+    for (const double x : b)
+      if (!std::isfinite(x)) throw InputError(what + ": shape (betas) holds NaN or infinite values");
     r.motion.betas = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
   }
   r.imu = imus_from_arrays(av, {static_cast<std::size_t>(acc_sites) * 3, 0}, ov,
                            {static_cast<std::size_t>(ori_sites) * 9, 0}, kSitesInOrder, static_cast<std::size_t>(n),
-                           fps, what + ": ori");
+                           fps, what + ": acc", what + ": ori");
   out.data = std::move(r);
   return out;
 }
@@ -99,8 +103,11 @@ ProcessedSet read_processed_set(const std::string& path, double fps) {
     set.fps = fps > 0 ? fps : kProcessedFolderFps;
     check_frame_rate(set.fps, "--fps");
     const std::vector<NpyArray> pose = list_file(dir / "pose.pt");
+    // A name that exists in the folder in any form (a dangling or looping link, an unreadable file) is
+    // read, and fails naming itself; only a missing one is absent.
+    const auto present = [&](const char* name) { return fs::exists(fs::symlink_status(dir / name, ec)); };
     const auto optional_list = [&](const char* name) -> std::optional<std::vector<NpyArray>> {
-      if (!fs::exists(dir / name, ec)) return std::nullopt;
+      if (!present(name)) return std::nullopt;
       std::vector<NpyArray> v = list_file(dir / name);
       check_count(v.size(), pose.size(), (dir / name).string());
       return v;
@@ -109,13 +116,13 @@ ProcessedSet read_processed_set(const std::string& path, double fps) {
     const char* acc_name = "accs.pt";
     const char* ori_name = "oris.pt";
     set.imus = "accs.pt, oris.pt (recorded)";
-    if (!fs::exists(dir / acc_name, ec) && !fs::exists(dir / ori_name, ec)) {
+    if (!present(acc_name) && !present(ori_name)) {
       acc_name = "vacc.pt";
       ori_name = "vrot.pt";
       set.imus = "vacc.pt, vrot.pt (the official virtual IMUs)";
     }
     for (const char* f : {acc_name, ori_name})
-      if (!fs::exists(dir / f, ec))
+      if (!present(f))
         throw InputError((dir / f).string() +
                          ": missing (a processed set holds accs.pt + oris.pt or vacc.pt + vrot.pt)");
     const auto acc = optional_list(acc_name), ori = optional_list(ori_name);

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -218,6 +219,11 @@ class Trainer {
     summary_.epochs = start_epoch_;
     for (int epoch = start_epoch_; epoch < o_.max_epochs; ++epoch) {
       TrainProgress p = train_epoch(epoch);
+      if (!std::isfinite(p.train_loss))  // nothing to keep, and nothing later can recover from it
+        throw InputError("training diverged in epoch " + std::to_string(p.epoch) +
+                         ": the loss is not a number (do the shards hold values too large for float32? check the "
+                         "IMUs they were made from); nothing was written to " +
+                         o_.out);
       p.val_loss = validation_loss(p.train_loss);
       summary_.epochs = epoch + 1;
       keep_if_best(p);

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -308,6 +309,15 @@ void check_report_options(const ReportOptions& o) {
         throw InputError("sequence name '" + o.sequences[i].name + "' appears twice");
     if (o.sequences[i].motion.frame_count() < 3)
       throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
+    if (const std::optional<ImuSequence>& imu = o.sequences[i].imu) {  // checked now, not after other videos
+      const int want = resample(o.sequences[i].motion, kModelFps).frame_count();
+      const int got = imu->frame_count() >= 2 && std::abs(imu->fps - kModelFps) > 1e-9
+                          ? resample_imus(*imu, kModelFps).frame_count()
+                          : imu->frame_count();
+      if (got != want)
+        throw InputError(o.sequences[i].imu_path + ": " + std::to_string(got) + " frames at 25 Hz, its motion " +
+                         std::to_string(want) + " (not the same recording?)");
+    }
     if (o.sequences[i].imu.has_value() != o.sequences[0].imu.has_value())
       throw InputError("sequence '" + o.sequences[i].name +
                        "': " + (o.sequences[i].imu ? "recorded IMUs, but '" : "virtual IMUs, but '") +
@@ -520,12 +530,15 @@ std::vector<ReportSequence> sequences_from_folder(const std::string& motions_dir
   std::vector<ReportSequence> out;
   for (const std::string& f : list_motions(motions_dir)) {
     ReportSequence s;
-    std::string name = fs::relative(f, motions_dir).replace_extension().string();
-    std::replace(name.begin(), name.end(), '/', '_');
+    // The path below the folder, '/' as '_' and anything outside [A-Za-z0-9_.-] as '_' too (folder names
+    // from datasets hold spaces and brackets; a name that then repeats is refused as any repeat is).
+    std::string name = fs::path(f).lexically_relative(motions_dir).replace_extension().string();
+    for (char& c : name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-')) c = '_';
     s.name = name;
     s.motion = read_amass_motion(f);
     if (!imu_dir.empty()) {
-      s.imu_path = (fs::path(imu_dir) / fs::relative(f, motions_dir)).string();
+      s.imu_path = (fs::path(imu_dir) / fs::path(f).lexically_relative(motions_dir)).string();
       if (!fs::is_regular_file(s.imu_path, ec))
         throw InputError(s.imu_path + ": no recorded IMUs for " + f + " (the IMU folder mirrors the motions' layout)");
       s.imu = read_imu_file(s.imu_path);

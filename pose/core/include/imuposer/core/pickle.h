@@ -63,11 +63,12 @@ class Pickle {
   std::string text_of(const PickleValue& v) const;
 
   // `v` as an array: a numpy array, a chumpy object's array, a sparse matrix made dense (refused above
-  // 2^26 elements), a number (0-d, f64) or a flat list/tuple of numbers (1-d, f64). Throws naming `key`.
+  // 2^24 elements), a number (0-d, f64) or a flat list/tuple of numbers (1-d, f64). Throws naming `key`,
+  // also once all results together would exceed the budget below.
   NpyArray to_array(const PickleValue& v, const std::string& key) const;
 
   // The root dict's entries that are arrays by to_array (others — strings, nested dicts — left out),
-  // keyed by their text; together at most 8× the file's size plus one dense 2^26-element matrix.
+  // keyed by their text; from the same budget as to_array.
   // Throws when the root is not a dict.
   NpzArchive arrays() const;
 
@@ -76,7 +77,10 @@ class Pickle {
   NpyArray to_array(const PickleValue& v, const std::string& key, int depth, std::uint64_t& budget) const;
 
   std::string what_;
-  std::uint64_t size_ = 0;           // the pickle's bytes
+  std::uint64_t size_ = 0;  // the pickle's bytes
+  // What to_array/arrays results may still take, all calls together: 8× the file plus one dense
+  // 2^24-element matrix (a list of one tensor 40 times is 40 copies).
+  mutable std::uint64_t array_budget_ = 0;
   std::vector<PickleValue> values_;  // the arena; values_[0] is None
   std::uint32_t root_ = 0;
 };

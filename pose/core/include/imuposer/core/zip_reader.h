@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace imuposer {
@@ -54,6 +55,7 @@ class ZipReader {
   struct State;
   std::unique_ptr<State> s_;
   std::vector<ZipEntry> entries_;
+  std::unordered_map<std::string, std::size_t> by_name_;  // entries_ index (the first of a name)
   std::string what_;
 };
 

@@ -20,10 +20,13 @@ struct ImuArrayLayout {
 };
 // Recorded IMU arrays → an ImuSequence of `frames` frames at `fps`, location l taken from site `site[l]`.
 // Orientations must be rotations within 0.05 (float32 device data is within ~1e-6; the bound catches
-// zeros, scalings and reflections): InputError "WHAT: frame T, LOC: not a rotation matrix" otherwise.
+// zeros, scalings and reflections): InputError "ORI_WHAT: frame T, LOC: not a rotation matrix"
+// otherwise; accelerations at most kMaxRecordedAcceleration in each axis ("ACC_WHAT: frame T, LOC: …"):
+// beyond it no phone sensor reads, and float32 training shards would overflow.
+inline constexpr double kMaxRecordedAcceleration = 2000.0;  // m/s², ≈ 200 g
 ImuSequence imus_from_arrays(const std::vector<double>& acc, ImuArrayLayout acc_layout, const std::vector<double>& ori,
                              ImuArrayLayout ori_layout, const std::array<int, kLocationCount>& site, std::size_t frames,
-                             double fps, const std::string& what);
+                             double fps, const std::string& acc_what, const std::string& ori_what);
 inline constexpr std::array<int, kLocationCount> kSitesInOrder = {0, 1, 2, 3, 4};
 // Writes atomically (float64, `ori` as (N, 5, 9)).
 void write_imu_file(const ImuSequence& imu, const std::string& path);
