@@ -99,6 +99,18 @@ TEST(Packet, EarbudsAxesAsTheOfficialReceiverFixesThem) {
     earbuds_to_phone_axes(e);
     EXPECT_NEAR(std::abs(e.orientation.dot(out)), 1.0, 1e-7);
   }
+  // The inverse, for replays: any orientation survives the round trip.
+  for (int k = 0; k < 200; ++k) {
+    ImuPacket r;
+    r.orientation = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.031 * k * k, Eigen::Vector3d(std::sin(k), std::cos(3 * k), 0.5).normalized()));
+    r.acceleration = Eigen::Vector3d(k, -2.0 * k, 0.5);
+    ImuPacket e = r;
+    phone_to_earbuds_axes(e);
+    earbuds_to_phone_axes(e);
+    EXPECT_NEAR(std::abs(e.orientation.dot(r.orientation)), 1.0, 1e-9) << k;
+    EXPECT_TRUE(e.acceleration.isApprox(r.acceleration)) << k;
+  }
 }
 
 }  // namespace

@@ -238,6 +238,27 @@ void earbuds_to_phone_axes(ImuPacket& p) {
   p.acceleration = Eigen::Vector3d(-p.acceleration.x(), p.acceleration.z(), p.acceleration.y());
 }
 
+void phone_to_earbuds_axes(ImuPacket& p) {
+  // Wanted: R with scipy angles (a, b, c) such that Rz(b) Ry(c) Rx(−a) is the given rotation. Of the
+  // given rotation's two decompositions (a2, b2, c2) — Rz(c2) Ry(b2) Rx(a2) — take the one whose c2 lies in
+  // [−π/2, π/2]: then (a, b, c) = (−a2, c2, b2) is itself scipy's decomposition of R.
+  const Eigen::Matrix3d G = p.orientation.toRotationMatrix();
+  double b2 = std::asin(std::clamp(-G(2, 0), -1.0, 1.0));
+  double a2 = std::atan2(G(2, 1), G(2, 2)), c2 = std::atan2(G(1, 0), G(0, 0));
+  if (std::abs(c2) > M_PI / 2) {  // the other decomposition: (a2 + π, π − b2, c2 + π)
+    a2 += M_PI;
+    b2 = M_PI - b2;
+    c2 += c2 > 0 ? -M_PI : M_PI;
+  }
+  const double a = -a2, b = c2, c = b2;
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(c, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  p.orientation = Eigen::Quaterniond(R).normalized();
+  p.acceleration = Eigen::Vector3d(-p.acceleration.x(), p.acceleration.z(), p.acceleration.y());
+}
+
 std::string official_slot_name(Side side, DeviceKind device) {
   static const char* devices[kDeviceKinds] = {"phone", "watch", "headphone"};
   return std::string(side == Side::left ? "Left_" : "Right_") + devices[static_cast<int>(device)];

@@ -88,6 +88,9 @@ ParseResult parse_packet(std::string_view datagram);
 // The official receiver's earbuds correction: the headphone app reports its axes differently from the
 // phone's. Euler angles (xyz) (x, y, z) → (−x, z, y), acceleration (x, y, z) → (−x, z, y).
 void earbuds_to_phone_axes(ImuPacket& p);
+// Its inverse (what the headphone app would send for a reading in the phone's axes), for replays:
+// earbuds_to_phone_axes(phone_to_earbuds_axes(p)) is p.
+void phone_to_earbuds_axes(ImuPacket& p);
 
 // The device slot name the official receiver uses ("Left_phone", "Right_watch", "Left_headphone").
 std::string official_slot_name(Side side, DeviceKind device);
