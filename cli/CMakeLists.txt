@@ -26,6 +26,8 @@ add_executable(imuposer-model
   model_convert.cpp
   report.cpp
   demo.cpp
+  live.cpp
+  live_replay.cpp
 )
-target_link_libraries(imuposer-model PRIVATE imuposer::report CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imuposer-model PRIVATE imuposer::report imuposer::live_pose CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

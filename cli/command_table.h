@@ -36,7 +36,8 @@ inline constexpr std::array kCommands = {
     Command{"motion import", "Import BVH, ASF/AMC or AMASS motion onto SMPL's 24 joints (AMASS-schema .npz)",
             Program::core},
     Command{"dataset", "Datasets researchers hold: import them as motions + recorded IMUs", Program::core},
-    Command{"dataset import", "Import DIP-IMU or the IMUPoser dataset (.pkl) → motions/ and imu/ by subject",
+    Command{"dataset import",
+            "Import DIP-IMU, the IMUPoser dataset (.pkl) or the official processed .pt files → motions/ and imu/",
             Program::core},
     Command{"synth", "Synthesize IMU + pose training shards from AMASS-schema motions (split by subject)",
             Program::core},
@@ -55,6 +56,10 @@ inline constexpr std::array kCommands = {
     Command{"figure", "The paper's figures and table from results.json files (SVG, PDF, PNG; Markdown/LaTeX/CSV)",
             Program::core},
     Command{"demo", "The full pipeline on the embedded defaults → a report (index.html)", Program::model},
+    Command{"live", "Live mode: the IMUPoser apps' UDP streams in, device tracking, a pose out at 25 Hz",
+            Program::model},
+    Command{"live replay", "Stream a motion's virtual devices to a live instance over UDP, as the apps would",
+            Program::model},
 };
 
 // The table's entry for `path`; std::logic_error for a name missing from the table (a programming error).

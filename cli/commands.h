@@ -23,5 +23,7 @@ void add_render(CLI::App& app);
 void add_report(CLI::App& app);
 void add_figure(CLI::App& app);
 void add_demo(CLI::App& app);
+CLI::App* add_live(CLI::App& app);
+void add_live_replay(CLI::App& live);
 
 }  // namespace imuposer::cli

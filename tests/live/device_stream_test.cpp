@@ -60,6 +60,19 @@ TEST(DeviceStream, JitteredLateAndDuplicatePacketsResampleToTheTruth) {
   EXPECT_GT(stream.late(), 0);
 }
 
+// A sender that falls 0.3 s behind (a busy phone): the offset follows it within the kept 2 s, so the
+// ticks find samples again instead of staying after the newest one.
+TEST(DeviceStream, ASenderFallingBehindIsFollowed) {
+  DeviceStream s;
+  int found_late = 0;
+  for (int i = 0; i < 600; ++i) {
+    const double t = 0.01 * i, lag = t < 2.0 ? 0.01 : 0.31;
+    s.add({t, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()}, t + lag);
+    if (t > 4.5 && i % 4 == 0 && s.at(t + lag - 0.06)) ++found_late;
+  }
+  EXPECT_EQ(found_late, 37);  // every tick from 4.5 s on (the 2 s of memory have passed): 452, 456, … 596
+}
+
 TEST(DeviceStream, DropoutsRestartsAndMemoryAreBounded) {
   DeviceStream s;
   for (int i = 0; i < 100; ++i) {

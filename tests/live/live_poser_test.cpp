@@ -35,9 +35,9 @@ double max_difference(const Pose& a, const Pose& b) {
 // unrefined, as refinement's warm start carries the earlier frames' corrections by design).
 TEST(LivePoser, StreamedDevicesGiveTheOnlineEstimateAndALeavingDeviceLeavesNothing) {
   const PoseModel model = PoseModel::load_default();
-  const Motion motion = test::walking_motion(240, 25, 0.4);
+  const Motion motion = test::walking_motion(170, 25, 0.4);
   const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
-  const int n = imu.frame_count(), leave = 150;
+  const int n = imu.frame_count(), leave = 135;
   const int lw = static_cast<int>(Location::lw), rp = static_cast<int>(Location::rp);
   const auto stream = [&](bool refine) {
     LivePoseOptions lo;

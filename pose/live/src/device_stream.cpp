@@ -12,8 +12,8 @@ void DeviceStream::add(const StreamSample& s, double arrival_time) {
     offset_.reset();
     ++restarts_;
   }
-  const double offset = arrival_time - s.sensor_time;
-  if (!offset_ || offset < *offset_) offset_ = offset;
+  StreamSample sample = s;
+  sample.arrival_offset = arrival_time - s.sensor_time;
   const auto it = std::lower_bound(samples_.begin(), samples_.end(), s.sensor_time,
                                    [](const StreamSample& a, double t) { return a.sensor_time < t; });
   if (it != samples_.end() && it->sensor_time == s.sensor_time) {
@@ -21,9 +21,12 @@ void DeviceStream::add(const StreamSample& s, double arrival_time) {
     return;
   }
   if (it != samples_.end()) ++late_;
-  samples_.insert(it, s);
+  samples_.insert(it, sample);
   while (samples_.size() > 2 && samples_.front().sensor_time < samples_.back().sensor_time - o_.keep_s)
     samples_.pop_front();
+  double offset = samples_.front().arrival_offset;
+  for (const StreamSample& k : samples_) offset = std::min(offset, k.arrival_offset);
+  offset_ = offset;
 }
 
 std::optional<double> DeviceStream::newest_time() const {

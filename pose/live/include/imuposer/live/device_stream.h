@@ -1,10 +1,10 @@
 // One device's samples, placed on the receiver's clock and resampled to its ticks (25 Hz).
 //
 // Time: a sample's receiver time is its sensor time plus the device's clock offset, the smallest
-// (arrival − sensor time) seen so far — the least-delayed packet's — so network jitter does not move the
-// samples, only a packet that came faster than all before it does (and then the offset only shrinks).
-// Drift between the clocks is not modelled (ppm: well under a frame in a session). A sensor time that
-// jumps back by more than `restart_s` is a restarted app: the stream starts over.
+// (arrival − sensor time) among the samples kept (the last keep_s) — the least-delayed packet's — so
+// network jitter does not move the samples; and a sender that falls behind (a busy phone, clock drift)
+// moves the offset with it within keep_s, instead of leaving every tick after its newest sample. A
+// sensor time that jumps back by more than `restart_s` is a restarted app: the stream starts over.
 //
 // Samples are kept in sensor-time order (late packets are inserted where they belong; an exact duplicate
 // is dropped) and values between them are interpolated: orientation by slerp, acceleration linearly.
@@ -21,6 +21,7 @@ struct StreamSample {
   double sensor_time = 0;  // seconds, the device's monotonic clock
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double arrival_offset = 0;  // receiver time at arrival − sensor_time (filled by add)
 };
 
 struct StreamOptions {

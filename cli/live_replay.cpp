@@ -1,0 +1,222 @@
+// `imuposer live replay --motion M.npz --combo lw_rp --to HOST:PORT [--rate 100] [--duration S] [--loss P]
+//                       [--duplicate P] [--reorder P] [--delay-ms D] [--jitter-ms J] [--leave LOC@S]
+//                       [--join LOC@S] [--seed N] [--body FILE]`
+// Streams the virtual devices of a motion to a live instance as the apps would: one IMU datagram per
+// device and sample (virtual IMUs on the body, --rate Hz, device axes along the bone, acceleration in the
+// device frame, the earbuds in their own axes), a status message per phone every 0.5 s (screen on in a
+// hand; off and near in a pocket), in real time on the devices' own sensor clock. Devices for the
+// combination: a wrist → the watch on it (a second wrist: the phone in that hand), a pocket → the phone,
+// the head → the earbuds. Impairments are drawn from --seed: loss, duplication, reordering (a datagram held
+// back behind the next), delay plus uniform jitter; --leave/--join stop or start the device at a location.
+// The motion repeats until --duration (default: its length once).
+#include <netdb.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <queue>
+#include <random>
+#include <sstream>
+#include <sys/socket.h>
+#include <thread>
+
+#include "command_table.h"
+#include "commands.h"
+#include "common_options.h"
+#include "imuposer/body/body_model_io.h"
+#include "imuposer/core/error.h"
+#include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/live/packet.h"
+#include "imuposer/motion/heading.h"
+
+namespace imuposer::cli {
+
+namespace {
+
+struct Device {
+  Location location;
+  DeviceKind kind;
+  Side side;
+  std::string status;  // phones: their status message body
+  double leave = 1e300, join = -1;
+};
+
+std::vector<Device> devices_for(LocationSet set, const std::string& combo) {
+  std::vector<Device> out;
+  bool watch = false, phone = false;
+  for (int l = 0; l < kLocationCount; ++l) {
+    const Location loc = static_cast<Location>(l);
+    if (!set.has(loc)) continue;
+    const Side side = (loc == Location::lw || loc == Location::lp) ? Side::left : Side::right;
+    if (loc == Location::h) {
+      out.push_back({loc, DeviceKind::earbuds, Side::left, ""});
+    } else if ((loc == Location::lw || loc == Location::rw) && !watch) {
+      watch = true;
+      out.push_back({loc, DeviceKind::watch, side, ""});
+    } else {
+      if (phone) throw InputError("--combo " + combo + ": needs two phones (one phone, one watch and earbuds here)");
+      phone = true;
+      const bool hand = loc == Location::lw || loc == Location::rw;
+      out.push_back({loc, DeviceKind::phone, side, hand ? "screen=on proximity=far" : "screen=off proximity=near"});
+    }
+  }
+  return out;
+}
+
+// "lw@3.5" → location and seconds.
+std::pair<Location, double> parse_at(const std::string& text, const std::string& flag) {
+  const std::size_t at = text.find('@');
+  try {
+    if (at == std::string::npos) throw std::invalid_argument(text);
+    const LocationSet s = parse_location_set(text.substr(0, at));
+    if (s.size() != 1) throw std::invalid_argument(text);
+    int l = 0;
+    while (!s.has(static_cast<Location>(l))) ++l;
+    return {static_cast<Location>(l), std::stod(text.substr(at + 1))};
+  } catch (const std::exception&) {
+    throw InputError(flag + " " + text + ": expected LOCATION@SECONDS (e.g. lw@3.5)");
+  }
+}
+
+}  // namespace
+
+void add_live_replay(CLI::App& live) {
+  auto* cmd = add_command(live, "live replay");
+  struct Args {
+    std::string motion, combo, to, body;
+    std::vector<std::string> leave, join;
+    double rate = 100, duration = 0, loss = 0, duplicate = 0, reorder = 0, delay_ms = 0, jitter_ms = 0;
+    unsigned long long seed = 0;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--motion", a->motion, "The motion the devices follow (AMASS-schema .npz)")->required();
+  cmd->add_option("--combo", a->combo, "Where devices are: lw_rp, h, … (see `imuposer combos`)")->required();
+  cmd->add_option("--to", a->to, "The live instance: HOST:PORT")->required();
+  cmd->add_option("--rate", a->rate, "Samples per second per device")->default_val(100);
+  cmd->add_option("--duration", a->duration, "Seconds to stream (the motion repeats; 0: once)")->default_val(0);
+  cmd->add_option("--loss", a->loss, "Share of datagrams dropped")->default_val(0);
+  cmd->add_option("--duplicate", a->duplicate, "Share of datagrams sent twice")->default_val(0);
+  cmd->add_option("--reorder", a->reorder, "Share of datagrams held back behind the next")->default_val(0);
+  cmd->add_option("--delay-ms", a->delay_ms, "Network delay")->default_val(0);
+  cmd->add_option("--jitter-ms", a->jitter_ms, "Uniform extra delay, 0 to this")->default_val(0);
+  cmd->add_option("--leave", a->leave, "LOCATION@SECONDS: that device stops (e.g. lw@3)");
+  cmd->add_option("--join", a->join, "LOCATION@SECONDS: that device starts late");
+  cmd->add_option("--seed", a->seed, "Seed of the impairments")->default_val(0);
+  add_body_option(*cmd, a->body);
+  cmd->callback([a] {
+    for (const auto& [v, name] :
+         {std::pair{a->loss, "--loss"}, {a->duplicate, "--duplicate"}, {a->reorder, "--reorder"}})
+      if (!(v >= 0 && v < 1)) throw InputError(std::string(name) + " must be in [0, 1)");
+    if (!(a->rate >= 1 && a->rate <= 1000)) throw InputError("--rate must be in 1–1000 Hz");
+    if (!(a->delay_ms >= 0 && a->jitter_ms >= 0 && a->duration >= 0))
+      throw InputError("--delay-ms, --jitter-ms and --duration must be ≥ 0");
+    const LocationSet set = parse_location_set(a->combo);
+    std::vector<Device> devices = devices_for(set, a->combo);
+    for (const auto& [list, leaving] : {std::pair{&a->leave, true}, {&a->join, false}})
+      for (const std::string& t : *list) {
+        const auto [loc, at] = parse_at(t, leaving ? "--leave" : "--join");
+        bool found = false;
+        for (Device& d : devices)
+          if (d.location == loc) {
+            (leaving ? d.leave : d.join) = at;
+            found = true;
+          }
+        if (!found) throw InputError(t + ": no device at " + kLocationNames[static_cast<int>(loc)] + " in " + a->combo);
+      }
+    const BodyModel body = load_body_or_default(a->body);
+    const Motion motion = face_forward_at_start(read_amass_motion(a->motion));
+    const ImuSequence imu = synthesize_imus(body, motion, a->rate);
+    if (imu.frame_count() < 2) throw InputError(a->motion + ": too short to stream");
+    const std::size_t colon = a->to.rfind(':');
+    addrinfo hints{};
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* res = nullptr;
+    if (colon == std::string::npos ||
+        getaddrinfo(a->to.substr(0, colon).c_str(), a->to.substr(colon + 1).c_str(), &hints, &res) != 0 || !res)
+      throw InputError("--to " + a->to + ": expected HOST:PORT");
+    const int fd = ::socket(res->ai_family, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) throw InputError(std::string("cannot open a UDP socket (") + std::strerror(errno) + ")");
+    std::mt19937_64 rng(a->seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double seconds = a->duration > 0 ? a->duration : (imu.frame_count() - 1) / a->rate;
+    const double period = imu.frame_count() / a->rate;  // one pass; the motion repeats after it
+    struct Pending {
+      double at;
+      long order;
+      std::string bytes;
+      bool operator>(const Pending& o) const { return at != o.at ? at > o.at : order > o.order; }
+    };
+    std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> queue;
+    long order = 0, sent = 0, dropped = 0;
+    std::optional<Pending> held;  // a reordered datagram: goes out after the next one
+    const auto emit = [&](double t, std::string bytes) {
+      if (u(rng) < a->loss) {
+        ++dropped;
+        return;
+      }
+      const double at = t + (a->delay_ms + u(rng) * a->jitter_ms) / 1000;
+      const int copies = u(rng) < a->duplicate ? 2 : 1;
+      for (int c = 0; c < copies; ++c) {
+        Pending p{at + c * 0.001, order++, bytes};
+        if (!held && u(rng) < a->reorder) {
+          held = p;
+          continue;
+        }
+        queue.push(p);
+        if (held) {
+          held->at = std::max(held->at, p.at) + 1e-4;
+          queue.push(*held);
+          held.reset();
+        }
+      }
+    };
+    const double unix0 = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const auto start = std::chrono::steady_clock::now();
+    const auto clock = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const auto flush_until = [&](double t) {
+      while (!queue.empty() && queue.top().at <= t) {
+        const double wait = queue.top().at - clock();
+        if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+        const std::string& b = queue.top().bytes;
+        if (::sendto(fd, b.data(), b.size(), 0, res->ai_addr, res->ai_addrlen) >= 0) ++sent;
+        queue.pop();
+      }
+    };
+    double next_status = 0;
+    for (long k = 0;; ++k) {
+      const double t = k / a->rate;
+      if (t > seconds) break;
+      const long f = k % imu.frame_count();
+      (void)period;
+      for (const Device& d : devices) {
+        if (t < d.join || t >= d.leave) continue;
+        const int l = static_cast<int>(d.location);
+        ImuPacket p;
+        p.orientation = Eigen::Quaterniond(imu.orientation[f][l]).normalized();
+        p.acceleration = imu.orientation[f][l].transpose() * imu.acceleration[f][l];
+        if (d.kind == DeviceKind::earbuds) phone_to_earbuds_axes(p);
+        char buf[400];
+        std::snprintf(buf, sizeof buf, "%s;%s:%.6f %.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g",
+                      d.side == Side::left ? "left" : "right",
+                      d.kind == DeviceKind::phone   ? "phone"
+                      : d.kind == DeviceKind::watch ? "watch"
+                                                    : "headphone",
+                      unix0 + t, t, p.acceleration.x(), p.acceleration.y(), p.acceleration.z(), p.orientation.x(),
+                      p.orientation.y(), p.orientation.z(), p.orientation.w());
+        emit(t, buf);
+        if (!d.status.empty() && t >= next_status)
+          emit(t, std::string(d.side == Side::left ? "left" : "right") + ";phone;status:" + d.status);
+      }
+      if (t >= next_status) next_status += 0.5;
+      flush_until(t);
+    }
+    if (held) queue.push(*held);
+    flush_until(1e300);
+    freeaddrinfo(res);
+    ::close(fd);
+    std::cout << "replay: " << sent << " datagrams sent, " << dropped << " dropped, over " << seconds << " s\n";
+  });
+}
+
+}  // namespace imuposer::cli
