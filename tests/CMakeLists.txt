@@ -76,6 +76,8 @@ add_test(NAME cli.render_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.dataset_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dataset_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.live_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/live_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.motion_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/motion_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 # The whole demo (96 items, ~75 s in a release build): not repeated under the sanitizers, where the

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The live mode end to end over loopback, as a user runs it: `imuposer live` receiving what
+# `imuposer live replay` streams (a walk with a watch on the left wrist and a phone in the right pocket,
+# 5 % loss, duplicates, reordering, jitter; the watch leaving at 3 s) plus malformed datagrams; the JSON
+# lines and the official text format it sends; its recording rendered by `report`; bad ports and flags.
+# Usage: live_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
+bin=$1
+src=$2
+source "$(dirname "$0")/lib.sh"
+py=/usr/bin/python3
+base=$((21000 + ($$ % 4000) * 10))  # 5 receiving ports and 2 for the outputs, per test process
+listen() {  # PORT SECONDS FILE: every datagram received, one per line
+  "$py" -c '
+import socket, sys, time
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1]))); s.settimeout(0.5)
+end = time.time() + float(sys.argv[2])
+with open(sys.argv[3], "w") as f:
+    while time.time() < end:
+        try: d = s.recv(65536)
+        except socket.timeout: continue
+        f.write(d.decode("utf-8", "replace").rstrip("\n") + "\n"); f.flush()
+' "$1" "$2" "$3" &
+}
+listen $((base + 5)) 12 "$tmp/json.txt"
+listen $((base + 6)) 12 "$tmp/official.txt"
+"$bin" live --bind 127.0.0.1 --ports "$base-$((base + 4))" --out-udp "127.0.0.1:$((base + 5))" \
+  --official-out "127.0.0.1:$((base + 6))" --duration 8 --record "$tmp/rec" >"$tmp/live.out" 2>"$tmp/live.err" &
+live=$!
+for _ in $(seq 100); do grep -q "receiving on" "$tmp/live.err" 2>/dev/null && break; sleep 0.1; done
+"$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --to "127.0.0.1:$base" --loss 0.05 \
+  --duplicate 0.02 --reorder 0.02 --jitter-ms 10 --duration 5 --leave lw@3 --seed 3 >"$tmp/replay.out"
+check "replay streams" grep -q "datagrams sent" "$tmp/replay.out"
+"$py" -c '
+import socket, sys
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); a = ("127.0.0.1", int(sys.argv[1]))
+for d in (b"\x00\xff", b"left;phone:1 2", b"x" * 2000, b"up;phone:1 2 0 0 0 0 0 0 1", b"left;phone:1 2 0 nan 0 0 0 0 1"):
+    s.sendto(d, a)
+' $((base + 2))
+wait $live
+check "live exits 0" test $? -eq 0
+check "every tick of 8 s, none skipped" grep -q "^live: 200 ticks" "$tmp/live.out"
+check "bad datagrams counted by kind" grep -q "bad: too_long=1 not_text=1 unknown_side=1 wrong_count=1 not_finite=1" "$tmp/live.out"
+check "… and logged once per kind" test "$(grep -c 'a bad datagram' "$tmp/live.err")" -eq 5
+sleep 0.5
+"$py" - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the JSON lines and official lines"; }
+import json, math, sys
+t = sys.argv[1]
+lines = [json.loads(l) for l in open(t + "/json.txt") if l.strip()]
+assert len(lines) >= 190, len(lines)
+both = [l for l in lines if l["locations"] == "lw_rp"]
+pocket = [l for l in lines if l["locations"] == "rp"]
+assert len(both) >= 50 and len(pocket) >= 20, (len(both), len(pocket))  # of 75 and 50: a busy machine sends late
+with_devices = [l for l in lines if l["locations"] != "none"]
+# After it left, the watch never comes back (before, a tick may miss a late sample on a busy machine).
+assert all(l["locations"] == "rp" for l in with_devices[-30:]), [l["locations"] for l in with_devices[-30:]]
+assert both[0]["feeds"] == {"lw": "Left_watch", "rp": "Right_phone"}, both[0]["feeds"]
+for l in lines:
+    assert len(l["pose"]) == 72 and all(math.isfinite(x) for x in l["pose"])
+moving = [l for l in both if any(abs(x) > 1e-3 for x in l["pose"])]
+assert len(moving) == len(both)
+off = [l for l in open(t + "/official.txt") if l.strip()]
+assert len(off) >= 190
+a, q = off[-1].strip().rstrip("$").split("#")
+assert len(a.split(",")) == 15 and len(q.split(",")) == 20
+PY
+check "recorded packets" test -s "$tmp/rec/packets.tsv"
+check "recorded poses and IMUs" test -s "$tmp/rec/motions/live.npz" -a -s "$tmp/rec/imu/live.npz"
+"$bin" report --motions "$tmp/rec/motions" --imu "$tmp/rec/imu" --combos lw_rp --size 160x90 --no-refine --out "$tmp/rep" >/dev/null 2>&1
+check "the recording renders with report" test -s "$tmp/rep/videos/live/lw_rp.mp4"
+
+# Bad input: one line, exit 1.
+"$py" -c '
+import socket, sys, time
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1]))); time.sleep(4)
+' $((base + 7)) &
+sleep 0.5
+expect_exit "a port in use" 1 "127.0.0.1:$((base + 7)) is in use" "$bin" live --bind 127.0.0.1 --ports $((base + 7)) --duration 1
+expect_exit "bad ports" 1 "--ports abc: expected ports" "$bin" live --bind 127.0.0.1 --ports abc --duration 1
+expect_exit "a bad output address" 1 "--out-udp nowhere: expected HOST:PORT" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --out-udp nowhere --duration 1
+expect_exit "replay: two phones" 1 "needs two phones" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lp_rp --to 127.0.0.1:$((base + 8))
+expect_exit "replay: leaving where no device is" 1 "no device at h" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --leave h@1 --to 127.0.0.1:$((base + 8))
+wait
+finish
