@@ -14,6 +14,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -229,14 +230,15 @@ CLI::App* add_live(CLI::App& app) {
     constexpr double kTick = 1.0 / 25;
     double next_tick = kTick;
     long late = 0, send_failures = 0;
+    std::vector<double> tick_ms;  // each tick's compute time
     bool calibrated_at = false;
     std::array<bool, kPacketErrorKinds> reported{};
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
     const std::vector<int> ports = parse_ports(a->ports);
     std::cerr << "live: receiving on " << a->bind << " ports " << a->ports << "\n";
-    while (!g_stop && (a->duration == 0 || now() < a->duration)) {
-      const int wait_ms = std::max(0, static_cast<int>((next_tick - now()) * 1000));
+    // Reads every datagram waiting on any port (stamped with the time it is read).
+    const auto drain = [&](int wait_ms) {
       if (::poll(polls.data(), polls.size(), wait_ms) < 0 && errno != EINTR)
         throw InputError(std::string("poll failed (") + std::strerror(errno) + ")");
       for (std::size_t i = 0; i < polls.size(); ++i) {
@@ -260,6 +262,9 @@ CLI::App* add_live(CLI::App& app) {
           }
         }
       }
+    };
+    for (;;) {
+      drain(std::max(0, static_cast<int>((next_tick - now()) * 1000)));
       if (!calibrated_at && a->calibrate_at >= 0 && now() >= a->calibrate_at) {
         calibrated_at = true;
         g_calibrate = true;
@@ -270,9 +275,15 @@ CLI::App* add_live(CLI::App& app) {
         std::cerr << "live: calibrated " << n << " device(s) (largest spread " << spread << "°"
                   << (spread > 5 ? ": a device moved — calibrate again standing still" : "") << ")\n";
       }
-      while (now() >= next_tick) {  // every tick, none skipped; a late one is counted
+      // Every tick, none skipped; a late one is counted. At --duration the ticks still due are run too,
+      // so a run always holds duration × 25 ticks however busy the machine was.
+      const bool ending = g_stop || (a->duration > 0 && now() >= a->duration);
+      while (now() >= next_tick && (a->duration == 0 || next_tick <= a->duration + 1e-9)) {
         if (now() - next_tick > kTick) ++late;
+        drain(0);  // a late tick still sees what arrived meanwhile, stamped when it arrived
+        const double tick_start = now();
         const LiveFrame f = live.tick(next_tick);
+        tick_ms.push_back((now() - tick_start) * 1000);
         if (out_fd >= 0) {
           const std::string line = json_line(f);
           if (::sendto(out_fd, line.data(), line.size(), 0, reinterpret_cast<const sockaddr*>(&out->addr), out->len) <
@@ -288,6 +299,7 @@ CLI::App* add_live(CLI::App& app) {
         if (!a->record.empty()) recorded.push_back(f);
         next_tick += kTick;
       }
+      if (ending) break;
     }
     for (const int fd : fds) ::close(fd);
     if (out_fd >= 0) ::close(out_fd);
@@ -300,6 +312,11 @@ CLI::App* add_live(CLI::App& app) {
               << " without devices), " << c.datagrams << " datagrams (" << c.imu << " IMU, " << c.status
               << " status), bad:" << (errors.str().empty() ? " none" : errors.str())
               << (send_failures ? ", " + std::to_string(send_failures) + " sends failed" : std::string()) << "\n";
+    if (!tick_ms.empty()) {
+      std::sort(tick_ms.begin(), tick_ms.end());
+      std::cout << "live: a tick took " << tick_ms[tick_ms.size() / 2] << " ms (median), "
+                << tick_ms[tick_ms.size() * 99 / 100] << " ms (99th percentile)\n";
+    }
     if (!a->record.empty() && !recorded.empty()) {
       Motion m;
       m.fps = 25;

@@ -81,7 +81,8 @@ TEST(DeviceStream, DropoutsRestartsAndMemoryAreBounded) {
   }
   EXPECT_TRUE(s.at(0.2));
   EXPECT_FALSE(s.at(0.55));  // inside the dropout: no made-up values
-  EXPECT_FALSE(s.at(1.5));   // after the newest sample
+  EXPECT_TRUE(s.at(1.4));    // the newest (0.99 s) held for up to 0.5 s
+  EXPECT_FALSE(s.at(1.6));   // then the device has stopped
   EXPECT_FALSE(s.at(-0.1));  // before the first
   // Ten minutes at 100 Hz: only the last 2 s are kept.
   DeviceStream long_run;

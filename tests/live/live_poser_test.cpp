@@ -35,9 +35,9 @@ double max_difference(const Pose& a, const Pose& b) {
 // unrefined, as refinement's warm start carries the earlier frames' corrections by design).
 TEST(LivePoser, StreamedDevicesGiveTheOnlineEstimateAndALeavingDeviceLeavesNothing) {
   const PoseModel model = PoseModel::load_default();
-  const Motion motion = test::walking_motion(170, 25, 0.4);
+  const Motion motion = test::walking_motion(180, 25, 0.4);
   const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
-  const int n = imu.frame_count(), leave = 135;
+  const int n = imu.frame_count(), leave = 130;
   const int lw = static_cast<int>(Location::lw), rp = static_cast<int>(Location::rp);
   const auto stream = [&](bool refine) {
     LivePoseOptions lo;
@@ -64,15 +64,21 @@ TEST(LivePoser, StreamedDevicesGiveTheOnlineEstimateAndALeavingDeviceLeavesNothi
   const std::vector<LiveFrame> refined = stream(true), raw = stream(false);
   const Motion both = estimate(true, "lw_rp"), both_raw = estimate(false, "lw_rp"), pocket_raw = estimate(false, "rp");
   double worst_refined = 0, worst_raw = 0;
+  // Its last sample is held (the next is usually in flight) until the tracker's 0.5 s timeout, then it is gone.
+  int gone = leave;
+  while (gone < n && raw[gone].locations.name() == "lw_rp") ++gone;
+  EXPECT_GE(gone, leave + 10);
+  EXPECT_LE(gone, leave + 13);
   for (int f = 0; f < n; ++f) {
-    ASSERT_EQ(raw[f].locations.name(), f < leave ? "lw_rp" : "rp") << f;  // gone at once: no sample at its time
+    ASSERT_EQ(raw[f].locations.name(), f < gone ? "lw_rp" : "rp") << f;
+    if (f >= leave && f < gone) continue;
     worst_raw = std::max(worst_raw, max_difference(raw[f].pose, (f < leave ? both_raw : pocket_raw).frames[f]));
     if (f < leave) worst_refined = std::max(worst_refined, max_difference(refined[f].pose, both.frames[f]));
   }
   EXPECT_LT(worst_raw, 1e-4);
   EXPECT_LT(worst_refined, 2e-3);
   // Which is a real test: the estimate with the watch is another one.
-  EXPECT_GT(max_difference(both_raw.frames[leave + 5], pocket_raw.frames[leave + 5]), 1e-2);
+  EXPECT_GT(max_difference(both_raw.frames[gone + 5], pocket_raw.frames[gone + 5]), 1e-2);
 }
 
 TEST(LivePoser, BadDatagramsAreCountedAndNoDeviceGivesTheRestPose) {

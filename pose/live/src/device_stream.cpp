@@ -38,8 +38,9 @@ std::optional<StreamSample> DeviceStream::at(double t) const {
   if (samples_.empty()) return std::nullopt;
   constexpr double kEps = 1e-6;  // seconds: receiver − offset arithmetic must not miss an end sample
   double st = t - *offset_;      // in sensor time
-  if (st < samples_.front().sensor_time - kEps || st > samples_.back().sensor_time + kEps) return std::nullopt;
-  st = std::clamp(st, samples_.front().sensor_time, samples_.back().sensor_time);
+  if (st < samples_.front().sensor_time - kEps || st > samples_.back().sensor_time + o_.hold_s) return std::nullopt;
+  if (st >= samples_.back().sensor_time) return samples_.back();  // held while the next is in flight
+  st = std::max(st, samples_.front().sensor_time);
   auto hi = std::lower_bound(samples_.begin(), samples_.end(), st,
                              [](const StreamSample& a, double x) { return a.sensor_time < x; });
   if (hi->sensor_time == st) return *hi;

@@ -8,7 +8,7 @@ namespace imuposer {
 LivePoser::LivePoser(const PoseModel& model, LivePoseOptions options)
     : model_(model),
       o_(options),
-      net_(std::make_unique<EigenPoseNetwork>(model)),
+      net_(std::make_unique<EigenPoseNetwork>(model, "", options.threads)),
       tracker_(options.tracking),
       refiner_(options.refinement) {}
 

@@ -52,8 +52,8 @@ struct EigenPoseNetwork::Direction {
   std::vector<float> bias;  // b_ih + b_hh (4H)
 };
 
-EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& kernel)
-    : kernels_(&lstm::kernels(kernel)) {
+EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& kernel, int threads)
+    : kernels_(&lstm::kernels(kernel)), two_threads_(threads >= 2) {
   const NpzArchive a = model.weights();
   hidden_ = model.architecture().hidden;
   layers_ = model.architecture().layers;
@@ -121,9 +121,14 @@ Matrix EigenPoseNetwork::first_layer_input(const ModelMatrix& input) const {
 
 Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x) const {
   Matrix f, b;
-  std::thread other([&] { b = run(*backward_[layer], x, true, false); });
-  f = run(*forward_[layer], x, false, false);
-  other.join();
+  if (!two_threads_) {
+    f = run(*forward_[layer], x, false, false);
+    b = run(*backward_[layer], x, true, false);
+  } else {
+    std::thread other([&] { b = run(*backward_[layer], x, true, false); });
+    f = run(*forward_[layer], x, false, false);
+    other.join();
+  }
   Matrix next(x.rows(), 2 * hidden_);
   next << f, b;
   return next;
@@ -149,7 +154,7 @@ Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window) const {
   const int l = layers_ - 1;
   const Matrix x_last = x.bottomRows(1);
   const Matrix b_last = run(*backward_[l], x_last, true, false);
-  const Matrix f_last = run(*forward_[l], x, false, true).bottomRows(1);
+  const Matrix f_last = run(*forward_[l], x, false, two_threads_).bottomRows(1);
   Eigen::VectorXf last(2 * hidden_);
   last << f_last.transpose(), b_last.transpose();
   return w2_ * last + b2_;

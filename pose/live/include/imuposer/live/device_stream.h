@@ -26,6 +26,7 @@ struct StreamSample {
 
 struct StreamOptions {
   double max_gap_s = 0.2;  // samples further apart than this are not interpolated across (a dropout)
+  double hold_s = 0.5;     // the newest sample is held this long after it (then the device has stopped)
   double keep_s = 2.0;     // samples older than this behind the newest are dropped (bounded memory)
   double restart_s = 1.0;  // a sensor time this far behind the newest: the app restarted
 };
@@ -36,8 +37,10 @@ class DeviceStream {
 
   // A sample with the receiver's clock at its arrival (seconds).
   void add(const StreamSample& s, double arrival_time);
-  // The value at receiver time `t`: nullopt before the first sample, after the newest, or inside a
-  // dropout (the samples around `t` more than max_gap_s apart).
+  // The value at receiver time `t`: interpolated between the samples around it; the newest sample held
+  // for up to hold_s after it (Wi-Fi and a busy receiver deliver in bursts: the next one is usually in
+  // flight); nullopt before the first sample, more than hold_s after the newest (the device has stopped,
+  // as the tracker's timeout says too), or inside a dropout (samples around `t` more than max_gap_s apart).
   std::optional<StreamSample> at(double t) const;
   // Receiver time of the newest sample (nullopt when empty).
   std::optional<double> newest_time() const;

@@ -36,6 +36,7 @@ struct LivePoseOptions {
   TrackingOptions tracking;
   StreamOptions stream;
   double calibration_s = 1.5;  // the still interval calibrate() takes (the official receiver: 30 samples)
+  int threads = 1;             // the network's (EigenPoseNetwork): 1 keeps ticks steady on shared cores
 };
 
 struct LiveFrame {

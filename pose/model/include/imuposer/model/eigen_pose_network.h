@@ -23,7 +23,10 @@ struct Kernels;
 class EigenPoseNetwork {
  public:
   // `kernel`: "" for the fastest this CPU runs, or one of available_kernels() (tests hold all equal).
-  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "");
+  // `threads`: 2 runs the two directions (and the last layer's panels) on two threads, which meet
+  // after every recurrent step — fastest on two idle cores, slow when the cores are shared (a barrier
+  // waits for a descheduled thread): 1 keeps to the calling thread (the live mode's default).
+  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "", int threads = 2);
   ~EigenPoseNetwork();
 
   // The whole sequence (frames × 60 → frames × 144), as PoseModel::predict_offline.
@@ -45,6 +48,7 @@ class EigenPoseNetwork {
   Matrix first_layer_input(const ModelMatrix& input) const;
 
   const lstm::Kernels* kernels_;
+  bool two_threads_ = true;
   int hidden_ = 0, layers_ = 0;
   Matrix w1_;  // H × 60
   Eigen::VectorXf b1_;
