@@ -21,10 +21,13 @@ with open(sys.argv[3], "w") as f:
         f.write(d.decode("utf-8", "replace").rstrip("\n") + "\n"); f.flush()
 ' "$1" "$2" "$3" &
 }
-listen $((base + 5)) 12 "$tmp/json.txt"
-listen $((base + 6)) 12 "$tmp/official.txt"
+listen $((base + 5)) 60 "$tmp/json.txt"
+listener1=$!
+listen $((base + 6)) 60 "$tmp/official.txt"
+listener2=$!
+# Until SIGINT (the replay's start-up takes its time, more so under sanitizers).
 "$bin" live --bind 127.0.0.1 --ports "$base-$((base + 4))" --out-udp "127.0.0.1:$((base + 5))" \
-  --official-out "127.0.0.1:$((base + 6))" --duration 8 --record "$tmp/rec" >"$tmp/live.out" 2>"$tmp/live.err" &
+  --official-out "127.0.0.1:$((base + 6))" --record "$tmp/rec" >"$tmp/live.out" 2>"$tmp/live.err" &
 live=$!
 for _ in $(seq 100); do grep -q "receiving on" "$tmp/live.err" 2>/dev/null && break; sleep 0.1; done
 "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --to "127.0.0.1:$base" --loss 0.05 \
@@ -36,9 +39,13 @@ s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); a = ("127.0.0.1", int(sys.
 for d in (b"\x00\xff", b"left;phone:1 2", b"x" * 2000, b"up;phone:1 2 0 0 0 0 0 0 1", b"left;phone:1 2 0 nan 0 0 0 0 1"):
     s.sendto(d, a)
 ' $((base + 2))
+sleep 1
+kill -INT $live
 wait $live
-check "live exits 0" test $? -eq 0
-check "every tick of 8 s, none skipped" grep -q "^live: 200 ticks" "$tmp/live.out"
+check "live exits 0 on SIGINT" test $? -eq 0
+check "its counters" grep -q "^live: [0-9]* ticks" "$tmp/live.out"
+sleep 0.5
+kill $listener1 $listener2 2>/dev/null
 check "bad datagrams counted by kind" grep -q "bad: too_long=1 not_text=1 unknown_side=1 wrong_count=1 not_finite=1" "$tmp/live.out"
 check "… and logged once per kind" test "$(grep -c 'a bad datagram' "$tmp/live.err")" -eq 5
 sleep 0.5
@@ -46,10 +53,12 @@ sleep 0.5
 import json, math, sys
 t = sys.argv[1]
 lines = [json.loads(l) for l in open(t + "/json.txt") if l.strip()]
-assert len(lines) >= 190, len(lines)
+ticks = [l["tick"] for l in lines]
+assert ticks == list(range(ticks[0], ticks[0] + len(ticks))), "a tick was skipped"  # loopback loses nothing
+assert len(lines) >= 150, len(lines)
 both = [l for l in lines if l["locations"] == "lw_rp"]
 pocket = [l for l in lines if l["locations"] == "rp"]
-assert len(both) >= 50 and len(pocket) >= 20, (len(both), len(pocket))  # of 75 and 50: a busy machine sends late
+assert len(both) >= 50 and len(pocket) >= 20, (len(both), len(pocket))  # of ~85 and ~38: a busy machine sends late
 with_devices = [l for l in lines if l["locations"] != "none"]
 # After it left, the watch never comes back (before, a tick may miss a late sample on a busy machine).
 assert all(l["locations"] == "rp" for l in with_devices[-30:]), [l["locations"] for l in with_devices[-30:]]
@@ -59,7 +68,7 @@ for l in lines:
 moving = [l for l in both if any(abs(x) > 1e-3 for x in l["pose"])]
 assert len(moving) == len(both)
 off = [l for l in open(t + "/official.txt") if l.strip()]
-assert len(off) >= 190
+assert len(off) == len(lines), (len(off), len(lines))
 a, q = off[-1].strip().rstrip("$").split("#")
 assert len(a.split(",")) == 15 and len(q.split(",")) == 20
 PY
@@ -71,13 +80,16 @@ check "the recording renders with report" test -s "$tmp/rep/videos/live/lw_rp.mp
 # Bad input: one line, exit 1.
 "$py" -c '
 import socket, sys, time
-s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1]))); time.sleep(4)
-' $((base + 7)) &
-sleep 0.5
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", int(sys.argv[1])))
+open(sys.argv[2], "w").close(); time.sleep(20)
+' $((base + 7)) "$tmp/bound" &
+binder=$!
+for _ in $(seq 100); do [ -e "$tmp/bound" ] && break; sleep 0.1; done
 expect_exit "a port in use" 1 "127.0.0.1:$((base + 7)) is in use" "$bin" live --bind 127.0.0.1 --ports $((base + 7)) --duration 1
 expect_exit "bad ports" 1 "--ports abc: expected ports" "$bin" live --bind 127.0.0.1 --ports abc --duration 1
 expect_exit "a bad output address" 1 "--out-udp nowhere: expected HOST:PORT" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --out-udp nowhere --duration 1
 expect_exit "replay: two phones" 1 "needs two phones" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lp_rp --to 127.0.0.1:$((base + 8))
 expect_exit "replay: leaving where no device is" 1 "no device at h" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --leave h@1 --to 127.0.0.1:$((base + 8))
+kill $binder 2>/dev/null
 wait
 finish
