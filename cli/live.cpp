@@ -174,7 +174,7 @@ CLI::App* add_live(CLI::App& app) {
   auto* cmd = add_command(app, "live");
   struct Args {
     std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, model, record;
-    double duration = 0, calibrate_at = -1, delay_ms = 60;
+    double duration = 0, calibrate_at = -1, delay_ms = 0;
     bool no_refine = false;
   };
   auto a = std::make_shared<Args>();
@@ -188,8 +188,10 @@ CLI::App* add_live(CLI::App& app) {
   cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement");
   cmd->add_option("--calibrate-at", a->calibrate_at,
                   "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
-  cmd->add_option("--delay-ms", a->delay_ms, "How far behind the clock devices are read (jitter margin)")
-      ->default_val(60);
+  cmd->add_option("--delay-ms", a->delay_ms,
+                  "How far behind the clock devices are read: 0 takes the newest samples (lowest latency); ~60 "
+                  "interpolates across network jitter")
+      ->default_val(0);
   cmd->add_option("--duration", a->duration, "Stop after this many seconds (0: at SIGINT/SIGTERM)")->default_val(0);
   cmd->add_option("--record", a->record, "Folder for packets.tsv, motions/live.npz and imu/live.npz");
   cmd->require_subcommand(0, 1);

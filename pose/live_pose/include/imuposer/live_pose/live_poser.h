@@ -30,7 +30,10 @@ namespace imuposer {
 class EigenPoseNetwork;
 
 struct LivePoseOptions {
-  double delay_s = 0.06;  // how far behind `now` the devices are read, so samples around it have arrived
+  // How far behind `now` the devices are read: 0 takes each device's newest sample (lowest latency: a
+  // packet is in the next tick's pose); 0.06 lets the samples around the read time arrive, so values are
+  // interpolated across network jitter instead of held.
+  double delay_s = 0;
   bool refine = true;
   RefineOptions refinement;
   TrackingOptions tracking;
