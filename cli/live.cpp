@@ -204,8 +204,9 @@ CLI::App* add_live(CLI::App& app) {
     std::optional<Endpoint> out, official;
     if (!a->out_udp.empty()) out = parse_endpoint(a->out_udp, "--out-udp");
     if (!a->official_out.empty()) official = parse_endpoint(a->official_out, "--official-out");
+    const std::vector<int> ports = parse_ports(a->ports);
     std::vector<int> fds;
-    for (const int p : parse_ports(a->ports)) fds.push_back(bind_udp(a->bind, p));
+    for (const int p : ports) fds.push_back(bind_udp(a->bind, p));
     const auto sender = [](const Endpoint& e) {
       const int fd = ::socket(e.addr.ss_family, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
       if (fd < 0) throw InputError(std::string("cannot open a UDP socket to send (") + std::strerror(errno) + ")");
@@ -237,7 +238,6 @@ CLI::App* add_live(CLI::App& app) {
     std::array<bool, kPacketErrorKinds> reported{};
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
-    const std::vector<int> ports = parse_ports(a->ports);
     std::cerr << "live: receiving on " << a->bind << " ports " << a->ports << "\n";
     // Reads every datagram waiting on any port (stamped with the time it is read).
     const auto drain = [&](int wait_ms) {

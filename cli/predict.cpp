@@ -51,8 +51,7 @@ void add_predict(CLI::App& app) {
     const MotionEstimator estimator(model, estimate_options);
     ImuSequence imu;
     if (!imu_path->empty()) {
-      imu = read_imu_file(*imu_path);
-      if (std::abs(imu.fps - kModelFps) > 1e-9) imu = resample_imus(imu, kModelFps);
+      imu = imus_at_rate(read_imu_file(*imu_path), kModelFps);
     } else {  // the motion framed as the model expects (calibrated heading), as eval and report do
       imu = synthesize_imus(load_body_or_default(*body_path), estimator.frame_motion(read_amass_motion(*motion_path)),
                             kModelFps);

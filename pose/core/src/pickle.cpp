@@ -154,8 +154,8 @@ class Machine {
   // Bounds on what the program may build beyond its own bytes: container items added (BUILD can copy a
   // dict into itself, doubling it each time) and array bytes (one bytes value may fill many arrays).
   std::uint64_t items_added_ = 0, array_bytes_ = 0;
-  // Storage bytes read (zip members, legacy blobs) count against the same bound as the arrays.
-  void spend_storage(std::uint64_t bytes) {
+  // Array and storage bytes (numpy arrays, tensors, zip members, legacy blobs) against one bound.
+  void spend_array_bytes(std::uint64_t bytes) {
     array_bytes_ += bytes;
     if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
       fail("its storages and arrays would take more than 8× the file's size");
@@ -344,9 +344,7 @@ class Machine {
       out = DType::i64;
     a.dtype = out;
     const std::size_t es = dtype_size(out);
-    array_bytes_ += static_cast<std::uint64_t>(n) * es;
-    if (array_bytes_ > 8 * static_cast<std::uint64_t>(d_.size()) + (std::uint64_t{64} << 20))
-      fail("its arrays would take more than 8× the file's size");
+    spend_array_bytes(static_cast<std::uint64_t>(n) * es);
     a.bytes.assign(static_cast<std::size_t>(n) * es, 0);
     // Fortran order: element k of the data is at C index with the axes reversed.
     const std::size_t rank = a.shape.size();
@@ -472,7 +470,7 @@ class Machine {
       if (count < 0 || e->size % es != 0 || e->size / es != static_cast<std::uint64_t>(count))
         fail("torch storage '" + key + "' holds " + std::to_string(e->size) + " bytes, not " + std::to_string(count) +
              " elements");
-      spend_storage(e->size);
+      spend_array_bytes(e->size);
       v.array.bytes = zip_->read(*e);
     } else if (count < 0 || static_cast<std::uint64_t>(count) > d_.size()) {
       fail("a torch storage larger than its file");
@@ -521,7 +519,7 @@ class Machine {
       case Global::load_from_bytes: {  // _load_from_bytes(blob): a storage (legacy torch.save layout)
         if (a.size() != 1) fail("_load_from_bytes with " + std::to_string(a.size()) + " arguments");
         const std::uint32_t storage = load_torch_storage(raw(a[0], "the storage's bytes"));
-        spend_storage(values_[storage].array.bytes.size());  // each call is a new copy
+        spend_array_bytes(values_[storage].array.bytes.size());  // each call is a new copy
         push(storage);
         return;
       }
@@ -542,9 +540,7 @@ class Machine {
         // read bytes not yet there.
         if (st.array.bytes.size() % es != 0 || st.array.bytes.size() / es != static_cast<std::uint64_t>(numel))
           fail("a tensor over a storage whose elements are not read yet");
-        array_bytes_ += static_cast<std::uint64_t>(n) * es;
-        if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
-          fail("its arrays would take more than 8× the file's size");
+        spend_array_bytes(static_cast<std::uint64_t>(n) * es);
         std::vector<std::int64_t> stride(strides.size());
         for (std::size_t k = 0; k < strides.size(); ++k) stride[k] = integer(strides[k], "a tensor stride");
         v.array.bytes.resize(static_cast<std::size_t>(n) * es);

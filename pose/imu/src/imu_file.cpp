@@ -18,19 +18,31 @@ namespace imuposer {
 ImuSequence read_recorded_imus(const std::string& imu_dir, const std::string& motions_dir, const std::string& clip,
                                double fps, int frames) {
   namespace fs = std::filesystem;
-  const fs::path path = fs::path(imu_dir) / fs::relative(clip, motions_dir);
+  const fs::path path = fs::path(imu_dir) / fs::path(clip).lexically_relative(motions_dir);
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
     throw InputError(path.string() + ": no recorded IMUs for " + clip + " (--imu mirrors --motions' layout)");
-  ImuSequence imu = read_imu_file(path.string());
-  if (imu.frame_count() >= 2 && std::abs(imu.fps - fps) > 1e-9) imu = resample_imus(imu, fps);
-  if (imu.frame_count() != frames) {
-    std::ostringstream hz;
-    hz << fps;
-    throw InputError(path.string() + ": " + std::to_string(imu.frame_count()) + " frames at " + hz.str() +
-                     " Hz, its motion " + std::to_string(frames) + " (not the same recording?)");
-  }
+  ImuSequence imu = imus_at_rate(read_imu_file(path.string()), fps);
+  check_recorded_frames(imu.frame_count(), frames, fps, path.string());
   return imu;
+}
+
+ImuSequence imus_at_rate(const ImuSequence& imu, double fps) {
+  return imu.frame_count() >= 2 && std::abs(imu.fps - fps) > 1e-9 ? resample_imus(imu, fps) : imu;
+}
+
+int frames_at_rate(const ImuSequence& imu, double fps) {
+  return imu.frame_count() >= 2 && std::abs(imu.fps - fps) > 1e-9
+             ? static_cast<int>(resampled_count(imu.frame_count(), imu.fps, fps))
+             : imu.frame_count();
+}
+
+void check_recorded_frames(int got, int want, double fps, const std::string& what) {
+  if (got == want) return;
+  std::ostringstream hz;
+  hz << fps;
+  throw InputError(what + ": " + std::to_string(got) + " frames at " + hz.str() + " Hz, its motion " +
+                   std::to_string(want) + " (not the same recording?)");
 }
 
 void turn_imus(ImuSequence& imu, double radians) {

@@ -75,27 +75,12 @@ TrackingResult DeviceTracker::locate(double now) const {
     if (where == pocket) r.arrangement.phone = left ? Phone::left_pocket : Phone::right_pocket;
   }
   r.locations = r.arrangement.locations();
-  // Feeds: the phone first, then the watch and earbuds, which take over a location they share.
+  // Feeds: the phone first, then the watch and earbuds, which take over a location they share. Where the
+  // phone is comes from the device model itself (an arrangement of the phone alone).
   const auto feed = [&](Location l, DeviceKind k, Side side) { r.feeds[static_cast<int>(l)] = DeviceSlot{k, side}; };
-  switch (r.arrangement.phone) {
-    case Phone::left_pocket:
-      feed(Location::lp, DeviceKind::phone, phone.side);
-      break;
-    case Phone::right_pocket:
-      feed(Location::rp, DeviceKind::phone, phone.side);
-      break;
-    case Phone::left_hand:
-      feed(Location::lw, DeviceKind::phone, phone.side);
-      break;
-    case Phone::right_hand:
-      feed(Location::rw, DeviceKind::phone, phone.side);
-      break;
-    case Phone::head:
-      feed(Location::h, DeviceKind::phone, phone.side);
-      break;
-    case Phone::none:
-      break;
-  }
+  const LocationSet phone_at = Arrangement{r.arrangement.phone, Watch::none, Earbuds::none}.locations();
+  for (int l = 0; l < kLocationCount; ++l)
+    if (phone_at.has(static_cast<Location>(l))) feed(static_cast<Location>(l), DeviceKind::phone, phone.side);
   if (r.arrangement.watch != Watch::none)
     feed(watch.side == Side::left ? Location::lw : Location::rw, DeviceKind::watch, watch.side);
   if (buds) feed(Location::h, DeviceKind::earbuds, earbuds.side);

@@ -223,40 +223,40 @@ ParseResult parse_packet(std::string_view datagram) {
   return r;
 }
 
+namespace {
+
+// scipy's "xyz" Euler angles are extrinsic, R = Rz(c) · Ry(b) · Rx(a), decomposed with b in [−π/2, π/2]
+// (what the official receiver's as_euler returns; another decomposition maps to another rotation).
+Eigen::Vector3d scipy_xyz(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+}
+Eigen::Quaterniond from_scipy_xyz(const Eigen::Vector3d& abc) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(abc.z(), Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(abc.y(), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(abc.x(), Eigen::Vector3d::UnitX()))
+      .normalized();
+}
+// The axis swap of both directions: (x, y, z) → (−x, z, y) (its own inverse).
+Eigen::Vector3d swap_axes(const Eigen::Vector3d& v) {
+  return {-v.x(), v.z(), v.y()};
+}
+
+}  // namespace
+
 void earbuds_to_phone_axes(ImuPacket& p) {
-  // scipy's "xyz" Euler angles are extrinsic, R = Rz(c) · Ry(b) · Rx(a), with b in [−π/2, π/2] (the
-  // decomposition the official receiver's as_euler returns; another one would map to another rotation).
-  const Eigen::Matrix3d R = p.orientation.toRotationMatrix();
-  const double b = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  const double a = std::atan2(R(2, 1), R(2, 2)), c = std::atan2(R(1, 0), R(0, 0));
-  const double a2 = -a, b2 = c, c2 = b;  // (x, y, z) → (−x, z, y)
-  const Eigen::Matrix3d R2 =
-      (Eigen::AngleAxisd(c2, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b2, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(a2, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  p.orientation = Eigen::Quaterniond(R2).normalized();
-  p.acceleration = Eigen::Vector3d(-p.acceleration.x(), p.acceleration.z(), p.acceleration.y());
+  p.orientation = from_scipy_xyz(swap_axes(scipy_xyz(p.orientation.toRotationMatrix())));
+  p.acceleration = swap_axes(p.acceleration);
 }
 
 void phone_to_earbuds_axes(ImuPacket& p) {
-  // Wanted: R with scipy angles (a, b, c) such that Rz(b) Ry(c) Rx(−a) is the given rotation. Of the
-  // given rotation's two decompositions (a2, b2, c2) — Rz(c2) Ry(b2) Rx(a2) — take the one whose c2 lies in
-  // [−π/2, π/2]: then (a, b, c) = (−a2, c2, b2) is itself scipy's decomposition of R.
-  const Eigen::Matrix3d G = p.orientation.toRotationMatrix();
-  double b2 = std::asin(std::clamp(-G(2, 0), -1.0, 1.0));
-  double a2 = std::atan2(G(2, 1), G(2, 2)), c2 = std::atan2(G(1, 0), G(0, 0));
-  if (std::abs(c2) > M_PI / 2) {  // the other decomposition: (a2 + π, π − b2, c2 + π)
-    a2 += M_PI;
-    b2 = M_PI - b2;
-    c2 += c2 > 0 ? -M_PI : M_PI;
-  }
-  const double a = -a2, b = c2, c = b2;
-  const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(c, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  p.orientation = Eigen::Quaterniond(R).normalized();
-  p.acceleration = Eigen::Vector3d(-p.acceleration.x(), p.acceleration.z(), p.acceleration.y());
+  // Wanted: the rotation whose scipy angles, swapped, give this one. Of this rotation's two
+  // decompositions (a, b, c) take the one with c in [−π/2, π/2]: swapped back, c is then the middle angle,
+  // so the result's own scipy decomposition is the swapped triple.
+  Eigen::Vector3d abc = scipy_xyz(p.orientation.toRotationMatrix());
+  if (std::abs(abc.z()) > M_PI / 2)  // the other decomposition: (a + π, π − b, c ± π)
+    abc = {abc.x() + M_PI, M_PI - abc.y(), abc.z() + (abc.z() > 0 ? -M_PI : M_PI)};
+  p.orientation = from_scipy_xyz(swap_axes(abc));
+  p.acceleration = swap_axes(p.acceleration);
 }
 
 std::string official_slot_name(Side side, DeviceKind device) {

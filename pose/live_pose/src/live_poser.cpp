@@ -4,6 +4,9 @@
 #include "imuposer/scoring/model_input.h"
 
 namespace imuposer {
+namespace {
+const DeviceCalibration kUncalibrated;  // identity: the device's frames taken as the model's
+}  // namespace
 
 LivePoser::LivePoser(const PoseModel& model, LivePoseOptions options)
     : model_(model),
@@ -75,10 +78,11 @@ LiveFrame LivePoser::tick(double now) {
     f.orientation[l].setZero();
     if (!where.locations.has(static_cast<Location>(l)) || !where.feeds[l]) continue;
     const int k = key(*where.feeds[l]);
-    const auto s = streams_.count(k) ? streams_.at(k).at(now - o_.delay_s) : std::nullopt;
+    const auto stream = streams_.find(k);
+    const auto s = stream != streams_.end() ? stream->second.at(now - o_.delay_s) : std::nullopt;
     if (!s) continue;  // tracked but no sample at this time (a dropout): as absent for this tick
     const auto c = calibrations_.find(k);
-    const DeviceCalibration cal = c == calibrations_.end() ? DeviceCalibration{} : c->second;
+    const DeviceCalibration& cal = c == calibrations_.end() ? kUncalibrated : c->second;
     f.acceleration[l] = cal.acceleration(s->orientation, s->acceleration);
     f.orientation[l] = cal.bone_orientation(s->orientation);
     f.locations.bits |= static_cast<std::uint8_t>(1u << l);

@@ -27,6 +27,7 @@
 #include "imuposer/model/pose_model.h"
 #include "imuposer/motion/heading.h"
 #include "imuposer/motion/keyframe_motion.h"
+#include "imuposer/motion/resample_grid.h"
 #include "imuposer/scoring/model_input.h"
 #include "imuposer/video/video_reader.h"
 
@@ -310,13 +311,10 @@ void check_report_options(const ReportOptions& o) {
     if (o.sequences[i].motion.frame_count() < 3)
       throw InputError("sequence '" + o.sequences[i].name + "': fewer than 3 frames");
     if (const std::optional<ImuSequence>& imu = o.sequences[i].imu) {  // checked now, not after other videos
-      const int want = resample(o.sequences[i].motion, kModelFps).frame_count();
-      const int got = imu->frame_count() >= 2 && std::abs(imu->fps - kModelFps) > 1e-9
-                          ? resample_imus(*imu, kModelFps).frame_count()
-                          : imu->frame_count();
-      if (got != want)
-        throw InputError(o.sequences[i].imu_path + ": " + std::to_string(got) + " frames at 25 Hz, its motion " +
-                         std::to_string(want) + " (not the same recording?)");
+      const Motion& m = o.sequences[i].motion;
+      check_recorded_frames(frames_at_rate(*imu, kModelFps),
+                            static_cast<int>(resampled_count(m.frame_count(), m.fps, kModelFps)), kModelFps,
+                            o.sequences[i].imu_path);
     }
     if (o.sequences[i].imu.has_value() != o.sequences[0].imu.has_value())
       throw InputError("sequence '" + o.sequences[i].name +
@@ -392,13 +390,8 @@ struct ItemRenderer {
       Motion truth = resample(framed, kModelFps);
       if (!s.imu) {
         prep = {synthesize_imus(body, framed, kModelFps), std::move(truth)};
-      } else {  // recorded: at 25 Hz, turned as frame_motion turned the motion (as `eval --imu`)
-        ImuSequence imu = s.imu->frame_count() >= 2 && std::abs(s.imu->fps - kModelFps) > 1e-9
-                              ? resample_imus(*s.imu, kModelFps)
-                              : *s.imu;
-        if (imu.frame_count() != truth.frame_count())
-          throw InputError(s.imu_path + ": " + std::to_string(imu.frame_count()) + " frames at 25 Hz, its motion " +
-                           std::to_string(truth.frame_count()) + " (not the same recording?)");
+      } else {  // recorded (lengths checked by check_report_options): at 25 Hz, turned as the motion was
+        ImuSequence imu = imus_at_rate(*s.imu, kModelFps);
         turn_imus(imu, facing_angle(framed, 0) - facing_angle(s.motion, 0));
         prep = {std::move(imu), std::move(truth)};
       }

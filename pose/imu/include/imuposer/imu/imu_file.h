@@ -31,6 +31,13 @@ inline constexpr std::array<int, kLocationCount> kSitesInOrder = {0, 1, 2, 3, 4}
 // Writes atomically (float64, `ori` as (N, 5, 9)).
 void write_imu_file(const ImuSequence& imu, const std::string& path);
 
+// `imu` at `fps`: resampled when its rate differs (a single frame is kept as it is).
+ImuSequence imus_at_rate(const ImuSequence& imu, double fps);
+// The frame count imus_at_rate would give, without resampling (the resample grid's count).
+int frames_at_rate(const ImuSequence& imu, double fps);
+// InputError "WHAT: GOT frames at FPS Hz, its motion WANT (not the same recording?)" unless they agree.
+void check_recorded_frames(int got, int want, double fps, const std::string& what);
+
 // The recorded IMUs of the motion file `clip` (below `motions_dir`): the IMU file at the same relative
 // path below `imu_dir`, resampled to `fps`; it must then have `frames` frames (its motion's count at
 // `fps`). Throws InputError naming the IMU file when it is missing, unreadable or of another length.
