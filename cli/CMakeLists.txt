@@ -27,7 +27,11 @@ add_executable(imuposer-model
   report.cpp
   demo.cpp
   live.cpp
+  live_view.cpp
   live_replay.cpp
+  endpoint.cpp
 )
+# The live view's page is embedded (.incbin): `imuposer live --view` serves it with no asset path.
+imuposer_embed_file(live_view.cpp IMUPOSER_LIVE_VIEW_PATH "${CMAKE_SOURCE_DIR}/assets/live/view.html")
 target_link_libraries(imuposer-model PRIVATE imuposer::report imuposer::live_pose CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(imuposer imuposer-model)

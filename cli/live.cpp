@@ -8,7 +8,6 @@
 // SIGINT/SIGTERM; then prints what it counted and writes --record (packets.tsv as it goes;
 // motions/live.npz and imu/live.npz at the end, for `report --motions DIR/motions --imu DIR/imu`).
 #include <arpa/inet.h>
-#include <netdb.h>
 #include <netinet/in.h>
 #include <nlohmann/json.hpp>
 #include <poll.h>
@@ -29,12 +28,15 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "endpoint.h"
+#include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/live_pose/live_poser.h"
 #include "imuposer/model/pose_model.h"
+#include "live_view.h"
 
 namespace imuposer::cli {
 namespace fs = std::filesystem;
@@ -47,30 +49,6 @@ extern "C" void on_stop(int) {
 }
 extern "C" void on_calibrate(int) {
   g_calibrate = true;
-}
-
-struct Endpoint {
-  sockaddr_storage addr{};
-  socklen_t len = 0;
-};
-
-// "HOST:PORT" (numeric host or a name) → an address; InputError naming `flag` otherwise.
-Endpoint parse_endpoint(const std::string& text, const std::string& flag) {
-  const std::size_t colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0)
-    throw InputError(flag + " " + text + ": expected HOST:PORT (e.g. 127.0.0.1:7777)");
-  const std::string host = text.substr(0, colon), port = text.substr(colon + 1);
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* res = nullptr;
-  if (getaddrinfo(host.c_str(), port.c_str(), &hints, &res) != 0 || !res)
-    throw InputError(flag + " " + text + ": not an address");
-  Endpoint e;
-  std::memcpy(&e.addr, res->ai_addr, res->ai_addrlen);
-  e.len = static_cast<socklen_t>(res->ai_addrlen);
-  freeaddrinfo(res);
-  return e;
 }
 
 // "8001-8005" or "8001,8003" → ports; InputError otherwise.
@@ -168,12 +146,23 @@ std::string official_line(const LiveFrame& f) {
   return a.str() + "#" + q.str() + "$";
 }
 
+// The view's skeleton: {"parents": [...], "rest_joints": [[x, y, z], ...]} (metres, the body's rest pose).
+std::string body_json(const BodyModel& body) {
+  const Vertices J = body.rest_joints();
+  nlohmann::ordered_json j;
+  j["parents"] = body.parents;
+  nlohmann::ordered_json rest = nlohmann::ordered_json::array();
+  for (int r = 0; r < J.rows(); ++r) rest.push_back({J(r, 0), J(r, 1), J(r, 2)});
+  j["rest_joints"] = rest;
+  return j.dump();
+}
+
 }  // namespace
 
 CLI::App* add_live(CLI::App& app) {
   auto* cmd = add_command(app, "live");
   struct Args {
-    std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, model, record;
+    std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, view, model, body, record;
     double duration = 0, calibrate_at = -1, delay_ms = 0;
     bool no_refine = false;
   };
@@ -184,7 +173,10 @@ CLI::App* add_live(CLI::App& app) {
   cmd->add_option("--out-udp", a->out_udp, "Send a JSON line per tick (pose, locations, feeds) to HOST:PORT");
   cmd->add_option("--official-out", a->official_out,
                   "Send the official receiver's text format (calibrated IMUs of its 5 slots) to HOST:PORT (its 7777)");
+  cmd->add_option("--view", a->view,
+                  "Serve the browser view at HOST:PORT (e.g. 127.0.0.1:8080: open http://127.0.0.1:8080/)");
   add_model_option(*cmd, a->model);
+  add_body_option(*cmd, a->body);
   cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement");
   cmd->add_option("--calibrate-at", a->calibrate_at,
                   "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
@@ -205,6 +197,9 @@ CLI::App* add_live(CLI::App& app) {
     if (!a->out_udp.empty()) out = parse_endpoint(a->out_udp, "--out-udp");
     if (!a->official_out.empty()) official = parse_endpoint(a->official_out, "--official-out");
     const std::vector<int> ports = parse_ports(a->ports);
+    std::unique_ptr<LiveView> view;
+    if (!a->view.empty())
+      view = std::make_unique<LiveView>(a->view, "--view", body_json(load_body_or_default(a->body)));
     std::vector<int> fds;
     for (const int p : ports) fds.push_back(bind_udp(a->bind, p));
     const auto sender = [](const Endpoint& e) {
@@ -238,6 +233,7 @@ CLI::App* add_live(CLI::App& app) {
     std::array<bool, kPacketErrorKinds> reported{};
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
+    if (view) std::cerr << "live: the view is at http://" << a->view << "/\n";
     std::cerr << "live: receiving on " << a->bind << " ports " << a->ports << "\n";
     // Reads every datagram waiting on any port (stamped with the time it is read).
     const auto drain = [&](int wait_ms) {
@@ -267,6 +263,7 @@ CLI::App* add_live(CLI::App& app) {
     };
     for (;;) {
       drain(std::max(0, static_cast<int>((next_tick - now()) * 1000)));
+      if (view) view->service(0);
       if (!calibrated_at && a->calibrate_at >= 0 && now() >= a->calibrate_at) {
         calibrated_at = true;
         g_calibrate = true;
@@ -286,8 +283,9 @@ CLI::App* add_live(CLI::App& app) {
         const double tick_start = now();
         const LiveFrame f = live.tick(next_tick);
         tick_ms.push_back((now() - tick_start) * 1000);
+        const std::string line = out_fd >= 0 || view ? json_line(f) : std::string();
+        if (view) view->publish(line);
         if (out_fd >= 0) {
-          const std::string line = json_line(f);
           if (::sendto(out_fd, line.data(), line.size(), 0, reinterpret_cast<const sockaddr*>(&out->addr), out->len) <
               0)
             ++send_failures;

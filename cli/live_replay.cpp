@@ -9,7 +9,6 @@
 // the head → the earbuds. Impairments are drawn from --seed: loss, duplication, reordering (a datagram held
 // back behind the next), delay plus uniform jitter; --leave/--join stop or start the device at a location.
 // The motion repeats until --duration (default: its length once).
-#include <netdb.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -24,6 +23,7 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "endpoint.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -128,14 +128,8 @@ void add_live_replay(CLI::App& live) {
     const Motion motion = face_forward_at_start(read_amass_motion(a->motion));
     const ImuSequence imu = synthesize_imus(body, motion, a->rate);
     if (imu.frame_count() < 2) throw InputError(a->motion + ": too short to stream");
-    const std::size_t colon = a->to.rfind(':');
-    addrinfo hints{};
-    hints.ai_socktype = SOCK_DGRAM;
-    addrinfo* res = nullptr;
-    if (colon == std::string::npos ||
-        getaddrinfo(a->to.substr(0, colon).c_str(), a->to.substr(colon + 1).c_str(), &hints, &res) != 0 || !res)
-      throw InputError("--to " + a->to + ": expected HOST:PORT");
-    const int fd = ::socket(res->ai_family, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    const Endpoint to = parse_endpoint(a->to, "--to");
+    const int fd = ::socket(to.addr.ss_family, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd < 0) throw InputError(std::string("cannot open a UDP socket (") + std::strerror(errno) + ")");
     std::mt19937_64 rng(a->seed);
     std::uniform_real_distribution<double> u(0, 1);
@@ -179,7 +173,7 @@ void add_live_replay(CLI::App& live) {
         const double wait = queue.top().at - clock();
         if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
         const std::string& b = queue.top().bytes;
-        if (::sendto(fd, b.data(), b.size(), 0, res->ai_addr, res->ai_addrlen) >= 0) ++sent;
+        if (::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&to.addr), to.len) >= 0) ++sent;
         queue.pop();
       }
     };
@@ -213,7 +207,6 @@ void add_live_replay(CLI::App& live) {
     }
     if (held) queue.push(*held);
     flush_until(1e300);
-    freeaddrinfo(res);
     ::close(fd);
     std::cout << "replay: " << sent << " datagrams sent, " << dropped << " dropped, over " << seconds << " s\n";
   });

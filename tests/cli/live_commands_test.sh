@@ -2,7 +2,9 @@
 # The live mode end to end over loopback, as a user runs it: `imuposer live` receiving what
 # `imuposer live replay` streams (a walk with a watch on the left wrist and a phone in the right pocket,
 # 5 % loss, duplicates, reordering, jitter; the watch leaving at 3 s) plus malformed datagrams; the JSON
-# lines and the official text format it sends; its recording rendered by `report`; bad ports and flags.
+# lines and the official text format it sends; the browser view in headless Chromium (the pose it shows
+# equals forward kinematics of the JSON line of the same tick); its recording rendered by `report`; bad
+# ports and flags.
 # Usage: live_commands_test.sh IMUPOSER_BINARY SOURCE_DIR
 bin=$1
 src=$2
@@ -27,9 +29,18 @@ listen $((base + 6)) 60 "$tmp/official.txt"
 listener2=$!
 # Until SIGINT (the replay's start-up takes its time, more so under sanitizers).
 "$bin" live --bind 127.0.0.1 --ports "$base-$((base + 4))" --out-udp "127.0.0.1:$((base + 5))" \
-  --official-out "127.0.0.1:$((base + 6))" --record "$tmp/rec" >"$tmp/live.out" 2>"$tmp/live.err" &
+  --official-out "127.0.0.1:$((base + 6))" --view "127.0.0.1:$((base + 9))" --record "$tmp/rec" \
+  >"$tmp/live.out" 2>"$tmp/live.err" &
 live=$!
 for _ in $(seq 100); do grep -q "receiving on" "$tmp/live.err" 2>/dev/null && break; sleep 0.1; done
+# The browser view, while the replay streams: the page closes its event stream after 25 poses with devices.
+if command -v chromium >/dev/null; then
+  timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+    --disable-background-networking --disable-component-update --disable-sync --user-data-dir="$tmp/chromium" \
+    --virtual-time-budget=60000 --dump-dom "http://127.0.0.1:$((base + 9))/?events=25&with-devices" \
+    >"$tmp/view.html" 2>/dev/null &
+  browser=$!
+fi
 "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --to "127.0.0.1:$base" --loss 0.05 \
   --duplicate 0.02 --reorder 0.02 --jitter-ms 10 --duration 5 --leave lw@3 --seed 3 >"$tmp/replay.out"
 check "replay streams" grep -q "datagrams sent" "$tmp/replay.out"
@@ -39,6 +50,22 @@ s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); a = ("127.0.0.1", int(sys.
 for d in (b"\x00\xff", b"left;phone:1 2", b"x" * 2000, b"up;phone:1 2 0 0 0 0 0 0 1", b"left;phone:1 2 0 nan 0 0 0 0 1"):
     s.sendto(d, a)
 ' $((base + 2))
+# The view's other answers (while it serves): the skeleton, and refusals.
+"$py" - "127.0.0.1:$((base + 9))" "$tmp/body.json" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the view's HTTP answers"; }
+import http.client, json, socket, sys
+host, port = sys.argv[1].split(":")
+def ask(method, path):
+    c = http.client.HTTPConnection(host, int(port), timeout=10); c.request(method, path); r = c.getresponse()
+    return r.status, r.read()
+status, body = ask("GET", "/body.json")
+assert status == 200 and len(json.loads(body)["parents"]) == 24
+open(sys.argv[2], "wb").write(body)
+assert ask("GET", "/nothing")[0] == 404 and ask("POST", "/")[0] == 405
+status, page = ask("GET", "/")
+assert status == 200 and b"EventSource" in page
+s = socket.create_connection((host, int(port)), timeout=10); s.sendall(b"GET / HTTP/1.1\r\nX: " + b"y" * 9000)
+assert s.recv(100).startswith(b"HTTP/1.1 431"), "an oversized request head"
+PY
 sleep 1
 kill -INT $live
 wait $live
@@ -72,6 +99,40 @@ assert len(off) == len(lines), (len(off), len(lines))
 a, q = off[-1].strip().rstrip("$").split("#")
 assert len(a.split(",")) == 15 and len(q.split(",")) == 20
 PY
+if [ -n "${browser:-}" ]; then
+  wait $browser
+  "$py" - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the browser view shows the pose"; }
+import json, re, sys
+import numpy as np
+from scipy.spatial.transform import Rotation
+t = sys.argv[1]
+dom = open(t + "/view.html").read()
+m = re.search(r"<body([^>]*)>", dom)
+assert m, dom[:500]
+attrs = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', m.group(1)))
+assert attrs.get("done") == "1", attrs  # it saw 25 poses with devices
+lines = {l["tick"]: l for l in map(json.loads, filter(str.strip, open(t + "/json.txt")))}
+line = lines[int(attrs["tick"])]
+assert attrs["locations"] == line["locations"] != "none", (attrs, line["locations"])
+body = json.load(open(t + "/body.json"))
+P, J = body["parents"], np.array(body["rest_joints"])
+R = Rotation.from_rotvec(np.array(line["pose"]).reshape(24, 3)).as_matrix()
+G, p = [None] * 24, [None] * 24
+for j in range(24):
+    if P[j] < 0:
+        G[j], p[j] = R[j], J[j]
+    else:
+        G[j], p[j] = G[P[j]] @ R[j], p[P[j]] + G[P[j]] @ (J[j] - J[P[j]])
+for name, j in (("left-wrist", 20), ("head", 15)):
+    shown = np.array([float(x) for x in attrs[name].split(",")])
+    assert np.abs(shown - (p[j] - p[0])).max() < 2e-6, (name, shown, p[j] - p[0])
+assert np.abs(p[20] - p[0] - (J[20] - J[0])).max() > 0.05  # a pose, not the rest pose
+PY
+  grep -q 'id="status">tick [0-9]* ' "$tmp/view.html" || sed -n 's/.*<pre id="status">\([^<]*\)<.*/the view said: \1/p' "$tmp/view.html"
+  check "the view's status line" grep -q 'id="status">tick [0-9]* ' "$tmp/view.html"
+else
+  echo "SKIP: the browser view (needs Debian's chromium; bash scripts/setup.sh installs it)"
+fi
 check "recorded packets" test -s "$tmp/rec/packets.tsv"
 check "recorded poses and IMUs" test -s "$tmp/rec/motions/live.npz" -a -s "$tmp/rec/imu/live.npz"
 "$bin" report --motions "$tmp/rec/motions" --imu "$tmp/rec/imu" --combos lw_rp --size 160x90 --no-refine --out "$tmp/rep" >/dev/null 2>&1
