@@ -29,6 +29,8 @@ add_executable(imuposer-model
   live.cpp
   live_view.cpp
   live_replay.cpp
+  live_study.cpp
+  live_placement.cpp
   endpoint.cpp
 )
 # The live view's page is embedded (.incbin): `imuposer live --view` serves it with no asset path.

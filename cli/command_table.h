@@ -60,6 +60,10 @@ inline constexpr std::array kCommands = {
             Program::model},
     Command{"live replay", "Stream a motion's virtual devices to a live instance over UDP, as the apps would",
             Program::model},
+    Command{"live study", "Replay the paper's device-tracking study on virtual devices: per-device accuracy",
+            Program::model},
+    Command{"live placement", "Train or score the IMU-only pocket-or-hand model for phones without status",
+            Program::model},
 };
 
 // The table's entry for `path`; std::logic_error for a name missing from the table (a programming error).

@@ -25,5 +25,7 @@ void add_figure(CLI::App& app);
 void add_demo(CLI::App& app);
 CLI::App* add_live(CLI::App& app);
 void add_live_replay(CLI::App& live);
+void add_live_study(CLI::App& live);
+void add_live_placement(CLI::App& live);
 
 }  // namespace imuposer::cli

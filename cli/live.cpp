@@ -11,18 +11,21 @@
 #include <netinet/in.h>
 #include <nlohmann/json.hpp>
 #include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include "command_table.h"
@@ -75,6 +78,8 @@ int bind_udp(const std::string& host, int port) {
   const Endpoint e = parse_endpoint(host + ":" + std::to_string(port), "--bind");
   const int fd = ::socket(e.addr.ss_family, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) throw InputError("--bind " + host + ": cannot open a UDP socket (" + std::strerror(errno) + ")");
+  const int one = 1;  // the kernel stamps each datagram on arrival (a datagram read after a tick keeps its time)
+  ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&e.addr), e.len) != 0) {
     const int err = errno;
     ::close(fd);
@@ -83,6 +88,45 @@ int bind_udp(const std::string& host, int port) {
                                         : std::string(" cannot be bound (") + std::strerror(err) + ")"));
   }
   return fd;
+}
+
+// Durations in 0.05 ms bins up to 2 s (beyond: the last bin): percentiles in constant memory, however long
+// the run.
+struct Histogram {
+  static constexpr double kBinMs = 0.05;
+  std::vector<long> bins = std::vector<long>(40000, 0);
+  long count = 0;
+  void add(double ms) {
+    ++bins[std::clamp<long>(static_cast<long>(ms / kBinMs), 0, static_cast<long>(bins.size()) - 1)];
+    ++count;
+  }
+  double percentile(double p) const {  // the bin's upper edge
+    const long want = std::max<long>(1, static_cast<long>(std::ceil(p * count)));
+    long seen = 0;
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      if ((seen += bins[b]) >= want) return (b + 1) * kBinMs;
+    return bins.size() * kBinMs;
+  }
+  std::string summary() const {
+    std::ostringstream o;
+    o.precision(3);
+    o << percentile(0.5) << " ms median, " << percentile(0.99) << " ms 99th percentile";
+    return o.str();
+  }
+};
+
+// A datagram's arrival on the live clock (`now` = that clock when it was read): the kernel's receive stamp
+// (SO_TIMESTAMPNS, the real-time clock) when present, else `now`.
+double arrival_time(const msghdr& msg, double now) {
+  for (const cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(const_cast<msghdr*>(&msg), const_cast<cmsghdr*>(c)))
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec stamp{}, real{};
+      std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
+      ::clock_gettime(CLOCK_REALTIME, &real);
+      const double waited = (real.tv_sec - stamp.tv_sec) + (real.tv_nsec - stamp.tv_nsec) * 1e-9;
+      return now - std::clamp(waited, 0.0, 10.0);  // a clock step cannot move it far
+    }
+  return now;
 }
 
 std::string escaped(std::string_view d) {
@@ -164,6 +208,7 @@ CLI::App* add_live(CLI::App& app) {
   struct Args {
     std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, view, model, body, record;
     double duration = 0, calibrate_at = -1, delay_ms = 0;
+    int threads = 1;
     bool no_refine = false;
   };
   auto a = std::make_shared<Args>();
@@ -178,6 +223,11 @@ CLI::App* add_live(CLI::App& app) {
   add_model_option(*cmd, a->model);
   add_body_option(*cmd, a->body);
   cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement");
+  cmd->add_option("--threads", a->threads,
+                  "The network's threads: 1 keeps ticks steady beside other work; 2 halves a tick's time on two idle "
+                  "cores (H = 512)")
+      ->default_val(1)
+      ->check(CLI::Range(1, 2));
   cmd->add_option("--calibrate-at", a->calibrate_at,
                   "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
   cmd->add_option("--delay-ms", a->delay_ms,
@@ -221,6 +271,7 @@ CLI::App* add_live(CLI::App& app) {
     LivePoseOptions lo;
     lo.refine = !a->no_refine;
     lo.delay_s = a->delay_ms / 1000;
+    lo.threads = a->threads;
     LivePoser live(model, lo);
     std::vector<LiveFrame> recorded;
     const auto t0 = std::chrono::steady_clock::now();
@@ -228,7 +279,11 @@ CLI::App* add_live(CLI::App& app) {
     constexpr double kTick = 1.0 / 25;
     double next_tick = kTick;
     long late = 0, send_failures = 0;
-    std::vector<double> tick_ms;  // each tick's compute time
+    Histogram tick_ms;  // each tick's compute time
+    // Packet in → pose out (ms): per tick, from the arrival of the newest IMU datagram it used; and from
+    // every IMU datagram's arrival to the first pose sent after it.
+    Histogram newest_ms, every_ms;
+    std::vector<double> arrivals;  // of the IMU datagrams since the last tick
     bool calibrated_at = false;
     std::array<bool, kPacketErrorKinds> reported{};
     std::vector<pollfd> polls;
@@ -242,17 +297,26 @@ CLI::App* add_live(CLI::App& app) {
       for (std::size_t i = 0; i < polls.size(); ++i) {
         if (!(polls[i].revents & POLLIN)) continue;
         char buf[kMaxPacketBytes + 512];
+        alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
         for (;;) {  // everything waiting on this port
-          const ssize_t n = ::recv(fds[i], buf, sizeof buf, 0);
+          iovec iov{buf, sizeof buf};
+          msghdr msg{};
+          msg.msg_iov = &iov;
+          msg.msg_iovlen = 1;
+          msg.msg_control = control;
+          msg.msg_controllen = sizeof control;
+          const ssize_t n = ::recvmsg(fds[i], &msg, 0);
           if (n < 0) break;
-          const double t = now();
+          const double t = arrival_time(msg, now());
           const std::string_view d(buf, static_cast<std::size_t>(n));
           if (packets) packets << t << '\t' << ports[i] << '\t' << escaped(d) << '\n';
           if (d == "calibrate" || d == "calibrate\n") {
             g_calibrate = true;
             continue;
           }
+          const long imu_before = live.counters().imu;
           const PacketError e = live.on_datagram(d, t);
+          if (live.counters().imu > imu_before) arrivals.push_back(t);
           if (e != PacketError::none && !reported[static_cast<int>(e)]) {  // once per kind
             reported[static_cast<int>(e)] = true;
             std::cerr << "live: a bad datagram (" << packet_error_name(e) << ") on port " << ports[i]
@@ -282,7 +346,7 @@ CLI::App* add_live(CLI::App& app) {
         drain(0);  // a late tick still sees what arrived meanwhile, stamped when it arrived
         const double tick_start = now();
         const LiveFrame f = live.tick(next_tick);
-        tick_ms.push_back((now() - tick_start) * 1000);
+        tick_ms.add((now() - tick_start) * 1000);
         const std::string line = out_fd >= 0 || view ? json_line(f) : std::string();
         if (view) view->publish(line);
         if (out_fd >= 0) {
@@ -297,6 +361,12 @@ CLI::App* add_live(CLI::App& app) {
             ++send_failures;
         }
         if (!a->record.empty()) recorded.push_back(f);
+        if (!arrivals.empty()) {
+          const double sent = now();
+          newest_ms.add((sent - *std::max_element(arrivals.begin(), arrivals.end())) * 1000);
+          for (const double at : arrivals) every_ms.add((sent - at) * 1000);
+          arrivals.clear();
+        }
         next_tick += kTick;
       }
       if (ending) break;
@@ -312,11 +382,12 @@ CLI::App* add_live(CLI::App& app) {
               << " without devices), " << c.datagrams << " datagrams (" << c.imu << " IMU, " << c.status
               << " status), bad:" << (errors.str().empty() ? " none" : errors.str())
               << (send_failures ? ", " + std::to_string(send_failures) + " sends failed" : std::string()) << "\n";
-    if (!tick_ms.empty()) {
-      std::sort(tick_ms.begin(), tick_ms.end());
-      std::cout << "live: a tick took " << tick_ms[tick_ms.size() / 2] << " ms (median), "
-                << tick_ms[tick_ms.size() * 99 / 100] << " ms (99th percentile)\n";
-    }
+    if (tick_ms.count) std::cout << "live: a tick took " << tick_ms.summary() << "\n";
+    if (newest_ms.count)
+      std::cout << "live: packet in → pose out: " << newest_ms.summary() << " (each pose from its newest datagram); "
+                << every_ms.summary() << " (every datagram, waiting for its tick)\n";
+    struct rusage usage {};
+    if (::getrusage(RUSAGE_SELF, &usage) == 0) std::cout << "live: peak memory " << usage.ru_maxrss / 1024 << " MiB\n";
     if (!a->record.empty() && !recorded.empty()) {
       Motion m;
       m.fps = 25;

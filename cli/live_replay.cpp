@@ -190,15 +190,11 @@ void add_live_replay(CLI::App& live) {
         p.orientation = Eigen::Quaterniond(imu.orientation[f][l]).normalized();
         p.acceleration = imu.orientation[f][l].transpose() * imu.acceleration[f][l];
         if (d.kind == DeviceKind::earbuds) phone_to_earbuds_axes(p);
-        char buf[400];
-        std::snprintf(buf, sizeof buf, "%s;%s:%.6f %.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g",
-                      d.side == Side::left ? "left" : "right",
-                      d.kind == DeviceKind::phone   ? "phone"
-                      : d.kind == DeviceKind::watch ? "watch"
-                                                    : "headphone",
-                      unix0 + t, t, p.acceleration.x(), p.acceleration.y(), p.acceleration.z(), p.orientation.x(),
-                      p.orientation.y(), p.orientation.z(), p.orientation.w());
-        emit(t, buf);
+        p.side = d.side;
+        p.device = d.kind;
+        p.unix_time = unix0 + t;
+        p.sensor_time = t;
+        emit(t, imu_datagram(p));
         if (!d.status.empty() && t >= next_status)
           emit(t, std::string(d.side == Side::left ? "left" : "right") + ";phone;status:" + d.status);
       }

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   imuposer::cli::add_demo(app);
   CLI::App* live = imuposer::cli::add_live(app);
   imuposer::cli::add_live_replay(*live);
+  imuposer::cli::add_live_study(*live);
+  imuposer::cli::add_live_placement(*live);
   CLI::App* model = imuposer::cli::add_command(app, "model");
   model->require_subcommand(1);
   imuposer::cli::add_model_convert(*model);

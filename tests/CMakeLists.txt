@@ -45,6 +45,8 @@ add_executable(imuposer_tests
   live/calibration_test.cpp
   live/device_stream_test.cpp
   live/live_poser_test.cpp
+  live/tracking_study_test.cpp
+  live/placement_classifier_test.cpp
 )
 target_include_directories(imuposer_tests PRIVATE .)
 # torchscript_test writes odd modules with libtorch's script compiler: only it gets torch's compile

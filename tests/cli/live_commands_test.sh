@@ -152,5 +152,19 @@ expect_exit "a bad output address" 1 "--out-udp nowhere: expected HOST:PORT" "$b
 expect_exit "replay: two phones" 1 "needs two phones" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lp_rp --to 127.0.0.1:$((base + 8))
 expect_exit "replay: leaving where no device is" 1 "no device at h" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --leave h@1 --to 127.0.0.1:$((base + 8))
 kill $binder 2>/dev/null
+
+# The replayed tracking study and the IMU-only placement model.
+"$bin" live study --participants 1 --out "$tmp/study.json" >"$tmp/study.out" 2>&1
+check "live study runs" grep -q "^  earbuds 100.0 % of ticks" "$tmp/study.out"
+check "… with status and IMU only" test "$(grep -c '^  watch   100.0 %' "$tmp/study.out")" -eq 2
+"$py" -c 'import json, sys; r = json.load(open(sys.argv[1])); assert set(r) >= {"with_status", "imu_only"}; assert r["with_status"]["devices"]["phone"]["ticks"] > 1000' "$tmp/study.json" &&
+  pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the study's JSON"; }
+expect_exit "study: a bad trial" 1 "--trial walk: expected NAME=MOTION.npz" "$bin" live study --trial walk
+expect_exit "study: a missing trial file" 1 "$tmp/none.npz" "$bin" live study --trial "walk=$tmp/none.npz"
+expect_exit "study: no folder for --out" 1 "no such folder" "$bin" live study --out "$tmp/nowhere/s.json"
+"$bin" live placement --eval "$src/samples/mocap" >"$tmp/placement.out" 2>&1
+check "live placement scores the shipped model" grep -q "% right (pocket" "$tmp/placement.out"
+expect_exit "placement: nothing to do" 2 "" "$bin" live placement
+expect_exit "placement: no motions" 1 "no such folder" "$bin" live placement --motions "$tmp/none" --out "$tmp/p.json"
 wait
 finish

@@ -117,6 +117,28 @@ TEST(DeviceTracker, StatusFieldsPersistAndExtraDevicesAreIgnored) {
   EXPECT_EQ(where(t, 0.2), "lw");
 }
 
+TEST(DeviceTracker, OneFlickeringProximityReadingDoesNotMoveThePhone) {
+  DeviceTracker t;  // proximity_settle_s = 0.3
+  const auto report = [&](bool near, double now) {
+    t.on_imu(imu(DeviceKind::phone, Side::right), now);
+    StatusPacket s = status(DeviceKind::phone, Side::right);
+    s.screen_on = false;
+    s.proximity_near = near;
+    t.on_status(s, now);
+  };
+  report(true, 0);  // the first reading counts at once: in its pocket
+  EXPECT_EQ(where(t, 0), "rp");
+  report(false, 0.5);  // one "far": a flicker, not yet a table
+  EXPECT_EQ(where(t, 0.5), "rp");
+  report(true, 1.0);  // back to near: the flicker is forgotten
+  report(false, 1.5);
+  EXPECT_EQ(where(t, 1.5), "rp");
+  report(false, 1.6);  // repeated too soon (< 0.3 s): still pending
+  EXPECT_EQ(where(t, 1.6), "rp");
+  report(false, 2.0);  // repeated 0.5 s on: settled, the phone left the body
+  EXPECT_EQ(where(t, 2.0), "none");
+}
+
 // Every state the rules can reach is one of the model's 24 location combinations.
 TEST(DeviceTracker, EveryOutcomeIsASupportedCombination) {
   const std::vector<LocationSet> supported = supported_combinations();

@@ -113,5 +113,38 @@ TEST(Packet, EarbudsAxesAsTheOfficialReceiverFixesThem) {
   }
 }
 
+TEST(Packet, FormattedDatagramsParseBack) {
+  ImuPacket p;
+  p.side = Side::right;
+  p.device = DeviceKind::watch;
+  p.unix_time = 1702000000.25;
+  p.sensor_time = 12.5;
+  p.acceleration = {0.5, -9.81, 1e-3};
+  p.orientation = Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2).normalized();
+  const ParseResult r = parse_packet(imu_datagram(p));
+  ASSERT_TRUE(r.packet) << imu_datagram(p);
+  EXPECT_EQ(r.packet->imu.side, Side::right);
+  EXPECT_EQ(r.packet->imu.device, DeviceKind::watch);
+  EXPECT_NEAR(r.packet->imu.unix_time, p.unix_time, 1e-6);
+  EXPECT_NEAR(r.packet->imu.sensor_time, 12.5, 1e-6);
+  EXPECT_LT((r.packet->imu.acceleration - p.acceleration).norm(), 1e-7);
+  EXPECT_LT(r.packet->imu.orientation.angularDistance(p.orientation), 1e-7);
+  StatusPacket s;
+  s.side = Side::left;
+  s.device = DeviceKind::phone;
+  s.screen_on = false;
+  s.proximity_near = true;
+  s.uwb_m = 0.375;
+  const std::string d = status_datagram(s);
+  EXPECT_EQ(d, "left;phone;status: screen=off proximity=near uwb=0.3750");
+  const ParseResult q = parse_packet(d);
+  ASSERT_TRUE(q.packet) << d;
+  EXPECT_EQ(q.packet->kind, Packet::Kind::status);
+  EXPECT_EQ(q.packet->status.screen_on, false);
+  EXPECT_EQ(q.packet->status.proximity_near, true);
+  EXPECT_FALSE(q.packet->status.in_call);
+  EXPECT_NEAR(*q.packet->status.uwb_m, 0.375, 1e-9);
+}
+
 }  // namespace
 }  // namespace imuposer

@@ -137,9 +137,19 @@ LocationSet Arrangement::locations() const {
   return s;
 }
 
+const char* phone_place_name(Phone p) {
+  return kPhoneNames[static_cast<int>(p)];
+}
+const char* watch_place_name(Watch w) {
+  return kWatchNames[static_cast<int>(w)];
+}
+const char* earbuds_place_name(Earbuds e) {
+  return kEarbudNames[static_cast<int>(e)];
+}
+
 std::string Arrangement::name() const {
-  return std::string("phone=") + kPhoneNames[static_cast<int>(phone)] +
-         " watch=" + kWatchNames[static_cast<int>(watch)] + " earbuds=" + kEarbudNames[static_cast<int>(earbuds)];
+  return std::string("phone=") + phone_place_name(phone) + " watch=" + watch_place_name(watch) +
+         " earbuds=" + earbuds_place_name(earbuds);
 }
 
 std::vector<Arrangement> valid_arrangements() {

@@ -1,8 +1,22 @@
 #include "imuposer/live/device_tracker.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace imuposer {
 
-DeviceTracker::DeviceTracker(TrackingOptions options) : o_(options) {}
+DeviceTracker::DeviceTracker(TrackingOptions options) : o_(options) {
+  if (!o_.imu_fallback) return;
+  try {
+    placement_ = std::make_shared<PlacementTracker>(shipped_placement_model());
+  } catch (const std::runtime_error&) {
+    // A build without the placement model: phones without status go to their pocket.
+  }
+}
+
+void DeviceTracker::set_phone_world_up(const Eigen::Vector3d& up) {
+  if (placement_) placement_->set_world_up(up);
+}
 
 DeviceTracker::Device* DeviceTracker::device_for(DeviceKind kind, Side side) {
   Device& d = devices_[static_cast<int>(kind)];
@@ -18,11 +32,14 @@ DeviceTracker::Device* DeviceTracker::device_for(DeviceKind kind, Side side) {
 }
 
 void DeviceTracker::on_imu(const ImuPacket& p, double now) {
-  if (Device* d = device_for(p.device, p.side)) d->last_imu = now;
+  Device* d = device_for(p.device, p.side);
+  if (!d) return;
+  d->last_imu = now;
+  if (p.device == DeviceKind::phone && placement_ && !d->status_seen)
+    placement_->add({p.sensor_time, p.orientation, p.acceleration});
 }
 
 void DeviceTracker::on_status(const StatusPacket& s, double now) {
-  (void)now;
   Device* d = device_for(s.device, s.side);
   if (!d) return;
   d->status_seen = true;
@@ -32,11 +49,29 @@ void DeviceTracker::on_status(const StatusPacket& s, double now) {
   };
   keep(m.unix_time, s.unix_time);
   keep(m.screen_on, s.screen_on);
-  keep(m.proximity_near, s.proximity_near);
+  if (s.proximity_near) {
+    if (!m.proximity_near || *s.proximity_near == *m.proximity_near || o_.proximity_settle_s <= 0) {
+      m.proximity_near = s.proximity_near;  // the first reading, the settled one again, or no debouncing
+      d->proximity_pending.reset();
+    } else if (d->proximity_pending == s.proximity_near) {
+      if (now - d->pending_since >= o_.proximity_settle_s) {
+        m.proximity_near = s.proximity_near;
+        d->proximity_pending.reset();
+      }
+    } else {
+      d->proximity_pending = s.proximity_near;
+      d->pending_since = now;
+    }
+  }
   keep(m.in_call, s.in_call);
   keep(m.connected, s.connected);
   keep(m.moving, s.moving);
   keep(m.uwb_m, s.uwb_m);
+  if (s.uwb_m) {
+    d->uwb.emplace_back(now, *s.uwb_m);
+    while (d->uwb.size() > 1 && (d->uwb.front().first < now - o_.uwb_window_s || d->uwb.size() > 256))
+      d->uwb.pop_front();
+  }
 }
 
 TrackingResult DeviceTracker::locate(double now) const {
@@ -53,7 +88,8 @@ TrackingResult DeviceTracker::locate(double now) const {
   if (worn) r.arrangement.watch = watch.side == Side::left ? Watch::left_wrist : Watch::right_wrist;
   if (present(phone)) {
     const StatusPacket& s = phone.status;
-    enum { none, hand, pocket, head } where = pocket;  // no status: a pocket
+    enum { none, hand, pocket, head } where = pocket;  // no status: a pocket, unless its motion says a hand
+    if (!phone.status_seen && placement_ && placement_->in_hand().value_or(false)) where = hand;
     if (phone.status_seen) {
       if (s.in_call.value_or(false) && s.proximity_near.value_or(false) && !buds)
         where = head;
@@ -65,9 +101,18 @@ TrackingResult DeviceTracker::locate(double now) const {
         where = none;  // screen off, nothing near: not on the body
     }
     Side side = phone.side;
-    if (worn && s.uwb_m && (where == hand || where == pocket)) {
-      const bool near = *s.uwb_m <= (where == hand ? o_.hand_uwb_m : o_.pocket_uwb_m);
-      side = near ? watch.side : (watch.side == Side::left ? Side::right : Side::left);
+    std::vector<double> recent;
+    for (const auto& [t, m] : phone.uwb)
+      if (t >= now - o_.uwb_window_s) recent.push_back(m);
+    const Side other = watch.side == Side::left ? Side::right : Side::left;
+    if (worn && !recent.empty() && (where == hand || where == pocket)) {
+      std::sort(recent.begin(), recent.end());
+      const double d = recent[recent.size() / 5];  // the 20th percentile
+      if (where == hand) {
+        side = d <= o_.hand_uwb_m ? watch.side : other;
+      } else {
+        side = d <= o_.pocket_uwb_m ? watch.side : other;
+      }
     }
     const bool left = side == Side::left;
     if (where == head) r.arrangement.phone = Phone::head;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 namespace imuposer {
@@ -262,6 +263,44 @@ void phone_to_earbuds_axes(ImuPacket& p) {
 std::string official_slot_name(Side side, DeviceKind device) {
   static const char* devices[kDeviceKinds] = {"phone", "watch", "headphone"};
   return std::string(side == Side::left ? "Left_" : "Right_") + devices[static_cast<int>(device)];
+}
+
+namespace {
+std::string header(Side side, DeviceKind device) {
+  return std::string(side == Side::left ? "left;" : "right;") + (device == DeviceKind::phone   ? "phone"
+                                                                 : device == DeviceKind::watch ? "watch"
+                                                                                               : "headphone");
+}
+}  // namespace
+
+std::string imu_datagram(const ImuPacket& p) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, ":%.6f %.6f %.9g %.9g %.9g %.9g %.9g %.9g %.9g", p.unix_time, p.sensor_time,
+                p.acceleration.x(), p.acceleration.y(), p.acceleration.z(), p.orientation.x(), p.orientation.y(),
+                p.orientation.z(), p.orientation.w());
+  return header(p.side, p.device) + buf;
+}
+
+std::string status_datagram(const StatusPacket& s) {
+  std::string out = header(s.side, s.device) + ";status:";
+  const auto flag = [&](const char* key, const std::optional<bool>& v, const char* on, const char* off) {
+    if (v) out += std::string(" ") + key + "=" + (*v ? on : off);
+  };
+  char buf[64];
+  if (s.unix_time) {
+    std::snprintf(buf, sizeof buf, " t=%.6f", *s.unix_time);
+    out += buf;
+  }
+  flag("screen", s.screen_on, "on", "off");
+  flag("proximity", s.proximity_near, "near", "far");
+  flag("call", s.in_call, "on", "off");
+  flag("connected", s.connected, "on", "off");
+  flag("moving", s.moving, "on", "off");
+  if (s.uwb_m) {
+    std::snprintf(buf, sizeof buf, " uwb=%.4f", *s.uwb_m);
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace imuposer

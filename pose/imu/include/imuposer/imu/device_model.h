@@ -49,6 +49,12 @@ struct Arrangement {
   std::string name() const;  // e.g. "phone=left_pocket watch=none earbuds=head"
 };
 
+// Each device's place by name: "none", "left_pocket", "right_pocket", "left_hand", "right_hand", "head";
+// "none", "left_wrist", "right_wrist"; "none", "head", "case_left_pocket", "case_right_pocket".
+const char* phone_place_name(Phone p);
+const char* watch_place_name(Watch w);
+const char* earbuds_place_name(Earbuds e);
+
 // All device arrangements minus the invalid ones (nothing carried; earbuds in the ears while the
 // phone is held to the head): 68, in enumeration order (phone, then watch, then earbuds).
 std::vector<Arrangement> valid_arrangements();

@@ -14,25 +14,40 @@
 //            goes through them: the phone is placed by the next rules)
 //            screen=on → a hand;  screen=off with proximity=near → a pocket;  screen=off with
 //            proximity=far → absent (on a table, in a bag)
-//            no status ever → a pocket (the paper's most common case), side from its setup
-//            side: the setup's, except when a watch is worn and the phone reported uwb (the watch–phone
-//            distance): in a hand, the watch's side when uwb ≤ hand_uwb_m, else the other; in a
-//            pocket, the watch's side when uwb ≤ pocket_uwb_m, else the other
+//            no status ever → where its motion says (live/placement_classifier.h: a pocket or a hand,
+//            once 2 s of its IMU have arrived; a pocket before, the paper's most common case; with
+//            TrackingOptions::imu_fallback off, always a pocket), side from its setup
+//            side: the setup's, except when a watch is worn and the phone reports uwb (the watch–phone
+//            distance; d = the 20th percentile of the readings of the last uwb_window_s — as the arm
+//            swings, it comes closest to its own side): in a hand, the watch's side when d ≤ hand_uwb_m,
+//            else the other; in a pocket, the watch's side when d ≤ pocket_uwb_m, else the other
+// Proximity is debounced (TrackingOptions::proximity_settle_s); the first reading counts at once.
 // Two claims on one location: the watch feeds the wrist it is on (a phone in that hand too adds no
 // location), the earbuds feed the head.
 #pragma once
 #include <array>
+#include <deque>
+#include <memory>
 #include <optional>
+#include <utility>
 
 #include "imuposer/imu/device_model.h"
 #include "imuposer/live/packet.h"
+#include "imuposer/live/placement_classifier.h"
 
 namespace imuposer {
 
 struct TrackingOptions {
-  double timeout_s = 0.5;      // no IMU packet this long: the device is gone (12 ticks at 25 Hz)
-  double hand_uwb_m = 0.25;    // phone in the watch's hand: a hand's width from the wrist
-  double pocket_uwb_m = 0.45;  // phone in the watch side's pocket, arms hanging (the far pocket is ≳ 0.5 m)
+  double timeout_s = 0.5;    // no IMU packet this long: the device is gone (12 ticks at 25 Hz)
+  double hand_uwb_m = 0.25;  // phone in the watch's hand: a hand's width from the wrist
+  // Phone in the watch side's pocket: walking, the wrist comes within ~0.22 m of its own thigh and
+  // ~0.35 m of the other (5th percentiles, CMU walks on the default body).
+  double pocket_uwb_m = 0.33;
+  double uwb_window_s = 3;
+  // A changed proximity reading counts once a later status message, at least this much later, repeats it
+  // (proximity sensors flicker; one message alone never moves the phone). 0: every reading at once.
+  double proximity_settle_s = 0.3;
+  bool imu_fallback = true;  // place a phone without status by its motion (needs the shipped placement model)
 };
 
 struct DeviceSlot {
@@ -58,6 +73,8 @@ class DeviceTracker {
   TrackingResult locate(double now) const;
 
   int ignored_devices() const { return ignored_; }  // streams beyond one phone, watch and earbuds
+  // The vertical of the phone's device world (default Z, the OSes'; after calibration, the calibrated one).
+  void set_phone_world_up(const Eigen::Vector3d& up);
 
  private:
   struct Device {
@@ -65,11 +82,15 @@ class DeviceTracker {
     Side side = Side::left;
     double last_imu = -1e300;
     bool status_seen = false;
-    StatusPacket status;  // the latest value of each field
+    StatusPacket status;                        // the latest value of each field (proximity: the settled one)
+    std::deque<std::pair<double, double>> uwb;  // (receiver time, metres) of the last uwb_window_s
+    std::optional<bool> proximity_pending;      // a changed proximity reading, since `pending_since`
+    double pending_since = 0;
   };
   Device* device_for(DeviceKind kind, Side side);
   TrackingOptions o_;
   std::array<Device, kDeviceKinds> devices_;
+  std::shared_ptr<PlacementTracker> placement_;  // the phone's fallback (null: off, or no model in the build)
   int ignored_ = 0;
 };
 

@@ -92,6 +92,12 @@ void earbuds_to_phone_axes(ImuPacket& p);
 // earbuds_to_phone_axes(phone_to_earbuds_axes(p)) is p.
 void phone_to_earbuds_axes(ImuPacket& p);
 
+// The datagrams the apps send (what parse_packet reads back): "left;phone:" + unix time, sensor time,
+// acceleration xyz, quaternion xyzw (the 9-number form; earbuds: the caller turns the axes first, with
+// phone_to_earbuds_axes), and "left;phone;status:" + the status's set fields. For replays and the study.
+std::string imu_datagram(const ImuPacket& p);
+std::string status_datagram(const StatusPacket& s);
+
 // The device slot name the official receiver uses ("Left_phone", "Right_watch", "Left_headphone").
 std::string official_slot_name(Side side, DeviceKind device);
 
