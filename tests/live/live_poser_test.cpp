@@ -94,5 +94,50 @@ TEST(LivePoser, BadDatagramsAreCountedAndNoDeviceGivesTheRestPose) {
   EXPECT_EQ(live.counters().ticks_without_devices, 1);
 }
 
+// Devices whose worlds are not the model's (each turned by its own A: what a phone's Z-up world is to
+// the model's Y-up one, plus a heading): before calibration the live input is A·bone; after the user
+// stands still in the rest pose and calibrate() runs, it is the bone's orientation in the model's world.
+TEST(LivePoser, ReferenceCalibrationTakesEachDevicesWorldToTheModels) {
+  const PoseModel model = PoseModel::load_default();
+  Motion motion = test::walking_motion(150, 25, 0.4);
+  for (int f = 0; f < 50; ++f) motion.frames[f] = identity_pose(24);  // 2 s still in the rest pose first
+  const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
+  const int lw = static_cast<int>(Location::lw), rp = static_cast<int>(Location::rp);
+  const Eigen::Matrix3d A_watch = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
+                                   Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()))
+                                      .toRotationMatrix(),
+                        A_phone = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
+                                   Eigen::AngleAxisd(-2.1, Eigen::Vector3d::UnitY()))
+                                      .toRotationMatrix();
+  LivePoseOptions lo;
+  lo.refine = false;
+  LivePoser live(model, lo);
+  double before = 0, after = 0;
+  for (int f = 0; f < imu.frame_count(); ++f) {
+    const double t = f / 25.0;
+    live.on_datagram(message("left;watch", t, A_watch * imu.orientation[f][lw], A_watch * imu.acceleration[f][lw]), t);
+    live.on_datagram(message("right;phone", t, A_phone * imu.orientation[f][rp], A_phone * imu.acceleration[f][rp]), t);
+    live.on_datagram("right;phone;status: screen=off proximity=near", t);
+    if (f == 45) {
+      double spread = -1;
+      EXPECT_EQ(live.calibrate(t, &spread), 2);
+      EXPECT_LT(spread, 0.5);  // degrees: it stood still
+    }
+    const LiveFrame fr = live.tick(t);
+    if (f < 20 || f == 45) continue;
+    ASSERT_EQ(fr.locations.name(), "lw_rp") << f;
+    for (const int l : {lw, rp}) {
+      const double e = (fr.orientation[l] - imu.orientation[f][l]).cwiseAbs().maxCoeff();
+      (f < 45 ? before : after) = std::max(f < 45 ? before : after, e);
+      if (f > 45) {
+        const Eigen::Vector3d a = fr.acceleration[l] - imu.acceleration[f][l];
+        EXPECT_LT(a.norm(), 1e-6 + 1e-6 * imu.acceleration[f][l].norm()) << f;
+      }
+    }
+  }
+  EXPECT_GT(before, 0.5);  // uncalibrated: the device's world, far from the model's
+  EXPECT_LT(after, 1e-6);
+}
+
 }  // namespace
 }  // namespace imuposer

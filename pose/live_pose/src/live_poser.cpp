@@ -57,6 +57,8 @@ int LivePoser::calibrate(double now, double* spread_deg) {
     mean_orientation(still, &spread);
     worst = std::max(worst, spread);
     calibrations_[k] = calibrate_reference(still);
+    if (k == key({DeviceKind::phone, Side::left}) || k == key({DeviceKind::phone, Side::right}))
+      tracker_.set_phone_world_up(calibrations_[k].world.transpose() * Eigen::Vector3d::UnitY());  // the IMU fallback
     ++n;
   }
   if (spread_deg) *spread_deg = worst;
