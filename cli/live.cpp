@@ -4,7 +4,9 @@
 // names it), a pose out every 40 ms (live_pose/live_poser.h): a JSON line per tick to --out-udp, and the
 // official receiver's text format (calibrated acc/quaternions of its five device slots) to
 // --official-out. Calibration (reference: stand still in the rest pose, facing forward): at
-// --calibrate-at seconds, on SIGUSR1, or on a datagram "calibrate". Stops after --duration, or on
+// --calibrate-at seconds, on SIGUSR1, or on a datagram "calibrate"; for devices worn at any angle, the
+// two-step calibration by datagrams "calibrate lying" (devices flat, screen up, top forward) then
+// "calibrate worn" (worn, the rest pose). Stops after --duration, or on
 // SIGINT/SIGTERM; then prints what it counted and writes --record (packets.tsv as it goes;
 // motions/live.npz and imu/live.npz at the end, for `report --motions DIR/motions --imu DIR/imu`).
 #include <arpa/inet.h>
@@ -310,8 +312,21 @@ CLI::App* add_live(CLI::App& app) {
           const double t = arrival_time(msg, now());
           const std::string_view d(buf, static_cast<std::size_t>(n));
           if (packets) packets << t << '\t' << ports[i] << '\t' << escaped(d) << '\n';
-          if (d == "calibrate" || d == "calibrate\n") {
+          const std::string_view command = d.substr(0, d.find_last_not_of("\r\n") + 1);
+          if (command == "calibrate") {
             g_calibrate = true;
+            continue;
+          }
+          if (command == "calibrate lying" || command == "calibrate worn") {
+            double spread = 0;
+            const bool lying = command == "calibrate lying";
+            const int n = lying ? live.calibrate_lying(t, &spread) : live.calibrate_worn(t, &spread);
+            std::cerr << "live: "
+                      << (lying ? "two-step calibration, step 1 (lying flat): "
+                                : "two-step calibration, step 2 (worn): ")
+                      << n << " device(s) (largest spread " << spread << "°"
+                      << (spread > 5 ? ": a device moved — repeat this step still" : "")
+                      << (!lying && n == 0 ? "; send \"calibrate lying\" first" : "") << ")\n";
             continue;
           }
           const long imu_before = live.counters().imu;

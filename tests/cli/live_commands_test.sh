@@ -47,7 +47,8 @@ check "replay streams" grep -q "datagrams sent" "$tmp/replay.out"
 "$py" -c '
 import socket, sys
 s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); a = ("127.0.0.1", int(sys.argv[1]))
-for d in (b"\x00\xff", b"left;phone:1 2", b"x" * 2000, b"up;phone:1 2 0 0 0 0 0 0 1", b"left;phone:1 2 0 nan 0 0 0 0 1"):
+for d in (b"\x00\xff", b"left;phone:1 2", b"x" * 2000, b"up;phone:1 2 0 0 0 0 0 0 1", b"left;phone:1 2 0 nan 0 0 0 0 1",
+          b"calibrate worn", b"calibrate\n"):
     s.sendto(d, a)
 ' $((base + 2))
 # The view's other answers (while it serves): the skeleton, and refusals.
@@ -75,6 +76,8 @@ sleep 0.5
 kill $listener1 $listener2 2>/dev/null
 check "bad datagrams counted by kind" grep -q "bad: too_long=1 not_text=1 unknown_side=1 wrong_count=1 not_finite=1" "$tmp/live.out"
 check "… and logged once per kind" test "$(grep -c 'a bad datagram' "$tmp/live.err")" -eq 5
+check "calibration by datagram" grep -q "^live: calibrated [0-9] device" "$tmp/live.err"
+check "two-step step 2 without step 1 says so" grep -q 'step 2 (worn): 0 device(s).*send "calibrate lying" first' "$tmp/live.err"
 sleep 0.5
 "$py" - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the JSON lines and official lines"; }
 import json, math, sys

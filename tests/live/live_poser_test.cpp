@@ -139,5 +139,41 @@ TEST(LivePoser, ReferenceCalibrationTakesEachDevicesWorldToTheModels) {
   EXPECT_LT(after, 1e-6);
 }
 
+// Devices worn at an angle (a mount offset O: the device frame is bone·O⁻¹) in their own worlds A: the
+// reference calibration leaves the offset in the input; the two-step one (lying flat, then worn in the
+// rest pose) takes it out.
+TEST(LivePoser, TwoStepCalibrationTakesOutHowADeviceIsWorn) {
+  const PoseModel model = PoseModel::load_default();
+  Motion motion = test::walking_motion(175, 25, 0.4);
+  for (int f = 0; f < 100; ++f) motion.frames[f] = identity_pose(24);  // 4 s: lying (2 s), then worn still
+  const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
+  const int lw = static_cast<int>(Location::lw);
+  const Eigen::Matrix3d A = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix(),
+                        O = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d D = LivePoser::lying_flat_orientation();
+  EXPECT_NEAR(D.determinant(), 1, 1e-12);
+  for (const bool two_step : {false, true}) {
+    LivePoseOptions lo;
+    lo.refine = false;
+    LivePoser live(model, lo);
+    double after = 0;
+    for (int f = 0; f < imu.frame_count(); ++f) {
+      const double t = f / 25.0;
+      const Eigen::Matrix3d device = f < 50 ? D : Eigen::Matrix3d(imu.orientation[f][lw] * O.transpose());
+      live.on_datagram(message("left;watch", t, A * device, A * imu.acceleration[f][lw]), t);
+      if (f == 45 && two_step) EXPECT_EQ(live.calibrate_lying(t), 1);
+      if (f == 95) EXPECT_EQ(two_step ? live.calibrate_worn(t) : live.calibrate(t), 1);
+      const LiveFrame fr = live.tick(t);
+      if (f > 100) after = std::max(after, (fr.orientation[lw] - imu.orientation[f][lw]).cwiseAbs().maxCoeff());
+    }
+    if (two_step)
+      EXPECT_LT(after, 1e-6);
+    else
+      EXPECT_GT(after, 0.3);  // the offset stays in
+  }
+}
+
 }  // namespace
 }  // namespace imuposer

@@ -45,8 +45,8 @@ PacketError LivePoser::on_datagram(std::string_view datagram, double now) {
   return PacketError::none;
 }
 
-int LivePoser::calibrate(double now, double* spread_deg) {
-  int n = 0;
+std::map<int, std::vector<Eigen::Quaterniond>> LivePoser::still_samples(double now, double* spread_deg) {
+  std::map<int, std::vector<Eigen::Quaterniond>> out;
   double worst = 0;
   for (auto& [k, stream] : streams_) {
     std::vector<Eigen::Quaterniond> still;
@@ -56,12 +56,47 @@ int LivePoser::calibrate(double now, double* spread_deg) {
     double spread = 0;
     mean_orientation(still, &spread);
     worst = std::max(worst, spread);
-    calibrations_[k] = calibrate_reference(still);
-    if (k == key({DeviceKind::phone, Side::left}) || k == key({DeviceKind::phone, Side::right}))
-      tracker_.set_phone_world_up(calibrations_[k].world.transpose() * Eigen::Vector3d::UnitY());  // the IMU fallback
-    ++n;
+    out[k] = std::move(still);
   }
   if (spread_deg) *spread_deg = worst;
+  return out;
+}
+
+void LivePoser::keep_calibration(int k, const DeviceCalibration& c) {
+  calibrations_[k] = c;
+  if (k == key({DeviceKind::phone, Side::left}) || k == key({DeviceKind::phone, Side::right}))
+    tracker_.set_phone_world_up(c.world.transpose() * Eigen::Vector3d::UnitY());  // for the IMU-only fallback
+}
+
+int LivePoser::calibrate(double now, double* spread_deg) {
+  const auto still = still_samples(now, spread_deg);
+  for (const auto& [k, q] : still) keep_calibration(k, calibrate_reference(q));
+  return static_cast<int>(still.size());
+}
+
+Eigen::Matrix3d LivePoser::lying_flat_orientation() {
+  Eigen::Matrix3d d;
+  d.col(0) = -Eigen::Vector3d::UnitX();
+  d.col(1) = Eigen::Vector3d::UnitZ();
+  d.col(2) = Eigen::Vector3d::UnitY();
+  return d;
+}
+
+int LivePoser::calibrate_lying(double now, double* spread_deg) {
+  auto still = still_samples(now, spread_deg);
+  for (auto& [k, q] : still) lying_[k] = std::move(q);
+  return static_cast<int>(still.size());
+}
+
+int LivePoser::calibrate_worn(double now, double* spread_deg) {
+  const auto still = still_samples(now, spread_deg);
+  int n = 0;
+  for (const auto& [k, q] : still) {
+    const auto lying = lying_.find(k);
+    if (lying == lying_.end()) continue;  // no step one for this device
+    keep_calibration(k, calibrate_two_step(lying->second, lying_flat_orientation(), q));
+    ++n;
+  }
   return n;
 }
 

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "imuposer/body/pose.h"
 #include "imuposer/live/calibration.h"
@@ -76,6 +77,16 @@ class LivePoser {
   // number of devices calibrated; `spread_deg` gets the largest spread (a moving device shows here).
   int calibrate(double now, double* spread_deg = nullptr);
   void set_calibration(DeviceSlot slot, const DeviceCalibration& c);
+  // Two-step calibration (live/calibration.h), for devices worn at any angle. Step one: every device lies
+  // flat, screen up, its top pointing where the user will face (lying_flat_orientation); its mean
+  // orientation over the last calibration_s is kept. Step two: the devices worn, the user standing still
+  // in the rest pose, facing that way: each device with a step one gets its world and its bone-to-device
+  // offset. Both return the number of devices and the largest spread, as calibrate().
+  int calibrate_lying(double now, double* spread_deg = nullptr);
+  int calibrate_worn(double now, double* spread_deg = nullptr);
+  // D of step one: device frame → model world for a device lying flat, screen up (device z → +Y), its
+  // top forward (device y → +Z), its right edge to the user's right (device x → −X).
+  static Eigen::Matrix3d lying_flat_orientation();
 
   LiveFrame tick(double now);
 
@@ -94,6 +105,10 @@ class LivePoser {
   PoseRefiner refiner_;
   std::map<int, DeviceStream> streams_;
   std::map<int, DeviceCalibration> calibrations_;
+  std::map<int, std::vector<Eigen::Quaterniond>> lying_;  // step one of the two-step calibration
+  // The samples of each device over the last calibration_s (devices with ≥ 3), and their largest spread.
+  std::map<int, std::vector<Eigen::Quaterniond>> still_samples(double now, double* spread_deg);
+  void keep_calibration(int k, const DeviceCalibration& c);  // also the phone's vertical for the tracker
   std::deque<Row> window_;
   LiveCounters counters_;
 };
