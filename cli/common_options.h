@@ -2,7 +2,10 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
+
+#include "imuposer/core/error.h"
 
 namespace imuposer::cli {
 
@@ -50,6 +53,17 @@ inline void add_colour_map_option(CLI::App& cmd, std::string& colour_map) {
 }
 inline void add_error_max_option(CLI::App& cmd, double& error_max) {
   cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")->default_val(1.0);
+}
+
+// Before the work: `path` (given as `flag`) can be written as a file — its folder exists and it is not
+// a folder itself. InputError naming both otherwise.
+inline void check_output_file(const std::string& path, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(flag + " " + path + ": no such folder " + parent.string());
+  if (fs::is_directory(path, ec)) throw InputError(flag + " " + path + ": is a folder (give a file name)");
 }
 
 }  // namespace imuposer::cli

@@ -15,6 +15,10 @@ Endpoint parse_endpoint(const std::string& text, const std::string& flag) {
   std::string host = text.substr(0, colon);
   const std::string port = text.substr(colon + 1);
   if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  // A number 1–65535 (getaddrinfo would wrap 91636 to 26100, and take 0 or nothing as "any port").
+  const bool digits = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535)
+    throw InputError(flag + " " + text + ": the port must be a number 1–65535");
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_DGRAM;  // one entry per address (the address is the same for TCP)

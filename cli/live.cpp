@@ -397,6 +397,9 @@ CLI::App* add_live(CLI::App& app) {
               << " without devices), " << c.datagrams << " datagrams (" << c.imu << " IMU, " << c.status
               << " status), bad:" << (errors.str().empty() ? " none" : errors.str())
               << (send_failures ? ", " + std::to_string(send_failures) + " sends failed" : std::string()) << "\n";
+    if (view)
+      std::cout << "live: the view answered " << view->requests() << " request(s); " << view->events_dropped()
+                << " pose(s) not sent to viewers reading too slowly\n";
     if (tick_ms.count) std::cout << "live: a tick took " << tick_ms.summary() << "\n";
     if (newest_ms.count)
       std::cout << "live: packet in → pose out: " << newest_ms.summary() << " (each pose from its newest datagram); "

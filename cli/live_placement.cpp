@@ -35,6 +35,7 @@ void add_live_placement(CLI::App& live) {
       throw CLI::ValidationError("--motions", "give --motions (train) and/or --eval (score)");
     if (!a->out.empty() && a->motions.empty())
       throw CLI::ValidationError("--out", "needs --motions (something to train)");
+    if (!a->out.empty()) check_output_file(a->out, "--out");
     const std::vector<std::string> train = a->motions.empty() ? std::vector<std::string>{} : list_motions(a->motions);
     const std::vector<std::string> test = a->eval.empty() ? std::vector<std::string>{} : list_motions(a->eval);
     const BodyModel body = load_body_or_default(a->body);

@@ -6,7 +6,6 @@
 // writes the details (per combination, confusion matrices) to --out.
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 
@@ -50,6 +49,7 @@ void add_live_study(CLI::App& live) {
     std::vector<std::string> trials;
     int participants = 10;
     unsigned long long seed = 0;
+    double uwb_hz = 2;
     std::string out, body;
   };
   auto a = std::make_shared<Args>();
@@ -60,6 +60,9 @@ void add_live_study(CLI::App& live) {
       ->default_val(10)
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", a->seed, "The first participant's seed")->default_val(0);
+  cmd->add_option("--uwb-hz", a->uwb_hz, "How often the phone reports its UWB distance to the watch")
+      ->default_val(2)
+      ->check(CLI::Range(0.2, 50.0));
   cmd->add_option("--out", a->out, "Write the details as JSON here");
   add_body_option(*cmd, a->body);
   cmd->callback([a] {
@@ -67,22 +70,20 @@ void add_live_study(CLI::App& live) {
     for (const std::string& t : a->trials) {
       const std::size_t eq = t.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == t.size())
-        throw InputError("--trial " + t + ": expected NAME=MOTION.npz (e.g. walk=walk.npz)");
+        throw CLI::ValidationError("--trial", t + ": expected NAME=MOTION.npz (e.g. walk=walk.npz)");
+      for (const auto& [name, m] : trials)
+        if (name == t.substr(0, eq)) throw CLI::ValidationError("--trial", t + ": a second trial named " + name);
       trials.emplace_back(t.substr(0, eq), read_amass_motion(t.substr(eq + 1)));
     }
     if (trials.empty())  // walking, then sitting down and standing up (a squat: no chair in the open data)
       for (const char* want : {"walk", "squat"})
         for (auto& [name, m] : sample_clips())
           if (name == want) trials.emplace_back(name, m);
-    if (!a->out.empty()) {  // before minutes of work
-      const std::filesystem::path parent = std::filesystem::path(a->out).parent_path();
-      std::error_code ec;
-      if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-        throw InputError("--out " + a->out + ": no such folder " + parent.string());
-    }
+    if (!a->out.empty()) check_output_file(a->out, "--out");  // before minutes of work
     const BodyModel body = load_body_or_default(a->body);
     nlohmann::ordered_json report;
     report["participants"] = a->participants;
+    report["uwb_hz"] = a->uwb_hz;
     report["combinations"] = nlohmann::ordered_json::array();
     for (const Arrangement& c : study_arrangements()) report["combinations"].push_back(c.name());
     for (const bool status : {true, false}) {
@@ -95,6 +96,7 @@ void add_live_study(CLI::App& live) {
         StudyOptions o;
         o.seed = a->seed + static_cast<unsigned long long>(p);
         o.status = status;
+        o.uwb_period_s = 1 / a->uwb_hz;
         const StudyResult r = run_tracking_study(body, trials, o);
         seconds += r.seconds;
         names = r.trials;
@@ -129,7 +131,7 @@ void add_live_study(CLI::App& live) {
       report[status ? "with_status" : "imu_only"] = j;
     }
     if (!a->out.empty()) {
-      write_text_file(a->out, report.dump(2) + "\n");
+      write_text_file(a->out, report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
       std::cout << "wrote " << a->out << "\n";
     }
   });

@@ -120,7 +120,8 @@ void LiveView::on_request(Client& c) {
   } else if (target == "/events") {
     c.out =
         "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
-        "Connection: keep-alive\r\n\r\nretry: 1000\n\n";
+        "Connection: keep-alive\r\n\r\n";
+    if (!head) c.out += "retry: 1000\n\n";
     c.events = !head;
     c.closing = head;
   } else {
@@ -142,7 +143,8 @@ void LiveView::service(int wait_ms) {
         if (n > 0) {
           if (c.events || c.closing) continue;  // nothing more is read once a request is answered
           c.in.append(buf, static_cast<std::size_t>(n));
-          if (c.in.find("\r\n\r\n") != std::string::npos || c.in.find("\n\n") != std::string::npos) {
+          const std::size_t end = std::min(c.in.find("\r\n\r\n"), c.in.find("\n\n"));
+          if (end != std::string::npos && end <= kMaxRequestBytes) {
             on_request(c);
           } else if (c.in.size() > kMaxRequestBytes) {
             ++requests_;
@@ -151,6 +153,7 @@ void LiveView::service(int wait_ms) {
           }
           continue;
         }
+        if (n == 0 && !c.events && c.closing) break;  // half-closed after its request: the answer still goes out
         if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {  // hung up
           c.out.clear();
           c.events = false;

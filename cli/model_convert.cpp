@@ -8,8 +8,8 @@
 #include <iostream>
 
 #include "command_table.h"
-#include "common_options.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/core/error.h"
 #include "imuposer/model/pose_model.h"
 

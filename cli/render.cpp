@@ -32,9 +32,10 @@ void add_render(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--truth", a->truth, "Ground-truth motion (AMASS-schema .npz, any rate)")->required();
-  cmd->add_option("--pred", a->pred,
-                  "Predicted motion: `imuposer predict` output, or a .npy / .pt from the official model ((N,72), (N,24,3), "
-                  "(N,24,3,3), (N,216); 25 Hz)")
+  cmd->add_option(
+         "--pred", a->pred,
+         "Predicted motion: `imuposer predict` output, or a .npy / .pt from the official model ((N,72), (N,24,3), "
+         "(N,24,3,3), (N,216); 25 Hz)")
       ->required();
   cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
   add_body_option(*cmd, a->body);

@@ -162,7 +162,11 @@ check "live study runs" grep -q "^  earbuds 100.0 % of ticks" "$tmp/study.out"
 check "… with status and IMU only" test "$(grep -c '^  watch   100.0 %' "$tmp/study.out")" -eq 2
 "$py" -c 'import json, sys; r = json.load(open(sys.argv[1])); assert set(r) >= {"with_status", "imu_only"}; assert r["with_status"]["devices"]["phone"]["ticks"] > 1000' "$tmp/study.json" &&
   pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the study's JSON"; }
-expect_exit "study: a bad trial" 1 "--trial walk: expected NAME=MOTION.npz" "$bin" live study --trial walk
+expect_exit "study: a bad trial" 2 "" "$bin" live study --trial walk
+"$bin" live study --trial walk 2>&1 | grep -q "walk: expected NAME=MOTION.npz" && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the bad trial named"; }
+expect_exit "study: two trials of one name" 2 "" "$bin" live study --trial "a=$src/samples/mocap/walk.npz" --trial "a=$src/samples/mocap/jog.npz"
+expect_exit "study: --out a folder" 1 "is a folder" "$bin" live study --out "$tmp"
+expect_exit "a view port out of range" 1 "the port must be a number 1–65535" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --view 127.0.0.1:91636 --duration 1
 expect_exit "study: a missing trial file" 1 "$tmp/none.npz" "$bin" live study --trial "walk=$tmp/none.npz"
 expect_exit "study: no folder for --out" 1 "no such folder" "$bin" live study --out "$tmp/nowhere/s.json"
 "$bin" live placement --eval "$src/samples/mocap" >"$tmp/placement.out" 2>&1

@@ -95,6 +95,23 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
   EXPECT_EQ(same.locations.name(), "lw");
   EXPECT_EQ(same.arrangement.phone, Phone::left_hand);
   EXPECT_EQ(same.feeds[static_cast<int>(Location::lw)]->device, DeviceKind::watch);
+  // Far from both pockets (arms out): no evidence, the side last decided stays.
+  {
+    DeviceTracker t;
+    const auto at = [&](double uwb, double now) {
+      t.on_imu(imu(DeviceKind::watch, Side::left), now);
+      t.on_imu(imu(DeviceKind::phone, Side::right), now);
+      StatusPacket s = status(DeviceKind::phone, Side::right);
+      s.screen_on = false;
+      s.proximity_near = true;
+      s.uwb_m = uwb;
+      t.on_status(s, now);
+      return where(t, now);
+    };
+    EXPECT_EQ(at(0.30, 0), "lw_lp");
+    EXPECT_EQ(at(0.70, 3.5), "lw_lp");  // the 0.30 left the 3 s window; 0.70 alone says nothing
+    EXPECT_EQ(at(0.40, 7), "lw_rp");    // near the other pocket
+  }
   // Without a worn watch the distance means nothing: the setup's side.
   DeviceTracker t;
   t.on_imu(imu(DeviceKind::phone, Side::right), 0);

@@ -58,13 +58,15 @@ TEST(TrackingStudy, WithoutNoiseOnlyThePocketSideCanBeWrong) {
   EXPECT_GT(r.devices[0].ticks, 15 * 25 * 15);  // every combination through both trials (≥ 10 s each)
   EXPECT_EQ(r.devices[1].correct, r.devices[1].ticks);
   EXPECT_EQ(r.devices[2].correct, r.devices[2].ticks);
-  EXPECT_EQ(phone_errors_beyond_pocket_side(r.devices[0]), 0);
+  // … and, for a moment after the phone moves late into a trial, the hand's side: the UWB median still
+  // holds the last 3 s of readings from where it was.
+  EXPECT_LT(phone_errors_beyond_pocket_side(r.devices[0]), 0.002 * r.devices[0].ticks);
   for (const StudyCombination& c : r.combinations)
     if (c.truth.watch == Watch::none) EXPECT_EQ(c.devices[0].correct, c.devices[0].ticks) << c.truth.name();
 }
 
 // The target is phone ≥ 95 % instance-wise, the watch and earbuds 100 %: the watch and earbuds
-// make it; the phone (about 90 % over 10 participants) misses it, all but ~1 % of ticks by the pocket side.
+// make it; the phone (91.5 % over 10 participants) misses it, all but ~1 % of ticks by the pocket side.
 TEST(TrackingStudy, WithStatusNoiseTheWatchAndEarbudsAreAlwaysRight) {
   const StudyResult r = run_tracking_study(body(), trials(), StudyOptions{});
   EXPECT_EQ(r.devices[1].accuracy(), 1.0);

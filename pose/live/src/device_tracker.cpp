@@ -107,13 +107,18 @@ TrackingResult DeviceTracker::locate(double now) const {
     const Side other = watch.side == Side::left ? Side::right : Side::left;
     if (worn && !recent.empty() && (where == hand || where == pocket)) {
       std::sort(recent.begin(), recent.end());
-      const double d = recent[recent.size() / 5];  // the 20th percentile
+      const double d = recent[recent.size() / 2];  // the median
       if (where == hand) {
         side = d <= o_.hand_uwb_m ? watch.side : other;
       } else {
-        side = d <= o_.pocket_uwb_m ? watch.side : other;
+        if (d <= o_.pocket_uwb_m)
+          phone.pocket_side = watch.side;
+        else if (d <= o_.pocket_uwb_far_m)
+          phone.pocket_side = other;
+        if (phone.pocket_side) side = *phone.pocket_side;
       }
     }
+    if (where != pocket || !worn) phone.pocket_side.reset();
     const bool left = side == Side::left;
     if (where == head) r.arrangement.phone = Phone::head;
     if (where == hand) r.arrangement.phone = left ? Phone::left_hand : Phone::right_hand;

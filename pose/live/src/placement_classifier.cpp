@@ -144,7 +144,7 @@ std::string placement_model_to_json(const PlacementModel& m) {
   j["w2"] = m.w2;
   j["b2"] = m.b2;
   j["data"] = m.data;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";  // --data: any bytes
 }
 
 PlacementModel placement_model_from_json(const std::string& text, const std::string& what) {

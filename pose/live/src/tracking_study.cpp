@@ -190,6 +190,7 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
   };
   std::array<double, kDeviceKinds> next_status;
   for (double& n : next_status) n = u(rng) * o.status_period_s;
+  double next_uwb = 0;
   std::array<bool, kDeviceKinds> was_on{};
   const DeviceKind kinds[kDeviceKinds] = {DeviceKind::phone, DeviceKind::watch, DeviceKind::earbuds};
   const Side sides[kDeviceKinds] = {kPhoneSetup, kWatchSide, Side::left};
@@ -264,6 +265,16 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
       }
       if (kinds[k] == DeviceKind::earbuds) phone_to_earbuds_axes(p);
       feed(imu_datagram(p), t);
+      if (k == 0 && o.status && watch_on && t >= next_uwb) {  // the ranging, in its own status messages
+        next_uwb += o.uwb_period_s * std::ceil((t - next_uwb) / o.uwb_period_s + 1e-9);
+        const Location w = static_cast<Watch>(where[1]) == Watch::left_wrist ? Location::lw : Location::rw;
+        StatusPacket r;
+        r.device = kinds[0];
+        r.side = sides[0];
+        r.uwb_m = std::max(
+            0.0, (trial.sites[frame][static_cast<int>(w)] - trial.sites[frame][l]).norm() + o.uwb_sigma_m * gauss(rng));
+        feed(status_datagram(r), t);
+      }
       if (!o.status || t < next_status[k]) continue;
       next_status[k] += o.status_period_s * std::ceil((t - next_status[k]) / o.status_period_s + 1e-9);
       StatusPacket st;
@@ -280,11 +291,6 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
         st.proximity_near = near;
         st.in_call = physical == Phone::head;
         st.connected.reset();
-        if (watch_on) {
-          const Location w = static_cast<Watch>(where[1]) == Watch::left_wrist ? Location::lw : Location::rw;
-          const double d = (trial.sites[frame][static_cast<int>(w)] - trial.sites[frame][l]).norm();
-          st.uwb_m = std::max(0.0, d + o.uwb_sigma_m * gauss(rng));
-        }
       }
       feed(status_datagram(st), t);
     }

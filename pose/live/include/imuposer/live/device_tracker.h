@@ -18,9 +18,10 @@
 //            once 2 s of its IMU have arrived; a pocket before, the paper's most common case; with
 //            TrackingOptions::imu_fallback off, always a pocket), side from its setup
 //            side: the setup's, except when a watch is worn and the phone reports uwb (the watch–phone
-//            distance; d = the 20th percentile of the readings of the last uwb_window_s — as the arm
-//            swings, it comes closest to its own side): in a hand, the watch's side when d ≤ hand_uwb_m,
-//            else the other; in a pocket, the watch's side when d ≤ pocket_uwb_m, else the other
+//            distance; d = the median of the readings of the last uwb_window_s): in a hand, the watch's
+//            side when d ≤ hand_uwb_m, else the other; in a pocket, the watch's side when
+//            d ≤ pocket_uwb_m, the other when d ≤ pocket_uwb_far_m, and beyond (the arms away from the
+//            body: a squat, reaching out) the side last decided in this pocket stay (the setup's before)
 // Proximity is debounced (TrackingOptions::proximity_settle_s); the first reading counts at once.
 // Two claims on one location: the watch feeds the wrist it is on (a phone in that hand too adds no
 // location), the earbuds feed the head.
@@ -40,9 +41,10 @@ namespace imuposer {
 struct TrackingOptions {
   double timeout_s = 0.5;    // no IMU packet this long: the device is gone (12 ticks at 25 Hz)
   double hand_uwb_m = 0.25;  // phone in the watch's hand: a hand's width from the wrist
-  // Phone in the watch side's pocket: walking, the wrist comes within ~0.22 m of its own thigh and
-  // ~0.35 m of the other (5th percentiles, CMU walks on the default body).
-  double pocket_uwb_m = 0.33;
+  // A phone in the watch side's pocket: walking, the wrist is a median ~0.30 m from its own pocket and
+  // ~0.40 m from the other (the default body's IMU sites, CMU walks); squatting, ≥ 0.47 m from both.
+  double pocket_uwb_m = 0.35;
+  double pocket_uwb_far_m = 0.45;  // beyond: the arms are away from the body, no evidence either way
   double uwb_window_s = 3;
   // A changed proximity reading counts once a later status message, at least this much later, repeats it
   // (proximity sensors flicker; one message alone never moves the phone). 0: every reading at once.
@@ -84,6 +86,7 @@ class DeviceTracker {
     bool status_seen = false;
     StatusPacket status;                        // the latest value of each field (proximity: the settled one)
     std::deque<std::pair<double, double>> uwb;  // (receiver time, metres) of the last uwb_window_s
+    mutable std::optional<Side> pocket_side;    // the side last decided in this pocket stay (locate keeps it)
     std::optional<bool> proximity_pending;      // a changed proximity reading, since `pending_since`
     double pending_since = 0;
   };

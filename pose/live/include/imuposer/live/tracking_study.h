@@ -14,9 +14,10 @@
 // What each device sends (live/packet.h datagrams, fed to a DeviceTracker in time order):
 //   IMU at imu_rate from its site on the body (virtual IMUs of the trial's motion: pocket → the thigh
 //   site, hand → the wrist, call → the head; the earbuds in their own axes); status every
-//   status_period_s (phase drawn per device): the phone's screen, proximity, call and, with the watch on,
-//   the UWB distance between the watch's and the phone's sites on the mesh; the watch and earbuds connected=on (the
-//   watch also moving=on), connected=off once when taken off.
+//   status_period_s (phase drawn per device): the phone's screen, proximity and call; with the watch on,
+//   every uwb_period_s the UWB distance between the watch's and the phone's sites on the mesh (a status
+//   message with uwb alone); the watch and earbuds connected=on (the watch also moving=on), connected=off
+//   once when taken off.
 // Between combinations (change_s, not scored): devices leaving stop at a random time in its first half,
 // devices joining start in it, a phone that moves does so at a random time in its first two thirds;
 // its proximity changes as it moves, its screen event arrives up to screen_delay_max_s later (so a late
@@ -43,6 +44,7 @@ struct StudyOptions {
   std::uint64_t seed = 0;
   double imu_rate = 50;             // IMU samples per second per device
   double status_period_s = 0.5;     // the status messages' period
+  double uwb_period_s = 0.5;        // the phone's UWB ranging, in status messages of its own
   double change_s = 3;              // between combinations
   double trial_s = 10;              // a shorter trial clip plays forwards and backwards until this long
   bool status = true;               // false: no device sends status (IMU only)
