@@ -74,8 +74,11 @@ void LiveView::publish(const std::string& json_line) {
     if (!c.events || c.closing) continue;
     if (c.out.size() > kMaxPendingBytes) {
       ++dropped_;
+      if (c.stalled_since == std::chrono::steady_clock::time_point{})
+        c.stalled_since = std::chrono::steady_clock::now();
       continue;
     }
+    c.stalled_since = {};
     c.out += event;
     write_some(c);
   }
@@ -166,8 +169,15 @@ void LiveView::service(int wait_ms) {
   }
   // Closed: answered and written, gone, or silent for 10 s without a request.
   const auto now = std::chrono::steady_clock::now();
-  for (Client& c : clients_)
+  for (Client& c : clients_) {
     if (!c.events && !c.closing && now - c.since > std::chrono::seconds(10)) c.closing = true;
+    if (c.events && c.stalled_since != std::chrono::steady_clock::time_point{} &&
+        now - c.stalled_since > std::chrono::seconds(10)) {  // a viewer that stopped reading: its slot goes
+      c.events = false;
+      c.closing = true;
+      c.out.clear();
+    }
+  }
   for (std::size_t i = clients_.size(); i-- > 0;)
     if (clients_[i].closing && !clients_[i].events && clients_[i].out.empty()) {
       ::shutdown(clients_[i].fd, SHUT_WR);
@@ -184,7 +194,9 @@ void LiveView::service(int wait_ms) {
         ::close(fd);
         continue;
       }
-      clients_.push_back(Client{fd, {}, {}, false, false, std::chrono::steady_clock::now()});
+      const int sndbuf = 64 * 1024;  // a stalled viewer is found in seconds, not after megabytes of kernel buffer
+      ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
+      clients_.push_back(Client{fd, {}, {}, false, false, std::chrono::steady_clock::now(), {}});
     }
   }
 }

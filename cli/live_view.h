@@ -5,8 +5,9 @@
 //   GET /events      server-sent events: one `data: <the tick's JSON line>` per tick (cli/live.cpp's json_line:
 //                    tick, t, locations, feeds, pose = 24 axis-angles, SMPL order, local)
 // Anything else: 404; a method other than GET/HEAD: 405; a request head over 8 KiB: 431; more than
-// kMaxClients connections: 503; a connection that sends no complete request head in 10 s is closed. A client that reads
-// too slowly misses events (counted) instead of holding memory; one that hangs up is dropped. Never throws after
+// kMaxClients connections: 503; a connection that sends no complete request head in 10 s is closed, and
+// an events client that has read nothing of its 64 KiB queue for 10 s too (its slot goes to others). A client that
+// reads too slowly misses events (counted) instead of holding memory; one that hangs up is dropped. Never throws after
 // construction.
 #pragma once
 #include <poll.h>
@@ -40,7 +41,8 @@ class LiveView {
     int fd = -1;
     std::string in, out;
     bool events = false, closing = false;
-    std::chrono::steady_clock::time_point since;  // connected; a request not complete 10 s on is dropped
+    std::chrono::steady_clock::time_point since;          // connected; a request not complete 10 s on is dropped
+    std::chrono::steady_clock::time_point stalled_since;  // events not read since (zero: reading); 10 s: dropped
   };
   void on_request(Client& c);
   void write_some(Client& c);
