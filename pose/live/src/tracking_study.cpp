@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <random>
 
 #include "imuposer/body/skinning.h"
@@ -98,22 +97,15 @@ Trial make_trial(const BodyModel& body, const std::string& name, const Motion& c
   return t;
 }
 
-std::optional<Location> phone_location(Phone p) {
-  switch (p) {
-    case Phone::left_pocket:
-      return Location::lp;
-    case Phone::right_pocket:
-      return Location::rp;
-    case Phone::left_hand:
-      return Location::lw;
-    case Phone::right_hand:
-      return Location::rw;
-    case Phone::head:
-      return Location::h;
-    case Phone::none:
-      break;
-  }
-  return std::nullopt;
+// The location a device at `place` (its enum's value, not none) feeds, from the device model itself.
+int location_of(int kind, int place) {
+  const Arrangement a{kind == 0 ? static_cast<Phone>(place) : Phone::none,
+                      kind == 1 ? static_cast<Watch>(place) : Watch::none,
+                      kind == 2 ? static_cast<Earbuds>(place) : Earbuds::none};
+  const LocationSet s = a.locations();
+  for (int l = 0; l < kLocationCount; ++l)
+    if (s.has(static_cast<Location>(l))) return l;
+  throw std::logic_error("a device place with no location");
 }
 
 // One device's place over a change window: `before` until `at`, `after` from then; the place its status
@@ -246,10 +238,7 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
         continue;
       }
       was_on[k] = true;
-      const Location loc = k == 0   ? *phone_location(static_cast<Phone>(where[k]))
-                           : k == 1 ? (static_cast<Watch>(where[k]) == Watch::left_wrist ? Location::lw : Location::rw)
-                                    : Location::h;
-      const int l = static_cast<int>(loc);
+      const int l = location_of(k, where[k]);
       ImuPacket p;
       p.device = kinds[k];
       p.side = sides[k];
@@ -267,12 +256,11 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
       feed(imu_datagram(p), t);
       if (k == 0 && o.status && watch_on && t >= next_uwb) {  // the ranging, in its own status messages
         next_uwb += o.uwb_period_s * std::ceil((t - next_uwb) / o.uwb_period_s + 1e-9);
-        const Location w = static_cast<Watch>(where[1]) == Watch::left_wrist ? Location::lw : Location::rw;
+        const int w = location_of(1, where[1]);
         StatusPacket r;
         r.device = kinds[0];
         r.side = sides[0];
-        r.uwb_m = std::max(
-            0.0, (trial.sites[frame][static_cast<int>(w)] - trial.sites[frame][l]).norm() + o.uwb_sigma_m * gauss(rng));
+        r.uwb_m = std::max(0.0, (trial.sites[frame][w] - trial.sites[frame][l]).norm() + o.uwb_sigma_m * gauss(rng));
         feed(status_datagram(r), t);
       }
       if (!o.status || t < next_status[k]) continue;
