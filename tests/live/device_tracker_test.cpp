@@ -87,8 +87,9 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
     t.on_status(s, 0);
     return t.locate(0);
   };
-  EXPECT_EQ(with_uwb(false, 0.30).locations.name(), "lw_lp");  // the watch side's pocket
-  EXPECT_EQ(with_uwb(false, 0.60).locations.name(), "lw_rp");  // the other pocket
+  EXPECT_EQ(with_uwb(false, 0.20).locations.name(), "lw_lp");  // the watch side's pocket
+  EXPECT_EQ(with_uwb(false, 0.40).locations.name(), "lw_rp");  // the other pocket
+  EXPECT_EQ(with_uwb(false, 0.60).locations.name(), "lw_rp");  // arms away: no evidence, the setup's
   EXPECT_EQ(with_uwb(true, 0.50).locations.name(), "lw_rw");   // held in the other hand
   // Held in the watch's hand: one location, fed by the watch (strapped to the wrist).
   const TrackingResult same = with_uwb(true, 0.10);
@@ -108,9 +109,9 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
       t.on_status(s, now);
       return where(t, now);
     };
-    EXPECT_EQ(at(0.30, 0), "lw_lp");
-    EXPECT_EQ(at(0.70, 3.5), "lw_lp");  // the 0.30 left the 3 s window; 0.70 alone says nothing
-    EXPECT_EQ(at(0.40, 7), "lw_rp");    // near the other pocket
+    EXPECT_EQ(at(0.20, 0), "lw_lp");
+    EXPECT_EQ(at(0.70, 3.5), "lw_lp");  // 0.70 says nothing: the evidence of this stay holds
+    EXPECT_EQ(at(0.40, 7), "lw_rp");    // near the other pocket: the faded 0.20 gives way
   }
   // Without a worn watch the distance means nothing: the setup's side.
   DeviceTracker t;
@@ -119,6 +120,64 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
   s.uwb_m = 0.1;
   t.on_status(s, 0);
   EXPECT_EQ(where(t, 0), "rp");
+}
+
+// The pocket side from a walk's readings, one every 0.5 s (UWB at 2 Hz), the watch on the left wrist,
+// the phone's app set up for the right: the swinging wrist's distances to its own pocket, then the other
+// pocket's steady ones (the phone moved across without leaving the pocket state), then leaving the
+// pocket, which forgets the stay.
+TEST(DeviceTracker, PocketSideFollowsTheEvidenceOfTheWholeStay) {
+  DeviceTracker t;
+  double now = 0;
+  std::string last;
+  const auto reading = [&](double uwb, bool screen = false) {
+    t.on_imu(imu(DeviceKind::watch, Side::left), now);
+    t.on_imu(imu(DeviceKind::phone, Side::right), now);
+    StatusPacket s = status(DeviceKind::phone, Side::right);
+    s.screen_on = screen;
+    s.proximity_near = !screen;
+    s.uwb_m = uwb;
+    t.on_status(s, now);
+    last = where(t, now);
+    now += 0.5;
+  };
+  const double own[] = {0.45, 0.22, 0.36, 0.19, 0.41, 0.24, 0.33, 0.20};    // mean 0.30, wide
+  const double other[] = {0.37, 0.40, 0.36, 0.41, 0.38, 0.39, 0.37, 0.40};  // mean 0.385, steady
+  for (const double d : own) reading(d);
+  EXPECT_EQ(last, "lw_lp");
+  // Squatting (≥ 0.5 m from either pocket) for 10 s: no evidence, the decision holds.
+  for (int k = 0; k < 20; ++k) reading(0.6 + 0.01 * (k % 5));
+  EXPECT_EQ(last, "lw_lp");
+  // Moved to the other pocket: followed within the other walk's readings.
+  int flipped_after = -1;
+  for (int k = 0; k < 24; ++k) {
+    reading(other[k % 8]);
+    if (flipped_after < 0 && last == "lw_rp") flipped_after = k + 1;
+  }
+  EXPECT_GT(flipped_after, 0);
+  EXPECT_LE(flipped_after, 12);  // ≤ 6 s
+  EXPECT_EQ(last, "lw_rp");
+  // Each reading's weight is its share of 0.5 s: ten readings 0.05 s apart count as one.
+  DeviceTracker fast;
+  for (int k = 0; k < 10; ++k) {
+    fast.on_imu(imu(DeviceKind::watch, Side::left), 0.05 * k);
+    fast.on_imu(imu(DeviceKind::phone, Side::right), 0.05 * k);
+    StatusPacket s = status(DeviceKind::phone, Side::right);
+    s.screen_on = false;
+    s.proximity_near = true;
+    s.uwb_m = k == 0 ? 0.20 : 0.40;  // one close reading, then nine others in the same 0.5 s
+    fast.on_status(s, 0.05 * k);
+  }
+  EXPECT_EQ(where(fast, 0.45), "lw_lp");  // the close one (+1.5) outweighs 0.9 of a far one (−0.7 each)
+  // Out of the pocket (screen on), back in: the stay starts without evidence, the setup's side.
+  reading(0.40, true);
+  reading(0.60);
+  EXPECT_EQ(last, "lw_rp");
+  for (const double d : own) reading(d);
+  EXPECT_EQ(last, "lw_lp");
+  reading(0.30, true);
+  reading(0.60);
+  EXPECT_EQ(last, "lw_rp");  // the setup's (right), not the stay before's
 }
 
 TEST(DeviceTracker, StatusFieldsPersistAndExtraDevicesAreIgnored) {

@@ -65,13 +65,22 @@ TEST(TrackingStudy, WithoutNoiseOnlyThePocketSideCanBeWrong) {
     if (c.truth.watch == Watch::none) EXPECT_EQ(c.devices[0].correct, c.devices[0].ticks) << c.truth.name();
 }
 
-// The target is phone ≥ 95 % instance-wise, the watch and earbuds 100 %: the watch and earbuds
-// make it; the phone (91.5 % over 10 participants) misses it, all but ~1 % of ticks by the pocket side.
-TEST(TrackingStudy, WithStatusNoiseTheWatchAndEarbudsAreAlwaysRight) {
+// The target: phone ≥ 95 % instance-wise, the watch and earbuds 100 % (5 participants here;
+// the README's 10 give 97.7 %). All but ~1 % of ticks of the phone's errors are its pocket side.
+TEST(TrackingStudy, WithStatusNoiseThePhoneIsPlacedRightInOver95PercentOfTicks) {
+  long ticks = 0, correct = 0;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    StudyOptions o;
+    o.seed = seed;
+    const StudyResult p = run_tracking_study(body(), trials(), o);
+    EXPECT_EQ(p.devices[1].accuracy(), 1.0) << seed;
+    EXPECT_EQ(p.devices[2].accuracy(), 1.0) << seed;
+    EXPECT_GE(p.devices[0].accuracy(), 0.9) << seed;
+    ticks += p.devices[0].ticks;
+    correct += p.devices[0].correct;
+  }
+  EXPECT_GE(static_cast<double>(correct) / ticks, 0.95);
   const StudyResult r = run_tracking_study(body(), trials(), StudyOptions{});
-  EXPECT_EQ(r.devices[1].accuracy(), 1.0);
-  EXPECT_EQ(r.devices[2].accuracy(), 1.0);
-  EXPECT_GE(r.devices[0].accuracy(), 0.85);
   EXPECT_LT(phone_errors_beyond_pocket_side(r.devices[0]), 0.01 * r.devices[0].ticks);
   // The debouncing pays: without it, each misread proximity takes the phone off the body.
   StudyOptions raw;

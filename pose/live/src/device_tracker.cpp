@@ -1,6 +1,7 @@
 #include "imuposer/live/device_tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace imuposer {
@@ -67,11 +68,35 @@ void DeviceTracker::on_status(const StatusPacket& s, double now) {
   keep(m.connected, s.connected);
   keep(m.moving, s.moving);
   keep(m.uwb_m, s.uwb_m);
+  double weight = 0, fade = 1;  // this reading's share of an independent one; the old evidence's
   if (s.uwb_m) {
+    weight = std::clamp((now - d->last_uwb) / o_.uwb_correlation_s, 0.0, 1.0);
+    fade = std::exp(-std::max(0.0, now - d->last_uwb) / o_.pocket_evidence_fade_s);
+    d->last_uwb = now;
     d->uwb.emplace_back(now, *s.uwb_m);
     while (d->uwb.size() > 1 && (d->uwb.front().first < now - o_.uwb_window_s || d->uwb.size() > 256))
       d->uwb.pop_front();
   }
+  if (s.device != DeviceKind::phone) return;
+  // In a pocket as far as its status says (locate's rules: screen off and nothing far; a call through
+  // earbuds leaves it there): each reading adds its evidence; out of it, the evidence starts again.
+  const bool pocketed = !m.screen_on.value_or(false) && m.proximity_near.value_or(true);
+  if (!pocketed)
+    d->pocket_evidence = 0;
+  else if (s.uwb_m)
+    d->pocket_evidence = std::clamp(fade * d->pocket_evidence + weight * pocket_side_evidence(*s.uwb_m),
+                                    -o_.pocket_evidence_max, o_.pocket_evidence_max);
+}
+
+double DeviceTracker::pocket_side_evidence(double r) const {
+  if (!(r <= o_.pocket_uwb_far_m)) return 0;  // NaN included
+  const auto log_density = [&](double mean, double sd) {
+    const double var = sd * sd + o_.uwb_sigma_m * o_.uwb_sigma_m;
+    return -0.5 * (r - mean) * (r - mean) / var - 0.5 * std::log(var);
+  };
+  const double llr = log_density(o_.pocket_uwb_own_m, o_.pocket_uwb_own_sd_m) -
+                     log_density(o_.pocket_uwb_other_m, o_.pocket_uwb_other_sd_m);
+  return std::clamp(llr, -o_.pocket_reading_max, o_.pocket_reading_max);
 }
 
 TrackingResult DeviceTracker::locate(double now) const {
@@ -101,24 +126,17 @@ TrackingResult DeviceTracker::locate(double now) const {
         where = none;  // screen off, nothing near: not on the body
     }
     Side side = phone.side;
-    std::vector<double> recent;
-    for (const auto& [t, m] : phone.uwb)
-      if (t >= now - o_.uwb_window_s) recent.push_back(m);
     const Side other = watch.side == Side::left ? Side::right : Side::left;
-    if (worn && !recent.empty() && (where == hand || where == pocket)) {
-      std::sort(recent.begin(), recent.end());
-      const double d = recent[recent.size() / 2];  // the median
-      if (where == hand) {
-        side = d <= o_.hand_uwb_m ? watch.side : other;
-      } else {
-        if (d <= o_.pocket_uwb_m)
-          phone.pocket_side = watch.side;
-        else if (d <= o_.pocket_uwb_far_m)
-          phone.pocket_side = other;
-        if (phone.pocket_side) side = *phone.pocket_side;
+    if (worn && where == hand) {
+      std::vector<double> recent;
+      for (const auto& [t, m] : phone.uwb)
+        if (t >= now - o_.uwb_window_s) recent.push_back(m);
+      if (!recent.empty()) {
+        std::nth_element(recent.begin(), recent.begin() + recent.size() / 2, recent.end());
+        side = recent[recent.size() / 2] <= o_.hand_uwb_m ? watch.side : other;  // the median
       }
     }
-    if (where != pocket || !worn) phone.pocket_side.reset();
+    if (worn && where == pocket && phone.pocket_evidence != 0) side = phone.pocket_evidence > 0 ? watch.side : other;
     const bool left = side == Side::left;
     if (where == head) r.arrangement.phone = Phone::head;
     if (where == hand) r.arrangement.phone = left ? Phone::left_hand : Phone::right_hand;

@@ -18,10 +18,19 @@
 //            once 2 s of its IMU have arrived; a pocket before, the paper's most common case; with
 //            TrackingOptions::imu_fallback off, always a pocket), side from its setup
 //            side: the setup's, except when a watch is worn and the phone reports uwb (the watch–phone
-//            distance; d = the median of the readings of the last uwb_window_s): in a hand, the watch's
-//            side when d ≤ hand_uwb_m, else the other; in a pocket, the watch's side when
-//            d ≤ pocket_uwb_m, the other when d ≤ pocket_uwb_far_m, and beyond (the arms away from the
-//            body: a squat, reaching out) the side last decided in this pocket stay (the setup's before)
+//            distance): in a hand, the watch's side when the median of the readings of the last
+//            uwb_window_s is ≤ hand_uwb_m, else the other; in a pocket, by the evidence of every reading
+//            since the phone went into it (pocket_side_evidence below): the watch's side when it favours
+//            that side, the other when it favours the other, the setup's while it is even
+// The pocket side is a sequential likelihood-ratio test: walking, the wrist swings close to its own
+// side's pocket (~0.28 ± 0.08 m on the default body's IMU sites) but stays at a steady ~0.38 ± 0.04 m
+// from the other; each reading ≤ pocket_uwb_far_m adds the log-ratio of the two Gaussians (each widened
+// by the ranging error uwb_sigma_m; weighted by the time since the previous reading over
+// uwb_correlation_s, at most 1), readings beyond (the arms away from the body: a squat, reaching
+// out; ~0.5–0.8 m from either pocket) add nothing. The sum is held within ±pocket_evidence_max and
+// fades between readings (pocket_evidence_fade_s; its sign, the decision, stays), so a phone moved from
+// one pocket to the other without leaving the pocket state is followed within seconds; it restarts at
+// 0 whenever the phone leaves its pocket (screen on, or proximity far).
 // Proximity is debounced (TrackingOptions::proximity_settle_s); the first reading counts at once.
 // Two claims on one location: the watch feeds the wrist it is on (a phone in that hand too adds no
 // location), the earbuds feed the head.
@@ -41,11 +50,22 @@ namespace imuposer {
 struct TrackingOptions {
   double timeout_s = 0.5;    // no IMU packet this long: the device is gone (12 ticks at 25 Hz)
   double hand_uwb_m = 0.25;  // phone in the watch's hand: a hand's width from the wrist
-  // A phone in the watch side's pocket: walking, the wrist is a median ~0.30 m from its own pocket and
-  // ~0.40 m from the other (the default body's IMU sites, CMU walks); squatting, ≥ 0.47 m from both.
-  double pocket_uwb_m = 0.35;
+  // The watch–phone distance with the phone in a pocket, walking: to the watch side's pocket, and to
+  // the other (the default body's IMU sites; over the 11 CMU subject-7 walks the medians are 0.21–0.41
+  // and 0.36–0.42 m, the spreads within a walk 0.04–0.10 and 0.01–0.04 m).
+  double pocket_uwb_own_m = 0.28, pocket_uwb_own_sd_m = 0.08;
+  double pocket_uwb_other_m = 0.38, pocket_uwb_other_sd_m = 0.04;
+  double uwb_sigma_m = 0.08;       // the ranging's own error (UWB on phones: ~0.05–0.1 m)
   double pocket_uwb_far_m = 0.45;  // beyond: the arms are away from the body, no evidence either way
-  double uwb_window_s = 3;
+  double pocket_reading_max = 2;   // one reading's log-ratio is held within ± this (Gaussian tails)
+  double pocket_evidence_max = 4;  // the sum's bound (log odds; e^4 ≈ 55 : 1)
+  // The body's distances change over about this long: readings closer together count as a share of
+  // one (their errors average, their geometry is the same), so faster ranging is not overconfident.
+  double uwb_correlation_s = 0.5;
+  // The evidence fades by e^(−Δt / this) between readings: an old stay's evidence gives way quickly,
+  // and with no new evidence (a squat) its sign, the decision, stays.
+  double pocket_evidence_fade_s = 10;
+  double uwb_window_s = 3;  // the hand's median
   // A changed proximity reading counts once a later status message, at least this much later, repeats it
   // (proximity sensors flicker; one message alone never moves the phone). 0: every reading at once.
   double proximity_settle_s = 0.3;
@@ -86,11 +106,13 @@ class DeviceTracker {
     bool status_seen = false;
     StatusPacket status;                        // the latest value of each field (proximity: the settled one)
     std::deque<std::pair<double, double>> uwb;  // (receiver time, metres) of the last uwb_window_s
-    mutable std::optional<Side> pocket_side;    // the side last decided in this pocket stay (locate keeps it)
+    double pocket_evidence = 0;                 // log odds of the watch side's pocket, this pocket stay
+    double last_uwb = -1e300;                   // receiver time of the last uwb reading
     std::optional<bool> proximity_pending;      // a changed proximity reading, since `pending_since`
     double pending_since = 0;
   };
   Device* device_for(DeviceKind kind, Side side);
+  double pocket_side_evidence(double uwb_m) const;  // one reading's log-ratio, watch side : other
   TrackingOptions o_;
   std::array<Device, kDeviceKinds> devices_;
   std::shared_ptr<PlacementTracker> placement_;  // the phone's fallback (null: off, or no model in the build)
