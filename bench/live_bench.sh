@@ -8,7 +8,8 @@
 # wait for the next 40 ms tick, ~20 ms on average at any model size). The baseline, in the same run: the
 # shipped model (H = 128) over 60 s. The H = 512 network has the paper's shape with weights from one short
 # training epoch (latency does not depend on the weights); it runs on two threads (`live --threads 2`), so
-# the targets are for a machine whose two cores are otherwise idle.
+# the targets are for a machine whose two cores are otherwise idle, with fp16 recurrent weights
+# (`live --fp16`; the long run the targets are checked on), and for comparison 2 minutes with float32 ones.
 # Usage: bench/live_bench.sh [--minutes M (10)] [--build DIR (build)]   Exit: 0 targets met, 3 missed.
 set -u
 minutes=10
@@ -53,8 +54,11 @@ run() {
 }
 echo "live_bench: the baseline (the shipped model, 60 s)…"
 run baseline 60
-echo "live_bench: H = 512, refined, two threads, $minutes min…"
-run h512 $((minutes * 60)) --model "$work/h512.npz" --threads 2
+fp32_s=$((minutes < 2 ? minutes * 60 : 120))
+echo "live_bench: H = 512, refined, two threads, float32 weights, $fp32_s s…"
+run h512_fp32 $fp32_s --model "$work/h512.npz" --threads 2
+echo "live_bench: H = 512, refined, two threads, fp16 recurrent weights, $minutes min…"
+run h512 $((minutes * 60)) --model "$work/h512.npz" --threads 2 --fp16
 
 # The summary: latency per run, ticks, memory over the long run (first vs last minute, past the start-up).
 python3 - "$work" "$minutes" <<'PY'
@@ -73,8 +77,9 @@ def parse(name):
     r["replay"] = open(f"{work}/{name}.replay").read().strip()
     r["rss"] = [tuple(map(float, l.split())) for l in open(f"{work}/{name}.rss") if l.strip()]
     return r
-b, h = parse("baseline"), parse("h512")
-for name, r in (("shipped model (baseline), 60 s", b), (f"H = 512 refined, 2 threads, {minutes:g} min", h)):
+b, h, f = parse("baseline"), parse("h512"), parse("h512_fp32")
+for name, r in (("shipped model (baseline), 60 s", b), ("H = 512 refined, 2 threads, float32, up to 2 min", f),
+                (f"H = 512 refined, 2 threads, --fp16, {minutes:g} min", h)):
     print(f"{name}: exit {r['rc']}, {r['ticks']} ticks ({r['late']} late); a tick computes in {r['tick']} ms median, "
           f"{r['tick99']} ms p99; packet in -> pose out {r['newest']} ms median, {r['newest99']} ms p99 (newest datagram), "
           f"{r['every']} ms median, {r['every99']} ms p99 (every datagram); {r['replay']}")
@@ -92,7 +97,8 @@ checks = [
     (f"every tick ran ({h['ticks']} of {want_ticks}, {h['late']} late)", h["ticks"] == want_ticks and h["rc"] == 0),
     ("no memory growth (< 2 MiB over the run)", growth < 2),
 ]
-print(f"ratio H = 512 / baseline: tick compute {h['tick'] / b['tick']:.2f}x, packet in -> pose out {h['newest'] / b['newest']:.2f}x")
+print(f"ratio H = 512 --fp16 / baseline: tick compute {h['tick'] / b['tick']:.2f}x, packet in -> pose out {h['newest'] / b['newest']:.2f}x")
+print(f"ratio H = 512 --fp16 / float32: tick compute {h['tick'] / f['tick']:.2f}x, packet in -> pose out {h['newest'] / f['newest']:.2f}x")
 for what, ok in checks:
     print(f"target {'met' if ok else 'MISSED'}: {what}")
 sys.exit(0 if all(ok for _, ok in checks) else 3)

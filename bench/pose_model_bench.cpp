@@ -1,7 +1,10 @@
 // Online per-frame latency of the pose model (batch 1, exact window semantics: each frame is the last
 // of the network run on the 125 frames ending there), for the paper's H = 512 and the shipped model's
 // H: the Eigen path (eigen_pose_network.h) beside libtorch's own forward of the full window, in the
-// same run. Targets on 2 cores: ≤ 20 ms/frame at H = 512, ≤ 5 ms/frame for the shipped model.
+// same run. Targets on 2 cores: ≤ 20 ms/frame at H = 512, ≤ 5 ms/frame for the shipped model. Also
+// the Eigen path on a stream (the window slid by one frame per step, as the live mode and online
+// evaluation run it) with its SlidingWindowCache, and with fp16 recurrent weights too (live --fp16),
+// against the same path without either.
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -32,9 +35,19 @@ const ModelMatrix& window() {
   return w;
 }
 
+// A stream to slide windows over: step k's window ends at frame 125 + k (mod 1000; one wrap in 1000
+// steps misses the cache).
+const ModelMatrix& stream() {
+  static const ModelMatrix s = [] {
+    std::srand(2);
+    return ModelMatrix(ModelMatrix::Random(kModelWindowFrames + 1000, kModelInputWidth));
+  }();
+  return s;
+}
+
 struct Models {
   std::unique_ptr<PoseModel> torch;
-  std::unique_ptr<EigenPoseNetwork> eigen;
+  std::unique_ptr<EigenPoseNetwork> eigen, half;  // half: fp16 recurrent weights
 };
 Models& models(int hidden) {
   static std::map<int, Models> cache;
@@ -42,6 +55,7 @@ Models& models(int hidden) {
   if (!m.torch) {
     m.torch = std::make_unique<PoseModel>(ModelArchitecture{hidden, 2, 0.2}, 0);
     m.eigen = std::make_unique<EigenPoseNetwork>(*m.torch);
+    m.half = std::make_unique<EigenPoseNetwork>(*m.torch, "", 2, EigenPoseNetwork::Recurrent::fp16);
   }
   return m;
 }
@@ -68,6 +82,22 @@ int main(int argc, char** argv) {
                                  })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+    for (const char* variant : {"EigenSliding_H", "EigenSlidingCached_H", "EigenSlidingCachedFp16_H"})
+      benchmark::RegisterBenchmark(
+          (variant + std::to_string(h)).c_str(),
+          [h, variant](benchmark::State& state) {
+            Models& m = models(h);
+            const std::string v = variant;
+            const bool cached = v != "EigenSliding_H";
+            const EigenPoseNetwork& net = v == "EigenSlidingCachedFp16_H" ? *m.half : *m.eigen;
+            SlidingWindowCache cache;
+            long k = 0;
+            for (auto _ : state)
+              benchmark::DoNotOptimize(
+                  net.last_frame(stream().middleRows(k++ % 1000, kModelWindowFrames), cached ? &cache : nullptr));
+          })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
   }
   return imuposer::bench::run_with_summary(argc, argv, [shipped](imuposer::bench::Results& r) {
     std::printf("\nsummary (online, batch 1, one 125-frame window per frame)\n");
@@ -80,6 +110,13 @@ int main(int argc, char** argv) {
       std::printf(
           "  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h,
           eigen, eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
+      const double plain = r["EigenSliding_H" + std::to_string(h)].real_time,
+                   cached = r["EigenSlidingCached_H" + std::to_string(h)].real_time,
+                   half = r["EigenSlidingCachedFp16_H" + std::to_string(h)].real_time;
+      std::printf(
+          "  H = %-4d on a stream: %.2f ms/frame with the sliding-window cache, %.2f without (%.2f x); fp16 recurrent "
+          "weights too: %.2f ms (%.2f x)\n",
+          h, cached, plain, cached / plain, half, half / plain);
     }
   });
 }

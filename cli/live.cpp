@@ -211,7 +211,7 @@ CLI::App* add_live(CLI::App& app) {
     std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, view, model, body, record;
     double duration = 0, calibrate_at = -1, delay_ms = 0;
     int threads = 1;
-    bool no_refine = false;
+    bool no_refine = false, fp16 = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--bind", a->bind, "Address to receive on (0.0.0.0: every interface, for phones on the Wi-Fi)")
@@ -230,6 +230,9 @@ CLI::App* add_live(CLI::App& app) {
                   "cores (H = 512)")
       ->default_val(1)
       ->check(CLI::Range(1, 2));
+  cmd->add_flag("--fp16", a->fp16,
+                "Keep the network's recurrent weights as 16-bit floats: about half a tick's time at H = 512; joint "
+                "rotations move by ~0.01 degree");
   cmd->add_option("--calibrate-at", a->calibrate_at,
                   "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
   cmd->add_option("--delay-ms", a->delay_ms,
@@ -274,6 +277,7 @@ CLI::App* add_live(CLI::App& app) {
     lo.refine = !a->no_refine;
     lo.delay_s = a->delay_ms / 1000;
     lo.threads = a->threads;
+    lo.fp16_recurrent = a->fp16;
     LivePoser live(model, lo);
     std::vector<LiveFrame> recorded;
     const auto t0 = std::chrono::steady_clock::now();

@@ -28,5 +28,56 @@ TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
     }
 }
 
+// A SlidingWindowCache changes no result: windows grown and slid frame by frame (the online case), the
+// same window twice, a window with one earlier row changed (a device's data masked out), a shorter one.
+TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
+  for (const std::string& kernel : EigenPoseNetwork::available_kernels()) {
+    const PoseModel model({20, 2, 0.2}, 5);
+    const EigenPoseNetwork eigen(model, kernel, 1);
+    std::srand(3);
+    ModelMatrix in = ModelMatrix::Random(kModelWindowFrames + 30, kModelInputWidth);
+    SlidingWindowCache cache;
+    const auto same = [&](const ModelMatrix& window, const std::string& what) {
+      const Eigen::VectorXf plain = eigen.last_frame(window), cached = eigen.last_frame(window, &cache);
+      EXPECT_LT((plain - cached).cwiseAbs().maxCoeff(), 1e-6) << kernel << " " << what;
+    };
+    for (int t = 0; t < in.rows(); ++t) {
+      const int first = std::max(0, t + 1 - kModelWindowFrames);
+      same(in.middleRows(first, t + 1 - first), "frame " + std::to_string(t));
+    }
+    const ModelMatrix last = in.bottomRows(kModelWindowFrames);
+    same(last, "the same window again");
+    ModelMatrix changed = last;
+    changed.row(40).setZero();
+    same(changed, "an earlier row changed");
+    same(changed.bottomRows(60), "a shorter window");
+    same(changed, "back to the full window");
+    EXPECT_EQ(cache.window, changed);
+    EXPECT_EQ(cache.gates[0].rows(), kModelWindowFrames);
+  }
+}
+
+// fp16 recurrent weights: every kernel gives the same (1e-5; only the summation order differs), and
+// the outputs stay near float32's — on random weights and inputs (a harsher case than a trained model's
+// smooth inputs), within 5e-3 of 6D-rotation outputs in [−1, 1].
+TEST(EigenPoseNetwork, Fp16RecurrentWeightsStayNearFloat32) {
+  for (const int hidden : {20, 96}) {
+    const PoseModel model({hidden, 2, 0.2}, 13);
+    std::srand(hidden + 1);
+    const ModelMatrix in = ModelMatrix::Random(kModelWindowFrames, kModelInputWidth);
+    const Eigen::VectorXf full = EigenPoseNetwork(model, "portable", 1).last_frame(in);
+    const Eigen::VectorXf half_portable =
+        EigenPoseNetwork(model, "portable", 1, EigenPoseNetwork::Recurrent::fp16).last_frame(in);
+    const double moved = (full - half_portable).cwiseAbs().maxCoeff();
+    EXPECT_LT(moved, 5e-3) << hidden;
+    EXPECT_GT(moved, 0) << hidden;  // the weights really are rounded
+    for (const std::string& kernel : EigenPoseNetwork::available_kernels()) {
+      const EigenPoseNetwork half(model, kernel, 2, EigenPoseNetwork::Recurrent::fp16);
+      EXPECT_LT((half.last_frame(in) - half_portable).cwiseAbs().maxCoeff(), 1e-5) << kernel << " " << hidden;
+      EXPECT_LT((half.forward(in).bottomRows(1).transpose() - full).cwiseAbs().maxCoeff(), 5e-3) << kernel;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace imuposer

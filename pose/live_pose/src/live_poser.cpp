@@ -11,7 +11,10 @@ const DeviceCalibration kUncalibrated;  // identity: the device's frames taken a
 LivePoser::LivePoser(const PoseModel& model, LivePoseOptions options)
     : model_(model),
       o_(options),
-      net_(std::make_unique<EigenPoseNetwork>(model, "", options.threads)),
+      net_(std::make_unique<EigenPoseNetwork>(
+          model, "", options.threads,
+          options.fp16_recurrent ? EigenPoseNetwork::Recurrent::fp16 : EigenPoseNetwork::Recurrent::fp32)),
+      net_cache_(std::make_unique<SlidingWindowCache>()),
       tracker_(options.tracking),
       refiner_(options.refinement) {}
 
@@ -147,7 +150,7 @@ LiveFrame LivePoser::tick(double now) {
     }
   const ModelMatrix in = model_input(imu, f.locations, model_.acc_scale());
   ModelMatrix out(1, kModelOutputWidth);
-  out.row(0) = net_->last_frame(in).transpose();
+  out.row(0) = net_->last_frame(in, net_cache_.get()).transpose();
   f.pose = poses_from_model_output(out).front();
   if (o_.refine) refiner_.refine(f.pose, f.orientation, f.locations);
   return f;

@@ -52,7 +52,7 @@ struct EigenPoseNetwork::Direction {
   std::vector<float> bias;  // b_ih + b_hh (4H)
 };
 
-EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& kernel, int threads)
+EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& kernel, int threads, Recurrent recurrent)
     : kernels_(&lstm::kernels(kernel)), two_threads_(threads >= 2) {
   const NpzArchive a = model.weights();
   hidden_ = model.architecture().hidden;
@@ -67,6 +67,7 @@ EigenPoseNetwork::EigenPoseNetwork(const PoseModel& model, const std::string& ke
       auto d = std::make_shared<Direction>();
       d->w_ih = lstm::pack_gates(weight(a, "rnn.weight_ih" + suffix, 4 * H, in).data(), hidden_, in);
       d->w_hh = lstm::pack_gates(weight(a, "rnn.weight_hh" + suffix, 4 * H, H).data(), hidden_, hidden_);
+      if (recurrent == Recurrent::fp16) d->w_hh = lstm::to_half(std::move(d->w_hh));
       const Eigen::VectorXf bias = vector(a, "rnn.bias_ih" + suffix, 4 * H) + vector(a, "rnn.bias_hh" + suffix, 4 * H);
       d->bias.assign(bias.data(), bias.data() + bias.size());
       (reverse ? backward_ : forward_).push_back(std::move(d));
@@ -86,19 +87,23 @@ std::vector<std::string> EigenPoseNetwork::available_kernels() {
   return lstm::available_kernels();
 }
 
-Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, bool two_threads) const {
+Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, bool two_threads,
+                             const Matrix* given) const {
   const int T = static_cast<int>(x.rows()), H = hidden_, panels = d.w_hh.panels;
-  Matrix gates(T, 4 * H), h_out(T, H);
+  Matrix projected(given ? 0 : T, 4 * H), h_out(T, H);
+  const Matrix& gates = given ? *given : projected;
   std::vector<float> c(static_cast<std::size_t>(H), 0.0f);
   const std::vector<float> zeros(static_cast<std::size_t>(H), 0.0f);
   StepBarrier barrier;
+  const auto step = d.w_hh.half.empty() ? kernels_->step : kernels_->step_half;
   // Panels [begin, end): their gate rows of every frame, then their units of every step.
   const auto work = [&](int begin, int end, int me) {
-    kernels_->project(d.w_ih, d.bias.data(), x.data(), static_cast<int>(x.cols()), T, gates.data(), begin, end);
+    if (!given)
+      kernels_->project(d.w_ih, d.bias.data(), x.data(), static_cast<int>(x.cols()), T, projected.data(), begin, end);
     for (int s = 0; s < T; ++s) {
       const int t = reverse ? T - 1 - s : s;
       const float* prev = s == 0 ? zeros.data() : h_out.row(reverse ? t + 1 : t - 1).data();
-      kernels_->step(d.w_hh, gates.row(t).data(), prev, h_out.row(t).data(), c.data(), begin, end);
+      step(d.w_hh, gates.row(t).data(), prev, h_out.row(t).data(), c.data(), begin, end);
       if (me >= 0) barrier.arrive_and_wait(me, s);
     }
   };
@@ -119,14 +124,16 @@ Matrix EigenPoseNetwork::first_layer_input(const ModelMatrix& input) const {
   return x.cwiseMax(0.0f);
 }
 
-Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x) const {
+Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x, const Matrix* gates) const {
   Matrix f, b;
+  const Matrix* gf = gates ? &gates[0] : nullptr;
+  const Matrix* gb = gates ? &gates[1] : nullptr;
   if (!two_threads_) {
-    f = run(*forward_[layer], x, false, false);
-    b = run(*backward_[layer], x, true, false);
+    f = run(*forward_[layer], x, false, false, gf);
+    b = run(*backward_[layer], x, true, false, gb);
   } else {
-    std::thread other([&] { b = run(*backward_[layer], x, true, false); });
-    f = run(*forward_[layer], x, false, false);
+    std::thread other([&] { b = run(*backward_[layer], x, true, false, gb); });
+    f = run(*forward_[layer], x, false, false, gf);
     other.join();
   }
   Matrix next(x.rows(), 2 * hidden_);
@@ -143,12 +150,48 @@ ModelMatrix EigenPoseNetwork::forward(const ModelMatrix& input) const {
   return y;
 }
 
-Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window) const {
+void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, const Matrix& x, SlidingWindowCache& cache) const {
+  const Eigen::Index n = window.rows(), m = cache.window.rows();
+  Eigen::Index kept = 0;  // leading rows of `window` whose gates the cache holds
+  Eigen::Index from = 0;  // where they start in the cache
+  if (cache.window.cols() == window.cols() && m > 0) {
+    if (m == n && window == cache.window)
+      kept = n;  // the same window again
+    else if (m == n && window.topRows(n - 1) == cache.window.bottomRows(n - 1))
+      kept = n - 1, from = 1;  // slid by one frame
+    else if (m == n - 1 && window.topRows(m) == cache.window)
+      kept = m;  // grown by one frame (the first 125 ticks)
+  }
+  for (int k = 0; k < 2; ++k) {
+    const Direction& d = k == 0 ? *forward_[0] : *backward_[0];
+    Matrix& g = cache.gates[k];
+    if (kept > 0 && from > 0) {
+      g.topRows(kept) = g.middleRows(from, kept).eval();
+    } else if (kept > 0 && kept < n) {
+      g.conservativeResize(n, Eigen::NoChange);
+    } else if (kept == 0) {
+      g.resize(n, 4 * hidden_);
+    }
+    if (kept < n)
+      kernels_->project(d.w_ih, d.bias.data(), x.row(kept).data(), static_cast<int>(x.cols()),
+                        static_cast<int>(n - kept), g.row(kept).data(), 0, d.w_ih.panels);
+  }
+  cache.window = window;
+}
+
+Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window, SlidingWindowCache* cache) const {
   check_model_input(window, "predict");
   if (window.rows() == 0 || window.rows() > kModelWindowFrames)
     throw InputError("an online window has 1 to 125 frames");
   Matrix x = first_layer_input(window);
-  for (int l = 0; l + 1 < layers_; ++l) x = both_directions(l, x);
+  for (int l = 0; l + 1 < layers_; ++l) {
+    if (l == 0 && cache) {
+      first_layer_gates(window, x, *cache);
+      x = both_directions(l, x, cache->gates);
+    } else {
+      x = both_directions(l, x);
+    }
+  }
   // Last layer: for the last frame the backward direction has seen that frame alone (one cell from a
   // zero state); the forward direction runs over the window, its panels split between two threads.
   const int l = layers_ - 1;

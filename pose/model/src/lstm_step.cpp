@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <vector>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -72,20 +74,43 @@ void project_portable(const PackedGates& w, const float* bias, const float* x, i
   }
 }
 
+float widen(float v) {
+  return v;
+}
+float widen(std::uint16_t bits) {
+  _Float16 h;
+  std::memcpy(&h, &bits, sizeof h);
+  return static_cast<float>(h);
+}
+
+// The weights a step reads: float (PackedGates::data) or binary16 bits (PackedGates::half).
+template <typename W>
+const std::vector<W>& weights_of(const PackedGates& w);
+template <>
+const std::vector<float>& weights_of(const PackedGates& w) {
+  return w.data;
+}
+template <>
+const std::vector<std::uint16_t>& weights_of(const PackedGates& w) {
+  return w.half;
+}
+
+template <typename W>
 void step_portable(const PackedGates& w, const float* x_gates, const float* h_prev, float* h_next, float* c,
                    int panel_begin, int panel_end) {
   for (int p = panel_begin; p < panel_end; ++p) {
     float g[kPanelRows];
     gather_panel(x_gates, w.hidden, p, g);
-    const float* panel = w.data.data() + panel_offset(w, p);
+    const W* panel = weights_of<W>(w).data() + panel_offset(w, p);
     for (int j = 0; j < w.cols; ++j)
-      for (int r = 0; r < kPanelRows; ++r) g[r] += panel[static_cast<std::size_t>(j) * kPanelRows + r] * h_prev[j];
+      for (int r = 0; r < kPanelRows; ++r)
+        g[r] += widen(panel[static_cast<std::size_t>(j) * kPanelRows + r]) * h_prev[j];
     cell_update(g, p * kPanelUnits, panel_units(w, p), h_next, c);
   }
 }
 
 #ifdef IMUPOSER_LSTM_AVX2
-#define IMUPOSER_AVX2 __attribute__((target("avx2,fma")))
+#define IMUPOSER_AVX2 __attribute__((target("avx2,fma,f16c")))
 
 // exp(x), clamped to |x| ≤ 88: range reduction by ln 2 (Cody–Waite split) and a degree-5 minimax
 // polynomial on [−ln2/2, ln2/2] (the Cephes coefficients); relative error ~1e-7, as float std::exp.
@@ -189,6 +214,15 @@ IMUPOSER_AVX2 inline void cell_update_avx2(const __m256* a, int first, int units
   std::memcpy(h_next + first, hid, sizeof(float) * static_cast<std::size_t>(units));
 }
 
+// 8 weights from `at` as floats.
+IMUPOSER_AVX2 inline __m256 load8(const float* at) {
+  return _mm256_loadu_ps(at);
+}
+IMUPOSER_AVX2 inline __m256 load8(const std::uint16_t* at) {
+  return _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)));
+}
+
+template <typename W>
 IMUPOSER_AVX2 void step_avx2(const PackedGates& w, const float* x_gates, const float* h_prev, float* h_next, float* c,
                              int panel_begin, int panel_end) {
   for (int p = panel_begin; p < panel_end; ++p) {
@@ -197,18 +231,18 @@ IMUPOSER_AVX2 void step_avx2(const PackedGates& w, const float* x_gates, const f
     __m256 a[8];  // fully unrolled: stays in registers
 #pragma GCC unroll 8
     for (int k = 0; k < 8; ++k) a[k] = _mm256_load_ps(g + 8 * k);
-    const float* col = w.data.data() + panel_offset(w, p);
+    const W* col = weights_of<W>(w).data() + panel_offset(w, p);
     const int cols = w.cols;
     for (int j = 0; j < cols; ++j, col += kPanelRows) {
       const __m256 hj = _mm256_broadcast_ss(h_prev + j);
 #pragma GCC unroll 8
-      for (int k = 0; k < 8; ++k) a[k] = _mm256_fmadd_ps(_mm256_loadu_ps(col + 8 * k), hj, a[k]);
+      for (int k = 0; k < 8; ++k) a[k] = _mm256_fmadd_ps(load8(col + 8 * k), hj, a[k]);
     }
     cell_update_avx2(a, p * kPanelUnits, panel_units(w, p), h_next, c);
   }
 }
 
-#define IMUPOSER_AVX512 __attribute__((target("avx512f,avx2,fma")))
+#define IMUPOSER_AVX512 __attribute__((target("avx512f,avx2,fma,f16c")))
 
 // AVX-512: a whole panel column is 4 vectors, so 4 frames × 4 accumulators use half the 32 registers.
 IMUPOSER_AVX512 void project_avx512(const PackedGates& w, const float* bias, const float* x, int x_stride, int frames,
@@ -253,6 +287,19 @@ IMUPOSER_AVX512 void project_avx512(const PackedGates& w, const float* bias, con
   }
 }
 
+// GCC 12's _mm512_cvtph_ps passes _mm512_undefined_ps() as its (fully masked-off) source, which
+// -Wmaybe-uninitialized reports wherever it is inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// 16 weights from `at` as floats.
+IMUPOSER_AVX512 inline __m512 load16(const float* at) {
+  return _mm512_loadu_ps(at);
+}
+IMUPOSER_AVX512 inline __m512 load16(const std::uint16_t* at) {
+  return _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(at)));
+}
+
+template <typename W>
 IMUPOSER_AVX512 void step_avx512(const PackedGates& w, const float* x_gates, const float* h_prev, float* h_next,
                                  float* c, int panel_begin, int panel_end) {
   for (int p = panel_begin; p < panel_end; ++p) {
@@ -260,14 +307,14 @@ IMUPOSER_AVX512 void step_avx512(const PackedGates& w, const float* x_gates, con
     gather_panel(x_gates, w.hidden, p, g);
     __m512 a0 = _mm512_load_ps(g), a1 = _mm512_load_ps(g + 16), a2 = _mm512_load_ps(g + 32),
            a3 = _mm512_load_ps(g + 48);
-    const float* col = w.data.data() + panel_offset(w, p);
+    const W* col = weights_of<W>(w).data() + panel_offset(w, p);
     const int cols = w.cols;
     for (int j = 0; j < cols; ++j, col += kPanelRows) {
       const __m512 hj = _mm512_set1_ps(h_prev[j]);
-      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(col), hj, a0);
-      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(col + 16), hj, a1);
-      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(col + 32), hj, a2);
-      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(col + 48), hj, a3);
+      a0 = _mm512_fmadd_ps(load16(col), hj, a0);
+      a1 = _mm512_fmadd_ps(load16(col + 16), hj, a1);
+      a2 = _mm512_fmadd_ps(load16(col + 32), hj, a2);
+      a3 = _mm512_fmadd_ps(load16(col + 48), hj, a3);
     }
     _mm512_store_ps(g, a0);
     _mm512_store_ps(g + 16, a1);
@@ -278,6 +325,7 @@ IMUPOSER_AVX512 void step_avx512(const PackedGates& w, const float* x_gates, con
     cell_update_avx2(a, p * kPanelUnits, panel_units(w, p), h_next, c);
   }
 }
+#pragma GCC diagnostic pop
 #endif
 
 }  // namespace
@@ -298,12 +346,25 @@ PackedGates pack_gates(const float* w, int hidden, int cols) {
   return p;
 }
 
+PackedGates to_half(PackedGates w) {
+  w.half.resize(w.data.size());
+  for (std::size_t k = 0; k < w.data.size(); ++k) {
+    const _Float16 h = static_cast<_Float16>(w.data[k]);  // round to nearest even
+    std::memcpy(&w.half[k], &h, sizeof h);
+  }
+  w.data.clear();
+  w.data.shrink_to_fit();
+  return w;
+}
+
 const Kernels& kernels(const std::string& name) {
-  static const Kernels portable_kernels{project_portable, step_portable, "portable"};
+  static const Kernels portable_kernels{project_portable, step_portable<float>, step_portable<std::uint16_t>,
+                                        "portable"};
 #ifdef IMUPOSER_LSTM_AVX2
-  static const Kernels avx2_kernels{project_avx2, step_avx2, "avx2+fma"};
-  static const Kernels avx512_kernels{project_avx512, step_avx512, "avx512"};
-  static const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const Kernels avx2_kernels{project_avx2, step_avx2<float>, step_avx2<std::uint16_t>, "avx2+fma"};
+  static const Kernels avx512_kernels{project_avx512, step_avx512<float>, step_avx512<std::uint16_t>, "avx512"};
+  static const bool has_avx2 =
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
   static const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f");
   if ((name.empty() || name == "avx512") && has_avx512) return avx512_kernels;
   if ((name.empty() || name == "avx2+fma" || name == "avx512") && has_avx2) return avx2_kernels;

@@ -9,6 +9,7 @@
 // pad the last panel). A panel yields complete gates for its units, so the cell update follows at
 // once, and a range of panels is a unit of work another thread can take.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,16 @@ struct PackedGates {
   int hidden = 0;           // H
   int cols = 0;             // input width
   int panels = 0;           // ceil(H / kPanelUnits)
-  std::vector<float> data;  // panels × cols × 4·kPanelUnits
+  std::vector<float> data;  // panels × cols × 4·kPanelUnits (empty once halved)
+  // The same values as IEEE binary16 bits (to_half), for Kernels::step_half; empty otherwise.
+  std::vector<std::uint16_t> half;
 };
 
 // `w`: 4H × cols, row-major.
 PackedGates pack_gates(const float* w, int hidden, int cols);
+// `w` with its values rounded to binary16 (round to nearest even) and kept only in `half`: half the
+// bytes a recurrent step streams, which bounds its speed once W_hh outgrows the core's cache (H ≥ 256).
+PackedGates to_half(PackedGates w);
 
 struct Kernels {
   // For panels [panel_begin, panel_end): out[t·4H + gate·H + unit] = bias[gate·H + unit] +
@@ -35,6 +41,9 @@ struct Kernels {
   // c ← σ(f)·c + σ(i)·tanh(g); h_next ← σ(o)·tanh(c). h_prev (H) and h_next (H) must not alias; c is H.
   void (*step)(const PackedGates& w_hh, const float* x_gates, const float* h_prev, float* h_next, float* c,
                int panel_begin, int panel_end);
+  // As step, for a w_hh from to_half (its binary16 values widened to float; float arithmetic).
+  void (*step_half)(const PackedGates& w_hh, const float* x_gates, const float* h_prev, float* h_next, float* c,
+                    int panel_begin, int panel_end);
   const char* name;
 };
 

@@ -25,9 +25,10 @@ Motion MotionEstimator::estimate(const ImuSequence& imu, LocationSet present, co
     out = model_.predict_online(in, options_.batch);
   } else {
     out.resize(in.rows(), kModelOutputWidth);
+    SlidingWindowCache cache;
     for (Eigen::Index t = 0; t < in.rows(); ++t) {
       const Eigen::Index first = std::max<Eigen::Index>(0, t + 1 - kModelWindowFrames);
-      out.row(t) = eigen_->last_frame(in.middleRows(first, t + 1 - first)).transpose();
+      out.row(t) = eigen_->last_frame(in.middleRows(first, t + 1 - first), &cache).transpose();
     }
   }
   Motion m;

@@ -29,6 +29,7 @@
 namespace imuposer {
 
 class EigenPoseNetwork;
+struct SlidingWindowCache;
 
 struct LivePoseOptions {
   // How far behind `now` the devices are read: 0 takes each device's newest sample (lowest latency: a
@@ -39,8 +40,9 @@ struct LivePoseOptions {
   RefineOptions refinement;
   TrackingOptions tracking;
   StreamOptions stream;
-  double calibration_s = 1.5;  // the still interval calibrate() takes (the official receiver: 30 samples)
-  int threads = 1;             // the network's (EigenPoseNetwork): 1 keeps ticks steady on shared cores
+  double calibration_s = 1.5;   // the still interval calibrate() takes (the official receiver: 30 samples)
+  int threads = 1;              // the network's (EigenPoseNetwork): 1 keeps ticks steady on shared cores
+  bool fp16_recurrent = false;  // EigenPoseNetwork::Recurrent::fp16: ~half a tick's time at H = 512
 };
 
 struct LiveFrame {
@@ -101,6 +103,7 @@ class LivePoser {
   const PoseModel& model_;
   LivePoseOptions o_;
   std::unique_ptr<EigenPoseNetwork> net_;
+  std::unique_ptr<SlidingWindowCache> net_cache_;  // the window's first-layer gates, kept across ticks
   DeviceTracker tracker_;
   PoseRefiner refiner_;
   std::map<int, DeviceStream> streams_;

@@ -20,20 +20,36 @@ namespace lstm {
 struct Kernels;
 }
 
+// What consecutive online steps on a sliding window share: the first layer's input gates of each
+// frame (its input projection, frames × 4H per direction — about a third of a step's arithmetic)
+// depend on that frame's input row alone. Owned by the caller, one per stream of windows; starts empty.
+struct SlidingWindowCache {
+  ModelMatrix window;                                                              // the previous step's window
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gates[2];  // its gates: forward, backward
+};
+
 class EigenPoseNetwork {
  public:
   // `kernel`: "" for the fastest this CPU runs, or one of available_kernels() (tests hold all equal).
   // `threads`: 2 runs the two directions (and the last layer's panels) on two threads, which meet
   // after every recurrent step — fastest on two idle cores, slow when the cores are shared (a barrier
   // waits for a descheduled thread): 1 keeps to the calling thread (the live mode's default).
-  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "", int threads = 2);
+  // `recurrent`: fp16 keeps the LSTMs' recurrent weights (W_hh) as binary16 and widens them as they
+  // are read — half the bytes each step streams, about half a step's time once W_hh outgrows the core's
+  // cache (H ≥ 256); arithmetic stays float32. Outputs move by ~1e-3 (tests/model bound it).
+  enum class Recurrent { fp32, fp16 };
+  explicit EigenPoseNetwork(const PoseModel& model, const std::string& kernel = "", int threads = 2,
+                            Recurrent recurrent = Recurrent::fp32);
   ~EigenPoseNetwork();
 
   // The whole sequence (frames × 60 → frames × 144), as PoseModel::predict_offline.
   ModelMatrix forward(const ModelMatrix& input) const;
   // Output (144) of the last frame of `window` (frames × 60, at most a window's length): one online
-  // step, as PoseModel::predict_online's row for that frame.
-  Eigen::VectorXf last_frame(const ModelMatrix& window) const;
+  // step, as PoseModel::predict_online's row for that frame. With `cache`, the gates of rows equal to
+  // the previous step's (the window the same, grown or slid by one frame, rows compared exactly) are
+  // reused and only the new frame is projected; any other window is projected whole. The result is
+  // the same either way.
+  Eigen::VectorXf last_frame(const ModelMatrix& window, SlidingWindowCache* cache = nullptr) const;
 
   const char* kernel_name() const;  // "avx512", "avx2+fma" or "portable"
   static std::vector<std::string> available_kernels();
@@ -42,9 +58,13 @@ class EigenPoseNetwork {
   using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Direction;
   // Hidden states (frames × H) of one direction over `x` (frames × in); reverse runs from the end.
-  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads) const;
-  // Layer `layer`'s output (frames × 2H: forward, backward) for its input `x`, directions in parallel.
-  Matrix both_directions(int layer, const Matrix& x) const;
+  // `gates`: x's input gates (frames × 4H) when already projected, else null.
+  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads, const Matrix* gates = nullptr) const;
+  // Layer `layer`'s output (frames × 2H: forward, backward) for its input `x`, directions in parallel;
+  // `gates`: both directions' input gates when already projected, else null.
+  Matrix both_directions(int layer, const Matrix& x, const Matrix* gates = nullptr) const;
+  // The first layer's input gates of `window` (whose first-layer input is `x`) into cache->gates.
+  void first_layer_gates(const ModelMatrix& window, const Matrix& x, SlidingWindowCache& cache) const;
   Matrix first_layer_input(const ModelMatrix& input) const;
 
   const lstm::Kernels* kernels_;
