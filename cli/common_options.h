@@ -55,6 +55,19 @@ inline void add_error_max_option(CLI::App& cmd, double& error_max) {
   cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")->default_val(1.0);
 }
 
+// --seed N: a non-negative integer (CLI11 alone reads "-1" into an unsigned seed as 2^64 − 1).
+template <typename Seed>
+CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what) {
+  const CLI::Validator digits(
+      [](std::string& v) {
+        return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
+                   ? std::string()
+                   : "expected a non-negative integer, got " + v;
+      },
+      "");
+  return cmd.add_option("--seed", seed, what)->default_val(0)->check(digits);
+}
+
 // Before the work: `path` (given as `flag`) can be written as a file — its folder exists and it is not
 // a folder itself. InputError naming both otherwise.
 inline void check_output_file(const std::string& path, const std::string& flag) {

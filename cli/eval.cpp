@@ -40,7 +40,7 @@ void add_eval(CLI::App& app) {
   cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
   cmd->add_option("--noise-model", *noise_model,
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
-  cmd->add_option("--seed", o->seed, "Seed of the noise draws")->default_val(0);
+  add_seed_option(*cmd, o->seed, "Seed of the noise draws");
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
   add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record,

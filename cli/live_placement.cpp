@@ -28,7 +28,7 @@ void add_live_placement(CLI::App& live) {
   cmd->add_option("--eval", a->eval, "Score on the motions below this folder (never trained on)");
   cmd->add_option("--out", a->out, "Write the trained model here (JSON)");
   cmd->add_option("--data", a->data, "What the model is trained on and its licence, kept in the file");
-  cmd->add_option("--seed", a->seed, "Seed of the phones' mounts")->default_val(0);
+  add_seed_option(*cmd, a->seed, "Seed of the phones' mounts");
   add_body_option(*cmd, a->body);
   cmd->callback([a] {
     if (a->motions.empty() && a->eval.empty())

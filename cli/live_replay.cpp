@@ -102,7 +102,7 @@ void add_live_replay(CLI::App& live) {
   cmd->add_option("--jitter-ms", a->jitter_ms, "Uniform extra delay, 0 to this")->default_val(0);
   cmd->add_option("--leave", a->leave, "LOCATION@SECONDS: that device stops (e.g. lw@3)");
   cmd->add_option("--join", a->join, "LOCATION@SECONDS: that device starts late");
-  cmd->add_option("--seed", a->seed, "Seed of the impairments")->default_val(0);
+  add_seed_option(*cmd, a->seed, "Seed of the impairments");
   add_body_option(*cmd, a->body);
   cmd->callback([a] {
     for (const auto& [v, name] :

@@ -59,7 +59,7 @@ void add_live_study(CLI::App& live) {
   cmd->add_option("--participants", a->participants, "Participants (each its own seed and order)")
       ->default_val(10)
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--seed", a->seed, "The first participant's seed")->default_val(0);
+  add_seed_option(*cmd, a->seed, "The first participant's seed");
   cmd->add_option("--uwb-hz", a->uwb_hz, "How often the phone reports its UWB distance to the watch")
       ->default_val(2)
       ->check(CLI::Range(0.2, 50.0));

@@ -40,7 +40,7 @@ void add_synth(CLI::App& app) {
       ->default_val(10);
   cmd->add_flag("--no-random-heading", *no_heading, "Same as --heading as-recorded (older spelling)")
       ->excludes(heading_option);
-  cmd->add_option("--seed", o->seed, "Seed of the split and the headings")->default_val(0);
+  add_seed_option(*cmd, o->seed, "Seed of the split and the headings");
   cmd->add_option("--shard-frames", o->shard_frames, "Frames per shard before it is written")->default_val(100000);
   cmd->callback([o, body_path, no_mirror, no_heading, heading] {
     o->mirror = !*no_mirror;

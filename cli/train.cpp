@@ -30,7 +30,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")
       ->default_val(10);
   cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4);
-  cmd->add_option("--seed", o->seed, "Seed of initialization, shuffling, combinations and dropout")->default_val(0);
+  add_seed_option(*cmd, o->seed, "Seed of initialization, shuffling, combinations and dropout");
   cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
   cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
   auto fixed_windows = std::make_shared<bool>(false);

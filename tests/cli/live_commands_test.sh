@@ -166,6 +166,9 @@ expect_exit "study: a bad trial" 2 "" "$bin" live study --trial walk
 "$bin" live study --trial walk 2>&1 | grep -q "walk: expected NAME=MOTION.npz" && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the bad trial named"; }
 expect_exit "study: two trials of one name" 2 "" "$bin" live study --trial "a=$src/samples/mocap/walk.npz" --trial "a=$src/samples/mocap/jog.npz"
 expect_exit "study: --out a folder" 1 "is a folder" "$bin" live study --out "$tmp"
+expect_exit "study: a negative seed" 2 "" "$bin" live study --seed -1 --out "$tmp/neg.json"
+"$bin" live study --seed -1 2>&1 | grep -q "^--seed: expected a non-negative integer, got -1" && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the negative seed named"; }
+check "… and nothing written" test ! -e "$tmp/neg.json"
 expect_exit "a view port out of range" 1 "the port must be a number 1–65535" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --view 127.0.0.1:91636 --duration 1
 expect_exit "study: a missing trial file" 1 "$tmp/none.npz" "$bin" live study --trial "walk=$tmp/none.npz"
 expect_exit "study: no folder for --out" 1 "no such folder" "$bin" live study --out "$tmp/nowhere/s.json"
