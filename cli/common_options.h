@@ -2,8 +2,11 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <filesystem>
+#include <limits>
 #include <string>
+#include <system_error>
 
 #include "imuposer/core/error.h"
 
@@ -55,17 +58,21 @@ inline void add_error_max_option(CLI::App& cmd, double& error_max) {
   cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")->default_val(1.0);
 }
 
-// --seed N: a non-negative integer (CLI11 alone reads "-1" into an unsigned seed as 2^64 − 1).
+// --seed N: an integer 0 … 2^64 − 1 (CLI11 alone reads "-1" into an unsigned seed as 2^64 − 1, and
+// wraps larger values).
 template <typename Seed>
 CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what) {
-  const CLI::Validator digits(
+  const CLI::Validator in_range(
       [](std::string& v) {
-        return !v.empty() && v.find_first_not_of("0123456789") == std::string::npos
-                   ? std::string()
-                   : "expected a non-negative integer, got " + v;
+        unsigned long long n = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+        if (v.empty() || v[0] == '-' || v[0] == '+' || ec != std::errc() || end != v.data() + v.size() ||
+            n > static_cast<unsigned long long>(std::numeric_limits<Seed>::max()))
+          return "expected an integer 0 to " + std::to_string(std::numeric_limits<Seed>::max()) + ", got " + v;
+        return std::string();
       },
       "");
-  return cmd.add_option("--seed", seed, what)->default_val(0)->check(digits);
+  return cmd.add_option("--seed", seed, what)->default_val(0)->check(in_range);
 }
 
 // Before the work: `path` (given as `flag`) can be written as a file — its folder exists and it is not

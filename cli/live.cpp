@@ -231,8 +231,8 @@ CLI::App* add_live(CLI::App& app) {
       ->default_val(1)
       ->check(CLI::Range(1, 2));
   cmd->add_flag("--fp16", a->fp16,
-                "Keep the network's recurrent weights as 16-bit floats: about half a tick's time at H = 512; joint "
-                "rotations move by ~0.01 degree");
+                "Keep the network's recurrent weights as 16-bit floats: ~0.6x a tick's time at H = 512 on AVX2/AVX-512 "
+                "CPUs (joints move by ~0.01 degree); slower for the shipped H = 128");
   cmd->add_option("--calibrate-at", a->calibrate_at,
                   "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
   cmd->add_option("--delay-ms", a->delay_ms,
@@ -295,6 +295,9 @@ CLI::App* add_live(CLI::App& app) {
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
     if (view) std::cerr << "live: the view is at http://" << a->view << "/\n";
+    std::cerr << "live: model H = " << model.architecture().hidden << ", " << a->threads
+              << (a->threads == 1 ? " thread, " : " threads, ") << (a->fp16 ? "fp16" : "float32")
+              << " recurrent weights, refinement " << (a->no_refine ? "off" : "on") << "\n";
     std::cerr << "live: receiving on " << a->bind << " ports " << a->ports << "\n";
     // Reads every datagram waiting on any port (stamped with the time it is read).
     const auto drain = [&](int wait_ms) {

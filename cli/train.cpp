@@ -42,6 +42,11 @@ void add_train(CLI::App& app) {
   cmd->add_option("--device-bone-loss", o->device_bone_weight,
                   "Weight of a loss on the global orientation of the bones carrying a device (0: off)")
       ->default_val(0);
+  cmd->add_option("--combinations-per-window", o->combinations_per_window,
+                  "Each epoch uses each window under this many distinct device combinations (1: one drawn per use; "
+                  "24: all, as the official code; an epoch is that many times longer)")
+      ->default_val(1)
+      ->check(CLI::Range(1, 24));
   cmd->add_option("--finetune", o->finetune,
                   "Start from this model file's weights (its hidden size; --hidden is not used)");
   auto noise_model = std::make_shared<std::string>();

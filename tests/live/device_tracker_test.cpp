@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 
 namespace imuposer {
 namespace {
@@ -99,9 +100,12 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
   // Far from both pockets (arms out): no evidence, the side last decided stays.
   {
     DeviceTracker t;
+    double streamed = 0;  // the devices stream IMU at 10 Hz between the readings
     const auto at = [&](double uwb, double now) {
-      t.on_imu(imu(DeviceKind::watch, Side::left), now);
-      t.on_imu(imu(DeviceKind::phone, Side::right), now);
+      for (; streamed <= now; streamed += 0.1) {
+        t.on_imu(imu(DeviceKind::watch, Side::left), streamed);
+        t.on_imu(imu(DeviceKind::phone, Side::right), streamed);
+      }
       StatusPacket s = status(DeviceKind::phone, Side::right);
       s.screen_on = false;
       s.proximity_near = true;
@@ -111,7 +115,8 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
     };
     EXPECT_EQ(at(0.20, 0), "lw_lp");
     EXPECT_EQ(at(0.70, 3.5), "lw_lp");  // 0.70 says nothing: the evidence of this stay holds
-    EXPECT_EQ(at(0.40, 7), "lw_rp");    // near the other pocket: the faded 0.20 gives way
+    at(0.40, 7);                        // near the other pocket: the faded 0.20 gives way
+    EXPECT_EQ(at(0.40, 7.5), "lw_rp");
   }
   // Without a worn watch the distance means nothing: the setup's side.
   DeviceTracker t;
@@ -178,6 +183,66 @@ TEST(DeviceTracker, PocketSideFollowsTheEvidenceOfTheWholeStay) {
   reading(0.30, true);
   reading(0.60);
   EXPECT_EQ(last, "lw_rp");  // the setup's (right), not the stay before's
+}
+
+// The evidence is of one pocket stay: a call at the ear, a phone gone quiet past the timeout, and
+// readings while the watch is off the wrist do not carry over or count.
+TEST(DeviceTracker, PocketEvidenceIsOfOneStayWithTheWatchWorn) {
+  const auto run = [](const std::function<void(DeviceTracker&, double&)>& between) {
+    DeviceTracker t;
+    double now = 0;
+    const auto reading = [&](double uwb, bool call = false) {
+      t.on_imu(imu(DeviceKind::watch, Side::left), now);
+      t.on_imu(imu(DeviceKind::phone, Side::right), now);
+      StatusPacket s = status(DeviceKind::phone, Side::right);
+      s.screen_on = false;
+      s.proximity_near = true;
+      s.in_call = call;
+      s.uwb_m = uwb;
+      t.on_status(s, now);
+      now += 0.5;
+    };
+    for (int k = 0; k < 6; ++k) reading(0.20);  // the watch side's pocket, decided
+    between(t, now);
+    reading(0.60);  // no evidence: the side now is whatever the stay before left
+    return where(t, now - 0.5);
+  };
+  EXPECT_EQ(run([](DeviceTracker&, double&) {}), "lw_lp");  // the same stay: kept
+  EXPECT_EQ(run([](DeviceTracker& t, double& now) {         // a call at the ear in between
+              StatusPacket s = status(DeviceKind::phone, Side::right);
+              s.in_call = true;
+              s.proximity_near = true;
+              t.on_imu(imu(DeviceKind::watch, Side::left), now);
+              t.on_imu(imu(DeviceKind::phone, Side::right), now);
+              t.on_status(s, now);
+              EXPECT_EQ(where(t, now), "lw_h");
+              s.in_call = false;
+              now += 0.5;
+              t.on_status(s, now);
+            }),
+            "lw_rp");
+  EXPECT_EQ(run([](DeviceTracker&, double& now) { now += 2; }), "lw_rp");  // the phone went quiet for 2 s
+  // The watch off the wrist: its readings add nothing (the decided side stays).
+  DeviceTracker t;
+  double now = 0;
+  StatusPacket off = status(DeviceKind::watch, Side::left);
+  off.moving = false;
+  for (int k = 0; k < 6; ++k, now += 0.5) {
+    t.on_imu(imu(DeviceKind::watch, Side::left), now);
+    t.on_imu(imu(DeviceKind::phone, Side::right), now);
+    if (k == 0) t.on_status(off, now);
+    StatusPacket s = status(DeviceKind::phone, Side::right);
+    s.screen_on = false;
+    s.proximity_near = true;
+    s.uwb_m = 0.20;
+    t.on_status(s, now);
+  }
+  StatusPacket on = status(DeviceKind::watch, Side::left);
+  on.moving = true;
+  t.on_status(on, now);
+  t.on_imu(imu(DeviceKind::watch, Side::left), now);
+  t.on_imu(imu(DeviceKind::phone, Side::right), now);
+  EXPECT_EQ(where(t, now), "lw_rp");  // worn again, but nothing counted while it was off: the setup's
 }
 
 TEST(DeviceTracker, StatusFieldsPersistAndExtraDevicesAreIgnored) {

@@ -62,7 +62,9 @@ TEST(TrackingStudy, WithoutNoiseOnlyThePocketSideCanBeWrong) {
   // holds the last 3 s of readings from where it was.
   EXPECT_LT(phone_errors_beyond_pocket_side(r.devices[0]), 0.002 * r.devices[0].ticks);
   for (const StudyCombination& c : r.combinations)
-    if (c.truth.watch == Watch::none) EXPECT_EQ(c.devices[0].correct, c.devices[0].ticks) << c.truth.name();
+    if (c.truth.watch == Watch::none) {
+      EXPECT_EQ(c.devices[0].correct, c.devices[0].ticks) << c.truth.name();
+    }
 }
 
 // The target: phone ≥ 95 % instance-wise, the watch and earbuds 100 % (5 participants here;

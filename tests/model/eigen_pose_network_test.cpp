@@ -33,7 +33,7 @@ TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
 TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
   for (const std::string& kernel : EigenPoseNetwork::available_kernels()) {
     const PoseModel model({20, 2, 0.2}, 5);
-    const EigenPoseNetwork eigen(model, kernel, 1);
+    const EigenPoseNetwork eigen(model, kernel, kernel == "portable" ? 1 : 2);
     std::srand(3);
     ModelMatrix in = ModelMatrix::Random(kModelWindowFrames + 30, kModelInputWidth);
     SlidingWindowCache cache;
@@ -54,6 +54,14 @@ TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
     same(changed, "back to the full window");
     EXPECT_EQ(cache.window, changed);
     EXPECT_EQ(cache.gates[0].rows(), kModelWindowFrames);
+    // It was used: every slid or grown window reused all but its newest row.
+    EXPECT_GE(cache.reused_rows, (kModelWindowFrames - 1) * (kModelWindowFrames + 30 - 1) / 2) << kernel;
+    // Another network's cache is not reused (here: another hidden size, whose gates would not fit).
+    const PoseModel other({16, 2, 0.2}, 5);
+    const EigenPoseNetwork eigen16(other, kernel, 1);
+    const long before = cache.reused_rows;
+    EXPECT_LT((eigen16.last_frame(changed, &cache) - eigen16.last_frame(changed)).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_EQ(cache.reused_rows, before);
   }
 }
 

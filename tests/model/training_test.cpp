@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <random>
+#include <set>
 
+#include "imuposer/core/error.h"
 #include "imuposer/imu/training_data.h"
 #include "imuposer/model/pose_model.h"
 #include "test_support.h"
@@ -138,8 +140,9 @@ TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACal
   EXPECT_EQ(meta["training"]["headings"]["heading"], "calibrated");
   EXPECT_EQ(bones.input_heading(), HeadingMode::calibrated);
   // "random" is how shards are made, not how a model's input is framed: refused.
-  EXPECT_NE(error_of([&] { bones.save((dir / "bad.npz").string(), R"({"input_heading": "random"})"); })
-                .find("input_heading must be"),
+  EXPECT_NE(error_of([&] {
+              bones.save((dir / "bad.npz").string(), R"({"input_heading": "random"})");
+            }).find("input_heading must be"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "bad.npz"));
 
@@ -191,6 +194,29 @@ TEST(Training, WindowOffsetsAreRandomPerSequenceCoverEveryFrameAndRepeatPerSeed)
     }
     EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 900) << "epoch " << epoch;
   }
+}
+
+// Several combinations per window: each window appears that many times, under distinct combinations
+// (all 24 when asked for 24), in an order fixed by the rng's state.
+TEST(Training, EpochUsesGiveEachWindowDistinctCombinations) {
+  for (const int k : {1, 6, 24}) {
+    std::mt19937_64 a(5), b(5), c(6);
+    const auto uses = epoch_uses(10, k, 24, a);
+    ASSERT_EQ(uses.size(), 10u * static_cast<std::size_t>(k));
+    std::vector<std::set<int>> seen(10);
+    for (const auto& [w, combo] : uses) {
+      ASSERT_LT(w, 10u);
+      ASSERT_GE(combo, 0);
+      ASSERT_LT(combo, 24);
+      EXPECT_TRUE(seen[w].insert(combo).second) << "window " << w << " twice under combination " << combo;
+    }
+    for (const auto& s : seen) EXPECT_EQ(static_cast<int>(s.size()), k);
+    EXPECT_EQ(epoch_uses(10, k, 24, b), uses);
+    EXPECT_NE(epoch_uses(10, k, 24, c), uses);
+  }
+  std::mt19937_64 r(0);
+  EXPECT_THROW(epoch_uses(10, 0, 24, r), InputError);
+  EXPECT_THROW(epoch_uses(10, 25, 24, r), InputError);
 }
 
 }  // namespace

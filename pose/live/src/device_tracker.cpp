@@ -35,6 +35,7 @@ DeviceTracker::Device* DeviceTracker::device_for(DeviceKind kind, Side side) {
 void DeviceTracker::on_imu(const ImuPacket& p, double now) {
   Device* d = device_for(p.device, p.side);
   if (!d) return;
+  if (p.device == DeviceKind::phone && now - d->last_imu > o_.timeout_s) d->pocket_evidence = 0;  // it was gone
   d->last_imu = now;
   if (p.device == DeviceKind::phone && placement_ && !d->status_seen)
     placement_->add({p.sensor_time, p.orientation, p.acceleration});
@@ -78,12 +79,11 @@ void DeviceTracker::on_status(const StatusPacket& s, double now) {
       d->uwb.pop_front();
   }
   if (s.device != DeviceKind::phone) return;
-  // In a pocket as far as its status says (locate's rules: screen off and nothing far; a call through
-  // earbuds leaves it there): each reading adds its evidence; out of it, the evidence starts again.
-  const bool pocketed = !m.screen_on.value_or(false) && m.proximity_near.value_or(true);
-  if (!pocketed)
+  // In a pocket by locate's rules, each reading taken with the watch worn adds its evidence; out of
+  // it (or disconnected), the evidence starts again.
+  if (phone_place(now) != PhonePlace::pocket)
     d->pocket_evidence = 0;
-  else if (s.uwb_m)
+  else if (s.uwb_m && watch_worn(now))
     d->pocket_evidence = std::clamp(fade * d->pocket_evidence + weight * pocket_side_evidence(*s.uwb_m),
                                     -o_.pocket_evidence_max, o_.pocket_evidence_max);
 }
@@ -99,32 +99,41 @@ double DeviceTracker::pocket_side_evidence(double r) const {
   return std::clamp(llr, -o_.pocket_reading_max, o_.pocket_reading_max);
 }
 
+bool DeviceTracker::present(DeviceKind kind, double now) const {
+  const Device& d = devices_[static_cast<int>(kind)];
+  return d.known && now - d.last_imu <= o_.timeout_s && d.status.connected.value_or(true);
+}
+
+bool DeviceTracker::watch_worn(double now) const {
+  return present(DeviceKind::watch, now) && devices_[static_cast<int>(DeviceKind::watch)].status.moving.value_or(true);
+}
+
+DeviceTracker::PhonePlace DeviceTracker::phone_place(double now) const {
+  if (!present(DeviceKind::phone, now)) return PhonePlace::none;
+  const Device& phone = devices_[static_cast<int>(DeviceKind::phone)];
+  if (!phone.status_seen)  // a pocket, unless its motion says a hand
+    return placement_ && placement_->in_hand().value_or(false) ? PhonePlace::hand : PhonePlace::pocket;
+  const StatusPacket& s = phone.status;
+  if (s.in_call.value_or(false) && s.proximity_near.value_or(false) && !present(DeviceKind::earbuds, now))
+    return PhonePlace::head;
+  if (s.screen_on.value_or(false)) return PhonePlace::hand;
+  if (s.proximity_near.value_or(false)) return PhonePlace::pocket;
+  if (s.screen_on.has_value() || s.proximity_near.has_value()) return PhonePlace::none;  // off, nothing near
+  return PhonePlace::pocket;
+}
+
 TrackingResult DeviceTracker::locate(double now) const {
-  const auto present = [&](const Device& d) {
-    return d.known && now - d.last_imu <= o_.timeout_s && d.status.connected.value_or(true);
-  };
   const Device& phone = devices_[static_cast<int>(DeviceKind::phone)];
   const Device& watch = devices_[static_cast<int>(DeviceKind::watch)];
   const Device& earbuds = devices_[static_cast<int>(DeviceKind::earbuds)];
   TrackingResult r;
-  const bool buds = present(earbuds);
+  const bool buds = present(DeviceKind::earbuds, now);
   if (buds) r.arrangement.earbuds = Earbuds::head;
-  const bool worn = present(watch) && watch.status.moving.value_or(true);
+  const bool worn = watch_worn(now);
   if (worn) r.arrangement.watch = watch.side == Side::left ? Watch::left_wrist : Watch::right_wrist;
-  if (present(phone)) {
-    const StatusPacket& s = phone.status;
-    enum { none, hand, pocket, head } where = pocket;  // no status: a pocket, unless its motion says a hand
-    if (!phone.status_seen && placement_ && placement_->in_hand().value_or(false)) where = hand;
-    if (phone.status_seen) {
-      if (s.in_call.value_or(false) && s.proximity_near.value_or(false) && !buds)
-        where = head;
-      else if (s.screen_on.value_or(false))
-        where = hand;
-      else if (s.proximity_near.value_or(false))
-        where = pocket;
-      else if (s.screen_on.has_value() || s.proximity_near.has_value())
-        where = none;  // screen off, nothing near: not on the body
-    }
+  const PhonePlace where = phone_place(now);
+  if (where != PhonePlace::none) {
+    using enum PhonePlace;
     Side side = phone.side;
     const Side other = watch.side == Side::left ? Side::right : Side::left;
     if (worn && where == hand) {

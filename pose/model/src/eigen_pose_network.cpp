@@ -151,6 +151,10 @@ ModelMatrix EigenPoseNetwork::forward(const ModelMatrix& input) const {
 }
 
 void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, const Matrix& x, SlidingWindowCache& cache) const {
+  if (cache.network != this || cache.gates[0].cols() != 4 * hidden_) {  // filled by another network, or never
+    cache.window.resize(0, 0);
+    cache.network = this;
+  }
   const Eigen::Index n = window.rows(), m = cache.window.rows();
   Eigen::Index kept = 0;  // leading rows of `window` whose gates the cache holds
   Eigen::Index from = 0;  // where they start in the cache
@@ -162,6 +166,7 @@ void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, const Matrix
     else if (m == n - 1 && window.topRows(m) == cache.window)
       kept = m;  // grown by one frame (the first 125 ticks)
   }
+  cache.window.resize(0, 0);  // until the gates are whole again (an allocation may throw below)
   for (int k = 0; k < 2; ++k) {
     const Direction& d = k == 0 ? *forward_[0] : *backward_[0];
     Matrix& g = cache.gates[k];
@@ -177,6 +182,7 @@ void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, const Matrix
                         static_cast<int>(n - kept), g.row(kept).data(), 0, d.w_ih.panels);
   }
   cache.window = window;
+  cache.reused_rows += kept;
 }
 
 Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window, SlidingWindowCache* cache) const {

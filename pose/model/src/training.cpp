@@ -115,9 +115,10 @@ struct Batch {
 // libtorch's CPU LSTM some 40× here.)
 // `rng` draws the combinations (and the noise); without it (validation) window w gets combination
 // w mod 24 and noise from a seed of its own.
+// `combo_of` (parallel to `order`), when given, names each use's combination instead of drawing it.
 Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::size_t first, std::size_t count,
                  const std::vector<LocationSet>& combos, std::mt19937_64* rng, const NoiseModel* noise,
-                 double acc_scale, unsigned long long seed) {
+                 double acc_scale, unsigned long long seed, const std::vector<int>* combo_of = nullptr) {
   const int width = kModelWindowFrames;
   const auto n = static_cast<long>(count);
   Batch b;
@@ -129,8 +130,10 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
   for (long k = 0; k < n; ++k) {
     const std::size_t w = order[first + static_cast<std::size_t>(k)];
     const auto [start, len] = s.windows[w];
-    const LocationSet combo = rng ? combos[std::uniform_int_distribution<std::size_t>(0, combos.size() - 1)(*rng)]
-                                  : combos[w % combos.size()];
+    const LocationSet combo = combo_of
+                                  ? combos[static_cast<std::size_t>((*combo_of)[first + static_cast<std::size_t>(k)])]
+                              : rng ? combos[std::uniform_int_distribution<std::size_t>(0, combos.size() - 1)(*rng)]
+                                    : combos[w % combos.size()];
     ModelMatrix in(width, kModelInputWidth);
     in.topRows(len) = Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, len, kModelInputWidth);
     for (int r = len; r < width; ++r) {
@@ -192,6 +195,7 @@ std::string options_digest(const TrainOptions& o) {
     << "/" << o.learning_rate << "/" << o.seed << "/" << (o.noise ? "noise/" : "")
     << (o.random_offsets ? "offsets/" : "")
     << (o.device_bone_weight != 0 ? "bones" + std::to_string(o.device_bone_weight) + "/" : "")
+    << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
@@ -258,6 +262,8 @@ class Trainer {
     if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
     if (!(o_.device_bone_weight >= 0 && o_.device_bone_weight < 1e6))
       throw OptionError("device_bone_weight", "\x1f must be a weight >= 0");
+    if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
+      throw OptionError("combinations_per_window", "\x1f must be 1–24");
   }
 
   // The manifest's train and val shards, the body's bone offsets, the combinations and noise.
@@ -335,8 +341,18 @@ class Trainer {
     torch::manual_seed(o_.seed * 1000003ULL + static_cast<unsigned long long>(epoch));  // dropout: same on resume
     if (o_.random_offsets) train_.windows = training_windows(train_.sequences, &rng_);
     std::vector<std::size_t> order(train_.windows.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::shuffle(order.begin(), order.end(), rng_);
+    std::vector<int> combo_of;  // with several combinations per window: each use's
+    if (o_.combinations_per_window <= 1) {
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::shuffle(order.begin(), order.end(), rng_);
+    } else {
+      order.clear();
+      for (const auto& [w, c] :
+           epoch_uses(train_.windows.size(), o_.combinations_per_window, static_cast<int>(combos_.size()), rng_)) {
+        order.push_back(w);
+        combo_of.push_back(c);
+      }
+    }
     net()->train();
     TrainProgress p;
     p.epoch = epoch + 1;
@@ -347,7 +363,8 @@ class Trainer {
     const double epoch_start = elapsed_();
     for (std::size_t first = 0; first < order.size(); first += static_cast<std::size_t>(o_.batch_size)) {
       const std::size_t count = std::min<std::size_t>(o_.batch_size, order.size() - first);
-      const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed);
+      const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed,
+                                 combo_of.empty() ? nullptr : &combo_of);
       optimizer_->zero_grad();
       const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.device_bone_weight);
       loss.backward();
@@ -402,6 +419,7 @@ class Trainer {
     meta["training"]["noise_augmentation"] = o_.noise;
     meta["training"]["random_window_offsets"] = o_.random_offsets;
     meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
+    meta["training"]["combinations_per_window"] = o_.combinations_per_window;
     meta["training"]["headings"] = heading_;
     if (!o_.finetune.empty()) {
       const auto base = nlohmann::ordered_json::parse(model_metadata_at_start_);
@@ -492,6 +510,22 @@ std::vector<std::pair<long, int>> training_windows(const std::vector<std::pair<l
     if (f != b) windows.emplace_back(b - W, static_cast<int>(W));
   }
   return windows;
+}
+
+std::vector<std::pair<std::size_t, int>> epoch_uses(std::size_t windows, int per_window, int combinations,
+                                                    std::mt19937_64& rng) {
+  if (per_window < 1 || per_window > combinations)
+    throw InputError("combinations per window must be 1–" + std::to_string(combinations));
+  std::vector<std::pair<std::size_t, int>> uses;
+  uses.reserve(windows * static_cast<std::size_t>(per_window));
+  std::vector<int> pick(static_cast<std::size_t>(combinations));
+  for (std::size_t w = 0; w < windows; ++w) {
+    for (int c = 0; c < combinations; ++c) pick[static_cast<std::size_t>(c)] = c;
+    if (per_window < combinations) std::shuffle(pick.begin(), pick.end(), rng);
+    for (int c = 0; c < per_window; ++c) uses.emplace_back(w, pick[static_cast<std::size_t>(c)]);
+  }
+  std::shuffle(uses.begin(), uses.end(), rng);
+  return uses;
 }
 
 TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& options,

@@ -30,7 +30,8 @@
 // out; ~0.5–0.8 m from either pocket) add nothing. The sum is held within ±pocket_evidence_max and
 // fades between readings (pocket_evidence_fade_s; its sign, the decision, stays), so a phone moved from
 // one pocket to the other without leaving the pocket state is followed within seconds; it restarts at
-// 0 whenever the phone leaves its pocket (screen on, or proximity far).
+// 0 whenever the phone leaves its pocket (screen on, proximity far, a call at the ear, disconnected or
+// timed out); readings while the watch is not worn add nothing.
 // Proximity is debounced (TrackingOptions::proximity_settle_s); the first reading counts at once.
 // Two claims on one location: the watch feeds the wrist it is on (a phone in that hand too adds no
 // location), the earbuds feed the head.
@@ -111,7 +112,11 @@ class DeviceTracker {
     std::optional<bool> proximity_pending;      // a changed proximity reading, since `pending_since`
     double pending_since = 0;
   };
+  enum class PhonePlace { none, hand, pocket, head };
   Device* device_for(DeviceKind kind, Side side);
+  bool present(DeviceKind kind, double now) const;
+  bool watch_worn(double now) const;                // present and not moving=off
+  PhonePlace phone_place(double now) const;         // the phone rules above, before the side
   double pocket_side_evidence(double uwb_m) const;  // one reading's log-ratio, watch side : other
   TrackingOptions o_;
   std::array<Device, kDeviceKinds> devices_;

@@ -1,10 +1,13 @@
-// A hand-written inference path over a PoseModel's weights (float32): the same network, for the
+// A hand-written inference path over a PoseModel's weights (float32 arithmetic; the recurrent weights
+// optionally stored as fp16, below): the same network, for the
 // online case where only a window's last frame is needed. For that frame the second layer's
 // backward direction has seen one step, so it runs one cell instead of 125; the first layer's two
 // directions run on two threads, the second layer's forward direction is split between them. The
 // LSTM arithmetic is hand-vectorized (AVX-512 or AVX2 + FMA, chosen at run time; portable C++ otherwise);
 // the small Linear layers are Eigen products.
-// Held equal to libtorch within 1e-4 by tests/model/eigen_pose_network_test.cpp.
+// Held equal to libtorch within 1e-4 (float32 weights) by tests/model/eigen_pose_network_test.cpp.
+// fp16 weights pay only with the vector kernels (AVX2 + F16C or AVX-512); the portable kernel widens
+// each weight in software.
 #pragma once
 #include <Eigen/Core>
 
@@ -24,8 +27,10 @@ struct Kernels;
 // frame (its input projection, frames × 4H per direction — about a third of a step's arithmetic)
 // depend on that frame's input row alone. Owned by the caller, one per stream of windows; starts empty.
 struct SlidingWindowCache {
-  ModelMatrix window;                                                              // the previous step's window
+  const void* network = nullptr;  // the EigenPoseNetwork that filled it (another one: nothing is reused)
+  ModelMatrix window;             // the previous step's window
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gates[2];  // its gates: forward, backward
+  long reused_rows = 0;  // rows taken from the cache so far, over all steps
 };
 
 class EigenPoseNetwork {

@@ -39,6 +39,10 @@ struct TrainOptions {
   // > 0: adds this weight × the MSE of the global rotation matrices of the bones that carry a device
   // in the window (wrist, thigh, head: kSiteOrientationJoints) — the model is told to honour them.
   double device_bone_weight = 0;
+  // Each epoch uses each training window under this many distinct combinations (1–24): 1 draws one at
+  // random per use (the default); 24 is every combination, as the official code trains. An epoch is
+  // that many times longer.
+  int combinations_per_window = 1;
   std::string finetune;    // not empty: start from this model file's weights and architecture (not `architecture`)
   bool resume = false;     // continue from OUT.ckpt/
   double max_seconds = 0;  // > 0: stop (with a checkpoint) after this much training time
@@ -71,6 +75,12 @@ struct TrainSummary {
 // for a range of L frames (W = kModelWindowFrames): the same rng state, the same windows.
 std::vector<std::pair<long, int>> training_windows(const std::vector<std::pair<long, long>>& sequences,
                                                    std::mt19937_64* rng);
+
+// One epoch's (window, combination index) uses for `windows` windows, `per_window` (1–24) distinct
+// combinations of `combinations` each (all of them when per_window = combinations), in a shuffled
+// order: the same rng state, the same uses.
+std::vector<std::pair<std::size_t, int>> epoch_uses(std::size_t windows, int per_window, int combinations,
+                                                    std::mt19937_64& rng);
 
 // Throws InputError for a missing or malformed shard folder, no training windows, or a checkpoint
 // that does not match the options when resuming.
