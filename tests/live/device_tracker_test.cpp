@@ -26,6 +26,18 @@ std::string where(const DeviceTracker& t, double now) {
   return t.locate(now).locations.name();
 }
 
+// At `now`: an IMU packet from the watch (left) and the phone (set up right), then the phone's status —
+// screen on (a hand) or off and near (a pocket) — with a UWB reading `uwb`.
+void phone_reading(DeviceTracker& t, double now, double uwb, bool screen = false) {
+  t.on_imu(imu(DeviceKind::watch, Side::left), now);
+  t.on_imu(imu(DeviceKind::phone, Side::right), now);
+  StatusPacket s = status(DeviceKind::phone, Side::right);
+  s.screen_on = screen;
+  s.proximity_near = !screen;
+  s.uwb_m = uwb;
+  t.on_status(s, now);
+}
+
 TEST(DeviceTracker, EachDeviceByItselfFollowsTheRules) {
   DeviceTracker none;
   EXPECT_EQ(none.locate(0).locations.bits, 0);
@@ -102,15 +114,11 @@ TEST(DeviceTracker, UwbPicksThePhonesSideWhenAWatchIsWorn) {
     DeviceTracker t;
     double streamed = 0;  // the devices stream IMU at 10 Hz between the readings
     const auto at = [&](double uwb, double now) {
-      for (; streamed <= now; streamed += 0.1) {
+      for (; streamed < now; streamed += 0.1) {
         t.on_imu(imu(DeviceKind::watch, Side::left), streamed);
         t.on_imu(imu(DeviceKind::phone, Side::right), streamed);
       }
-      StatusPacket s = status(DeviceKind::phone, Side::right);
-      s.screen_on = false;
-      s.proximity_near = true;
-      s.uwb_m = uwb;
-      t.on_status(s, now);
+      phone_reading(t, now, uwb);
       return where(t, now);
     };
     EXPECT_EQ(at(0.20, 0), "lw_lp");
@@ -136,13 +144,7 @@ TEST(DeviceTracker, PocketSideFollowsTheEvidenceOfTheWholeStay) {
   double now = 0;
   std::string last;
   const auto reading = [&](double uwb, bool screen = false) {
-    t.on_imu(imu(DeviceKind::watch, Side::left), now);
-    t.on_imu(imu(DeviceKind::phone, Side::right), now);
-    StatusPacket s = status(DeviceKind::phone, Side::right);
-    s.screen_on = screen;
-    s.proximity_near = !screen;
-    s.uwb_m = uwb;
-    t.on_status(s, now);
+    phone_reading(t, now, uwb, screen);
     last = where(t, now);
     now += 0.5;
   };
@@ -164,15 +166,8 @@ TEST(DeviceTracker, PocketSideFollowsTheEvidenceOfTheWholeStay) {
   EXPECT_EQ(last, "lw_rp");
   // Each reading's weight is its share of 0.5 s: ten readings 0.05 s apart count as one.
   DeviceTracker fast;
-  for (int k = 0; k < 10; ++k) {
-    fast.on_imu(imu(DeviceKind::watch, Side::left), 0.05 * k);
-    fast.on_imu(imu(DeviceKind::phone, Side::right), 0.05 * k);
-    StatusPacket s = status(DeviceKind::phone, Side::right);
-    s.screen_on = false;
-    s.proximity_near = true;
-    s.uwb_m = k == 0 ? 0.20 : 0.40;  // one close reading, then nine others in the same 0.5 s
-    fast.on_status(s, 0.05 * k);
-  }
+  for (int k = 0; k < 10; ++k)
+    phone_reading(fast, 0.05 * k, k == 0 ? 0.20 : 0.40);  // one close reading, then nine others in 0.5 s
   EXPECT_EQ(where(fast, 0.45), "lw_lp");  // the close one (+1.5) outweighs 0.9 of a far one (−0.7 each)
   // Out of the pocket (screen on), back in: the stay starts without evidence, the setup's side.
   reading(0.40, true);
@@ -191,15 +186,8 @@ TEST(DeviceTracker, PocketEvidenceIsOfOneStayWithTheWatchWorn) {
   const auto run = [](const std::function<void(DeviceTracker&, double&)>& between) {
     DeviceTracker t;
     double now = 0;
-    const auto reading = [&](double uwb, bool call = false) {
-      t.on_imu(imu(DeviceKind::watch, Side::left), now);
-      t.on_imu(imu(DeviceKind::phone, Side::right), now);
-      StatusPacket s = status(DeviceKind::phone, Side::right);
-      s.screen_on = false;
-      s.proximity_near = true;
-      s.in_call = call;
-      s.uwb_m = uwb;
-      t.on_status(s, now);
+    const auto reading = [&](double uwb) {
+      phone_reading(t, now, uwb);
       now += 0.5;
     };
     for (int k = 0; k < 6; ++k) reading(0.20);  // the watch side's pocket, decided
@@ -228,14 +216,8 @@ TEST(DeviceTracker, PocketEvidenceIsOfOneStayWithTheWatchWorn) {
   StatusPacket off = status(DeviceKind::watch, Side::left);
   off.moving = false;
   for (int k = 0; k < 6; ++k, now += 0.5) {
-    t.on_imu(imu(DeviceKind::watch, Side::left), now);
-    t.on_imu(imu(DeviceKind::phone, Side::right), now);
     if (k == 0) t.on_status(off, now);
-    StatusPacket s = status(DeviceKind::phone, Side::right);
-    s.screen_on = false;
-    s.proximity_near = true;
-    s.uwb_m = 0.20;
-    t.on_status(s, now);
+    phone_reading(t, now, 0.20);
   }
   StatusPacket on = status(DeviceKind::watch, Side::left);
   on.moving = true;
