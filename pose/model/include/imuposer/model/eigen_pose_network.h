@@ -24,7 +24,8 @@ struct Kernels;
 }
 
 // What consecutive online steps on a sliding window share: the first layer's input gates of each
-// frame (its input projection, frames × 4H per direction — about a third of a step's arithmetic)
+// frame (its input projection, frames × 4H per direction — ~30 % of a step's arithmetic at H = 512
+// but ~6 % of its time: the recurrent steps are bound by memory, not arithmetic)
 // depend on that frame's input row alone. Owned by the caller, one per stream of windows; starts empty.
 struct SlidingWindowCache {
   const void* network = nullptr;  // the EigenPoseNetwork that filled it (another one: nothing is reused)
