@@ -14,6 +14,7 @@ inline std::string flag_for(const std::string& option) {
       {"asf", "--asf"},
       {"batch_size", "--batch-size"},
       {"lr", "--lr"},
+      {"lr_schedule", "--lr-schedule"},
       {"map", "--map"},
       {"max_epochs", "--epochs"},
       {"metres_per_unit", "--units"},

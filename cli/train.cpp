@@ -1,5 +1,6 @@
 // `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
-//                 [--patience P] [--lr LR] [--seed S] [--threads T] [--resume] [--max-seconds S]
+//                 [--patience P] [--lr LR] [--lr-schedule constant|cosine] [--seed S] [--threads T] [--resume]
+//                 [--max-seconds S]
 //                 [--noise [--noise-model FILE.json]] [--meta EXTRA.json] [--body FILE]`
 #include <unistd.h>
 
@@ -30,6 +31,12 @@ void add_train(CLI::App& app) {
   cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")
       ->default_val(10);
   cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4);
+  auto schedule = std::make_shared<std::string>("constant");
+  cmd->add_option(
+         "--lr-schedule", *schedule,
+         "constant, or cosine: each epoch's rate falls from --lr towards 0 at --epochs (½(1 + cos(π e / epochs)))")
+      ->default_val("constant")
+      ->check(CLI::IsMember({"constant", "cosine"}));
   add_seed_option(*cmd, o->seed, "Seed of initialization, shuffling, combinations and dropout");
   cmd->add_option("--threads", o->threads, "CPU threads")->default_val(2);
   cmd->add_flag("--resume", o->resume, "Continue from OUT.ckpt/ (same options)");
@@ -55,8 +62,9 @@ void add_train(CLI::App& app) {
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
-  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows] {
+  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule] {
     o->random_offsets = !*fixed_windows;
+    o->lr_schedule = parse_schedule(*schedule);
     if (!noise_model->empty()) {
       o->noise_model = NoiseModel::from_json_file(*noise_model);
       o->noise = true;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -217,6 +218,64 @@ TEST(Training, EpochUsesGiveEachWindowDistinctCombinations) {
   std::mt19937_64 r(0);
   EXPECT_THROW(epoch_uses(10, 0, 24, r), InputError);
   EXPECT_THROW(epoch_uses(10, 25, 24, r), InputError);
+}
+
+// The cosine schedule: from --lr at epoch 0, half of it halfway, falling every epoch towards 0 at
+// --epochs; constant keeps --lr. Names parse both ways; another name is refused naming the option.
+TEST(Training, CosineScheduleFallsFromTheRateToZeroOverTheEpochs) {
+  TrainOptions o;
+  o.learning_rate = 2e-4;
+  o.max_epochs = 10;
+  EXPECT_EQ(scheduled_learning_rate(o, 7), 2e-4);
+  o.lr_schedule = LearningRateSchedule::cosine;
+  EXPECT_NEAR(scheduled_learning_rate(o, 0), 2e-4, 1e-15);
+  EXPECT_NEAR(scheduled_learning_rate(o, 5), 1e-4, 1e-15);
+  EXPECT_NEAR(scheduled_learning_rate(o, 9), 2e-4 * 0.5 * (1 + std::cos(M_PI * 0.9)), 1e-15);
+  EXPECT_LT(scheduled_learning_rate(o, 9), 0.03 * 2e-4);
+  for (int e = 1; e < 10; ++e) EXPECT_LT(scheduled_learning_rate(o, e), scheduled_learning_rate(o, e - 1)) << e;
+  EXPECT_EQ(scheduled_learning_rate(o, 12), 0.0);  // beyond the schedule (a resume with more epochs is refused)
+  EXPECT_EQ(parse_schedule("cosine"), LearningRateSchedule::cosine);
+  EXPECT_EQ(parse_schedule(schedule_name(LearningRateSchedule::constant)), LearningRateSchedule::constant);
+  EXPECT_NE(error_of([] { parse_schedule("step"); }).find("'step'"), std::string::npos);
+}
+
+// A scheduled run trains another model than a constant rate from the same seed, records its schedule
+// and length, and a resume under another schedule or length is refused.
+TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
+  const fs::path dir = test::scratch_dir();
+  const SynthOptions so = two_subject_shards(dir);
+  auto options = [&](const std::string& name, LearningRateSchedule schedule) {
+    TrainOptions o;
+    o.shards_dir = so.out_dir;
+    o.out = (dir / name).string();
+    o.architecture = {16, 2, 0.0};
+    o.batch_size = 4;
+    o.max_epochs = 2;
+    o.patience = 100;
+    o.learning_rate = 3e-3;
+    o.threads = 1;
+    o.lr_schedule = schedule;
+    return o;
+  };
+  train_pose_model(test::default_body(), options("flat.npz", LearningRateSchedule::constant));
+  train_pose_model(test::default_body(), options("cos.npz", LearningRateSchedule::cosine));
+  const PoseModel flat = PoseModel::load((dir / "flat.npz").string()),
+                  cos = PoseModel::load((dir / "cos.npz").string());
+  const ModelMatrix in = test::random_model_input(30, 2);
+  EXPECT_GT((flat.predict_offline(in) - cos.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-5f);
+  const auto meta = nlohmann::json::parse(cos.metadata_json())["training"];
+  EXPECT_EQ(meta["learning_rate_schedule"], "cosine");
+  EXPECT_EQ(meta["epochs_scheduled"], 2);
+  EXPECT_EQ(nlohmann::json::parse(flat.metadata_json())["training"]["learning_rate_schedule"], "constant");
+  TrainOptions resume = options("cos.npz", LearningRateSchedule::constant);
+  resume.resume = true;
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
+            std::string::npos);
+  resume = options("cos.npz", LearningRateSchedule::cosine);
+  resume.resume = true;
+  resume.max_epochs = 3;
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
+            std::string::npos);
 }
 
 }  // namespace

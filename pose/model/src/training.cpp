@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -193,6 +194,9 @@ std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
     << "/" << o.learning_rate << "/" << o.seed << "/" << (o.noise ? "noise/" : "")
+    << (o.lr_schedule != LearningRateSchedule::constant  // its length sets every epoch's rate
+            ? std::string(schedule_name(o.lr_schedule)) + std::to_string(o.max_epochs) + "/"
+            : "")
     << (o.random_offsets ? "offsets/" : "")
     << (o.device_bone_weight != 0 ? "bones" + std::to_string(o.device_bone_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
@@ -340,6 +344,8 @@ class Trainer {
   TrainProgress train_epoch(int epoch) {
     torch::manual_seed(o_.seed * 1000003ULL + static_cast<unsigned long long>(epoch));  // dropout: same on resume
     if (o_.random_offsets) train_.windows = training_windows(train_.sequences, &rng_);
+    const double lr = scheduled_learning_rate(o_, epoch);
+    for (auto& group : optimizer_->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     std::vector<std::size_t> order(train_.windows.size());
     std::vector<int> combo_of;  // with several combinations per window: each use's
     if (o_.combinations_per_window <= 1) {
@@ -415,6 +421,8 @@ class Trainer {
     meta["training"]["val_windows"] = summary_.val_windows;
     meta["training"]["batch_size"] = o_.batch_size;
     meta["training"]["learning_rate"] = o_.learning_rate;
+    meta["training"]["learning_rate_schedule"] = schedule_name(o_.lr_schedule);
+    if (o_.lr_schedule != LearningRateSchedule::constant) meta["training"]["epochs_scheduled"] = o_.max_epochs;
     meta["training"]["seed"] = o_.seed;
     meta["training"]["noise_augmentation"] = o_.noise;
     meta["training"]["random_window_offsets"] = o_.random_offsets;
@@ -526,6 +534,22 @@ std::vector<std::pair<std::size_t, int>> epoch_uses(std::size_t windows, int per
   }
   std::shuffle(uses.begin(), uses.end(), rng);
   return uses;
+}
+
+const char* schedule_name(LearningRateSchedule s) {
+  return s == LearningRateSchedule::cosine ? "cosine" : "constant";
+}
+
+LearningRateSchedule parse_schedule(const std::string& name) {
+  if (name == "constant") return LearningRateSchedule::constant;
+  if (name == "cosine") return LearningRateSchedule::cosine;
+  throw OptionError("lr_schedule", "\x1f: unknown schedule '" + name + "' (expected constant or cosine)");
+}
+
+double scheduled_learning_rate(const TrainOptions& options, int epoch) {
+  if (options.lr_schedule == LearningRateSchedule::constant) return options.learning_rate;
+  const double t = static_cast<double>(epoch) / static_cast<double>(std::max(1, options.max_epochs));
+  return options.learning_rate * 0.5 * (1.0 + std::cos(M_PI * std::clamp(t, 0.0, 1.0)));
 }
 
 TrainSummary train_pose_model(const BodyModel& body, const TrainOptions& options,

@@ -25,6 +25,11 @@
 
 namespace imuposer {
 
+enum class LearningRateSchedule { constant, cosine };
+const char* schedule_name(LearningRateSchedule s);
+// "constant" or "cosine"; OptionError("lr_schedule") for anything else.
+LearningRateSchedule parse_schedule(const std::string& name);
+
 struct TrainOptions {
   std::string shards_dir;  // `imuposer synth` output (manifest.json)
   std::string out;         // model file to write (.npz)
@@ -33,6 +38,10 @@ struct TrainOptions {
   int max_epochs = 100;
   int patience = 10;  // stop after this many epochs without a better validation loss
   double learning_rate = 3e-4;
+  // constant: `learning_rate` every epoch; cosine: epoch e (from 0) of max_epochs uses
+  // learning_rate × ½(1 + cos(π e / max_epochs)), from learning_rate down towards 0 at the last epoch
+  // (a run stopped early by patience or max_seconds ends higher on the curve).
+  LearningRateSchedule lr_schedule = LearningRateSchedule::constant;
   unsigned long long seed = 0;
   int threads = 2;
   bool random_offsets = true;  // training windows cut from a random offset per sequence every epoch
@@ -81,6 +90,9 @@ std::vector<std::pair<long, int>> training_windows(const std::vector<std::pair<l
 // order: the same rng state, the same uses.
 std::vector<std::pair<std::size_t, int>> epoch_uses(std::size_t windows, int per_window, int combinations,
                                                     std::mt19937_64& rng);
+
+// The learning rate of epoch `epoch` (0-based) under options.lr_schedule (above).
+double scheduled_learning_rate(const TrainOptions& options, int epoch);
 
 // Throws InputError for a missing or malformed shard folder, no training windows, or a checkpoint
 // that does not match the options when resuming.
