@@ -35,6 +35,18 @@ SynthOptions two_subject_shards(const fs::path& dir) {
   return so;
 }
 
+// Options for a two-epoch run of a tiny network (H = 16) on `shards`, writing DIR/NAME.
+TrainOptions tiny_run(const SynthOptions& shards, const fs::path& dir, const std::string& name) {
+  TrainOptions o;
+  o.shards_dir = shards.out_dir;
+  o.out = (dir / name).string();
+  o.architecture = {16, 2, 0.0};
+  o.batch_size = 4;
+  o.max_epochs = 2;
+  o.threads = 1;
+  return o;
+}
+
 TEST(Training, TinyModelOverfitsTinySetAndResumes) {
   const fs::path dir = test::scratch_dir();
   for (const char* s : {"a", "b"}) {
@@ -83,13 +95,8 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
   const fs::path dir = test::scratch_dir();
   const SynthOptions so = two_subject_shards(dir);
   auto options = [&](const std::string& name, bool noise, int epochs) {
-    TrainOptions o;
-    o.shards_dir = so.out_dir;
-    o.out = (dir / name).string();
-    o.architecture = {16, 2, 0.0};
-    o.batch_size = 4;
+    TrainOptions o = tiny_run(so, dir, name);
     o.max_epochs = epochs;
-    o.threads = 1;
     o.noise = noise;
     return o;
   };
@@ -119,13 +126,7 @@ TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACal
   random.heading = HeadingMode::random;
   synthesize_dataset(test::default_body(), random);
   auto options = [&](const std::string& name, double bones) {
-    TrainOptions o;
-    o.shards_dir = so.out_dir;
-    o.out = (dir / name).string();
-    o.architecture = {16, 2, 0.0};
-    o.batch_size = 4;
-    o.max_epochs = 2;
-    o.threads = 1;
+    TrainOptions o = tiny_run(so, dir, name);
     o.device_bone_weight = bones;
     return o;
   };
@@ -245,15 +246,8 @@ TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
   const fs::path dir = test::scratch_dir();
   const SynthOptions so = two_subject_shards(dir);
   auto options = [&](const std::string& name, LearningRateSchedule schedule) {
-    TrainOptions o;
-    o.shards_dir = so.out_dir;
-    o.out = (dir / name).string();
-    o.architecture = {16, 2, 0.0};
-    o.batch_size = 4;
-    o.max_epochs = 2;
-    o.patience = 100;
+    TrainOptions o = tiny_run(so, dir, name);
     o.learning_rate = 3e-3;
-    o.threads = 1;
     o.lr_schedule = schedule;
     return o;
   };
