@@ -104,15 +104,23 @@ int main(int argc, char** argv) {
     // Targets: 5 ms at the shipped H = 128, 20 ms for any larger size up to the paper's 512.
     std::vector<std::pair<int, double>> targets = {{512, 20.0}, {256, 20.0}};
     if (shipped != 256 && shipped != 512) targets.emplace_back(shipped, 5.0);
+    // A line whose runs were filtered out (--benchmark_filter) is left out, not scored on zeros.
+    const auto ran = [&r](const std::vector<std::string>& names) {
+      for (const auto& n : names)
+        if (!r.count(n)) return false;
+      return true;
+    };
     for (const auto& [h, target] : targets) {
-      const double torch = r["LibtorchWindow_H" + std::to_string(h)].real_time,
-                   eigen = r["EigenOnlineFrame_H" + std::to_string(h)].real_time;
-      std::printf(
-          "  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h,
-          eigen, eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
-      const double plain = r["EigenSliding_H" + std::to_string(h)].real_time,
-                   cached = r["EigenSlidingCached_H" + std::to_string(h)].real_time,
-                   half = r["EigenSlidingCachedFp16_H" + std::to_string(h)].real_time;
+      const std::string H = std::to_string(h);
+      if (ran({"LibtorchWindow_H" + H, "EigenOnlineFrame_H" + H})) {
+        const double torch = r["LibtorchWindow_H" + H].real_time, eigen = r["EigenOnlineFrame_H" + H].real_time;
+        std::printf(
+            "  H = %-4d eigen %7.2f ms/frame = %.2f x libtorch's window forward (%.2f ms)   target <= %.0f ms: %s\n", h,
+            eigen, eigen / torch, torch, target, eigen <= target ? "met" : "MISSED");
+      }
+      if (!ran({"EigenSliding_H" + H, "EigenSlidingCached_H" + H, "EigenSlidingCachedFp16_H" + H})) continue;
+      const double plain = r["EigenSliding_H" + H].real_time, cached = r["EigenSlidingCached_H" + H].real_time,
+                   half = r["EigenSlidingCachedFp16_H" + H].real_time;
       std::printf(
           "  H = %-4d on a stream: %.2f ms/frame with the sliding-window cache, %.2f without (%.2f x); fp16 recurrent "
           "weights too: %.2f ms (%.2f x)\n",

@@ -29,7 +29,8 @@ TEST(EigenPoseNetwork, EqualsLibtorchOfflineAndOnline) {
 }
 
 // A SlidingWindowCache changes no result: windows grown and slid frame by frame (the online case), the
-// same window twice, a window with one earlier row changed (a device's data masked out), a shorter one.
+// same window twice, a window with one earlier row changed (a device's data masked out), a shorter one,
+// a turned ring grown.
 TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
   for (const std::string& kernel : EigenPoseNetwork::available_kernels()) {
     const PoseModel model({20, 2, 0.2}, 5);
@@ -54,6 +55,11 @@ TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
     same(changed, "back to the full window");
     EXPECT_EQ(cache.window, changed);
     EXPECT_EQ(cache.gates[0].rows(), kModelWindowFrames);
+    // The gates are a ring: shorter windows slid (the ring turned), then one grown by a frame.
+    for (int k = 0; k < 5; ++k) same(in.middleRows(k, 50), "a 50-frame window slid " + std::to_string(k));
+    EXPECT_NE(cache.first, 0) << kernel;
+    same(in.middleRows(4, 51), "the slid ring grown by a frame");
+    same(in.middleRows(5, 51), "and slid again");
     // It was used: every slid or grown window reused all but its newest row.
     EXPECT_GE(cache.reused_rows, (kModelWindowFrames - 1) * (kModelWindowFrames + 30 - 1) / 2) << kernel;
     // Another network's cache is not reused (here: another hidden size, whose gates would not fit).

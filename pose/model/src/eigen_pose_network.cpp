@@ -87,11 +87,14 @@ std::vector<std::string> EigenPoseNetwork::available_kernels() {
   return lstm::available_kernels();
 }
 
-Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, bool two_threads,
-                             const Matrix* given) const {
-  const int T = static_cast<int>(x.rows()), H = hidden_, panels = d.w_hh.panels;
+Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, bool two_threads, const Matrix* given,
+                             Eigen::Index given_first) const {
+  const int T = static_cast<int>(given ? given->rows() : x.rows()), H = hidden_, panels = d.w_hh.panels;
   Matrix projected(given ? 0 : T, 4 * H), h_out(T, H);
-  const Matrix& gates = given ? *given : projected;
+  // Frame t's gate row: given gates are a ring whose frame 0 is row given_first.
+  const auto gate_row = [&](int t) {
+    return given ? given->row((given_first + t) % T).data() : projected.row(t).data();
+  };
   std::vector<float> c(static_cast<std::size_t>(H), 0.0f);
   const std::vector<float> zeros(static_cast<std::size_t>(H), 0.0f);
   StepBarrier barrier;
@@ -103,7 +106,7 @@ Matrix EigenPoseNetwork::run(const Direction& d, const Matrix& x, bool reverse, 
     for (int s = 0; s < T; ++s) {
       const int t = reverse ? T - 1 - s : s;
       const float* prev = s == 0 ? zeros.data() : h_out.row(reverse ? t + 1 : t - 1).data();
-      step(d.w_hh, gates.row(t).data(), prev, h_out.row(t).data(), c.data(), begin, end);
+      step(d.w_hh, gate_row(t), prev, h_out.row(t).data(), c.data(), begin, end);
       if (me >= 0) barrier.arrive_and_wait(me, s);
     }
   };
@@ -124,19 +127,19 @@ Matrix EigenPoseNetwork::first_layer_input(const ModelMatrix& input) const {
   return x.cwiseMax(0.0f);
 }
 
-Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x, const Matrix* gates) const {
+Matrix EigenPoseNetwork::both_directions(int layer, const Matrix& x, const Matrix* gates, Eigen::Index first) const {
   Matrix f, b;
   const Matrix* gf = gates ? &gates[0] : nullptr;
   const Matrix* gb = gates ? &gates[1] : nullptr;
   if (!two_threads_) {
-    f = run(*forward_[layer], x, false, false, gf);
-    b = run(*backward_[layer], x, true, false, gb);
+    f = run(*forward_[layer], x, false, false, gf, first);
+    b = run(*backward_[layer], x, true, false, gb, first);
   } else {
-    std::thread other([&] { b = run(*backward_[layer], x, true, false, gb); });
-    f = run(*forward_[layer], x, false, false, gf);
+    std::thread other([&] { b = run(*backward_[layer], x, true, false, gb, first); });
+    f = run(*forward_[layer], x, false, false, gf, first);
     other.join();
   }
-  Matrix next(x.rows(), 2 * hidden_);
+  Matrix next(f.rows(), 2 * hidden_);
   next << f, b;
   return next;
 }
@@ -150,36 +153,44 @@ ModelMatrix EigenPoseNetwork::forward(const ModelMatrix& input) const {
   return y;
 }
 
-void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, const Matrix& x, SlidingWindowCache& cache) const {
+void EigenPoseNetwork::first_layer_gates(const ModelMatrix& window, SlidingWindowCache& cache) const {
   if (cache.network != this || cache.gates[0].cols() != 4 * hidden_) {  // filled by another network, or never
     cache.window.resize(0, 0);
     cache.network = this;
   }
   const Eigen::Index n = window.rows(), m = cache.window.rows();
-  Eigen::Index kept = 0;  // leading rows of `window` whose gates the cache holds
-  Eigen::Index from = 0;  // where they start in the cache
+  enum { none, same, slid, grown } reuse = none;
   if (cache.window.cols() == window.cols() && m > 0) {
     if (m == n && window == cache.window)
-      kept = n;  // the same window again
+      reuse = same;
     else if (m == n && window.topRows(n - 1) == cache.window.bottomRows(n - 1))
-      kept = n - 1, from = 1;  // slid by one frame
+      reuse = slid;
     else if (m == n - 1 && window.topRows(m) == cache.window)
-      kept = m;  // grown by one frame (the first 125 ticks)
+      reuse = grown;  // the first 125 ticks
   }
-  cache.window.resize(0, 0);  // until the gates are whole again (an allocation may throw below)
+  cache.window.resize(0, 0);                 // until the gates are whole again (an allocation may throw below)
+  if (reuse == grown && cache.first != 0) {  // a ring grows only in frame order
+    for (Matrix& g : cache.gates) {
+      const Matrix ordered = (Matrix(m, g.cols()) << g.bottomRows(m - cache.first), g.topRows(cache.first)).finished();
+      g = ordered;
+    }
+    cache.first = 0;
+  }
+  const Eigen::Index kept = reuse == none ? 0 : reuse == same ? n : n - 1;  // frames whose gates are held
+  // Where the new frames' gates go: the oldest frame's row when slid (the ring turns by one), else
+  // after the held ones.
+  const Eigen::Index row = reuse == slid ? cache.first : kept;
+  if (reuse == none) cache.first = 0;
+  if (reuse == slid) cache.first = (cache.first + 1) % n;
+  const Matrix x = kept < n ? first_layer_input(window.bottomRows(n - kept)) : Matrix();
   for (int k = 0; k < 2; ++k) {
     const Direction& d = k == 0 ? *forward_[0] : *backward_[0];
     Matrix& g = cache.gates[k];
-    if (kept > 0 && from > 0) {
-      g.topRows(kept) = g.middleRows(from, kept).eval();
-    } else if (kept > 0 && kept < n) {
-      g.conservativeResize(n, Eigen::NoChange);
-    } else if (kept == 0) {
-      g.resize(n, 4 * hidden_);
-    }
+    if (reuse == none) g.resize(n, 4 * hidden_);
+    if (reuse == grown) g.conservativeResize(n, Eigen::NoChange);
     if (kept < n)
-      kernels_->project(d.w_ih, d.bias.data(), x.row(kept).data(), static_cast<int>(x.cols()),
-                        static_cast<int>(n - kept), g.row(kept).data(), 0, d.w_ih.panels);
+      kernels_->project(d.w_ih, d.bias.data(), x.data(), static_cast<int>(x.cols()), static_cast<int>(n - kept),
+                        g.row(row).data(), 0, d.w_ih.panels);
   }
   cache.window = window;
   cache.reused_rows += kept;
@@ -189,18 +200,19 @@ Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window, SlidingW
   check_model_input(window, "predict");
   if (window.rows() == 0 || window.rows() > kModelWindowFrames)
     throw InputError("an online window has 1 to 125 frames");
-  Matrix x = first_layer_input(window);
-  for (int l = 0; l + 1 < layers_; ++l) {
-    if (l == 0 && cache) {
-      first_layer_gates(window, x, *cache);
-      x = both_directions(l, x, cache->gates);
-    } else {
-      x = both_directions(l, x);
-    }
+  Matrix x;
+  int l = 0;
+  if (cache && layers_ > 1) {  // the first layer from the cached gates: its input is needed for new frames only
+    first_layer_gates(window, *cache);
+    x = both_directions(0, Matrix(), cache->gates, cache->first);
+    l = 1;
+  } else {
+    x = first_layer_input(window);
   }
+  for (; l + 1 < layers_; ++l) x = both_directions(l, x);
   // Last layer: for the last frame the backward direction has seen that frame alone (one cell from a
   // zero state); the forward direction runs over the window, its panels split between two threads.
-  const int l = layers_ - 1;
+  l = layers_ - 1;
   const Matrix x_last = x.bottomRows(1);
   const Matrix b_last = run(*backward_[l], x_last, true, false);
   const Matrix f_last = run(*forward_[l], x, false, two_threads_).bottomRows(1);

@@ -30,7 +30,10 @@ struct Kernels;
 struct SlidingWindowCache {
   const void* network = nullptr;  // the EigenPoseNetwork that filled it (another one: nothing is reused)
   ModelMatrix window;             // the previous step's window
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gates[2];  // its gates: forward, backward
+  // Its gates (frames × 4H: forward, backward), a ring: frame t's row is (first + t) % frames, so that
+  // sliding by one frame overwrites the oldest row instead of moving the others.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gates[2];
+  Eigen::Index first = 0;
   long reused_rows = 0;  // rows taken from the cache so far, over all steps
 };
 
@@ -64,13 +67,16 @@ class EigenPoseNetwork {
   using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Direction;
   // Hidden states (frames × H) of one direction over `x` (frames × in); reverse runs from the end.
-  // `gates`: x's input gates (frames × 4H) when already projected, else null.
-  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads, const Matrix* gates = nullptr) const;
+  // `gates`: the input gates (frames × 4H) when already projected — a ring whose frame 0 is row
+  // `first`; `x` is then not read (it may be empty) — else null.
+  Matrix run(const Direction& d, const Matrix& x, bool reverse, bool two_threads, const Matrix* gates = nullptr,
+             Eigen::Index first = 0) const;
   // Layer `layer`'s output (frames × 2H: forward, backward) for its input `x`, directions in parallel;
-  // `gates`: both directions' input gates when already projected, else null.
-  Matrix both_directions(int layer, const Matrix& x, const Matrix* gates = nullptr) const;
-  // The first layer's input gates of `window` (whose first-layer input is `x`) into cache->gates.
-  void first_layer_gates(const ModelMatrix& window, const Matrix& x, SlidingWindowCache& cache) const;
+  // `gates`: both directions' input gates when already projected (as `run`), else null.
+  Matrix both_directions(int layer, const Matrix& x, const Matrix* gates = nullptr, Eigen::Index first = 0) const;
+  // The first layer's input gates of `window` into cache.gates, computing the first layer's input
+  // (Linear + ReLU) and its projection for the frames the cache does not hold only.
+  void first_layer_gates(const ModelMatrix& window, SlidingWindowCache& cache) const;
   Matrix first_layer_input(const ModelMatrix& input) const;
 
   const lstm::Kernels* kernels_;
