@@ -31,6 +31,7 @@ inline std::string flag_for(const std::string& option) {
       {"heading_error_deg", "--heading-error"},
       {"finetune", "--finetune"},
       {"device_bone_weight", "--device-bone-loss"},
+      {"joint_position_weight", "--joint-loss"},
       {"refine_weights", "--refine-smoothing"},
   };
   const auto it = flags.find(option);

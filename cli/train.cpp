@@ -49,6 +49,9 @@ void add_train(CLI::App& app) {
   cmd->add_option("--device-bone-loss", o->device_bone_weight,
                   "Weight of a loss on the global orientation of the bones carrying a device (0: off)")
       ->default_val(0);
+  cmd->add_option("--joint-loss", o->joint_position_weight,
+                  "Weight of the joint-position loss (forward kinematics, metres) beside the 6D rotation loss's 1")
+      ->default_val(1);
   cmd->add_option("--combinations-per-window", o->combinations_per_window,
                   "Each epoch uses each window under this many distinct device combinations (1: one drawn per use; "
                   "24: all, as the official code; an epoch is that many times longer)")

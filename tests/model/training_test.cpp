@@ -116,7 +116,8 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
             std::string::npos);
 }
 
-// The device-bone loss changes what is learned and is recorded; fine-tuning starts from the given
+// The device-bone and joint-position loss weights change what is learned and are recorded (a negative
+// one is refused naming it); fine-tuning starts from the given
 // model (its architecture, not --hidden) and records it; calibrated shards make a calibrated model.
 TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACalibratedModel) {
   const fs::path dir = test::scratch_dir();
@@ -138,6 +139,15 @@ TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACal
   EXPECT_GT((plain.predict_offline(in) - bones.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
   const auto meta = nlohmann::json::parse(bones.metadata_json());
   EXPECT_EQ(meta["training"]["device_bone_loss_weight"].get<double>(), 5.0);
+  EXPECT_EQ(meta["training"]["joint_position_loss_weight"].get<double>(), 1.0);
+  TrainOptions joints = options("joints.npz", 0);
+  joints.joint_position_weight = 4;
+  train_pose_model(test::default_body(), joints);
+  const PoseModel jointy = PoseModel::load(joints.out);
+  EXPECT_GT((plain.predict_offline(in) - jointy.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
+  EXPECT_EQ(nlohmann::json::parse(jointy.metadata_json())["training"]["joint_position_loss_weight"].get<double>(), 4.0);
+  joints.joint_position_weight = -1;
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), joints); }).find("weight >= 0"), std::string::npos);
   EXPECT_EQ(meta["input_heading"], "calibrated");
   EXPECT_EQ(meta["training"]["headings"]["heading"], "calibrated");
   EXPECT_EQ(bones.input_heading(), HeadingMode::calibrated);

@@ -167,9 +167,11 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
   return b;
 }
 
-// Mean over real frames of the 6D MSE plus the joint-position MSE, plus `device_bone_weight` × the
-// MSE of the global rotation matrices of the bones carrying a device (over the devices present).
-torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& offsets, double device_bone_weight) {
+// Mean over real frames of the 6D MSE plus `joint_weight` × the joint-position MSE, plus
+// `device_bone_weight` × the MSE of the global rotation matrices of the bones carrying a device (over
+// the devices present).
+torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& offsets, double joint_weight,
+                         double device_bone_weight) {
   const torch::Tensor y = net->forward(b.x);
   const torch::Tensor frames = b.mask.sum();
   const torch::Tensor m = b.mask.unsqueeze(-1);
@@ -177,7 +179,7 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
   const auto sizes = y.sizes();
   const TorchPose pred = forward_kinematics_torch(sixd_to_rotation(y.view({sizes[0], sizes[1], J, 6})), offsets);
   const torch::Tensor joint_loss = ((pred.joints - b.joints).pow(2) * m.unsqueeze(-1)).sum() / (frames * J * 3);
-  if (device_bone_weight == 0) return rot_loss + joint_loss;
+  if (device_bone_weight == 0) return rot_loss + joint_weight * joint_loss;
   torch::Tensor truth_sites;
   {
     torch::NoGradGuard no_grad;
@@ -187,7 +189,7 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
   const torch::Tensor present = b.mask.unsqueeze(-1) * b.devices.unsqueeze(1);  // windows × frames × 5
   const torch::Tensor site_sq = (pred.site_rotations - truth_sites).pow(2).sum({-1, -2});
   const torch::Tensor site_loss = (site_sq * present).sum() / (present.sum().clamp_min(1) * 9);
-  return rot_loss + joint_loss + device_bone_weight * site_loss;
+  return rot_loss + joint_weight * joint_loss + device_bone_weight * site_loss;
 }
 
 std::string options_digest(const TrainOptions& o) {
@@ -199,6 +201,7 @@ std::string options_digest(const TrainOptions& o) {
             : "")
     << (o.random_offsets ? "offsets/" : "")
     << (o.device_bone_weight != 0 ? "bones" + std::to_string(o.device_bone_weight) + "/" : "")
+    << (o.joint_position_weight != 1 ? "joints" + std::to_string(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << fs::absolute(o.shards_dir).lexically_normal().string();
@@ -266,6 +269,8 @@ class Trainer {
     if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
     if (!(o_.device_bone_weight >= 0 && o_.device_bone_weight < 1e6))
       throw OptionError("device_bone_weight", "\x1f must be a weight >= 0");
+    if (!(o_.joint_position_weight >= 0 && o_.joint_position_weight < 1e6))
+      throw OptionError("joint_position_weight", "\x1f must be a weight >= 0");
     if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
       throw OptionError("combinations_per_window", "\x1f must be 1–24");
   }
@@ -372,7 +377,7 @@ class Trainer {
       const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed,
                                  combo_of.empty() ? nullptr : &combo_of);
       optimizer_->zero_grad();
-      const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.device_bone_weight);
+      const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight);
       loss.backward();
       optimizer_->step();
       loss_sum += loss.item<double>() * static_cast<double>(count);
@@ -398,7 +403,8 @@ class Trainer {
       const std::size_t count = std::min<std::size_t>(256, order.size() - first);
       const Batch b = make_batch(val_, order, first, count, combos_, nullptr, noise_, acc_scale_, o_.seed);
       const double frames = b.mask.sum().item<double>();
-      val_sum += batch_loss(net(), b, offsets_, o_.device_bone_weight).item<double>() * frames;
+      val_sum +=
+          batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight).item<double>() * frames;
       val_frames += static_cast<long>(frames);
     }
     return val_frames > 0 ? val_sum / static_cast<double>(val_frames) : train_loss;
@@ -427,6 +433,7 @@ class Trainer {
     meta["training"]["noise_augmentation"] = o_.noise;
     meta["training"]["random_window_offsets"] = o_.random_offsets;
     meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
+    meta["training"]["joint_position_loss_weight"] = o_.joint_position_weight;
     meta["training"]["combinations_per_window"] = o_.combinations_per_window;
     meta["training"]["headings"] = heading_;
     if (!o_.finetune.empty()) {

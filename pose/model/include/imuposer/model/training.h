@@ -4,8 +4,9 @@
 // `random_offsets` the training windows are cut anew every epoch from a random offset per sequence, so
 // that the network sees every frame at every position in its window over the epochs. Each window gets
 // one of the 24 location combinations, drawn afresh every time it is used (masking on the fly instead
-// of storing 24 copies). Loss: MSE on the 6D rotations + MSE on forward-kinematics joint
-// positions (metres, on `body`'s rest skeleton), over real frames only. Adam, lr 3e-4. Validation on
+// of storing 24 copies). Loss: MSE on the 6D rotations + joint_position_weight × MSE on forward-kinematics
+// joint positions (metres, on `body`'s rest skeleton), over real frames only. Adam, lr 3e-4 (constant or
+// cosine-scheduled). Validation on
 // the manifest's val split (subjects never seen in training; each window scored with a fixed
 // combination), early stopping on it. A checkpoint (OUT.ckpt/: weights, optimizer, epoch, RNG state)
 // is written after every epoch; `resume` continues from it exactly. The best model by validation loss
@@ -48,6 +49,8 @@ struct TrainOptions {
   // > 0: adds this weight × the MSE of the global rotation matrices of the bones that carry a device
   // in the window (wrist, thigh, head: kSiteOrientationJoints) — the model is told to honour them.
   double device_bone_weight = 0;
+  // The weight of the joint-position MSE (metres², beside the 6D MSE, whose weight is 1).
+  double joint_position_weight = 1;
   // Each epoch uses each training window under this many distinct combinations (1–24): 1 draws one at
   // random per use (the default); 24 is every combination, as the official code trains. An epoch is
   // that many times longer.
