@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <thread>
 
 #include "imuposer/body/pose_file.h"
 #include "imuposer/core/error.h"
@@ -42,6 +44,49 @@ TEST(TextFile, RefusesFifosDevicesAndFoldersWithoutBlocking) {
   EXPECT_NE(error_of([&] { read_text_file((dir / "big").string(), "spec", 10); }).find("larger than the 10 bytes"),
             std::string::npos);
   EXPECT_EQ(read_text_file((dir / "big").string(), "spec").size(), 100u);
+}
+
+// Outputs through a symlink replace the file it names and leave the link a link (relative, chained,
+// dangling); a FIFO or character device takes a text output as it comes and stays what it is; a file
+// output (npz) to one is refused naming it, leaving it in place.
+TEST(TextFile, WritesFollowSymlinksAndNeverReplaceAFifoOrDevice) {
+  const fs::path dir = test::scratch_dir();
+  fs::create_directories(dir / "real");
+  write_text_file((dir / "real" / "a.json").string(), "old");
+  fs::create_symlink("real/a.json", dir / "link.json");
+  fs::create_symlink("link.json", dir / "chain.json");
+  write_text_file((dir / "chain.json").string(), "new");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+  EXPECT_TRUE(fs::is_symlink(dir / "chain.json"));
+  EXPECT_EQ(read_text_file((dir / "real" / "a.json").string(), "x"), "new");
+  fs::create_symlink("real/b.npz", dir / "dangling.npz");
+  NpzArchive archive;
+  const std::vector<float> values = {1.0f, 2.0f};
+  archive["x"] = NpyArray::from_floats(values, {2});
+  write_npz((dir / "dangling.npz").string(), archive);
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling.npz"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "real" / "b.npz"));
+  EXPECT_EQ(read_npz((dir / "dangling.npz").string()).count("x"), 1u);
+  std::size_t others = 0;  // no temporary left anywhere
+  for (const auto& e : fs::recursive_directory_iterator(dir)) others += e.path().extension() == ".tmp";
+  EXPECT_EQ(others, 0u);
+
+  const std::string fifo = (dir / "pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = std::string(std::istreambuf_iterator<char>(std::ifstream(fifo).rdbuf()), {}); });
+  write_text_file(fifo, "through the pipe\n");
+  reader.join();
+  EXPECT_EQ(got, "through the pipe\n");
+  EXPECT_NE(error_of([&] { write_npz(fifo, archive); }).find("pipe: a FIFO, not a regular file"), std::string::npos);
+  struct stat st {};
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  write_text_file("/dev/null", "nothing");
+  EXPECT_NE(error_of([&] { write_npz("/dev/null", archive); }).find("/dev/null: a character device"),
+            std::string::npos);
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
 }
 
 TEST(TextFile, TemporariesAreUniqueAndFitTheNameLimit) {

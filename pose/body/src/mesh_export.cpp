@@ -109,7 +109,7 @@ void add_skeleton(aiScene& scene, const BodyModel& body) {
 // Runs assimp's exporter into a temporary folder beside `path`, then moves what it wrote into place.
 void export_scene_atomically(const aiScene& scene, const char* format_id, const std::string& path) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
+  const fs::path target(output_target(path));  // through a symlink: the file it names
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(path + ": folder does not exist");

@@ -43,6 +43,14 @@ Bytes read_whole(const std::string& path, const std::string& kind, std::uint64_t
   return out;
 }
 
+// What `path` names when it exists and is neither a regular file nor a folder (a FIFO, a device, a
+// socket; symlinks followed), else "".
+std::string special_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode) || S_ISDIR(st.st_mode)) return "";
+  return what_it_is(st);
+}
+
 }  // namespace
 
 std::uint64_t regular_file_size(const std::string& path, const std::string& kind) {
@@ -67,6 +75,20 @@ std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::s
   return read_whole<std::vector<std::uint8_t>>(path, kind, max_bytes);
 }
 
+std::string output_target(const std::string& path) {
+  if (const std::string special = special_file(path); !special.empty())
+    throw InputError(path + ": " + special + ", not a regular file; this output is written as a file");
+  fs::path p(path);
+  for (int hops = 0; hops < 40; ++hops) {
+    std::error_code ec;
+    if (!fs::is_symlink(p, ec)) return p.string();
+    const fs::path next = fs::read_symlink(p, ec);
+    if (ec) return p.string();
+    p = next.is_absolute() ? next : p.parent_path() / next;
+  }
+  throw InputError(path + ": too many levels of symbolic links");
+}
+
 std::string temporary_path_for(const std::string& path) {
   static std::atomic<unsigned long> counter{0};
   // A random token beside the PID: processes on other hosts or in other containers (the same small
@@ -76,7 +98,7 @@ std::string temporary_path_for(const std::string& path) {
     std::snprintf(b, sizeof b, "%08x", static_cast<unsigned>(std::random_device{}()));
     return std::string(b);
   }();
-  const fs::path p(path);
+  const fs::path p = output_target(path);
   const std::string suffix = "." + std::to_string(::getpid()) + "-" + token + "-" + std::to_string(counter++) + ".tmp";
   std::string name = p.filename().string();
   std::size_t room = 255 - 1 - suffix.size();  // "." + NAME + suffix ≤ 255 bytes
@@ -115,7 +137,14 @@ void ensure_directory(const std::string& path) {
 
 void rename_into_place(const std::string& temporary, const std::string& path) {
   std::error_code ec;
-  fs::rename(temporary, path, ec);
+  std::string target;
+  try {
+    target = output_target(path);
+  } catch (const InputError&) {
+    fs::remove(temporary, ec);
+    throw;
+  }
+  fs::rename(temporary, target, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(temporary, ignored);
@@ -124,10 +153,14 @@ void rename_into_place(const std::string& temporary, const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const std::string tmp = temporary_path_for(path);
+  // A FIFO or a character device (/dev/stdout into a pipe or a terminal) takes the bytes as they come:
+  // there is no file to replace, and nothing to half-write under a name.
+  const std::string special = special_file(path);
+  const bool direct = special == "a FIFO" || special == "a character device";
+  const std::string tmp = direct ? path : temporary_path_for(path);
   std::string reason;
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    std::ofstream out(tmp, std::ios::binary | (direct ? std::ios::out : std::ios::trunc));
     if (!out) {
       reason = std::strerror(errno);
     } else {
@@ -141,10 +174,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   }
   if (!reason.empty()) {
     std::error_code ec;
-    fs::remove(tmp, ec);
+    if (!direct) fs::remove(tmp, ec);
     throw InputError(path + ": cannot write (" + reason + ")");
   }
-  rename_into_place(tmp, path);
+  if (!direct) rename_into_place(tmp, path);
 }
 
 void write_text_file(const std::string& path, const std::string& content) {

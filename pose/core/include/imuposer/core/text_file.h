@@ -27,9 +27,15 @@ std::string read_text_file(const std::string& path, const std::string& kind, std
 std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::string& kind,
                                            std::uint64_t max_bytes = kMaxReadBytes);
 
-// A fresh hidden temporary for writing `path`: DIR/.NAME.PID-TOKEN-N.tmp (TOKEN random per process),
-// with NAME shortened (at a UTF-8 character boundary) so the whole name stays within the usual
-// 255-byte file-name limit. Unique per process and per call, also across hosts sharing a folder.
+// Where an atomic write of `path` lands: a symlink (or a chain of them) is followed to the file it
+// names, so the output replaces that file and the link stays a link (a dangling link: the file it
+// would name). InputError "PATH: a FIFO, not a regular file; …" for a FIFO, device or socket: the
+// rename would put a plain file in its place.
+std::string output_target(const std::string& path);
+
+// A fresh hidden temporary for writing `path` (beside output_target(path); its errors): DIR/.NAME.PID-TOKEN-N.tmp
+// (TOKEN random per process), with NAME shortened (at a UTF-8 character boundary) so the whole name stays within the
+// usual 255-byte file-name limit. Unique per process and per call, also across hosts sharing a folder.
 std::string temporary_path_for(const std::string& path);
 
 // Removes every temporary (file or folder) temporary_path_for made for `path`, of any process: for a
@@ -41,14 +47,16 @@ void remove_temporaries_of(const std::string& path);
 void ensure_directory(const std::string& path);
 
 // Writes `content` to `path` atomically (through temporary_path_for). InputError "PATH: cannot write"
-// (with the reason where known); the temporary is removed on failure.
+// (with the reason where known); the temporary is removed on failure. A FIFO or character device
+// (/dev/stdout into a pipe or terminal) is written directly: there is no file to replace.
 void write_text_file(const std::string& path, const std::string& content);
 
 // Atomic write through a stream: `write(out)` fills it; the stream's state is checked after the
 // last byte and after closing. Same errors as write_text_file.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
-// Renames a finished temporary onto `path`; InputError naming `path` on failure (the temporary is removed).
+// Renames a finished temporary onto output_target(path); InputError naming `path` on failure (the
+// temporary is removed).
 void rename_into_place(const std::string& temporary, const std::string& path);
 
 }  // namespace imuposer
