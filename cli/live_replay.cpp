@@ -1,19 +1,22 @@
 // `imuposer live replay --motion M.npz --combo lw_rp --to HOST:PORT [--rate 100] [--duration S] [--loss P]
 //                       [--duplicate P] [--reorder P] [--delay-ms D] [--jitter-ms J] [--leave LOC@S]
-//                       [--join LOC@S] [--seed N] [--body FILE]`
+//                       [--join LOC@S] [--phone-at-head] [--uwb-period S] [--uwb-noise M] [--seed N] [--body FILE]`
 // Streams the virtual devices of a motion to a live instance as the apps would: one IMU datagram per
 // device and sample (virtual IMUs on the body, --rate Hz, device axes along the bone, acceleration in the
 // device frame, the earbuds in their own axes), a status message per phone every 0.5 s (screen on in a
-// hand; off and near in a pocket), in real time on the devices' own sensor clock. Devices for the
+// hand; off and near in a pocket; off, near and in a call at the ear), and, with a watch and a phone,
+// the phone's UWB range to the watch every --uwb-period s (the sites' distance on the body, plus
+// Gaussian error --uwb-noise m), in real time on the devices' own sensor clock. Devices for the
 // combination: a wrist → the watch on it (a second wrist: the phone in that hand), a pocket → the phone,
-// the head → the earbuds. Impairments are drawn from --seed: loss, duplication, reordering (a datagram held
-// back behind the next), delay plus uniform jitter; --leave/--join stop or start the device at a location.
-// The motion repeats until --duration (default: its length once).
+// the head → the earbuds (--phone-at-head: the phone, in a call). Impairments are drawn from --seed: loss, duplication,
+// reordering (a datagram held back behind the next), delay plus uniform jitter; --leave/--join stop or start the device
+// at a location. The motion repeats until --duration (default: its length once).
 #include <unistd.h>
 
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <queue>
 #include <random>
 #include <sstream>
@@ -38,29 +41,37 @@ struct Device {
   Location location;
   DeviceKind kind;
   Side side;
-  std::string status;  // phones: their status message body
+  std::optional<StatusPacket> status;  // phones: what their status messages say
   double leave = 1e300, join = -1;
 };
 
-std::vector<Device> devices_for(LocationSet set, const std::string& combo) {
+std::vector<Device> devices_for(LocationSet set, const std::string& combo, bool phone_at_head) {
   std::vector<Device> out;
   bool watch = false, phone = false;
   for (int l = 0; l < kLocationCount; ++l) {
     const Location loc = static_cast<Location>(l);
     if (!set.has(loc)) continue;
     const Side side = (loc == Location::lw || loc == Location::lp) ? Side::left : Side::right;
-    if (loc == Location::h) {
-      out.push_back({loc, DeviceKind::earbuds, Side::left, ""});
+    if (loc == Location::h && !phone_at_head) {
+      out.push_back({loc, DeviceKind::earbuds, Side::left, {}});
     } else if ((loc == Location::lw || loc == Location::rw) && !watch) {
       watch = true;
-      out.push_back({loc, DeviceKind::watch, side, ""});
+      out.push_back({loc, DeviceKind::watch, side, {}});
     } else {
       if (phone) throw InputError("--combo " + combo + ": needs two phones (one phone, one watch and earbuds here)");
       phone = true;
+      StatusPacket st;
+      st.device = DeviceKind::phone;
+      st.side = loc == Location::h ? Side::right : side;  // at the ear: the phone the right hand holds there
       const bool hand = loc == Location::lw || loc == Location::rw;
-      out.push_back({loc, DeviceKind::phone, side, hand ? "screen=on proximity=far" : "screen=off proximity=near"});
+      st.screen_on = hand;
+      st.proximity_near = !hand;
+      st.in_call = loc == Location::h;
+      out.push_back({loc, DeviceKind::phone, st.side, st});
     }
   }
+  if (phone_at_head && !set.has(Location::h))
+    throw InputError("--phone-at-head: --combo " + combo + " has no device at the head (h)");
   return out;
 }
 
@@ -87,6 +98,8 @@ void add_live_replay(CLI::App& live) {
     std::string motion, combo, to, body;
     std::vector<std::string> leave, join;
     double rate = 100, duration = 0, loss = 0, duplicate = 0, reorder = 0, delay_ms = 0, jitter_ms = 0;
+    double uwb_period = 0.5, uwb_noise = 0.08;
+    bool phone_at_head = false;
     unsigned long long seed = 0;
   };
   auto a = std::make_shared<Args>();
@@ -102,7 +115,12 @@ void add_live_replay(CLI::App& live) {
   cmd->add_option("--jitter-ms", a->jitter_ms, "Uniform extra delay, 0 to this")->default_val(0);
   cmd->add_option("--leave", a->leave, "LOCATION@SECONDS: that device stops (e.g. lw@3)");
   cmd->add_option("--join", a->join, "LOCATION@SECONDS: that device starts late");
-  add_seed_option(*cmd, a->seed, "Seed of the impairments");
+  cmd->add_flag("--phone-at-head", a->phone_at_head, "The head's device is the phone, in a call (not the earbuds)");
+  cmd->add_option("--uwb-period", a->uwb_period,
+                  "Seconds between the phone's UWB ranges to the watch (with both; 0: none)")
+      ->default_val(0.5);
+  cmd->add_option("--uwb-noise", a->uwb_noise, "Gaussian error of a UWB range (m)")->default_val(0.08);
+  add_seed_option(*cmd, a->seed, "Seed of the impairments and the UWB error");
   add_body_option(*cmd, a->body);
   cmd->callback([a] {
     for (const auto& [v, name] :
@@ -111,8 +129,10 @@ void add_live_replay(CLI::App& live) {
     if (!(a->rate >= 1 && a->rate <= 1000)) throw InputError("--rate must be in 1–1000 Hz");
     if (!(a->delay_ms >= 0 && a->jitter_ms >= 0 && a->duration >= 0))
       throw InputError("--delay-ms, --jitter-ms and --duration must be ≥ 0");
+    if (!(a->uwb_period >= 0 && a->uwb_period < 1e6)) throw InputError("--uwb-period must be ≥ 0 seconds");
+    if (!(a->uwb_noise >= 0 && a->uwb_noise < 10)) throw InputError("--uwb-noise must be in [0, 10) m");
     const LocationSet set = parse_location_set(a->combo);
-    std::vector<Device> devices = devices_for(set, a->combo);
+    std::vector<Device> devices = devices_for(set, a->combo, a->phone_at_head);
     for (const auto& [list, leaving] : {std::pair{&a->leave, true}, {&a->join, false}})
       for (const std::string& t : *list) {
         const auto [loc, at] = parse_at(t, leaving ? "--leave" : "--join");
@@ -133,6 +153,14 @@ void add_live_replay(CLI::App& live) {
     if (fd < 0) throw InputError(std::string("cannot open a UDP socket (") + std::strerror(errno) + ")");
     std::mt19937_64 rng(a->seed);
     std::uniform_real_distribution<double> u(0, 1);
+    std::normal_distribution<double> gauss(0, 1);
+    const Device* watch = nullptr;  // the UWB pair: the phone ranges to the watch
+    const Device* phone = nullptr;
+    for (const Device& d : devices) {
+      if (d.kind == DeviceKind::watch) watch = &d;
+      if (d.kind == DeviceKind::phone) phone = &d;
+    }
+    const auto streaming = [](const Device& d, double t) { return t >= d.join && t < d.leave; };
     const double seconds = a->duration > 0 ? a->duration : (imu.frame_count() - 1) / a->rate;
     const double period = imu.frame_count() / a->rate;  // one pass; the motion repeats after it
     struct Pending {
@@ -177,14 +205,14 @@ void add_live_replay(CLI::App& live) {
         queue.pop();
       }
     };
-    double next_status = 0;
+    double next_status = 0, next_uwb = 0;
     for (long k = 0;; ++k) {
       const double t = k / a->rate;
       if (t > seconds) break;
       const long f = k % imu.frame_count();
       (void)period;
       for (const Device& d : devices) {
-        if (t < d.join || t >= d.leave) continue;
+        if (!streaming(d, t)) continue;
         const int l = static_cast<int>(d.location);
         ImuPacket p;
         p.orientation = Eigen::Quaterniond(imu.orientation[f][l]).normalized();
@@ -195,10 +223,22 @@ void add_live_replay(CLI::App& live) {
         p.unix_time = unix0 + t;
         p.sensor_time = t;
         emit(t, imu_datagram(p));
-        if (!d.status.empty() && t >= next_status)
-          emit(t, std::string(d.side == Side::left ? "left" : "right") + ";phone;status:" + d.status);
+        if (d.status && t >= next_status) emit(t, status_datagram(*d.status));
       }
       if (t >= next_status) next_status += 0.5;
+      if (watch && phone && a->uwb_period > 0 && t >= next_uwb) {
+        next_uwb += a->uwb_period;
+        if (streaming(*watch, t) && streaming(*phone, t)) {
+          StatusPacket r;
+          r.device = DeviceKind::phone;
+          r.side = phone->side;
+          const auto& at = imu.position[f];
+          r.uwb_m =
+              std::max(0.0, (at[static_cast<int>(watch->location)] - at[static_cast<int>(phone->location)]).norm() +
+                                a->uwb_noise * gauss(rng));
+          emit(t, status_datagram(r));
+        }
+      }
       flush_until(t);
     }
     if (held) queue.push(*held);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The live mode end to end over loopback, as a user runs it: `imuposer live` receiving what
 # `imuposer live replay` streams (a walk with a watch on the left wrist and a phone in the right pocket,
-# 5 % loss, duplicates, reordering, jitter; the watch leaving at 3 s) plus malformed datagrams; the JSON
+# 5 % loss, duplicates, reordering, jitter; the watch leaving at 3 s) plus malformed datagrams; a phone
+# at the ear in a call feeding the head; the JSON
 # lines and the official text format it sends; the browser view in headless Chromium (the pose it shows
 # equals forward kinematics of the JSON line of the same tick); its recording rendered by `report`; bad
 # ports and flags.
@@ -141,6 +142,25 @@ check "recorded poses and IMUs" test -s "$tmp/rec/motions/live.npz" -a -s "$tmp/
 "$bin" report --motions "$tmp/rec/motions" --imu "$tmp/rec/imu" --combos lw_rp --size 160x90 --no-refine --out "$tmp/rep" >/dev/null 2>&1
 check "the recording renders with report" test -s "$tmp/rep/videos/live/lw_rp.mp4"
 
+# A phone at the ear in a call (replay --phone-at-head), with UWB ranging: the live mode feeds the head from it.
+listen $((base + 5)) 20 "$tmp/ear.txt"
+listener3=$!
+"$bin" live --bind 127.0.0.1 --ports "$base" --out-udp "127.0.0.1:$((base + 5))" --duration 7 >"$tmp/ear.out" 2>"$tmp/ear.err" &
+live=$!
+for _ in $(seq 100); do grep -q "receiving on" "$tmp/ear.err" 2>/dev/null && break; sleep 0.1; done
+"$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_h --phone-at-head --uwb-period 0.1 \
+  --to "127.0.0.1:$base" --duration 4 >/dev/null
+wait $live
+sleep 0.5
+kill $listener3 2>/dev/null
+"$py" - "$tmp/ear.txt" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: a phone at the ear feeds the head"; }
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+ear = [l for l in lines if l["locations"] == "lw_h"]
+assert len(ear) >= 50, len(ear)  # of ~100
+assert ear[-1]["feeds"] == {"lw": "Left_watch", "h": "Right_phone"}, ear[-1]["feeds"]
+PY
+
 # Bad input: one line, exit 1.
 "$py" -c '
 import socket, sys, time
@@ -154,6 +174,8 @@ expect_exit "bad ports" 1 "--ports abc: expected ports" "$bin" live --bind 127.0
 expect_exit "a bad output address" 1 "--out-udp nowhere: expected HOST:PORT" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --out-udp nowhere --duration 1
 expect_exit "replay: two phones" 1 "needs two phones" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lp_rp --to 127.0.0.1:$((base + 8))
 expect_exit "replay: leaving where no device is" 1 "no device at h" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --leave h@1 --to 127.0.0.1:$((base + 8))
+expect_exit "replay: a phone at the head without h" 1 "--phone-at-head: --combo lw has no device at the head" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --phone-at-head --to 127.0.0.1:$((base + 8))
+expect_exit "replay: a negative UWB period" 1 "--uwb-period must be" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --uwb-period -1 --to 127.0.0.1:$((base + 8))
 kill $binder 2>/dev/null
 
 # The replayed tracking study and the IMU-only placement model.

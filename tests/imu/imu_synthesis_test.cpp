@@ -119,6 +119,7 @@ TEST(ImuSynthesis, AccelerationOfKnownTracks) {
   EXPECT_THROW(synthetic_acceleration(Track(2, 3), 60, 25), InputError);
 }
 
+// Virtual IMUs on the default body: acceleration, orientation and the sites' positions.
 TEST(ImuSynthesis, VirtualImusOnTheDefaultBody) {
   const BodyModel body = load_default_body();
   Motion m;
@@ -142,6 +143,14 @@ TEST(ImuSynthesis, VirtualImusOnTheDefaultBody) {
       EXPECT_LT((imu.acceleration[i][l] - Eigen::Vector3d(3, 0, 0)).norm(), 1e-6) << i << " " << kLocationNames[l];
       EXPECT_TRUE(imu.orientation[i][0].isApprox(g.rotations[18], 1e-9));  // the watch turns with the forearm
     }
+  // The sites' positions: the skinned site at frames that fall on a motion frame (IMU frame 5 is
+  // motion frame 12), halfway between two where one falls between (IMU frame 1 is motion frame 2.4).
+  ASSERT_EQ(imu.position.size(), 26u);
+  SubsetSkinner(body, std::vector<int>{body.sites.at("lw")}).skin(m.frames[12], sites, g);
+  EXPECT_LT((imu.position[5][0] - sites.row(0).transpose()).norm(), 1e-9);
+  const Eigen::Vector3d x2 = m.frames[2].translation, x3 = m.frames[3].translation;
+  SubsetSkinner(body, std::vector<int>{body.sites.at("lw")}).skin(m.frames[2], sites, g);
+  EXPECT_LT((imu.position[1][0] - sites.row(0).transpose() - 0.4 * (x3 - x2)).norm(), 1e-9);
   Motion one = m;
   one.frames.resize(1);
   EXPECT_THROW(synthesize_imus(body, one), InputError);

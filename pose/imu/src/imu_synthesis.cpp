@@ -82,12 +82,14 @@ ImuSequence synthesize_imus(const BodyModel& body, const Motion& motion, double 
   const long m = acc[0].rows();
   out.acceleration.resize(static_cast<std::size_t>(m));
   out.orientation.resize(static_cast<std::size_t>(m));
+  out.position.resize(static_cast<std::size_t>(m));
   for (long i = 0; i < m; ++i) {
     const auto [k, u] = source_position(i, motion.fps, out_fps, n);
     const long k1 = std::min(k + 1, n - 1);
     for (int l = 0; l < kLocationCount; ++l) {
       out.acceleration[i][l] = acc[l].row(i).transpose();
       out.orientation[i][l] = u == 0 ? ori_src[k][l] : slerp(ori_src[k][l], ori_src[k1][l], u);
+      out.position[i][l] = ((1 - u) * pos[l].row(k) + u * pos[l].row(k1)).transpose();
     }
   }
   return out;

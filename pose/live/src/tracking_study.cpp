@@ -4,7 +4,6 @@
 #include <cmath>
 #include <random>
 
-#include "imuposer/body/skinning.h"
 #include "imuposer/core/error.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/live/packet.h"
@@ -52,9 +51,7 @@ constexpr Side kWatchSide = Side::left;
 
 struct Trial {
   std::string name;
-  ImuSequence imu;  // at imu_rate
-  // Per IMU frame, each location's site position on the mesh (world, metres), for the UWB distance.
-  std::vector<std::array<Eigen::Vector3d, kLocationCount>> sites;
+  ImuSequence imu;  // at imu_rate (its sites' positions give the UWB distance)
   double seconds = 0;
 };
 
@@ -82,18 +79,6 @@ Trial make_trial(const BodyModel& body, const std::string& name, const Motion& c
   t.name = name;
   t.imu = synthesize_imus(body, motion, rate);
   t.seconds = (t.imu.frame_count() - 1) / rate;
-  std::vector<int> ids;  // the IMU sites on the mesh, as synthesize_imus places the devices
-  for (int l = 0; l < kLocationCount; ++l) ids.push_back(body.sites.at(kLocationNames[l]));
-  const SubsetSkinner skinner(body, ids, motion.betas);
-  Vertices v;
-  GlobalPose g;
-  for (int f = 0; f < t.imu.frame_count(); ++f) {
-    const int m = std::clamp(static_cast<int>(std::lround(f / rate * motion.fps)), 0, motion.frame_count() - 1);
-    skinner.skin(motion.frames[m], v, g);
-    std::array<Eigen::Vector3d, kLocationCount> at;
-    for (int l = 0; l < kLocationCount; ++l) at[l] = v.row(l).transpose();
-    t.sites.push_back(at);
-  }
   return t;
 }
 
@@ -260,7 +245,8 @@ StudyResult run_tracking_study(const BodyModel& body, const std::vector<std::pai
         StatusPacket r;
         r.device = kinds[0];
         r.side = sides[0];
-        r.uwb_m = std::max(0.0, (trial.sites[frame][w] - trial.sites[frame][l]).norm() + o.uwb_sigma_m * gauss(rng));
+        r.uwb_m = std::max(
+            0.0, (trial.imu.position[frame][w] - trial.imu.position[frame][l]).norm() + o.uwb_sigma_m * gauss(rng));
         feed(status_datagram(r), t);
       }
       if (!o.status || t < next_status[k]) continue;

@@ -34,6 +34,10 @@ struct ImuSequence {
   // (sensor/bone frame → world).
   std::vector<std::array<Eigen::Vector3d, kLocationCount>> acceleration;
   std::vector<std::array<Eigen::Matrix3d, kLocationCount>> orientation;
+  // The sites' positions (m, world; the motion's frames interpolated linearly): where each device is,
+  // e.g. for the UWB range between a watch and a phone. Filled by synthesize_imus; empty for IMUs read
+  // from a recording.
+  std::vector<std::array<Eigen::Vector3d, kLocationCount>> position;
   int frame_count() const { return static_cast<int>(acceleration.size()); }
 };
 
