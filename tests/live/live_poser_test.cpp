@@ -198,8 +198,12 @@ TEST(LivePoser, TwoStepCalibrationTakesOutHowADeviceIsWorn) {
       const double t = f / 25.0;
       const Eigen::Matrix3d device = f < 50 ? D : Eigen::Matrix3d(imu.orientation[f][lw] * O.transpose());
       live.on_datagram(message("left;watch", t, A * device, A * imu.acceleration[f][lw]), t);
-      if (f == 45 && two_step) EXPECT_EQ(live.calibrate_lying(t), 1);
-      if (f == 95) EXPECT_EQ(two_step ? live.calibrate_worn(t) : live.calibrate(t), 1);
+      if (f == 45 && two_step) {
+        EXPECT_EQ(live.calibrate_lying(t), 1);
+      }
+      if (f == 95) {
+        EXPECT_EQ(two_step ? live.calibrate_worn(t) : live.calibrate(t), 1);
+      }
       const LiveFrame fr = live.tick(t);
       if (f > 100) after = std::max(after, (fr.orientation[lw] - imu.orientation[f][lw]).cwiseAbs().maxCoeff());
     }
