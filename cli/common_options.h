@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 
 namespace imuposer::cli {
 
@@ -75,15 +76,26 @@ CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what)
   return cmd.add_option("--seed", seed, what)->default_val(0)->check(in_range);
 }
 
-// Before the work: `path` (given as `flag`) can be written as a file — its folder exists and it is not
-// a folder itself. InputError naming both otherwise.
-inline void check_output_file(const std::string& path, const std::string& flag) {
+// Before the work: `path` (given as `flag`) can be written — through a symlink, the file it names:
+// that file's folder exists and it is not a folder itself (nor a symlink loop). A standard stream, a
+// FIFO or a character device passes when `streams_ok` (outputs written with write_text_file: JSON,
+// PNG, …) and is refused otherwise (npz, MP4, meshes). InputError naming both otherwise.
+inline void check_output_file(const std::string& path, const std::string& flag, bool streams_ok = true) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path parent = fs::path(path).parent_path();
+  if (streams_ok && own_descriptor(path) >= 0) return;
+  const fs::file_status st = fs::status(path, ec);
+  if (streams_ok && (fs::is_fifo(st) || fs::is_character_file(st))) return;
+  std::string target;
+  try {
+    target = output_target(path);
+  } catch (const InputError& e) {
+    throw InputError(flag + " " + e.what());
+  }
+  const fs::path parent = fs::path(target).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
     throw InputError(flag + " " + path + ": no such folder " + parent.string());
-  if (fs::is_directory(path, ec)) throw InputError(flag + " " + path + ": is a folder (give a file name)");
+  if (fs::is_directory(target, ec)) throw InputError(flag + " " + path + ": is a folder (give a file name)");
 }
 
 }  // namespace imuposer::cli

@@ -46,6 +46,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--record", *record,
                   "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
   cmd->callback([=] {
+    check_output_file(*out, "--out");
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
       o->combinations = parse_combination_list(*combos, "--combos");
     }

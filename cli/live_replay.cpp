@@ -58,7 +58,9 @@ std::vector<Device> devices_for(LocationSet set, const std::string& combo, bool 
       watch = true;
       out.push_back({loc, DeviceKind::watch, side, {}});
     } else {
-      if (phone) throw InputError("--combo " + combo + ": needs two phones (one phone, one watch and earbuds here)");
+      if (phone)
+        throw InputError("--combo " + combo + ": needs two phones (one phone, one watch and earbuds here" +
+                         (phone_at_head ? "; --phone-at-head makes the head's device the phone)" : ")"));
       phone = true;
       StatusPacket st;
       st.device = DeviceKind::phone;
@@ -116,20 +118,21 @@ void add_live_replay(CLI::App& live) {
   cmd->add_option("--leave", a->leave, "LOCATION@SECONDS: that device stops (e.g. lw@3)");
   cmd->add_option("--join", a->join, "LOCATION@SECONDS: that device starts late");
   cmd->add_flag("--phone-at-head", a->phone_at_head, "The head's device is the phone, in a call (not the earbuds)");
-  cmd->add_option("--uwb-period", a->uwb_period,
-                  "Seconds between the phone's UWB ranges to the watch (with both; 0: none)")
-      ->default_val(0.5);
+  CLI::Option* uwb_option = cmd->add_option("--uwb-period", a->uwb_period,
+                                            "Seconds between the phone's UWB ranges to the watch (with both; 0: none)")
+                                ->default_val(0.5);
   cmd->add_option("--uwb-noise", a->uwb_noise, "Gaussian error of a UWB range (m)")->default_val(0.08);
   add_seed_option(*cmd, a->seed, "Seed of the impairments and the UWB error");
   add_body_option(*cmd, a->body);
-  cmd->callback([a] {
+  cmd->callback([a, uwb_option] {
     for (const auto& [v, name] :
          {std::pair{a->loss, "--loss"}, {a->duplicate, "--duplicate"}, {a->reorder, "--reorder"}})
       if (!(v >= 0 && v < 1)) throw InputError(std::string(name) + " must be in [0, 1)");
     if (!(a->rate >= 1 && a->rate <= 1000)) throw InputError("--rate must be in 1–1000 Hz");
     if (!(a->delay_ms >= 0 && a->jitter_ms >= 0 && a->duration >= 0))
       throw InputError("--delay-ms, --jitter-ms and --duration must be ≥ 0");
-    if (!(a->uwb_period >= 0 && a->uwb_period < 1e6)) throw InputError("--uwb-period must be ≥ 0 seconds");
+    if (!(a->uwb_period >= 0 && a->uwb_period < 1e6))
+      throw InputError("--uwb-period must be a number of seconds in [0, 1e6) (0: no UWB)");
     if (!(a->uwb_noise >= 0 && a->uwb_noise < 10)) throw InputError("--uwb-noise must be in [0, 10) m");
     const LocationSet set = parse_location_set(a->combo);
     std::vector<Device> devices = devices_for(set, a->combo, a->phone_at_head);
@@ -154,13 +157,17 @@ void add_live_replay(CLI::App& live) {
     std::mt19937_64 rng(a->seed);
     std::uniform_real_distribution<double> u(0, 1);
     std::normal_distribution<double> gauss(0, 1);
-    const Device* watch = nullptr;  // the UWB pair: the phone ranges to the watch
+    std::mt19937_64 uwb_rng(a->seed ^
+                            0x75776275776275ULL);  // its own: UWB on or off leaves the impairments as they were
+    const Device* watch = nullptr;                 // the UWB pair: the phone ranges to the watch
     const Device* phone = nullptr;
     for (const Device& d : devices) {
       if (d.kind == DeviceKind::watch) watch = &d;
       if (d.kind == DeviceKind::phone) phone = &d;
     }
     const auto streaming = [](const Device& d, double t) { return t >= d.join && t < d.leave; };
+    if (uwb_option->count() > 0 && a->uwb_period > 0 && !(watch && phone))  // asked for, not possible
+      std::cerr << "live replay: no UWB ranges (--combo " << a->combo << " has no watch and phone pair)\n";
     const double seconds = a->duration > 0 ? a->duration : (imu.frame_count() - 1) / a->rate;
     const double period = imu.frame_count() / a->rate;  // one pass; the motion repeats after it
     struct Pending {
@@ -235,7 +242,7 @@ void add_live_replay(CLI::App& live) {
           const auto& at = imu.position[f];
           r.uwb_m =
               std::max(0.0, (at[static_cast<int>(watch->location)] - at[static_cast<int>(phone->location)]).norm() +
-                                a->uwb_noise * gauss(rng));
+                                a->uwb_noise * gauss(uwb_rng));
           emit(t, status_datagram(r));
         }
       }

@@ -22,6 +22,7 @@ void add_model_convert(CLI::App& model) {
   cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")
       ->required();
   cmd->callback([in, out] {
+    check_output_file(*out, "--out", /*streams_ok=*/false);
     const PoseModel m = PoseModel::load_or_default(*in);
     const std::string ext = std::filesystem::path(*out).extension().string();
     if (ext == ".npz") {

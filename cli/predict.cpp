@@ -41,6 +41,7 @@ void add_predict(CLI::App& app) {
                 "Joint-rotation refinement: turn the chains above the devices to match their orientations");
   add_body_option(*cmd, *body_path);
   cmd->callback([=] {
+    check_output_file(*out, "--out", /*streams_ok=*/false);
     if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);

@@ -10,6 +10,7 @@
 
 #include "flag_names.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 
 namespace imuposer::cli {
 
@@ -37,8 +38,22 @@ inline std::string one_line(std::string message) {
   return out;
 }
 
+// When an argument names the standard output (`--out /dev/stdout`), the program's own messages go to
+// stderr instead, so that the output is all that stdout carries.
+inline void keep_stdout_for_output(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const std::size_t eq = a.rfind('=');
+    if (own_descriptor(a) == 1 || (eq != std::string::npos && own_descriptor(a.substr(eq + 1)) == 1)) {
+      std::cout.rdbuf(std::cerr.rdbuf());
+      return;
+    }
+  }
+}
+
 inline int run_app(CLI::App& app, int argc, char** argv) {
   if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
+  keep_stdout_for_output(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

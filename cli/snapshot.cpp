@@ -57,6 +57,7 @@ Pose load_pose(const std::string& path, long frame, const BodyModel& body) {
 void run(const Args& a) {
   int w = 0, h = 0;
   parse_size(a.size, w, h);
+  check_output_file(a.out, "--out");
   const View view = parse_view(a.view);
   const GlBackend backend = parse_gl_backend(a.gl);
   const ColourMap map = parse_colour_map(a.colour_map);

@@ -66,6 +66,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
   cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule] {
+    check_output_file(o->out, "--out", /*streams_ok=*/false);  // before hours of training
     o->random_offsets = !*fixed_windows;
     o->lr_schedule = parse_schedule(*schedule);
     if (!noise_model->empty()) {

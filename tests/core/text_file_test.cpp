@@ -3,15 +3,16 @@
 // the file-name limit, and a write that fails leaves neither a partial target nor a temporary.
 #include "imuposer/core/text_file.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <iostream>
 #include <sys/mount.h>
 #include <sys/stat.h>
-#include <thread>
 
 #include "imuposer/body/pose_file.h"
 #include "imuposer/core/error.h"
@@ -67,26 +68,75 @@ TEST(TextFile, WritesFollowSymlinksAndNeverReplaceAFifoOrDevice) {
   EXPECT_TRUE(fs::is_symlink(dir / "dangling.npz"));
   EXPECT_TRUE(fs::is_regular_file(dir / "real" / "b.npz"));
   EXPECT_EQ(read_npz((dir / "dangling.npz").string()).count("x"), 1u);
+  // A link to a folder: its temporary stays beside the link (on the link's file system).
+  fs::create_directories(dir / "store");
+  fs::create_symlink("store", dir / "ckpt");
+  EXPECT_EQ(fs::path(temporary_path_for((dir / "ckpt").string())).parent_path(), dir);
   std::size_t others = 0;  // no temporary left anywhere
   for (const auto& e : fs::recursive_directory_iterator(dir)) others += e.path().extension() == ".tmp";
   EXPECT_EQ(others, 0u);
 
   const std::string fifo = (dir / "pipe").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::string got;
-  std::thread reader([&] { got = std::string(std::istreambuf_iterator<char>(std::ifstream(fifo).rdbuf()), {}); });
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // a reader waiting (as `cat PIPE &`)
+  ASSERT_GE(reader, 0);
   write_text_file(fifo, "through the pipe\n");
-  reader.join();
-  EXPECT_EQ(got, "through the pipe\n");
+  char got[64] = {};
+  EXPECT_EQ(::read(reader, got, sizeof got - 1), 17);
+  ::close(reader);
+  EXPECT_STREQ(got, "through the pipe\n");
   EXPECT_NE(error_of([&] { write_npz(fifo, archive); }).find("pipe: a FIFO, not a regular file"), std::string::npos);
   struct stat st {};
   ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  // Without a reader: refused at once, not waited on.
+  EXPECT_NE(error_of([&] { write_text_file(fifo, "x"); }).find("pipe: a FIFO with no reader"), std::string::npos);
   write_text_file("/dev/null", "nothing");
   EXPECT_NE(error_of([&] { write_npz("/dev/null", archive); }).find("/dev/null: a character device"),
             std::string::npos);
   ASSERT_EQ(::stat("/dev/null", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+// The standard output: written through its own descriptor (into a pipe it is read as written; into a
+// file opened for appending it appends, the file kept), never replaced; a file output there is refused.
+TEST(TextFile, TheStandardOutputIsWrittenThroughItsDescriptor) {
+  const fs::path dir = test::scratch_dir();
+  const int saved = ::dup(1);
+  ASSERT_GE(saved, 0);
+  int p[2];
+  ASSERT_EQ(::pipe(p), 0);
+  std::cout.flush();
+  ::dup2(p[1], 1);
+  write_text_file("/dev/stdout", "into the pipe");
+  ::dup2(saved, 1);
+  ::close(p[1]);
+  char got[64] = {};
+  EXPECT_EQ(::read(p[0], got, sizeof got - 1), 13);
+  EXPECT_STREQ(got, "into the pipe");
+  ::close(p[0]);
+  const std::string log = (dir / "log.txt").string();
+  write_text_file(log, "line 1\n");
+  struct stat before {
+  }, after{};
+  ASSERT_EQ(::stat(log.c_str(), &before), 0);
+  const int f = ::open(log.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(f, 0);
+  std::cout.flush();
+  ::dup2(f, 1);
+  write_text_file("/proc/self/fd/1", "line 2\n");
+  ::dup2(saved, 1);
+  ::close(f);
+  ::close(saved);
+  ASSERT_EQ(::stat(log.c_str(), &after), 0);
+  EXPECT_EQ(after.st_ino, before.st_ino);
+  EXPECT_EQ(read_text_file(log, "log"), "line 1\nline 2\n");
+  NpzArchive archive;
+  EXPECT_NE(error_of([&] { write_npz("/dev/stdout", archive); }).find("/dev/stdout: a standard stream"),
+            std::string::npos);
+  EXPECT_EQ(own_descriptor("/dev/fd/7"), 7);
+  EXPECT_EQ(own_descriptor("/dev/fd/x"), -1);
+  EXPECT_EQ(own_descriptor("out.json"), -1);
 }
 
 TEST(TextFile, TemporariesAreUniqueAndFitTheNameLimit) {

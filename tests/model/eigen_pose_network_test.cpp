@@ -60,6 +60,8 @@ TEST(EigenPoseNetwork, TheSlidingWindowCacheChangesNoResult) {
     EXPECT_NE(cache.first, 0) << kernel;
     same(in.middleRows(4, 51), "the slid ring grown by a frame");
     same(in.middleRows(5, 51), "and slid again");
+    for (int k = 6; k < 6 + 60; ++k) same(in.middleRows(k, 51), "round the ring " + std::to_string(k));  // wraps
+    for (int k = 0; k < 3; ++k) same(in.middleRows(k, 1), "a one-frame window " + std::to_string(k));
     // It was used: every slid or grown window reused all but its newest row.
     EXPECT_GE(cache.reused_rows, (kModelWindowFrames - 1) * (kModelWindowFrames + 30 - 1) / 2) << kernel;
     // Another network's cache is not reused (here: another hidden size, whose gates would not fit).

@@ -147,7 +147,8 @@ TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACal
   EXPECT_GT((plain.predict_offline(in) - jointy.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
   EXPECT_EQ(nlohmann::json::parse(jointy.metadata_json())["training"]["joint_position_loss_weight"].get<double>(), 4.0);
   joints.joint_position_weight = -1;
-  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), joints); }).find("weight >= 0"), std::string::npos);
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), joints); }).find("must be a weight in [0, 1e6)"),
+            std::string::npos);
   EXPECT_EQ(meta["input_heading"], "calibrated");
   EXPECT_EQ(meta["training"]["headings"]["heading"], "calibrated");
   EXPECT_EQ(bones.input_heading(), HeadingMode::calibrated);
@@ -280,6 +281,30 @@ TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
   resume.max_epochs = 3;
   EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
             std::string::npos);
+}
+
+// A cosine run stopped after its first epoch and resumed ends where the uninterrupted run does.
+TEST(Training, AResumedCosineRunEqualsAnUninterruptedOne) {
+  const fs::path dir = test::scratch_dir();
+  const SynthOptions so = two_subject_shards(dir);
+  auto options = [&](const std::string& name) {
+    TrainOptions o = tiny_run(so, dir, name);
+    o.max_epochs = 3;
+    o.learning_rate = 3e-3;
+    o.lr_schedule = LearningRateSchedule::cosine;
+    return o;
+  };
+  train_pose_model(test::default_body(), options("whole.npz"));
+  TrainOptions part = options("part.npz");
+  part.max_seconds = 1e-9;  // stops after one epoch, with its checkpoint
+  EXPECT_EQ(train_pose_model(test::default_body(), part).epochs, 1);
+  part.max_seconds = 0;
+  part.resume = true;
+  EXPECT_EQ(train_pose_model(test::default_body(), part).epochs, 3);
+  const PoseModel whole = PoseModel::load((dir / "whole.npz").string()),
+                  resumed = PoseModel::load((dir / "part.npz").string());
+  const ModelMatrix in = test::random_model_input(30, 2);
+  EXPECT_EQ((whole.predict_offline(in) - resumed.predict_offline(in)).cwiseAbs().maxCoeff(), 0.0f);
 }
 
 }  // namespace

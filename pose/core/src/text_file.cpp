@@ -1,15 +1,19 @@
 #include "imuposer/core/text_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <sys/stat.h>
 
 #include "imuposer/core/error.h"
@@ -75,13 +79,31 @@ std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::s
   return read_whole<std::vector<std::uint8_t>>(path, kind, max_bytes);
 }
 
+int own_descriptor(const std::string& path) {
+  if (path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    if (path.size() <= prefix.size() || path.size() > prefix.size() + 6 || path.compare(0, prefix.size(), prefix) != 0)
+      continue;
+    const std::string n = path.substr(prefix.size());
+    if (std::all_of(n.begin(), n.end(), [](char c) { return c >= '0' && c <= '9'; })) return std::stoi(n);
+  }
+  return -1;
+}
+
 std::string output_target(const std::string& path) {
+  if (own_descriptor(path) >= 0)
+    throw InputError(path + ": a standard stream or descriptor, not a file; this output is written as a file");
   if (const std::string special = special_file(path); !special.empty())
     throw InputError(path + ": " + special + ", not a regular file; this output is written as a file");
   fs::path p(path);
   for (int hops = 0; hops < 40; ++hops) {
     std::error_code ec;
-    if (!fs::is_symlink(p, ec)) return p.string();
+    if (!fs::is_symlink(p, ec)) {
+      // A link to a folder (a checkpoint folder, say) is replaced as a whole, as a folder is: its
+      // temporary stays beside the link, on the link's file system.
+      return fs::is_directory(p, ec) && p.string() != path ? path : p.string();
+    }
     const fs::path next = fs::read_symlink(p, ec);
     if (ec) return p.string();
     p = next.is_absolute() ? next : p.parent_path() / next;
@@ -110,7 +132,12 @@ std::string temporary_path_for(const std::string& path) {
 }
 
 void remove_temporaries_of(const std::string& path) {
-  const fs::path p(path);
+  std::string target = path;  // where temporary_path_for puts them
+  try {
+    target = output_target(path);
+  } catch (const InputError&) {
+  }
+  const fs::path p(target);
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   const std::string name = p.filename().string();
   std::error_code ec;
@@ -152,15 +179,53 @@ void rename_into_place(const std::string& temporary, const std::string& path) {
   }
 }
 
+namespace {
+
+// Writes `bytes` straight into `path` (a FIFO or character device) or this process's descriptor
+// `own` (≥ 0). A FIFO without a reader is refused at once instead of waiting for one.
+void write_direct(const std::string& path, int own, const std::string& bytes) {
+  int fd = own;
+  if (fd < 0) {
+    fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+      throw InputError(path + (errno == ENXIO ? ": a FIFO with no reader"
+                                              : ": cannot write (" + std::string(std::strerror(errno)) + ")"));
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  } else {
+    std::cout.flush();  // what the program printed before comes first
+  }
+  std::string reason;
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      reason = w < 0 ? std::strerror(errno) : "nothing written";
+      break;
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (own < 0) ::close(fd);
+  if (!reason.empty()) throw InputError(path + ": cannot write (" + reason + ")");
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  // A FIFO or a character device (/dev/stdout into a pipe or a terminal) takes the bytes as they come:
-  // there is no file to replace, and nothing to half-write under a name.
-  const std::string special = special_file(path);
-  const bool direct = special == "a FIFO" || special == "a character device";
-  const std::string tmp = direct ? path : temporary_path_for(path);
+  // A standard stream, a FIFO or a character device takes the bytes as they come: there is no file
+  // to replace (nor one to half-write under its name). The stream's own descriptor is written, so
+  // that `--out /dev/stdout >> log` appends to the log instead of replacing it.
+  const int own = own_descriptor(path);
+  const std::string special = own >= 0 ? "" : special_file(path);
+  if (own >= 0 || special == "a FIFO" || special == "a character device") {
+    std::ostringstream buffer;
+    write(buffer);
+    write_direct(path, own, std::move(buffer).str());
+    return;
+  }
+  const std::string tmp = temporary_path_for(path);
   std::string reason;
   {
-    std::ofstream out(tmp, std::ios::binary | (direct ? std::ios::out : std::ios::trunc));
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
       reason = std::strerror(errno);
     } else {
@@ -174,10 +239,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   }
   if (!reason.empty()) {
     std::error_code ec;
-    if (!direct) fs::remove(tmp, ec);
+    fs::remove(tmp, ec);
     throw InputError(path + ": cannot write (" + reason + ")");
   }
-  if (!direct) rename_into_place(tmp, path);
+  rename_into_place(tmp, path);
 }
 
 void write_text_file(const std::string& path, const std::string& content) {

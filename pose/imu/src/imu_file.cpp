@@ -51,6 +51,7 @@ void turn_imus(ImuSequence& imu, double radians) {
     for (int l = 0; l < kLocationCount; ++l) {
       imu.acceleration[f][l] = R * imu.acceleration[f][l];
       imu.orientation[f][l] = R * imu.orientation[f][l];
+      if (!imu.position.empty()) imu.position[f][l] = R * imu.position[f][l];
     }
 }
 
@@ -144,6 +145,8 @@ ImuSequence resample_imus(const ImuSequence& imu, double fps) {
   const long m = resampled_count(n, imu.fps, fps);
   out.acceleration.resize(m);
   out.orientation.resize(m);
+  const bool positions = imu.position.size() == static_cast<std::size_t>(n);
+  if (positions) out.position.resize(m);
   for (long i = 0; i < m; ++i) {
     const auto [k, u] = source_position(i, imu.fps, fps, n);
     const long k1 = std::min(k + 1, n - 1);
@@ -151,6 +154,7 @@ ImuSequence resample_imus(const ImuSequence& imu, double fps) {
       out.acceleration[i][l] = (1 - u) * imu.acceleration[k][l] + u * imu.acceleration[k1][l];
       const Eigen::Quaterniond a(imu.orientation[k][l]), b(imu.orientation[k1][l]);
       out.orientation[i][l] = a.normalized().slerp(u, b.normalized()).toRotationMatrix();
+      if (positions) out.position[i][l] = (1 - u) * imu.position[k][l] + u * imu.position[k1][l];
     }
   }
   return out;

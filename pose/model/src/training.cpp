@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -192,6 +193,16 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
   return rot_loss + joint_weight * joint_loss + device_bone_weight * site_loss;
 }
 
+// A weight as the digest writes it: std::to_string's 6 decimals (what checkpoints written so far hold)
+// when that is exact, else every digit, so that two weights never share a digest.
+std::string digest_number(double w) {
+  const std::string six = std::to_string(w);
+  if (std::stod(six) == w) return six;
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", w);
+  return b;
+}
+
 std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
@@ -200,8 +211,8 @@ std::string options_digest(const TrainOptions& o) {
             ? std::string(schedule_name(o.lr_schedule)) + std::to_string(o.max_epochs) + "/"
             : "")
     << (o.random_offsets ? "offsets/" : "")
-    << (o.device_bone_weight != 0 ? "bones" + std::to_string(o.device_bone_weight) + "/" : "")
-    << (o.joint_position_weight != 1 ? "joints" + std::to_string(o.joint_position_weight) + "/" : "")
+    << (o.device_bone_weight != 0 ? "bones" + digest_number(o.device_bone_weight) + "/" : "")
+    << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << fs::absolute(o.shards_dir).lexically_normal().string();
@@ -268,9 +279,9 @@ class Trainer {
       throw OptionError("lr", "\x1f must be a positive learning rate (e.g. 1e-3)");
     if (body_.joint_count() != J) throw InputError("training needs a 24-joint SMPL-layout body");
     if (!(o_.device_bone_weight >= 0 && o_.device_bone_weight < 1e6))
-      throw OptionError("device_bone_weight", "\x1f must be a weight >= 0");
+      throw OptionError("device_bone_weight", "\x1f must be a weight in [0, 1e6)");
     if (!(o_.joint_position_weight >= 0 && o_.joint_position_weight < 1e6))
-      throw OptionError("joint_position_weight", "\x1f must be a weight >= 0");
+      throw OptionError("joint_position_weight", "\x1f must be a weight in [0, 1e6)");
     if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
       throw OptionError("combinations_per_window", "\x1f must be 1–24");
   }

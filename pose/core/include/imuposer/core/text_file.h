@@ -27,10 +27,15 @@ std::string read_text_file(const std::string& path, const std::string& kind, std
 std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::string& kind,
                                            std::uint64_t max_bytes = kMaxReadBytes);
 
+// The descriptor `path` names when it is one of this process's own streams (/dev/stdout,
+// /dev/stderr, /dev/fd/N, /proc/self/fd/N), else −1.
+int own_descriptor(const std::string& path);
+
 // Where an atomic write of `path` lands: a symlink (or a chain of them) is followed to the file it
 // names, so the output replaces that file and the link stays a link (a dangling link: the file it
-// would name). InputError "PATH: a FIFO, not a regular file; …" for a FIFO, device or socket: the
-// rename would put a plain file in its place.
+// would name; a link to a folder is itself replaced, as a folder is). InputError "PATH: a FIFO, not a
+// regular file; …" for a FIFO, device, socket or standard stream: the rename would put a plain file
+// in its place.
 std::string output_target(const std::string& path);
 
 // A fresh hidden temporary for writing `path` (beside output_target(path); its errors): DIR/.NAME.PID-TOKEN-N.tmp
@@ -47,8 +52,9 @@ void remove_temporaries_of(const std::string& path);
 void ensure_directory(const std::string& path);
 
 // Writes `content` to `path` atomically (through temporary_path_for). InputError "PATH: cannot write"
-// (with the reason where known); the temporary is removed on failure. A FIFO or character device
-// (/dev/stdout into a pipe or terminal) is written directly: there is no file to replace.
+// (with the reason where known); the temporary is removed on failure. A standard stream
+// (own_descriptor), a FIFO or a character device is written directly — there is no file to replace —
+// and a FIFO without a reader is refused ("PATH: a FIFO with no reader") rather than waited on.
 void write_text_file(const std::string& path, const std::string& content);
 
 // Atomic write through a stream: `write(out)` fills it; the stream's state is checked after the

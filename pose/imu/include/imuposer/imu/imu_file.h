@@ -44,12 +44,12 @@ void check_recorded_frames(int got, int want, double fps, const std::string& wha
 ImuSequence read_recorded_imus(const std::string& imu_dir, const std::string& motions_dir, const std::string& clip,
                                double fps, int frames);
 
-// Turns every acceleration and orientation about the vertical (Y) by `radians` (world ← world), as
+// Turns every acceleration, orientation and site position about the vertical (Y) by `radians` (world ← world), as
 // rotate_heading turns a motion: recorded IMUs follow their motion's turn.
 void turn_imus(ImuSequence& imu, double radians);
 
-// Resamples to `fps` on the time grid motions use (resample_grid.h): linear acceleration, slerped
-// orientation. Throws InputError for fps ≤ 0 or fewer than 2 frames.
+// Resamples to `fps` on the time grid motions use (resample_grid.h): linear acceleration and site
+// positions (when present), slerped orientation. Throws InputError for fps ≤ 0 or fewer than 2 frames.
 ImuSequence resample_imus(const ImuSequence& imu, double fps);
 
 }  // namespace imuposer
