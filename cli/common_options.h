@@ -83,9 +83,7 @@ CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what)
 inline void check_output_file(const std::string& path, const std::string& flag, bool streams_ok = true) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (streams_ok && own_descriptor(path) >= 0) return;
-  const fs::file_status st = fs::status(path, ec);
-  if (streams_ok && (fs::is_fifo(st) || fs::is_character_file(st))) return;
+  if (streams_ok && written_directly(path)) return;
   std::string target;
   try {
     target = output_target(path);

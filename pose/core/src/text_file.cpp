@@ -91,6 +91,11 @@ int own_descriptor(const std::string& path) {
   return -1;
 }
 
+bool written_directly(const std::string& path) {
+  struct stat st {};
+  return own_descriptor(path) >= 0 || (::stat(path.c_str(), &st) == 0 && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)));
+}
+
 std::string output_target(const std::string& path) {
   if (own_descriptor(path) >= 0)
     throw InputError(path + ": a standard stream or descriptor, not a file; this output is written as a file");
@@ -214,12 +219,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   // A standard stream, a FIFO or a character device takes the bytes as they come: there is no file
   // to replace (nor one to half-write under its name). The stream's own descriptor is written, so
   // that `--out /dev/stdout >> log` appends to the log instead of replacing it.
-  const int own = own_descriptor(path);
-  const std::string special = own >= 0 ? "" : special_file(path);
-  if (own >= 0 || special == "a FIFO" || special == "a character device") {
+  if (written_directly(path)) {
     std::ostringstream buffer;
     write(buffer);
-    write_direct(path, own, std::move(buffer).str());
+    write_direct(path, own_descriptor(path), std::move(buffer).str());
     return;
   }
   const std::string tmp = temporary_path_for(path);

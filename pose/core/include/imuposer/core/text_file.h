@@ -31,6 +31,10 @@ std::vector<std::uint8_t> read_binary_file(const std::string& path, const std::s
 // /dev/stderr, /dev/fd/N, /proc/self/fd/N), else −1.
 int own_descriptor(const std::string& path);
 
+// Whether write_file_atomically writes `path` directly instead of through a temporary: one of this
+// process's streams (own_descriptor), a FIFO or a character device (symlinks followed).
+bool written_directly(const std::string& path);
+
 // Where an atomic write of `path` lands: a symlink (or a chain of them) is followed to the file it
 // names, so the output replaces that file and the link stays a link (a dangling link: the file it
 // would name; a link to a folder is itself replaced, as a folder is). InputError "PATH: a FIFO, not a
