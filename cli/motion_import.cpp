@@ -68,6 +68,7 @@ nlohmann::ordered_json describe(const std::string& in, const std::string& out, c
     j["dropped_rest_frame"] = r.retarget.dropped_rest_frame;
     j["filled_frames"] = r.retarget.filled_frames;
     j["trimmed_frames"] = r.retarget.trimmed_frames;
+    j["pelvis_offset_deg"] = r.retarget.pelvis_offset_deg;
   }
   return j;
 }

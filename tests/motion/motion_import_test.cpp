@@ -523,6 +523,32 @@ TEST(MotionImport, BandaiStyleBvhIsDetectedAndFollowsTheSourceBones) {
               1e-3);
 }
 
+// Two rigs of one standing person, one with its first spine joint 4 cm further back (rigs put spine
+// joints at different depths; HDM05's and CMU's actors differed by −19° … +25° in pelvis pitch from
+// such offsets): the pelvis follows the hips and the neck, so both give the same pelvis, upright as
+// SMPL's rest, although the deep rig's own pelvis → spine bone leans 20° back.
+TEST(MotionImport, PelvisFollowsTheTorsoWhereverARigPutsItsSpineJoints) {
+  const fs::path dir = test::scratch_dir();
+  std::vector<Eigen::Matrix3d> pelvis;
+  std::vector<double> offset;
+  for (const double depth : {0.0, -4.0}) {
+    std::vector<std::vector<Vector3d>> frames = {test::bandai_standing(), test::bandai_standing(45)};
+    for (auto& w : frames) w[2].z() += depth;  // "Spine", 11 cm above "Hips"
+    const fs::path p =
+        write(dir, "rig" + std::to_string(static_cast<int>(-depth)) + ".bvh", test::bandai_style_bvh(frames));
+    MotionImportReport report;
+    const Motion m = import_motion(p.string(), body(), {}, &report);
+    ASSERT_EQ(m.frame_count(), 2);
+    pelvis.push_back(m.frames[0].rotations[0]);
+    offset.push_back(report.retarget.pelvis_offset_deg);
+    // Facing +Z and upright: within the 3° by which SMPL's rest torso line (hips' midpoint → neck)
+    // leans back from the source's vertical one.
+    EXPECT_LT(Eigen::AngleAxisd(pelvis.back()).angle() * 180.0 / std::numbers::pi, 4.0) << "spine depth " << depth;
+  }
+  EXPECT_LT(Eigen::AngleAxisd(pelvis[0].transpose() * pelvis[1]).angle() * 180.0 / std::numbers::pi, 1.0);
+  EXPECT_GT(offset[1], offset[0] + 2.0);  // the deep rig's source-derived pelvis needed the larger turn
+}
+
 // Bandai-Namco dataset-2 (unpacked by scripts/setup.sh into build/data/): a walk, a run, a wave and a raise
 // follow their source's bones with the feet on the floor.
 TEST(MocapData, BandaiNamcoClipsFollowTheSourceBonesAndFloor) {

@@ -80,6 +80,22 @@ double angle_deg(const Vector3d& a, const Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
 }
 
+// The torso frame of a pose: X from the right hip to the left, Y along the torso line (the hips'
+// midpoint to `top`, the neck) made orthogonal to X, Z = X × Y (forward). Identity when degenerate.
+Matrix3d torso_frame(const Vector3d& left_hip, const Vector3d& right_hip, const Vector3d& top) {
+  const Vector3d x = left_hip - right_hip;
+  Vector3d y = top - 0.5 * (left_hip + right_hip);
+  if (x.norm() < kTiny) return Matrix3d::Identity();
+  const Vector3d xn = x.normalized();
+  y -= y.dot(xn) * xn;
+  if (y.norm() < kTiny) return Matrix3d::Identity();
+  Matrix3d f;
+  f.col(0) = xn;
+  f.col(1) = y.normalized();
+  f.col(2) = xn.cross(f.col(1));
+  return f;
+}
+
 // Rotation about +Y taking the horizontal part of `left` onto +X (identity when it has none).
 Matrix3d heading_to_face_z(const Vector3d& left) {
   const Vector3d h(left.x(), 0, left.z());
@@ -280,7 +296,8 @@ class Retargeter {
     for (const int f : sample_) poses.push_back(&m_.positions[static_cast<std::size_t>(f) * J]);
     char axis = 'y';
     const std::optional<Matrix3d> turn = given_up_ ? given_up_ : detect_up(poses, axis);
-    if (!turn) throw OptionError("up", clip_.source + ": cannot tell the up axis from the skeleton; give it (\x1f y|z)");
+    if (!turn)
+      throw OptionError("up", clip_.source + ": cannot tell the up axis from the skeleton; give it (\x1f y|z)");
     world_ = *turn;
     if (!given_up_) up_ = axis;
   }
@@ -352,7 +369,34 @@ class Retargeter {
         }
         sg(f, j) = g;
       }
+      if (j == smpl::pelvis) align_pelvis_to_torso();
     }
+  }
+
+  // The pelvis's orientation, per clip: the source's root rotation (through its rest pose or C_0) says
+  // how the pelvis moves, but its constant offset from the body is each capture's own (where markers sat
+  // at calibration, how deep a rig puts its spine joints): measured on HDM05 and CMU, the pelvis stood
+  // −19° … +25° pitched against the torso line from actor to actor, which a network reading IMUs cannot
+  // learn. So the pelvis is turned by one rotation per clip, the mean over its upright frames (torso
+  // line within 25° of vertical; all frames if none is) of the turn from the pelvis onto the torso frame
+  // (torso_frame: hips and neck) as SMPL's rest pose has it. Later joints' global rotations are their
+  // own, so only the pelvis (and the hips' and spine's local rotations) change.
+  void align_pelvis_to_torso() {
+    using namespace smpl;
+    const int top = mapped_[neck] ? neck : mapped_[spine3] ? spine3 : -1;
+    if (top < 0 || !mapped_[left_hip] || !mapped_[right_hip]) return;
+    const Vector3d r0 = rest_joints_.row(left_hip), r1 = rest_joints_.row(right_hip), rt = rest_joints_.row(top);
+    const Matrix3d rest_torso = torso_frame(r0, r1, rt);
+    const double upright = std::cos(25.0 * std::numbers::pi / 180.0);
+    std::vector<Matrix3d> upright_offsets, all_offsets;
+    for (const int f : good_frames_) {
+      const Matrix3d torso = torso_frame(pos(f, left_hip), pos(f, right_hip), pos(f, top));
+      const Matrix3d offset = sg(f, pelvis).transpose() * torso * rest_torso.transpose();
+      all_offsets.push_back(offset);
+      if (torso.col(1).y() >= upright) upright_offsets.push_back(offset);
+    }
+    pelvis_offset_ = mean_rotation(upright_offsets.empty() ? all_offsets : upright_offsets);
+    for (const int f : good_frames_) sg(f, pelvis) = sg(f, pelvis) * pelvis_offset_;
   }
 
   // Root translation scale: the body's leg length over the source's (first good frame).
@@ -436,6 +480,7 @@ class Retargeter {
     r.dropped_rest_frame = drop_rest_ ? 1 : 0;
     r.filled_frames = filled_;
     r.trimmed_frames = good_frames_.front() + (frames_ - 1 - good_frames_.back());
+    r.pelvis_offset_deg = Eigen::AngleAxisd(pelvis_offset_).angle() * 180.0 / std::numbers::pi;
   }
 
   const SkeletonClip& clip_;
@@ -462,6 +507,7 @@ class Retargeter {
   std::vector<Matrix3d> smpl_;  // SMPL global rotations, frame-major F × 24
   int filled_ = 0;
   bool drop_rest_ = false;
+  Matrix3d pelvis_offset_ = Matrix3d::Identity();
 };
 
 }  // namespace

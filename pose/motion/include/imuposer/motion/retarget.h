@@ -22,6 +22,11 @@
 // With a rest pose the spine, neck and head keep B_j: a source's straight T-pose spine stands for SMPL's
 // curved one. So a source T-pose becomes SMPL's rest pose up to the source's own limb directions (HDM05's
 // ASF zero pose has its legs 20° apart from vertical, which its standing frames undo).
+// Pelvis: then turned by one rotation per clip onto the torso frame (hips left–right, the hips'
+// midpoint to the neck up) as SMPL's rest pose has it, averaged over the upright frames: the source's
+// root frame sits at a capture-specific angle to the body (HDM05 and CMU actors differed by −19° …
+// +25° in pitch), so without this the pelvis's labels differ from actor to actor by more than a network
+// can tell from IMUs. Other joints keep their global rotations.
 // Root translation: the source pelvis trajectory scaled by the ratio of the body's leg length to the
 // source's, lifted so that the lowest ankle/toe joint over the clip is as high above the floor
 // (y = 0) as the source's.
@@ -53,9 +58,10 @@ struct RetargetReport {
   double metres_per_unit = 1;
   double translation_scale = 1;  // body leg length / source leg length
   int source_frames = 0;
-  int dropped_rest_frame = 0;  // 1 when a leading T-pose frame was dropped
-  int filled_frames = 0;       // non-finite frames filled by interpolation
-  int trimmed_frames = 0;      // non-finite frames dropped at the start or end
+  int dropped_rest_frame = 0;    // 1 when a leading T-pose frame was dropped
+  int filled_frames = 0;         // non-finite frames filled by interpolation
+  int trimmed_frames = 0;        // non-finite frames dropped at the start or end
+  double pelvis_offset_deg = 0;  // the pelvis's turn onto the torso line (see "Pelvis" above), degrees
 };
 
 Motion retarget_to_smpl(const SkeletonClip& clip, const RetargetMap& map, const BodyModel& body,
