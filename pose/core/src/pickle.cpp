@@ -15,6 +15,9 @@
 namespace imuposer {
 namespace {
 
+__extension__ using Int128 = __int128;  // GCC/Clang's 128-bit integer (__extension__: no -Wpedantic)
+
+
 using Kind = PickleValue::Kind;
 // Values cost ~200 bytes each (2^20: ~200 MB at most); container items 4 (2^24: 64 MB).
 constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 20, kMaxItems = 1u << 24;
@@ -546,8 +549,8 @@ class Machine {
         v.array.bytes.resize(static_cast<std::size_t>(n) * es);
         std::vector<std::int64_t> idx(v.array.shape.size(), 0);
         for (std::int64_t i = 0; i < n; ++i) {
-          __int128 src = offset;  // 64-bit strides times 40-bit indices: no overflow in 128 bits
-          for (std::size_t k = 0; k < idx.size(); ++k) src += static_cast<__int128>(idx[k]) * stride[k];
+          Int128 src = offset;  // 64-bit strides times 40-bit indices: no overflow in 128 bits
+          for (std::size_t k = 0; k < idx.size(); ++k) src += static_cast<Int128>(idx[k]) * stride[k];
           if (src < 0 || src >= numel) fail("a tensor reaching outside its storage");
           std::memcpy(v.array.bytes.data() + static_cast<std::size_t>(i) * es,
                       st.array.bytes.data() + static_cast<std::size_t>(src) * es, es);
