@@ -168,6 +168,9 @@ void add_live_replay(CLI::App& live) {
     const auto streaming = [](const Device& d, double t) { return t >= d.join && t < d.leave; };
     if (uwb_option->count() > 0 && a->uwb_period > 0 && !(watch && phone))  // asked for, not possible
       std::cerr << "live replay: no UWB ranges (--combo " << a->combo << " has no watch and phone pair)\n";
+    if (watch && phone && a->uwb_period > 0 && a->uwb_period < 1 / a->rate)  // ranges go with samples
+      std::cerr << "live replay: UWB ranges once per sample (--uwb-period " << a->uwb_period << " s is shorter than "
+                << "1/--rate = " << 1 / a->rate << " s)\n";
     const double seconds = a->duration > 0 ? a->duration : (imu.frame_count() - 1) / a->rate;
     const double period = imu.frame_count() / a->rate;  // one pass; the motion repeats after it
     struct Pending {

@@ -161,6 +161,11 @@ assert len(ear) >= 50, len(ear)  # of ~100
 assert ear[-1]["feeds"] == {"lw": "Left_watch", "h": "Right_phone"}, ear[-1]["feeds"]
 PY
 
+# A UWB period shorter than a sample ranges once per sample, and says so.
+"$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --uwb-period 0.001 \
+  --to "127.0.0.1:$((base + 8))" --duration 0.2 >/dev/null 2>"$tmp/uwb.err"
+check "replay: a UWB period below 1/rate is named" grep -q "UWB ranges once per sample (--uwb-period 0.001 s" "$tmp/uwb.err"
+
 # Bad input: one line, exit 1.
 "$py" -c '
 import socket, sys, time
