@@ -81,14 +81,14 @@ double angle_deg(const Vector3d& a, const Vector3d& b) {
 }
 
 // The torso frame of a pose: X from the right hip to the left, Y along the torso line (the hips'
-// midpoint to `top`, the neck) made orthogonal to X, Z = X × Y (forward). Identity when degenerate.
-Matrix3d torso_frame(const Vector3d& left_hip, const Vector3d& right_hip, const Vector3d& top) {
+// midpoint to `top`, the neck) made orthogonal to X, Z = X × Y (forward). None when degenerate.
+std::optional<Matrix3d> torso_frame(const Vector3d& left_hip, const Vector3d& right_hip, const Vector3d& top) {
   const Vector3d x = left_hip - right_hip;
   Vector3d y = top - 0.5 * (left_hip + right_hip);
-  if (x.norm() < kTiny) return Matrix3d::Identity();
+  if (x.norm() < kTiny) return std::nullopt;
   const Vector3d xn = x.normalized();
   y -= y.dot(xn) * xn;
-  if (y.norm() < kTiny) return Matrix3d::Identity();
+  if (y.norm() < kTiny) return std::nullopt;
   Matrix3d f;
   f.col(0) = xn;
   f.col(1) = y.normalized();
@@ -386,15 +386,18 @@ class Retargeter {
     const int top = mapped_[neck] ? neck : mapped_[spine3] ? spine3 : -1;
     if (top < 0 || !mapped_[left_hip] || !mapped_[right_hip]) return;
     const Vector3d r0 = rest_joints_.row(left_hip), r1 = rest_joints_.row(right_hip), rt = rest_joints_.row(top);
-    const Matrix3d rest_torso = torso_frame(r0, r1, rt);
+    const std::optional<Matrix3d> rest_torso = torso_frame(r0, r1, rt);
+    if (!rest_torso) return;
     const double upright = std::cos(25.0 * std::numbers::pi / 180.0);
     std::vector<Matrix3d> upright_offsets, all_offsets;
     for (const int f : good_frames_) {
-      const Matrix3d torso = torso_frame(pos(f, left_hip), pos(f, right_hip), pos(f, top));
-      const Matrix3d offset = sg(f, pelvis).transpose() * torso * rest_torso.transpose();
+      const std::optional<Matrix3d> torso = torso_frame(pos(f, left_hip), pos(f, right_hip), pos(f, top));
+      if (!torso) continue;  // hips on one point, or the neck on their line
+      const Matrix3d offset = sg(f, pelvis).transpose() * *torso * rest_torso->transpose();
       all_offsets.push_back(offset);
-      if (torso.col(1).y() >= upright) upright_offsets.push_back(offset);
+      if (torso->col(1).y() >= upright) upright_offsets.push_back(offset);
     }
+    if (all_offsets.empty()) return;
     pelvis_offset_ = mean_rotation(upright_offsets.empty() ? all_offsets : upright_offsets);
     for (const int f : good_frames_) sg(f, pelvis) = sg(f, pelvis) * pelvis_offset_;
   }
