@@ -4,19 +4,23 @@
 # subject 6 as validation for early stopping; test: HDM05 mm tr + CMU subject 7, never trained on),
 # and, unless --open-data-only, every Bandai-Namco dataset-2 clip (unpacked by scripts/setup.sh into
 # build/data/; clips numbered 001–003 of each content and style held out for validation), then
-# synthesize IMUs and train in two stages (each one background run of at most MAX_SECONDS):
+# synthesize IMUs and train in three stages (each one background run of at most MAX_SECONDS):
 #   1. base: every sequence turned to a random heading (the model learns every facing direction);
 #   2. calibrated: fine-tuned from the base on sequences turned to face +Z at their start within
 #      ±HEADING_ERROR degrees (as a calibrated live system and the real datasets are), with a loss on the
 #      global orientation of the bones carrying a device (weight DEVICE_BONE_LOSS). Its model file says
 #      `input_heading: calibrated`, so eval/report/predict face their motions forward the same way.
-# Outputs: WORKDIR/base.npz (stage 1: assets/models/imuposer_any_heading.npz) and WORKDIR/imuposer_default.npz
-# (stage 2: assets/models/imuposer_default.npz, the embedded default). Resumable: rerun with --resume after an interruption
-# (a finished base stage is kept).
-# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only]
+#   3. polish: fine-tuned from stage 2 on the same shards for POLISH_EPOCHS epochs with the learning rate
+#      falling from 3e-4 to 0 (cosine).
+# Outputs: WORKDIR/base.npz (stage 1: assets/models/imuposer_any_heading.npz), WORKDIR/calibrated.npz (stage 2)
+# and WORKDIR/imuposer_default.npz (stage 3: assets/models/imuposer_default.npz, the embedded default).
+# Resumable: rerun with --resume after an interruption (finished stages are kept).
+# --polish-from FILE: skip stages 1 and 2 and polish FILE (how the shipped default was made from the
+#   previous one; see the README).
+# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only] [--polish-from FILE]
 #   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), EPOCHS (300), THREADS (2),
 #   MAX_SECONDS (5400 per stage), BATCH (64), NOISE (1: consumer-device noise augmentation),
-#   HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25).
+#   HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25), POLISH_EPOCHS (24).
 # --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,12 +28,20 @@ work=${1:?usage: train_shipped_model.sh WORKDIR [--resume] [--open-data-only]}
 shift
 resume=""
 open_only=""
-for a in "$@"; do
-  case "$a" in
+polish_from=""
+while [ $# -gt 0 ]; do
+  case "$1" in
     --resume) resume=1 ;;
     --open-data-only) open_only=1 ;;
-    *) echo "train_shipped_model.sh: unknown option '$a' (expected --resume or --open-data-only)" >&2; exit 2 ;;
+    --polish-from)
+      [ $# -ge 2 ] || { echo "train_shipped_model.sh: --polish-from needs a model file" >&2; exit 2; }
+      polish_from=$2
+      shift
+      [ -f "$polish_from" ] || { echo "train_shipped_model.sh: --polish-from $polish_from: no such file" >&2; exit 1; }
+      ;;
+    *) echo "train_shipped_model.sh: unknown option '$1' (expected --resume, --open-data-only or --polish-from FILE)" >&2; exit 2 ;;
   esac
+  shift
 done
 bin=${BIN:-build/bin/imuposer}  # BIN: a copy of the binaries, so that rebuilding does not touch a running stage
 data=../shared/data/mocap
@@ -90,14 +102,24 @@ noise=()
 [ "${NOISE:-1}" = 1 ] && noise=(--noise)
 common=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0
   --meta "$work/meta.json" --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
-if [ ! -f "$work/base.done" ]; then
+if [ -z "$polish_from" ] && [ ! -f "$work/base.done" ]; then
   base_resume=""
   [ -n "$resume" ] && [ -d "$work/base.npz.ckpt" ] && base_resume=1
   OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_train" --out "$work/base.npz" --hidden "${HIDDEN:-128}" \
     "${common[@]}" ${base_resume:+--resume}
   touch "$work/base.done"
 fi
-cal_resume=""
-[ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && cal_resume=1
+if [ -z "$polish_from" ] && [ ! -f "$work/calibrated.done" ]; then
+  cal_resume=""
+  [ -n "$resume" ] && [ -d "$work/calibrated.npz.ckpt" ] && cal_resume=1
+  OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/calibrated.npz" \
+    --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${common[@]}" ${cal_resume:+--resume}
+  touch "$work/calibrated.done"
+fi
+polish_resume=""
+[ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && polish_resume=1
+polish=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${POLISH_EPOCHS:-24}" --lr-schedule cosine
+  --patience 25 --seed 0 --meta "$work/meta.json" --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
 OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/imuposer_default.npz" \
-  --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${common[@]}" ${cal_resume:+--resume}
+  --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" \
+  ${polish_resume:+--resume}
