@@ -100,8 +100,10 @@ cat >"$work/meta.json" <<JSON
 JSON
 noise=()
 [ "${NOISE:-1}" = 1 ] && noise=(--noise)
-common=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${EPOCHS:-300}" --patience 25 --seed 0
-  --meta "$work/meta.json" --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
+shared=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --patience 25 --seed 0 --meta "$work/meta.json"
+  --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
+common=("${shared[@]}" --epochs "${EPOCHS:-300}")
+polish=("${shared[@]}" --epochs "${POLISH_EPOCHS:-24}" --lr-schedule cosine)
 if [ -z "$polish_from" ] && [ ! -f "$work/base.done" ]; then
   base_resume=""
   [ -n "$resume" ] && [ -d "$work/base.npz.ckpt" ] && base_resume=1
@@ -118,8 +120,6 @@ if [ -z "$polish_from" ] && [ ! -f "$work/calibrated.done" ]; then
 fi
 polish_resume=""
 [ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && polish_resume=1
-polish=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --epochs "${POLISH_EPOCHS:-24}" --lr-schedule cosine
-  --patience 25 --seed 0 --meta "$work/meta.json" --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
 OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/imuposer_default.npz" \
   --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" \
   ${polish_resume:+--resume}

@@ -524,8 +524,8 @@ TEST(MotionImport, BandaiStyleBvhIsDetectedAndFollowsTheSourceBones) {
 }
 
 // Two rigs of one standing person, one with its first spine joint 4 cm further back (rigs put spine
-// joints at different depths; HDM05's and CMU's actors differed by −19° … +25° in pelvis pitch from
-// such offsets): the pelvis follows the hips and the neck, so both give the same pelvis, upright as
+// joints at different depths; with marker calibration, such offsets put HDM05's and CMU's actors at
+// −19° … +25° of pelvis pitch): the pelvis follows the hips and the neck, so both give the same pelvis, upright as
 // SMPL's rest, although the deep rig's own pelvis → spine bone leans 20° back.
 TEST(MotionImport, PelvisFollowsTheTorsoWhereverARigPutsItsSpineJoints) {
   const fs::path dir = test::scratch_dir();
@@ -541,8 +541,8 @@ TEST(MotionImport, PelvisFollowsTheTorsoWhereverARigPutsItsSpineJoints) {
     ASSERT_EQ(m.frame_count(), 2);
     pelvis.push_back(m.frames[0].rotations[0]);
     offset.push_back(report.retarget.pelvis_offset_deg);
-    // Facing +Z and upright: within the 3° by which SMPL's rest torso line (hips' midpoint → neck)
-    // leans back from the source's vertical one.
+    // Facing +Z and upright: within the ~3° between SMPL's rest torso line (hips' midpoint → neck) and
+    // the source's vertical one.
     EXPECT_LT(Eigen::AngleAxisd(pelvis.back()).angle() * 180.0 / std::numbers::pi, 4.0) << "spine depth " << depth;
   }
   EXPECT_LT(Eigen::AngleAxisd(pelvis[0].transpose() * pelvis[1]).angle() * 180.0 / std::numbers::pi, 1.0);

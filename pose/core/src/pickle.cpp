@@ -17,7 +17,6 @@ namespace {
 
 __extension__ using Int128 = __int128;  // GCC/Clang's 128-bit integer (__extension__: no -Wpedantic)
 
-
 using Kind = PickleValue::Kind;
 // Values cost ~200 bytes each (2^20: ~200 MB at most); container items 4 (2^24: 64 MB).
 constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 20, kMaxItems = 1u << 24;

@@ -380,7 +380,8 @@ class Retargeter {
   // learn. So the pelvis is turned by one rotation per clip, the mean over its upright frames (torso
   // line within 25° of vertical; all frames if none is) of the turn from the pelvis onto the torso frame
   // (torso_frame: hips and neck) as SMPL's rest pose has it. Later joints' global rotations are their
-  // own, so only the pelvis (and the hips' and spine's local rotations) change.
+  // own, so only the pelvis (and the hips' and spine's local rotations) change. Run as soon as the pelvis
+  // is set, before its children: without a rest pose their calibration starts from the pelvis's frame.
   void align_pelvis_to_torso() {
     using namespace smpl;
     const int top = mapped_[neck] ? neck : mapped_[spine3] ? spine3 : -1;
