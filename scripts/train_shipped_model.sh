@@ -51,9 +51,9 @@ if [ -z "$open_only" ] && [ ! -d "$bandai" ]; then
   exit 1
 fi
 mkdir -p "$work"
-if [ ! -f "$work/shards_train/manifest.json" ]; then
+if [ ! -f "$work/val_subjects" ]; then  # written last: an interrupted import starts again
+  rm -rf "$work/motions_all" "$work/bandai_all" "$work/motions_train" "$work/motions_test"
   "$bin" motion import "$data" --out "$work/motions_all" >/dev/null
-  rm -rf "$work/motions_train" "$work/motions_test"
   mkdir -p "$work/motions_train" "$work/motions_test"
   for s in bd bk dg 001 002 003 005 006; do mv "$work/motions_all/$s" "$work/motions_train/"; done
   for s in mm tr 007; do mv "$work/motions_all/$s" "$work/motions_test/"; done
@@ -65,8 +65,11 @@ if [ ! -f "$work/shards_train/manifest.json" ]; then
     find "$work/bandai_all" -name '*.npz' -exec mv -t "$work/motions_train/bandai/" {} +
     val=006,bandai_val
   fi
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" --heading random
   echo "$val" >"$work/val_subjects"
+fi
+if [ -z "$polish_from" ] && [ ! -f "$work/shards_train/manifest.json" ]; then  # stage 1's shards
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$(cat "$work/val_subjects")" \
+    --heading random
 fi
 if [ ! -f "$work/shards_calibrated/manifest.json" ]; then
   "$bin" synth --motions "$work/motions_train" --out "$work/shards_calibrated" --val-subjects "$(cat "$work/val_subjects")" \
@@ -86,10 +89,12 @@ else
   data_licence="$hdm05; $cmu; $bn"
   licence="CC BY-NC 4.0 and CC BY-SA 3.0: non-commercial use only, with attribution, share-alike (the weights derive from Bandai-Namco dataset-2 and HDM05); train with --open-data-only for weights without the non-commercial term"
 fi
+polish_note=""
+[ -n "$polish_from" ] && polish_note="; stages 1 and 2 not run: stage 3 polished $(basename "$polish_from")"
 cat >"$work/meta.json" <<JSON
 {
   "training_data": {
-    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored; base stage random headings, calibrated stage facing +Z at each clip's start within ±${HEADING_ERROR:-10} degrees)",
+    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored; stage 1, base: random headings; stage 2, calibrated, and stage 3, polish (cosine learning rate): facing +Z at each clip's start within ±${HEADING_ERROR:-10} degrees)${polish_note}",
     "train": "$train_desc",
     "validation": "$val_desc",
     "test": "HDM05 actors mm, tr; CMU subject 7 (never trained on)",
