@@ -12,6 +12,9 @@ src=$2
 source "$(dirname "$0")/lib.sh"
 py=/usr/bin/python3
 base=$((21000 + ($$ % 4000) * 10))  # 5 receiving ports and 2 for the outputs, per test process
+# Listeners are killed once what they hear is done; their SECONDS only bound a run that dies first. They
+# must outlast a starved machine: a 60 s bound once cut off the JSON lines of a run that took 13 minutes.
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 listen() {  # PORT SECONDS FILE: every datagram received, one per line
   "$py" -c '
 import socket, sys, time
@@ -24,9 +27,9 @@ with open(sys.argv[3], "w") as f:
         f.write(d.decode("utf-8", "replace").rstrip("\n") + "\n"); f.flush()
 ' "$1" "$2" "$3" &
 }
-listen $((base + 5)) 60 "$tmp/json.txt"
+listen $((base + 5)) 1800 "$tmp/json.txt"
 listener1=$!
-listen $((base + 6)) 60 "$tmp/official.txt"
+listen $((base + 6)) 1800 "$tmp/official.txt"
 listener2=$!
 # Until SIGINT (the replay's start-up takes its time, more so under sanitizers).
 "$bin" live --bind 127.0.0.1 --ports "$base-$((base + 4))" --out-udp "127.0.0.1:$((base + 5))" \
@@ -143,7 +146,7 @@ check "recorded poses and IMUs" test -s "$tmp/rec/motions/live.npz" -a -s "$tmp/
 check "the recording renders with report" test -s "$tmp/rep/videos/live/lw_rp.mp4"
 
 # A phone at the ear in a call (replay --phone-at-head), with UWB ranging: the live mode feeds the head from it.
-listen $((base + 5)) 20 "$tmp/ear.txt"
+listen $((base + 5)) 1800 "$tmp/ear.txt"
 listener3=$!
 "$bin" live --bind 127.0.0.1 --ports "$base" --out-udp "127.0.0.1:$((base + 5))" --duration 7 >"$tmp/ear.out" 2>"$tmp/ear.err" &
 live=$!
