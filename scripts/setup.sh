@@ -3,6 +3,7 @@
 # Idempotent: installs only the Debian packages that are missing, then configures and builds.
 #   bash scripts/setup.sh            release build (programs, tests, benchmarks) in build/
 #   bash scripts/setup.sh --sanitize AddressSanitizer/UBSan build in build-asan/
+#   bash scripts/setup.sh --sanitize TARGET...  … of these targets only (.ci/run: the unit tests')
 #   bash scripts/setup.sh --fuzz     libFuzzer targets (clang) in build-fuzz/
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +15,12 @@ case "${1:-}" in
   --fuzz) mode=fuzz ;;
   *) echo "setup.sh: unknown option '$1' (expected --sanitize or --fuzz)" >&2; exit 2 ;;
 esac
+[ $# -gt 0 ] && shift
+targets=("$@")
+if [ ${#targets[@]} -gt 0 ] && [ "$mode" != asan ]; then
+  echo "setup.sh: targets (${targets[*]}) go after --sanitize only" >&2
+  exit 2
+fi
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
@@ -57,7 +64,7 @@ case "$mode" in
     cmake --build build -j "$jobs" ;;
   asan)
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_SANITIZE=ON -DIMUPOSER_BUILD_BENCH=OFF
-    cmake --build build-asan -j "$jobs" ;;
+    cmake --build build-asan -j "$jobs" ${targets[@]:+--target "${targets[@]}"} ;;
   fuzz)
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIMUPOSER_FUZZ=ON \
       -DIMUPOSER_BUILD_TESTS=OFF -DIMUPOSER_BUILD_BENCH=OFF
