@@ -67,12 +67,13 @@ if [ ! -f "$work/val_subjects" ]; then  # written last: an interrupted import st
   fi
   echo "$val" >"$work/val_subjects"
 fi
+val=$(cat "$work/val_subjects")
 if [ -z "$polish_from" ] && [ ! -f "$work/shards_train/manifest.json" ]; then  # stage 1's shards
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$(cat "$work/val_subjects")" \
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" \
     --heading random
 fi
 if [ ! -f "$work/shards_calibrated/manifest.json" ]; then
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_calibrated" --val-subjects "$(cat "$work/val_subjects")" \
+  "$bin" synth --motions "$work/motions_train" --out "$work/shards_calibrated" --val-subjects "$val" \
     --heading calibrated --heading-error "${HEADING_ERROR:-10}"
 fi
 hdm05='HDM05: CC BY-SA 3.0 (M. Mueller et al., Documentation Mocap Database HDM05, Tech. Report CG-2007-2, Universitaet Bonn, 2007)'

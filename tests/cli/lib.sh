@@ -1,8 +1,9 @@
 # Shared by the CLI tests: sourced after `bin=IMUPOSER_BINARY src=SOURCE_DIR`. Gives a scratch
-# folder $tmp (removed at exit), counters, and assertion helpers; `finish` prints the closing line.
+# folder $tmp (removed at exit, after any background job still running is killed), counters, and
+# assertion helpers; `finish` prints the closing line.
 set -u
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 pass=0
 fail=0
 

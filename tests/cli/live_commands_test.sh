@@ -12,9 +12,9 @@ src=$2
 source "$(dirname "$0")/lib.sh"
 py=/usr/bin/python3
 base=$((21000 + ($$ % 4000) * 10))  # 5 receiving ports and 2 for the outputs, per test process
-# Listeners are killed once what they hear is done; their SECONDS only bound a run that dies first. They
-# must outlast a starved machine: a 60 s bound once cut off the JSON lines of a run that took 13 minutes.
-trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+# Listeners are killed once what they hear is done (or at exit, by lib.sh); their SECONDS only bound a run
+# that dies first. They must outlast a starved machine: a 60 s bound once cut off the JSON lines of a run
+# that took 13 minutes.
 listen() {  # PORT SECONDS FILE: every datagram received, one per line
   "$py" -c '
 import socket, sys, time
