@@ -82,14 +82,14 @@ add_test(NAME cli.live_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/live_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.motion_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/motion_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
-# The whole demo (96 items, ~75 s in a release build): not repeated under the sanitizers, where the
-# 24-item report test covers the same code (Report.TwentyFourItems…).
-if(NOT IMUPOSER_SANITIZE)
-  add_test(NAME cli.demo
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
-endif()
+add_test(NAME cli.demo
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.model_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+# Label `cli`: the tests of the imuposer command. .ci/run runs them in the release build only and the
+# unit tests again under the sanitizers (`ctest -LE cli` on a build of the imuposer_tests target).
+set_tests_properties(cli.body_commands cli.render_commands cli.dataset_commands cli.live_commands
+  cli.motion_commands cli.demo cli.model_commands PROPERTIES LABELS cli)
 
 # cmake/Parts.cmake refuses a link against the data flow: a downward link configures, an upward one
 # fails with a message naming both parts (a fresh configure of tests/cmake/part_dependencies each).
