@@ -34,12 +34,13 @@ void add_body_convert(CLI::App& body) {
     if (!a->makehuman.empty()) {
       b = import_makehuman(a->makehuman);
     } else if (!a->rigged.empty()) {
-      if (a->map.empty()) throw InputError("--rigged needs --map MAP.json (SMPL joint name → source bone name)");
+      if (a->map.empty())
+        throw CLI::ValidationError("--rigged", "needs --map MAP.json (SMPL joint name → source bone name)");
       b = import_rigged_mesh(a->rigged, a->map);
     } else if (!a->smpl_pkl.empty()) {
       b = body_model_from_pickle(a->smpl_pkl);
     } else {
-      throw InputError("give --makehuman DIR, --rigged MESH --map MAP.json or --smpl-pkl FILE.pkl");
+      throw CLI::ValidationError("body convert", "give --makehuman DIR, --rigged MESH --map MAP.json or --smpl-pkl FILE.pkl");
     }
     if (b.height() < 0.5 || b.height() > 2.5)
       std::cerr << "imuposer: warning: the converted body is " << b.height()

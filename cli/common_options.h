@@ -3,13 +3,20 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <system_error>
 
+#include "image_size.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/gl/camera.h"
+#include "imuposer/gl/colour_map.h"
+#include "imuposer/gl/gl_context.h"
+#include "imuposer/imu/device_model.h"
 
 namespace imuposer::cli {
 
@@ -27,12 +34,39 @@ inline CLI::Option* add_model_option(CLI::App& cmd, std::string& path, bool torc
                                     : "Model file (default: the shipped model)");
 }
 
+// A CLI11 check from a library parser: its InputError is the usage error's message (exit 2).
+template <typename Parse>
+CLI::Validator parsed_by(Parse parse, const std::string& description) {
+  return CLI::Validator(
+      [parse](std::string& v) -> std::string {
+        try {
+          parse(v);
+          return "";
+        } catch (const InputError& e) {
+          std::string m = e.what();
+          return m.substr(std::min(m.find_first_not_of(' '), m.size()));
+        }
+      },
+      description);
+}
+
+// A combination name (lw_rp_h, …; device_model.h's parse_location_set).
+inline CLI::Validator combination_check() {
+  return parsed_by([](const std::string& v) { parse_location_set(v); }, "COMBINATION");
+}
+
 // --size WIDTHxHEIGHT (16–8192 each; parsed by renderer parse_image_size). `note` is appended in brackets.
 inline CLI::Option* add_size_option(CLI::App& cmd, std::string& size, const std::string& default_size,
                                     const std::string& note = "") {
   return cmd
       .add_option("--size", size, "Image size WIDTHxHEIGHT, 16–8192 each" + (note.empty() ? "" : " (" + note + ")"))
-      ->default_val(default_size);
+      ->default_val(default_size)
+      ->check(parsed_by(
+          [](const std::string& v) {
+            int w = 0, h = 0;
+            parse_image_size(v, "", w, h);  // CLI11 names the flag
+          },
+          "WxH"));
 }
 
 // --crf N: the H.264 quality of MP4 output.
@@ -42,21 +76,61 @@ inline CLI::Option* add_crf_option(CLI::App& cmd, int& crf, const std::string& n
 }
 
 // The renderer's options that `render` and `snapshot` share, with one wording each.
+// Words outside each list are usage errors (exit 2), checked while parsing, in the library's words.
+inline CLI::Validator view_check() {
+  return parsed_by([](const std::string& v) { parse_view(v); }, "VIEW");
+}
 inline void add_view_option(CLI::App& cmd, std::string& view) {
-  cmd.add_option("--view", view, "Camera: front | side | top")->default_val("front");
+  cmd.add_option("--view", view, "Camera: front | side | top")->default_val("front")->check(view_check());
 }
 inline void add_gl_option(CLI::App& cmd, std::string& gl) {
-  cmd.add_option("--gl", gl, "GL context: auto | osmesa | egl")->default_val("auto");
+  cmd.add_option("--gl", gl, "GL context: auto | osmesa | egl")
+      ->default_val("auto")
+      ->check(parsed_by([](const std::string& v) { parse_gl_backend(v); }, "GL"));
 }
 inline void add_aa_option(CLI::App& cmd, std::string& aa) {
-  cmd.add_option("--aa", aa, "Anti-aliasing: fxaa | msaa4 | ssaa2 | none")->default_val("fxaa");
+  cmd.add_option("--aa", aa, "Anti-aliasing: fxaa | msaa4 | ssaa2 | none")
+      ->default_val("fxaa")
+      ->check(parsed_by([](const std::string& v) { parse_anti_aliasing(v); }, "AA"));
 }
 inline void add_colour_map_option(CLI::App& cmd, std::string& colour_map) {
   cmd.add_option("--colour-map", colour_map, "Error colours: white-red (the paper's) | viridis | turbo")
-      ->default_val("white-red");
+      ->default_val("white-red")
+      ->check(parsed_by([](const std::string& v) { parse_colour_map(v); }, "MAP"));
 }
+// --preset P: x264's presets.
+inline void add_preset_option(CLI::App& cmd, std::string& preset, const std::string& note = "") {
+  cmd.add_option("--preset", preset, "x264 preset, ultrafast … veryslow" + (note.empty() ? "" : " (" + note + ")"))
+      ->default_val("veryfast")
+      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
+                             "veryslow", "placebo"}));
+}
+
+// A finite number in [lo, hi] (CLI11's Range lets NaN and, with an infinite bound, inf through).
+inline CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& v) -> std::string {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != v.size() || !std::isfinite(x) || x < lo || x > hi) {
+          std::ostringstream s;
+          s << "'" << v << "' is not a number in [" << lo << ", " << hi << "]";
+          return s.str();
+        }
+        return "";
+      },
+      "NUMBER");
+}
+
 inline void add_error_max_option(CLI::App& cmd, double& error_max) {
-  cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")->default_val(1.0);
+  cmd.add_option("--error-max", error_max, "Error at the top of the colour map, metres")
+      ->default_val(0.5)
+      ->check(finite_range(1e-6, 1e6));
 }
 
 // --seed N: an integer 0 … 2^64 − 1 (CLI11 alone reads "-1" into an unsigned seed as 2^64 − 1, and
@@ -83,6 +157,7 @@ CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what)
 inline void check_output_file(const std::string& path, const std::string& flag, bool streams_ok = true) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (path.empty()) throw CLI::ValidationError(flag, "an empty path (give a file name)");
   if (streams_ok && written_directly(path)) return;
   std::string target;
   try {
@@ -92,7 +167,8 @@ inline void check_output_file(const std::string& path, const std::string& flag, 
   }
   const fs::path parent = fs::path(target).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(flag + " " + path + ": no such folder " + parent.string());
+    throw InputError(flag + " " + path + ": " + parent.string() +
+                     (fs::exists(parent, ec) ? " is not a folder" : ": no such folder"));
   if (fs::is_directory(target, ec)) throw InputError(flag + " " + path + ": is a folder (give a file name)");
 }
 

@@ -192,7 +192,7 @@ void add_dataset_import(CLI::App& dataset) {
     const bool dip = a->format == "dip", processed = a->format == "processed";
     if (dip && a->fps != 0 && a->fps != kDipFps) throw InputError("--fps: DIP-IMU is recorded at 60 Hz");
     if (a->format == "imuposer" && a->fps == 0)
-      throw InputError("--fps is needed for the IMUPoser dataset (its files carry no frame rate: see its README)");
+      throw CLI::ValidationError("--fps", "needed (1–1000) for the IMUPoser dataset (its files carry no frame rate: see its README)");
     const double fps = dip ? kDipFps : a->fps;
     if (!dip && fps != 0) check_frame_rate(fps, "--fps");
     const std::vector<Source> sources = processed ? processed_sources(a->in) : dip_sources(a->in);

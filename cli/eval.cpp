@@ -35,17 +35,20 @@ void add_eval(CLI::App& app) {
   cmd->add_flag("--refine", o->refine, "Joint-rotation refinement towards the IMU orientations");
   cmd->add_option("--refine-smoothing", o->refinement.smoothing_weight,
                   "Refinement: weight keeping each correction near the previous frame's")
-      ->default_val(o->refinement.smoothing_weight);
+      ->default_val(o->refinement.smoothing_weight)
+      ->check(finite_range(0, 1e9));
   auto noise_model = std::make_shared<std::string>();
   cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
   cmd->add_option("--noise-model", *noise_model,
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
   add_seed_option(*cmd, o->seed, "Seed of the noise draws");
-  cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64);
+  cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64)->check(CLI::Range(1, 65536));
   add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record,
                   "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
   cmd->callback([=] {
+    if (!record->empty() && model_path->empty())  // before the evaluation, which takes minutes
+      throw CLI::ValidationError("--record", "needs --model FILE (the shipped model is built in)");
     check_output_file(*out, "--out");
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
       o->combinations = parse_combination_list(*combos, "--combos");
@@ -60,7 +63,6 @@ void add_eval(CLI::App& app) {
     const EvalResults r = evaluate_model(model, body, *o, [&](int done, int total) { progress(done, total, -1); });
     write_results_json(r, *out);
     if (!record->empty()) {
-      if (model_path->empty()) throw InputError("--record needs --model FILE (the shipped model is built in)");
       // Evals of one model may run side by side: each merges its record into the file as it is now,
       // under a lock, so none overwrites another's.
       const FileLock lock = FileLock::acquire(*model_path + ".lock");

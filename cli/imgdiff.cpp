@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "command_table.h"
+#include "common_options.h"
 #include "commands.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/image_diff.h"
@@ -24,7 +25,7 @@ void add_imgdiff(CLI::App& app) {
       ->check(CLI::Range(0, 255))
       ->default_val(a->tol.threshold);
   cmd->add_option("--max-fraction", a->tol.max_fraction, "Largest share of differing pixels that still matches (0–1)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->default_val(a->tol.max_fraction);
   cmd->add_option("--diff", a->diff, "Write a picture of the differences here (when they differ)");
   cmd->callback([a] {

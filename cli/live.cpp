@@ -234,7 +234,8 @@ CLI::App* add_live(CLI::App& app) {
                 "Keep the network's recurrent weights as 16-bit floats: ~0.6x a tick's time at H = 512 on AVX2/AVX-512 "
                 "CPUs (joints move by ~0.01 degree); slower for the shipped H = 128");
   cmd->add_option("--calibrate-at", a->calibrate_at,
-                  "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")");
+                  "Calibrate this many seconds after start (also: SIGUSR1, or a datagram \"calibrate\")")
+      ->check(finite_range(0, 1e9));
   cmd->add_option("--delay-ms", a->delay_ms,
                   "How far behind the clock devices are read: 0 takes the newest samples (lowest latency); ~60 "
                   "interpolates across network jitter")
@@ -438,6 +439,10 @@ CLI::App* add_live(CLI::App& app) {
         ticks.push_back({{"tick", f.tick}, {"t", f.time}, {"locations", f.locations.name()}});
       write_text_file((fs::path(a->record) / "ticks.json").string(), ticks.dump() + "\n");
       std::cout << "live: recorded " << recorded.size() << " ticks in " << a->record << "\n";
+    }
+    if (!a->record.empty()) {  // packets.tsv is written as datagrams come: a failed write shows here
+      packets.close();
+      if (packets.fail()) throw InputError(a->record + "/packets.tsv: cannot write (the disk is full?): it is cut short");
     }
   });
   return cmd;

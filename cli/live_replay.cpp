@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <iostream>
 #include <optional>
@@ -86,9 +87,13 @@ std::pair<Location, double> parse_at(const std::string& text, const std::string&
     if (s.size() != 1) throw std::invalid_argument(text);
     int l = 0;
     while (!s.has(static_cast<Location>(l))) ++l;
-    return {static_cast<Location>(l), std::stod(text.substr(at + 1))};
+    std::size_t used = 0;
+    const std::string seconds = text.substr(at + 1);
+    const double t = std::stod(seconds, &used);
+    if (used != seconds.size() || !std::isfinite(t) || t < 0) throw std::invalid_argument(text);
+    return {static_cast<Location>(l), t};
   } catch (const std::exception&) {
-    throw InputError(flag + " " + text + ": expected LOCATION@SECONDS (e.g. lw@3.5)");
+    throw InputError(flag + " " + text + ": expected LOCATION@SECONDS, seconds ≥ 0 (e.g. lw@3.5)");
   }
 }
 
@@ -106,7 +111,9 @@ void add_live_replay(CLI::App& live) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--motion", a->motion, "The motion the devices follow (AMASS-schema .npz)")->required();
-  cmd->add_option("--combo", a->combo, "Where devices are: lw_rp, h, … (see `imuposer combos`)")->required();
+  cmd->add_option("--combo", a->combo, "Where devices are: lw_rp, h, … (see `imuposer combos`)")
+      ->required()
+      ->check(combination_check());
   cmd->add_option("--to", a->to, "The live instance: HOST:PORT")->required();
   cmd->add_option("--rate", a->rate, "Samples per second per device")->default_val(100);
   cmd->add_option("--duration", a->duration, "Seconds to stream (the motion repeats; 0: once)")->default_val(0);
@@ -149,7 +156,13 @@ void add_live_replay(CLI::App& live) {
       }
     const BodyModel body = load_body_or_default(a->body);
     const Motion motion = face_forward_at_start(read_amass_motion(a->motion));
-    const ImuSequence imu = synthesize_imus(body, motion, a->rate);
+    const ImuSequence imu = [&] {
+      try {
+        return synthesize_imus(body, motion, a->rate);
+      } catch (const InputError& e) {  // "needs at least 3 frames": which file
+        throw InputError(a->motion + ": " + e.what());
+      }
+    }();
     if (imu.frame_count() < 2) throw InputError(a->motion + ": too short to stream");
     const Endpoint to = parse_endpoint(a->to, "--to");
     const int fd = ::socket(to.addr.ss_family, SOCK_DGRAM | SOCK_CLOEXEC, 0);

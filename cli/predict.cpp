@@ -31,18 +31,21 @@ void add_predict(CLI::App& app) {
   auto* imu_opt = cmd->add_option(
       "--imu", *imu_path, "IMU .npz: acc (N,5,3), ori (N,5,9), fps (default 25; other rates are resampled to 25 Hz)");
   cmd->add_option("--motion", *motion_path, "Or a motion .npz: its virtual IMUs are synthesized")->excludes(imu_opt);
-  cmd->add_option("--combo", *combo, "Locations that carry a device, e.g. lw_rp_h (others are masked)")->required();
+  cmd->add_option("--combo", *combo, "Locations that carry a device, e.g. lw_rp_h (others are masked)")
+      ->required()
+      ->check(combination_check());
   cmd->add_option("--out", *out, "Predicted motion .npz (AMASS schema, 25 Hz)")->required();
   add_model_option(*cmd, *model_path);
   cmd->add_flag("--online", *online,
                 "Rolling 125-frame window: each frame from its window's last frame (default: offline)");
-  cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64);
+  cmd->add_option("--batch", *batch, "Online windows per forward pass")->default_val(64)->check(CLI::Range(1, 65536));
   cmd->add_flag("--refine", *refine,
                 "Joint-rotation refinement: turn the chains above the devices to match their orientations");
   add_body_option(*cmd, *body_path);
   cmd->callback([=] {
     check_output_file(*out, "--out", /*streams_ok=*/false);
-    if (imu_path->empty() && motion_path->empty()) throw InputError("give --imu IMU.npz or --motion M.npz");
+    if (imu_path->empty() && motion_path->empty())
+      throw CLI::ValidationError("--imu", "give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);
     EstimateOptions estimate_options;
@@ -54,8 +57,13 @@ void add_predict(CLI::App& app) {
     if (!imu_path->empty()) {
       imu = imus_at_rate(read_imu_file(*imu_path), kModelFps);
     } else {  // the motion framed as the model expects (calibrated heading), as eval and report do
-      imu = synthesize_imus(load_body_or_default(*body_path), estimator.frame_motion(read_amass_motion(*motion_path)),
-                            kModelFps);
+      const BodyModel body = load_body_or_default(*body_path);
+      const Motion motion = estimator.frame_motion(read_amass_motion(*motion_path));
+      try {
+        imu = synthesize_imus(body, motion, kModelFps);
+      } catch (const InputError& e) {  // "needs at least 3 frames": which file
+        throw InputError(*motion_path + ": " + e.what());
+      }
     }
     const Motion m = estimator.estimate(imu, present, imu_path->empty() ? *motion_path : *imu_path);
     write_amass_motion(m, *out);

@@ -1,9 +1,10 @@
 // `imuposer render --truth M.npz --pred P.npz --out OUT.mp4|DIR/ [--body FILE] [--combo NAME]
-//                  [--size WxH] [--view front|side|top] [--second-row VIEW] [--crf N] [--preset P]
+//                  [--title TEXT] [--size WxH] [--view front|side|top] [--second-row VIEW] [--crf N] [--preset P]
 //                  [--colour-map MAP] [--error-max M] [--gl auto|osmesa|egl] [--aa MODE]`
 // A comparison video: ground truth | prediction coloured by per-vertex error, with the overlay of
 // report/compositor.h. The truth (any rate) is resampled to the prediction's rate; then both must have
 // the same number of frames.
+#include <filesystem>
 #include <iostream>
 
 #include "command_table.h"
@@ -25,10 +26,10 @@ namespace imuposer::cli {
 void add_render(CLI::App& app) {
   auto* cmd = add_command(app, "render");
   struct Args {
-    std::string truth, pred, out, body, combo, size = "1280x720", view = "front", second_row, colour_map = "white-red",
+    std::string truth, pred, out, body, combo, title, size = "1280x720", view = "front", second_row, colour_map = "white-red",
                                                gl = "auto", aa = "fxaa", preset = "veryfast";
     int crf = 20;
-    double error_max = 1.0;
+    double error_max = 0.5;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--truth", a->truth, "Ground-truth motion (AMASS-schema .npz, any rate)")->required();
@@ -39,17 +40,19 @@ void add_render(CLI::App& app) {
       ->required();
   cmd->add_option("--out", a->out, "OUT.mp4 (H.264) or a folder for a PNG sequence")->required();
   add_body_option(*cmd, a->body);
-  cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h");
+  cmd->add_option("--combo", a->combo, "Combination shown in the overlay, e.g. lw_rp_h")->check(combination_check());
+  CLI::Option* title = cmd->add_option("--title", a->title, "The sequence's name in the overlay (default: the --truth file's name; \"\": none)");
   add_size_option(*cmd, a->size, "1280x720");
   add_view_option(*cmd, a->view);
-  cmd->add_option("--second-row", a->second_row, "A second row from another view (front | side | top)");
+  cmd->add_option("--second-row", a->second_row, "A second row from another view (front | side | top)")
+      ->check(view_check());
   add_crf_option(*cmd, a->crf);
-  cmd->add_option("--preset", a->preset, "x264 preset, ultrafast … veryslow")->default_val("veryfast");
+  add_preset_option(*cmd, a->preset);
   add_colour_map_option(*cmd, a->colour_map);
   add_error_max_option(*cmd, a->error_max);
   add_gl_option(*cmd, a->gl);
   add_aa_option(*cmd, a->aa);
-  cmd->callback([a] {
+  cmd->callback([a, title] {
     ComparisonOptions o;
     parse_size(a->size, o.width, o.height);
     o.view = parse_view(a->view);
@@ -63,6 +66,7 @@ void add_render(CLI::App& app) {
     o.video.preset = a->preset;
     if (!a->combo.empty()) parse_location_set(a->combo);  // a clear error for a typo
     o.combination = a->combo;
+    o.title = title->count() > 0 ? a->title : std::filesystem::path(a->truth).stem().string();
     const BodyModel body = load_body_or_default(a->body);
     const Motion pred = read_prediction(a->pred);
     const Motion truth = resample(read_amass_motion(a->truth), pred.fps);

@@ -53,19 +53,27 @@ void add_report(CLI::App& app) {
                 "Each frame from its 125-frame window's end, as the live system (with --motions; default offline)");
   add_size_option(*cmd, a->size, "1280x720", "with --motions");
   add_crf_option(*cmd, a->crf, "with --motions");
-  cmd->add_option("--preset", a->preset, "x264 preset (with --motions)")->default_val("veryfast");
-  cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)");
-  cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")->default_val("1/1");
+  add_preset_option(*cmd, a->preset, "with --motions");
+  cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)")
+      ->check(view_check());
+  cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")
+      ->default_val("1/1")
+      ->check(parsed_by(
+          [](const std::string& v) {
+            int k = 0, n = 0;
+            parse_shard(v, k, n);
+          },
+          "K/N"));
   add_body_option(*cmd, a->body);
   cmd->callback([a] {
     const BodyModel body = load_body_or_default(a->body);
     ReportOptions o;
     if (!a->spec.empty()) {
-      if (!a->motions.empty()) throw InputError("give a spec or --motions, not both");
+      if (!a->motions.empty()) throw CLI::ValidationError("--motions", "give a spec or --motions, not both");
       if (!a->imu.empty()) throw CLI::ValidationError("--imu", "goes with --motions (a spec names its IMUs itself)");
       o = read_report_spec(a->spec, body);
     } else {
-      if (a->motions.empty()) throw InputError("give a report spec (SPEC.json) or --motions");
+      if (a->motions.empty()) throw CLI::ValidationError("SPEC", "give a report spec (SPEC.json) or --motions");
       for (const std::string& m : a->motions) {
         if (fs::is_directory(m)) {
           for (ReportSequence& s : sequences_from_folder(m, a->imu)) o.sequences.push_back(std::move(s));
@@ -92,6 +100,7 @@ void add_report(CLI::App& app) {
       if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
     }
     if (!a->out.empty()) o.out_dir = a->out;
+    if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");
     if (!a->model.empty()) o.model = a->model;
     parse_shard(a->shard, o.shard, o.shards);
     const Progress progress("report", "items");

@@ -4,6 +4,9 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -51,6 +54,16 @@ inline void keep_stdout_for_output(int argc, char** argv) {
   }
 }
 
+// 0 when everything the command printed reached the standard output; else 1 with a line on stderr
+// (`> full-disk/file`, `> /dev/full`: a cut-off JSON must not pass for a result).
+inline int stdout_written() {
+  std::cout.flush();
+  errno = 0;
+  if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return 0;
+  std::cerr << "imuposer: error: cannot write the standard output" << (errno ? std::string(" (") + std::strerror(errno) + ")" : "") << "\n";
+  return 1;
+}
+
 inline int run_app(CLI::App& app, int argc, char** argv) {
   if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
   keep_stdout_for_output(argc, argv);
@@ -59,8 +72,9 @@ inline int run_app(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command's own result code (imgdiff: 1 different, 2 unreadable)
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);  // prints the message (or the help)
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::cerr << "imuposer: error: " << one_line(e.what()) << " (see --help)\n";
+    return 2;
   } catch (const imuposer::InputError& e) {
     std::cerr << "imuposer: error: " << one_line(user_message(e)) << "\n";
     return 1;
@@ -71,7 +85,7 @@ inline int run_app(CLI::App& app, int argc, char** argv) {
     std::cerr << "imuposer: internal error: " << one_line(e.what()) << "\n";
     return 1;
   }
-  return 0;
+  return stdout_written();
 }
 
 }  // namespace imuposer::cli

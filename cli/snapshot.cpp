@@ -22,7 +22,7 @@ struct Args {
   std::string body, pose, motion, compare, view = "front", size = "1280x720", gl = "auto", out;
   std::string colour_map = "white-red", shading = "lit", aa = "fxaa", background = "white", eye, target;
   long frame = 0;
-  double error_max = 1.0;
+  double error_max = 0.5;
   bool no_floor = false, no_shadows = false;
 };
 
@@ -63,7 +63,7 @@ void run(const Args& a) {
   const ColourMap map = parse_colour_map(a.colour_map);
   const Eigen::Vector4f background = parse_background(a.background);
   if (!(a.error_max > 0)) throw InputError("--error-max must be positive (metres)");
-  if (!a.pose.empty() && !a.motion.empty()) throw InputError("give --pose or --motion, not both");
+  if (!a.pose.empty() && !a.motion.empty()) throw CLI::ValidationError("--pose", "give --pose or --motion, not both");
   const BodyModel body = load_body_or_default(a.body);
   const std::string pose_source = !a.motion.empty() ? a.motion : a.pose;
   const Pose pose = pose_source.empty() ? identity_pose(body.joint_count()) : load_pose(pose_source, a.frame, body);

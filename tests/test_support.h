@@ -10,6 +10,7 @@
 #include "imuposer/body/body_model.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/image.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/scoring/model_input.h"
@@ -36,6 +37,15 @@ inline ModelMatrix random_model_input(int frames, unsigned seed) {
 }
 
 // A fresh, empty folder for the running test, under the system temp folder.
+// The mean absolute difference of two images of one size over their RGB channels (0–255).
+inline double mean_abs_difference(const Image& a, const Image& b) {
+  double sum = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
+  return sum / (3.0 * a.width * a.height);
+}
+
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const auto p = std::filesystem::temp_directory_path() /

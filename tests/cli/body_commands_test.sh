@@ -55,7 +55,7 @@ expect_error "motion info of a body file" "$tmp/gen1.npz: missing key 'poses'" "
 expect_error "synth without motions" "$tmp/nomotions: no such folder" "$bin" synth --motions "$tmp/nomotions" --out "$tmp/shards"
 check "failed synth wrote nothing" test ! -e "$tmp/shards"
 expect_error "motion info of a missing file" "$tmp/m.npz: no such file" "$bin" motion info "$tmp/m.npz"
-expect_error "rigged without map" "--rigged needs --map" "$bin" body convert --rigged "$tmp/rig.glb" --out "$tmp/r.npz"
+expect_error "rigged without map" "--rigged: needs --map" "$bin" body convert --rigged "$tmp/rig.glb" --out "$tmp/r.npz"
 expect_error "missing makehuman folder" "$tmp/mh: no such folder" "$bin" body convert --makehuman "$tmp/mh" --out "$tmp/r.npz"
 check "failed convert wrote nothing" test ! -e "$tmp/r.npz"
 "$bin" body info --bogus >/dev/null 2>&1

@@ -104,7 +104,7 @@ check "no staging folders left" test -z "$(ls -A "$tmp" | grep 'dataset-import')
 if [ -f "$tmp/pk/imuposer_p1_walking.pkl" ]; then
   mkdir -p "$tmp/IMUPOSER/P1"
   cp "$tmp/pk/imuposer_p1_walking.pkl" "$tmp/IMUPOSER/P1/walking.pkl"
-  expect_exit "imuposer format needs --fps" 1 "--fps is needed for the IMUPoser dataset" "$bin" dataset import imuposer "$tmp/IMUPOSER" --out "$tmp/ip"
+  expect_exit "imuposer format needs --fps" 2 "--fps: needed (1–1000) for the IMUPoser dataset" "$bin" dataset import imuposer "$tmp/IMUPOSER" --out "$tmp/ip"
   "$bin" dataset import imuposer "$tmp/IMUPOSER" --out "$tmp/ip" --fps 25 --json >"$tmp/ip.json"
   check "IMUPoser dataset imported" grep -q '"sequences": 1' "$tmp/ip.json"
   check "its motion and IMUs by participant" test -s "$tmp/ip/motions/P1/walking.npz" -a -s "$tmp/ip/imu/P1/walking.npz"
@@ -182,10 +182,11 @@ for k in ("mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter"):
     assert abs(a["combinations"]["lw_rp_h"][k] - b["combinations"]["lw_rp_h"][k]) < 1e-9, k
 PY
   check "the report page says online, recorded" grep -q "online inference (each frame from its 125-frame window); recorded IMUs" "$tmp/pponline/index.html"
-  printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}], "combinations": ["h"], "size": "160x90", "refine": false}' >"$tmp/ppspec.json"
+  # The same folders as the flag form, so the same sequence names (shown in each video).
+  printf '{"sequences": [{"motions": "pp/motions", "imu": "pp/imu"}], "combinations": ["h"], "size": "160x90", "refine": false}' >"$tmp/ppspec.json"
   "$bin" report "$tmp/ppspec.json" --out "$tmp/ppspecrep" >/dev/null 2>&1
   check "a report spec with recorded IMUs" grep -q '"imus": "recorded"' "$tmp/ppspecrep/results.json"
-  check "its videos equal the flag form's" cmp -s "$tmp/ppspecrep/videos/0000/h.mp4" "$tmp/pprep/videos/DIP_IMU_test_0000/h.mp4"
+  check "its videos equal the flag form's" cmp -s "$tmp/ppspecrep/videos/DIP_IMU_test_0000/h.mp4" "$tmp/pprep/videos/DIP_IMU_test_0000/h.mp4"
   printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}, {"name": "accad", "motion": "pp/motions/AMASS_ACCAD/0000.npz"}], "combinations": ["h"]}' >"$tmp/ppmixed.json"
   expect_exit "a report mixing recorded and virtual IMUs" 1 "'accad': virtual IMUs, but '0000' has recorded ones" "$bin" report "$tmp/ppmixed.json" --out "$tmp/ppmixedrep"
   expect_exit "report --imu without the IMU files" 1 "no recorded IMUs for" "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/motions/DIP_IMU_test" --out "$tmp/ppx"

@@ -20,6 +20,6 @@ check "index.html plays the videos" grep -qF 'src="videos/walk/lw_rp_h.mp4"' "$t
 check "no temporaries left" test -z "$(find "$tmp/demo" -name '*.tmp')"
 "$bin" demo --out "$tmp/demo" --size 160x90 >"$tmp/demo2.out" 2>/dev/null
 check "a rerun skips every item" grep -qF "0 rendered, 168 already done" "$tmp/demo2.out"
-expect_exit "demo: bad size" 1 "--size '10x10'" "$bin" demo --out "$tmp/d2" --size 10x10
+expect_exit "demo: bad size" 2 "--size: '10x10'" "$bin" demo --out "$tmp/d2" --size 10x10
 
 finish

@@ -197,7 +197,7 @@ expect_exit "study: a bad trial" 2 "" "$bin" live study --trial walk
 expect_exit "study: two trials of one name" 2 "" "$bin" live study --trial "a=$src/samples/mocap/walk.npz" --trial "a=$src/samples/mocap/jog.npz"
 expect_exit "study: --out a folder" 1 "is a folder" "$bin" live study --out "$tmp"
 expect_exit "study: a negative seed" 2 "" "$bin" live study --seed -1 --out "$tmp/neg.json"
-"$bin" live study --seed -1 2>&1 | grep -q "^--seed: expected an integer 0 to 18446744073709551615, got -1" && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the negative seed named"; }
+"$bin" live study --seed -1 2>&1 | grep -q "^imuposer: error: --seed: expected an integer 0 to 18446744073709551615, got -1" && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: the negative seed named"; }
 expect_exit "study: a seed beyond 2^64 - 1" 2 "" "$bin" live study --seed 18446744073709551616 --out "$tmp/neg.json"
 check "… and nothing written" test ! -e "$tmp/neg.json"
 expect_exit "a view port out of range" 1 "the port must be a number 1–65535" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --view 127.0.0.1:91636 --duration 1

@@ -189,7 +189,7 @@ expect_exit "unknown command" 2 "unknown command 'frobnicate'" "$bin" frobnicate
 expect_exit "unknown model command" 2 "unknown command 'frobnicate'" "$(dirname "$bin")/imuposer-model" frobnicate
 expect_exit "unknown flag" 2 "" "$bin" eval --no-such-flag
 expect_exit "train: negative learning rate" 1 "--lr must be a positive learning rate" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --lr -1
-expect_exit "report: shard beyond int" 1 "K and N must be at most" "${rep[@]}" --out "$tmp/r3" --shard 1/2147483648
+expect_exit "report: shard beyond int" 2 "K and N must be at most" "${rep[@]}" --out "$tmp/r3" --shard 1/2147483648
 mkfifo "$tmp/fifo.bvh" "$tmp/fifo.json"
 expect_exit "motion import of a FIFO" 1 "fifo.bvh: a FIFO, not a regular file" timeout 20 "$bin" motion import "$tmp/fifo.bvh" --out "$tmp/x.npz"
 expect_exit "report spec that is a FIFO" 1 "fifo.json: a FIFO, not a regular file" timeout 20 "$bin" report "$tmp/fifo.json"
@@ -212,10 +212,44 @@ if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
   umount "$tmp/full"
 fi
 
+# A full disk after good outputs were written: each command fails with one line and exit 1, and what
+# was there stays whole (the files are compared before and after).
+if mount -t tmpfs -o size=4m tmpfs "$tmp/full" 2>/dev/null; then
+  "$bin" synth --motions "$tmp/motions" --out "$tmp/full/shards" --val-subjects b >/dev/null 2>&1
+  check "synth into the small disk" test -s "$tmp/full/shards/manifest.json"
+  echo old >"$tmp/full/keep.ply"
+  echo old >"$tmp/full/keep.pt"
+  mkdir -p "$tmp/full/frames" && echo old >"$tmp/full/frames/frame_000000.png"
+  (cd "$tmp/full" && find . -type f | sort | xargs md5sum) >"$tmp/full_before.md5"
+  dd if=/dev/zero of="$tmp/full/filler" bs=4k 2>/dev/null || true
+  expect_exit "full disk: body export" 1 "No space left on device" "$bin" body export --out "$tmp/full/keep.ply"
+  expect_exit "full disk: model convert .pt" 1 "No space left on device" "$bin" model convert --model "$tmp/m.npz" --out "$tmp/full/keep.pt"
+  expect_exit "full disk: render a PNG sequence" 1 "No space left on device" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/full/frames"
+  "$bin" synth --motions "$tmp/motions" --out "$tmp/full/shards" --val-subjects b --seed 1 >/dev/null 2>"$tmp/synth_full.err"
+  check "full disk: synth over a dataset exits 1" test $? -eq 1
+  check "full disk: synth says why" grep -qF "No space left on device" "$tmp/synth_full.err"
+  expect_exit "full disk: standard output" 1 "cannot write the standard output" sh -c "'$bin' combos --json >'$tmp/full/c.json'"
+  rm -f "$tmp/full/filler" "$tmp/full/c.json"
+  (cd "$tmp/full" && find . -type f | sort | xargs md5sum) >"$tmp/full_after.md5"
+  check "full disk: every earlier output unchanged, nothing else left" cmp -s "$tmp/full_before.md5" "$tmp/full_after.md5"
+  check "full disk: no hidden leftovers but the lock" test -z "$(ls -A "$tmp/full" "$tmp/full/frames" "$tmp/full/shards" | grep '^\.' | grep -v '^\.synth\.lock$')"
+  umount "$tmp/full"
+else
+  echo "SKIP: full-disk checks over earlier outputs (mounting a tmpfs needs root)"
+fi
+expect_exit "standard output to /dev/full" 1 "cannot write the standard output" sh -c "'$bin' combos --json >/dev/full"
+# One synth per folder at a time: a second while the first holds the folder's lock is refused.
+flock "$tmp/shards/.synth.lock" sleep 30 &
+locker=$!
+sleep 0.5
+expect_exit "synth: a second run into a folder in use" 1 "another \`imuposer synth\` is writing" "$bin" synth --motions "$tmp/motions" --out "$tmp/shards" --val-subjects b
+kill "$locker" 2>/dev/null
+wait "$locker" 2>/dev/null
+
 # Bad input.
 expect_exit "missing model" 1 "$tmp/none.npz: no such model file" "$bin" predict --model "$tmp/none.npz" --motion "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
 expect_exit "IMU file without acc" 1 "missing key 'acc'" "$bin" predict --model "$tmp/m.npz" --imu "$tmp/motions/a/walk.npz" --combo h --out "$tmp/x.npz"
-expect_exit "unknown combination" 1 "unknown location 'lx'" "$bin" predict --model "$tmp/m.npz" --motion "$tmp/motions/a/walk.npz" --combo lx --out "$tmp/x.npz"
+expect_exit "unknown combination" 2 "unknown location 'lx'" "$bin" predict --model "$tmp/m.npz" --motion "$tmp/motions/a/walk.npz" --combo lx --out "$tmp/x.npz"
 expect_exit "a motion file as model" 1 "missing key 'meta'" "$bin" eval --model "$tmp/motions/a/walk.npz" --motions "$tmp/motions" --out "$tmp/r.json"
 expect_exit "train without shards" 1 "no manifest.json" "$bin" train --data "$tmp/none" --out "$tmp/x.npz"
 expect_exit "eval without motions" 1 "$tmp/none: no such folder" "$bin" eval --model "$tmp/m.npz" --motions "$tmp/none" --out "$tmp/r.json"

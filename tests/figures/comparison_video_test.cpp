@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "golden.h"
@@ -41,7 +44,52 @@ FrameOverlay overlay() {
   o.time_s = 41 / 25.0;
   o.mpjve_cm = 12.34;
   o.mpjpe_cm = 10.5;
+  o.error_max_m = 1.0;  // as the golden's error pair (compose_error_pair … 0, 1 …)
   return o;
+}
+
+// The bounding box of the pixels where a and b differ: {x0, y0, x1, y1}, or x0 > x1 when none.
+std::array<int, 4> changed_box(const Image& a, const Image& b) {
+  std::array<int, 4> box{a.width, a.height, -1, -1};
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (std::memcmp(a.at(x, y), b.at(x, y), 3) != 0)
+        box = {std::min(box[0], x), std::min(box[1], y), std::max(box[2], x), std::max(box[3], y)};
+  return box;
+}
+
+TEST(ComposedFrame, TheSequencesTitleSitsBottomLeftAboveTheTime) {
+  Image plain(1280, 720, 3);
+  std::fill(plain.pixels.begin(), plain.pixels.end(), 255);
+  Image titled = plain;
+  Compositor c(1280, 720);
+  c.draw(plain, overlay());
+  FrameOverlay o = overlay();
+  o.title = "walk_02";
+  c.draw(titled, o);
+  const auto box = changed_box(plain, titled);
+  ASSERT_LE(box[0], box[2]) << "the title changed nothing";
+  EXPECT_GE(box[0], 18);
+  EXPECT_LE(box[2], 200);                 // "walk_02" at 20 px: ~90 px wide
+  EXPECT_GE(box[1], 720 - 52 - 20);       // its baseline at 52 px above the bottom
+  EXPECT_LE(box[3], 720 - 52 + 6);        // clear of the time line (24 px above the bottom)
+}
+
+TEST(ComposedFrame, TextStaysLegibleInSmallFrames) {
+  // At 360p the overlay's unit is 0.5^0.6 ≈ 0.66, not 0.5: the 24-unit panel label is ~16 px high,
+  // its capitals ~11 px. Measured: the rows the label "Ground truth" inks (white frame, top band).
+  Image im(640, 360, 3);
+  std::fill(im.pixels.begin(), im.pixels.end(), 255);
+  Compositor(640, 360).draw(im, overlay());
+  int first = -1, last = -1;
+  for (int y = 0; y < 45; ++y)
+    for (int x = 100; x < 220; ++x)
+      if (im.at(x, y)[0] < 128) {
+        if (first < 0) first = y;
+        last = y;
+      }
+  ASSERT_GE(first, 0);
+  EXPECT_GE(last - first + 1, 10);  // capitals plus the descender of "G"…"h": ≥ 10 rows (7 at a linear scale)
 }
 
 TEST(ComposedFrame, MatchesTheGoldenImage) {

@@ -62,8 +62,27 @@ TEST(Figures, MeshGridMatchesItsGoldenImage) {
     }
   write_mesh_grid({"walking, 1.5 s", "squats, 3.0 s"}, {"lw", "lw_rp_h"}, images, ColourMap::white_red, 1.0,
                   dir.string());
-  test::update_or_compare(read_png((dir / "sample_meshes.png").string()), "figure_sample_meshes");
+  const Image grid = read_png((dir / "sample_meshes.png").string());
+  test::update_or_compare(grid, "figure_sample_meshes");
   EXPECT_TRUE(fs::is_regular_file(dir / "sample_meshes.pdf"));
+
+  // image_scale: images of twice the size at 0.5 give the same cells, so the same figure size.
+  const fs::path big = dir / "big";
+  fs::create_directories(big);
+  std::vector<std::vector<std::string>> big_images(2);
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) {
+      big_images[r].push_back((big / ("t" + std::to_string(r) + std::to_string(c) + ".png")).string());
+      write_png(read_png(images[r][c]).resized(320, 180), big_images[r].back());
+    }
+  write_mesh_grid({"walking, 1.5 s", "squats, 3.0 s"}, {"lw", "lw_rp_h"}, big_images, ColourMap::white_red, 1.0,
+                  big.string(), 0.5);
+  const Image scaled = read_png((big / "sample_meshes.png").string());
+  EXPECT_EQ(scaled.width, grid.width);
+  EXPECT_EQ(scaled.height, grid.height);
+  // Uniform images scaled keep their colour: the two figures look the same but for a pixel or two at
+  // each cell's edge, where the scaled image is filtered against the background (1.2 % measured).
+  EXPECT_LT(compare_images(scaled, grid, 8).fraction, 0.02);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "imuposer/body/body_model_io.h"
+#include "imuposer/core/image_io.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
 #include "imuposer/video/video_reader.h"
@@ -95,6 +96,20 @@ TEST(Report, WritesEveryOutputAndFiguresAgreeWithResults) {
       html.find(
           "<video controls preload=\"none\" poster=\"thumbs/walk_b/lw_rp_h.png\" src=\"videos/walk_b/lw_rp_h.mp4\">"),
       std::string::npos);
+  // The poster is the video's own frame at thumbnail_at (0.375), overlay and all, at the page's 320×180
+  // (this video is 160×90); the mesh grid's cells are rendered at 640×360.
+  const Image poster = read_png((out / "thumbs" / "walk_a" / "lw.png").string());
+  ASSERT_EQ(poster.width, 320);
+  ASSERT_EQ(poster.height, 180);
+  std::vector<Image> frames;
+  read_video((out / "videos" / "walk_a" / "lw.mp4").string(), [&](const Image& f) { frames.push_back(f); });
+  ASSERT_EQ(frames.size(), 50u);  // 60 frames at 30 fps → 2 s at 25 Hz
+  const double at_poster = test::mean_abs_difference(frames[18].resized(320, 180), poster);  // round(0.375 · 49)
+  EXPECT_LT(at_poster, 4.0);  // H.264's loss
+  EXPECT_LT(at_poster, test::mean_abs_difference(frames[40].resized(320, 180), poster));
+  const Image cell = read_png((out / "thumbs" / "walk_a" / "lw@200.png").string());
+  EXPECT_EQ(cell.width, 640);
+  EXPECT_EQ(cell.height, 360);
 }
 
 TEST(Report, AnInterruptedRunResumesWithoutRedoingFinishedItems) {

@@ -2,6 +2,7 @@
 // sizes, faststart, options and bad input; PNG sequences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -30,13 +31,7 @@ Image test_frame(int w, int h, int t) {
   return im;
 }
 
-double mean_abs_difference(const Image& a, const Image& b) {
-  double sum = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x)
-      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
-  return sum / (3.0 * a.width * a.height);
-}
+using test::mean_abs_difference;
 
 TEST(Video, Mp4RoundTripKeepsFramesSizeTimestampsAndPixels) {
   const fs::path dir = test::scratch_dir();
@@ -102,6 +97,24 @@ TEST(Video, PngSequence) {
   const Image back = read_png((dir / "frame_000003.png").string());
   EXPECT_EQ(mean_abs_difference(back, test_frame(40, 30, 3)), 0.0);
   EXPECT_FALSE(fs::exists(dir / "frame_000004.png"));
+
+  // A shorter sequence into the same folder replaces it whole (no frames of the first left beyond it);
+  // one abandoned before finish() (a failure, or a kill) leaves the earlier sequence as it was.
+  {
+    VideoWriter abandoned(dir.string(), 40, 30);
+    abandoned.write(test_frame(40, 30, 7));
+  }
+  EXPECT_EQ(mean_abs_difference(read_png((dir / "frame_000000.png").string()), test_frame(40, 30, 0)), 0.0);
+  VideoWriter shorter(dir.string(), 40, 30);
+  for (int t = 5; t < 7; ++t) shorter.write(test_frame(40, 30, t));
+  EXPECT_EQ(mean_abs_difference(read_png((dir / "frame_000000.png").string()), test_frame(40, 30, 0)), 0.0);
+  shorter.finish();
+  EXPECT_EQ(mean_abs_difference(read_png((dir / "frame_000001.png").string()), test_frame(40, 30, 6)), 0.0);
+  EXPECT_FALSE(fs::exists(dir / "frame_000002.png"));
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_000000.png", "frame_000001.png"}));  // no staging left
 }
 
 TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {

@@ -1,11 +1,15 @@
 #include "imuposer/body/mesh_export.h"
 
 #include <assimp/Exporter.hpp>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/material.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
@@ -106,30 +110,66 @@ void add_skeleton(aiScene& scene, const BodyModel& body) {
   }
 }
 
-// Runs assimp's exporter into a temporary folder beside `path`, then moves what it wrote into place.
+// The files an exporter writes, kept in memory: assimp's own file writer ignores failed writes (a full
+// disk gave an empty file and success), so each file is written afterwards through write_text_file,
+// which checks every write and renames a complete temporary into place.
+class MemoryStream : public Assimp::IOStream {
+ public:
+  explicit MemoryStream(std::string& bytes) : bytes_(bytes) {}
+  size_t Read(void*, size_t, size_t) override { return 0; }
+  size_t Write(const void* data, size_t size, size_t count) override {
+    const size_t n = size * count;
+    if (pos_ + n > bytes_.size()) bytes_.resize(pos_ + n);
+    std::memcpy(bytes_.data() + pos_, data, n);
+    pos_ += n;
+    return count;
+  }
+  // Past the end is allowed, as in a file (the GLB writer skips its header, writes the chunks, then
+  // comes back to write the header); the gap reads as zeros.
+  aiReturn Seek(size_t offset, aiOrigin origin) override {
+    const size_t base = origin == aiOrigin_SET ? 0 : origin == aiOrigin_CUR ? pos_ : bytes_.size();
+    pos_ = base + offset;
+    if (pos_ > bytes_.size()) bytes_.resize(pos_, '\0');
+    return aiReturn_SUCCESS;
+  }
+  size_t Tell() const override { return pos_; }
+  size_t FileSize() const override { return bytes_.size(); }
+  void Flush() override {}
+
+ private:
+  std::string& bytes_;
+  size_t pos_ = 0;
+};
+
+class MemoryFiles : public Assimp::IOSystem {
+ public:
+  bool Exists(const char* name) const override { return files.count(name) > 0; }
+  char getOsSeparator() const override { return '/'; }
+  Assimp::IOStream* Open(const char* name, const char* mode) override {
+    if (std::strchr(mode, 'r')) return nullptr;  // exporters only write
+    std::string& bytes = files[name];
+    bytes.clear();
+    return new MemoryStream(bytes);
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+  std::map<std::string, std::string> files;  // path as the exporter named it → bytes
+};
+
+// Runs assimp's exporter into memory, then writes each file it made (OBJ: the .obj and its .mtl) with
+// write_text_file (atomic: a reader sees the old file or the whole new one).
 void export_scene_atomically(const aiScene& scene, const char* format_id, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path target(output_target(path));  // through a symlink: the file it names
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) throw InputError(path + ": folder does not exist");
-  const fs::path tmpdir = temporary_path_for(path);  // a folder: OBJ also writes an .mtl beside the file
-  if (!fs::create_directory(tmpdir, ec)) throw InputError(path + ": cannot create a temporary folder beside it");
   Assimp::Exporter exporter;
-  const fs::path tmp_file = tmpdir / target.filename();
-  if (exporter.Export(&scene, format_id, tmp_file.string()) != AI_SUCCESS) {
-    const std::string reason = exporter.GetErrorString();
-    fs::remove_all(tmpdir, ec);
-    throw InputError(path + ": export failed (" + reason + ")");
-  }
-  for (const auto& entry : fs::directory_iterator(tmpdir)) {
-    fs::rename(entry.path(), parent / entry.path().filename(), ec);
-    if (ec) {
-      fs::remove_all(tmpdir, ec);
-      throw InputError(path + ": cannot move the exported file into place");
-    }
-  }
-  fs::remove_all(tmpdir, ec);
+  auto* files = new MemoryFiles;  // owned by the exporter from here
+  exporter.SetIOHandler(files);
+  if (exporter.Export(&scene, format_id, target.string()) != AI_SUCCESS)
+    throw InputError(path + ": export failed (" + exporter.GetErrorString() + ")");
+  for (const auto& [name, bytes] : files->files) write_text_file(name, bytes);
 }
 
 }  // namespace

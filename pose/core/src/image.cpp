@@ -1,5 +1,6 @@
 #include "imuposer/core/image.h"
 
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace imuposer {
@@ -20,6 +21,15 @@ Image Image::with_channels(int c) const {
       d[2] = s[2];
       if (c == 4) d[3] = channels == 4 ? s[3] : 255;
     }
+  return out;
+}
+
+Image Image::resized(int w, int h) const {
+  Image out(w, h, channels);
+  const int type = channels == 4 ? CV_8UC4 : CV_8UC3;
+  const cv::Mat in(height, width, type, const_cast<std::uint8_t*>(pixels.data()));
+  cv::Mat dst(h, w, type, out.pixels.data());
+  cv::resize(in, dst, dst.size(), 0, 0, cv::INTER_AREA);
   return out;
 }
 

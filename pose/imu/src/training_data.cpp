@@ -6,11 +6,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <set>
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_lock.h"
 #include "imuposer/core/npz.h"
 #include "imuposer/core/option_error.h"
 #include "imuposer/core/rotation.h"
@@ -144,9 +146,22 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
 
   fs::create_directories(o.out_dir, ec);
   if (ec) throw InputError(o.out_dir + ": cannot create the folder");
+  const fs::path out(o.out_dir), staging = out / ".synth-staging";
+  std::optional<FileLock> lock = FileLock::try_acquire((out / ".synth.lock").string());
+  if (!lock) throw InputError(o.out_dir + ": another `imuposer synth` is writing this folder (wait for it to finish)");
+  fs::remove_all(staging, ec);  // a killed run's partial shards
+  fs::create_directory(staging, ec);
+  if (ec) throw InputError(staging.string() + ": cannot create the folder (" + ec.message() + ")");
+  struct RemoveOnFailure {  // a failed run's shards (the previous dataset stays as it was)
+    fs::path dir;
+    ~RemoveOnFailure() {
+      std::error_code e;
+      if (!dir.empty()) fs::remove_all(dir, e);
+    }
+  } remove_on_failure{staging};
   SynthSummary summary;
   for (const auto& s : subjects) (val.count(s) ? summary.val_subjects : summary.train_subjects).push_back(s);
-  ShardWriter train(o.out_dir, "train", o.shard_frames), valw(o.out_dir, "val", o.shard_frames);
+  ShardWriter train(staging.string(), "train", o.shard_frames), valw(staging.string(), "val", o.shard_frames);
   std::uniform_real_distribution<double> random_turn(0.0, 2 * M_PI),
       calibration_error(-o.heading_error_deg * M_PI / 180, o.heading_error_deg * M_PI / 180);
   for (std::size_t i = 0; i < clips.size(); ++i) {
@@ -199,9 +214,26 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
       {"imus", recorded ? "recorded" : "virtual"},
       {"heading", heading_mode_name(o.heading)},
       {"heading_error_deg", o.heading == HeadingMode::calibrated ? o.heading_error_deg : 0.0}};
-  const fs::path mpath = fs::path(o.out_dir) / "manifest.json";
+  // Commit: the previous manifest's shards, the finished shards moved into place, the new manifest,
+  // then the previous shards the new manifest does not list.
+  const fs::path mpath = out / "manifest.json";
+  std::set<std::string> previous;
+  try {
+    const nlohmann::json old = nlohmann::json::parse(read_text_file(mpath.string(), "synth manifest"));
+    for (const char* split : {"train", "val"})
+      for (const auto& n : old.at(split).at("shards")) previous.insert(n.get<std::string>());
+  } catch (const std::exception&) {  // none, or unreadable: nothing of it to remove
+  }
+  for (const std::vector<std::string>* names : {&train.written, &valw.written})
+    for (const std::string& n : *names) {
+      fs::rename(staging / n, out / n, ec);
+      if (ec) throw InputError((out / n).string() + ": cannot move into place (" + ec.message() + ")");
+      previous.erase(n);
+    }
   write_text_file(mpath.string(), manifest.dump(2) + "\n");
-  return summary;
+  for (const std::string& n : previous)
+    if (fs::path(n).filename() == fs::path(n)) fs::remove(out / n, ec);  // a plain name in OUT only
+  return summary;  // remove_on_failure removes the (now empty) staging folder
 }
 
 }  // namespace imuposer

@@ -283,13 +283,15 @@ void PoseModel::save_torchscript(const std::string& path) const {
   net.define(src.str());
   root.register_module("net", net);
   root.define("def forward(self, x):\n    return self.net.forward(x)\n");
-  const std::string tmp = temporary_path_for(path);
+  // Serialized in memory, then written by write_text_file (checked, atomic): libtorch's file writer
+  // throws from a destructor when a write fails, which aborted the process on a full disk.
+  std::ostringstream bytes;
   try {
-    root.save(tmp);
+    root.save(bytes);
   } catch (const c10::Error&) {
-    throw InputError(path + ": cannot write");
+    throw InputError(path + ": cannot serialize the TorchScript module");
   }
-  rename_into_place(tmp, path);
+  write_text_file(path, std::move(bytes).str());
 }
 
 PoseModel PoseModel::load_default() {

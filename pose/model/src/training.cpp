@@ -463,12 +463,17 @@ class Trainer {
   void write_checkpoint(int epochs_done) {
     const fs::path tmp = temporary_path_for(ckpt().string());
     ensure_directory(tmp.string());
+    // Serialized in memory, then written by write_text_file: libtorch's file writer throws from a
+    // destructor when a write fails (a full disk aborted the process).
     try {
-      torch::save(net(), (tmp / "network.pt").string());
-      torch::save(*optimizer_, (tmp / "optimizer.pt").string());
-    } catch (const c10::Error&) {
+      std::ostringstream network, optimizer;
+      torch::save(net(), network);
+      torch::save(*optimizer_, optimizer);
+      write_text_file((tmp / "network.pt").string(), std::move(network).str());
+      write_text_file((tmp / "optimizer.pt").string(), std::move(optimizer).str());
+    } catch (const std::exception& e) {
       fs::remove_all(tmp);
-      throw InputError(ckpt().string() + ": cannot write the checkpoint (disk full or not writable?)");
+      throw InputError(ckpt().string() + ": cannot write the checkpoint (" + e.what() + ")");
     }
     std::ostringstream rng_state;
     rng_state << rng_;

@@ -36,7 +36,12 @@ class EncodeQueue {
  public:
   EncodeQueue(VideoWriter& writer, std::size_t capacity)
       : writer_(writer), capacity_(capacity), thread_([this] { run(); }) {}
-  ~EncodeQueue() { close(); }
+  ~EncodeQueue() {  // on unwinding (push rethrew, or drawing threw): join, and drop the error kept
+    try {
+      close();
+    } catch (...) {
+    }
+  }
 
   void push(Image frame) {
     std::unique_lock lock(m_);
@@ -109,7 +114,8 @@ Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& pre
 
 PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted,
                                   const ComparisonOptions& o, const std::string& out,
-                                  const std::function<void(int, int)>& progress) {
+                                  const std::function<void(int, int)>& progress,
+                                  const std::function<void(int, const Image&)>& on_frame) {
   if (truth.frame_count() != predicted.frame_count())
     throw InputError("the truth has " + std::to_string(truth.frame_count()) + " frames, the prediction " +
                      std::to_string(predicted.frame_count()) + " (same length and rate needed)");
@@ -133,6 +139,7 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   Compositor compositor(o.width, o.height);
   FrameOverlay overlay;
   overlay.combination = o.combination;
+  overlay.title = o.title;
   if (!parse_devices(o.combination, overlay.devices)) overlay.devices = {};
   overlay.colour_map = o.colour_map;
   overlay.error_max_m = o.error_max_m;
@@ -153,6 +160,7 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
     overlay.mpjve_cm = errors.frame_mpjve_cm[f];
     overlay.mpjpe_cm = errors.frame_mpjpe_cm[f];
     compositor.draw(frame, overlay);
+    if (on_frame) on_frame(f, frame);
     queue.push(frame);
     if (progress) progress(f + 1, truth.frame_count());
   }

@@ -2,6 +2,7 @@
 
 #include <cairo.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -25,7 +26,10 @@ struct Compositor::Impl {
     if (surface) cairo_surface_destroy(surface);
   }
 
-  double unit() const { return height / 720.0; }  // 1 at 720p
+  double unit() const {  // 1 at 720p; see the header
+    const double r = height / 720.0;
+    return r >= 1 ? r : std::pow(r, 0.6);
+  }
 
   void text(const std::string& s, double x, double y, double size, double r, double g, double b, double align = 0.0) {
     cairo_set_font_size(cr, size * unit());
@@ -96,7 +100,7 @@ struct Compositor::Impl {
     for (int k = 0; k <= 4; ++k) {
       const double v = max_m * k / 4.0, ty = y + bar_h * (1 - k / 4.0);
       char label[32];
-      std::snprintf(label, sizeof label, "%.2g", v);
+      std::snprintf(label, sizeof label, "%g", v);
       cairo_move_to(cr, x + bar_w, ty);
       cairo_line_to(cr, x + bar_w + 4 * u, ty);
       cairo_stroke(cr);
@@ -152,6 +156,7 @@ void Compositor::draw(Image& image, const FrameOverlay& o) {
     m.text(std::to_string(o.devices.size()) + (o.devices.size() == 1 ? " device location" : " device locations"),
            110 * u, 126 * u, 15, 0.35, 0.35, 0.38);
   }
+  if (!o.title.empty()) m.text(o.title, 22 * u, m.height - 52 * u, 20, 0.12, 0.12, 0.14);
   char line[128];
   std::snprintf(line, sizeof line, "t = %.2f s   frame %d / %d", o.time_s, o.frame + 1, o.frames);
   m.text(line, 22 * u, m.height - 24 * u, 18, 0.2, 0.2, 0.22);

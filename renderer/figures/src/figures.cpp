@@ -4,6 +4,7 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,13 +48,21 @@ void text(cairo_t* cr, const std::string& s, double x, double y, double size, do
   cairo_restore(cr);
 }
 
-// A bar chart: categories along x, `values[series][category]` (NaN: no bar), optional error bars.
+// The number of device locations of a group named like "wrist+pocket" (its '+'-joined parts).
+int group_devices(const std::string& group) {
+  return 1 + static_cast<int>(std::count(group.begin(), group.end(), '+'));
+}
+
+// A bar chart: categories along x (with `x_label` under them), `values[series][category]` (NaN: no
+// bar), optional error bars (`error_note` says what they are, bottom right). Categories are
+// banded by their device count (group_devices): a line between bands, "N device(s)" over each.
 void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const std::string& y_label,
-               const std::vector<std::string>& categories, const std::vector<std::string>& series_labels,
-               const std::vector<std::vector<double>>& values, const std::vector<std::vector<double>>& errors) {
+               const std::string& x_label, const std::vector<std::string>& categories,
+               const std::vector<std::string>& series_labels, const std::vector<std::vector<double>>& values,
+               const std::vector<std::vector<double>>& errors, const std::string& error_note) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  const double left = 70, right = 20, top = 50, bottom = 150;
+  const double left = 70, right = 20, top = 62, bottom = 150;
   const double pw = W - left - right, ph = H - top - bottom;
   double vmax = 0;
   for (std::size_t s = 0; s < values.size(); ++s)
@@ -102,6 +111,24 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
     text(cr, categories[c], left + (c + 0.5) * cw + 4, top + ph + 12, 11, 1.0, -M_PI / 4);
   }
+  text(cr, x_label, left + pw / 2, H - 12, 13, 0.5);
+  for (std::size_t c = 0; c < categories.size();) {  // device-count bands
+    std::size_t end = c;
+    const int n = group_devices(categories[c]);
+    while (end < categories.size() && group_devices(categories[end]) == n) ++end;
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    text(cr, std::to_string(n) + (n == 1 ? " device" : " devices"), left + (c + end) * cw / 2, top - 8, 12, 0.5);
+    if (c > 0) {
+      cairo_set_source_rgb(cr, 0.6, 0.6, 0.62);
+      const double dash = 4;
+      cairo_set_dash(cr, &dash, 1, 0);
+      cairo_move_to(cr, left + c * cw, top - 4);
+      cairo_line_to(cr, left + c * cw, top + ph);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
+    c = end;
+  }
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
   cairo_move_to(cr, left, top);
   cairo_line_to(cr, left, top + ph);
@@ -123,6 +150,10 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
     text(cr, series_labels[s], x + 18, y, 12);
+  }
+  if (!error_note.empty()) {
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+    text(cr, error_note, W - right, H - 12, 11, 1.0);  // bottom right, clear of the bars
   }
 }
 
@@ -246,7 +277,9 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   write_figure_files(
       dir, "accuracy_by_group", 900, 480,
       [&](cairo_t* cr, double W, double H) {
-        bar_chart(cr, W, H, "Accuracy across device-location combinations", "MPJVE (cm)", groups, labels, values, sds);
+        bar_chart(cr, W, H, "MPJVE by device-location group (mean of the group's combinations)", "MPJVE (cm)",
+                  "device locations (group)", groups, labels, values, sds,
+                  "whiskers: ±1 SD over the group's combinations");
       },
       written);
   std::vector<std::vector<double>> region(kRegions.size(), std::vector<double>(groups.size(), NAN));
@@ -258,8 +291,8 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   write_figure_files(
       dir, "accuracy_by_region", 900, 480,
       [&](cairo_t* cr, double W, double H) {
-        bar_chart(cr, W, H, "Accuracy across body regions (" + series[0].label + ")", "MPJVE (cm)", groups, kRegions,
-                  region, {});
+        bar_chart(cr, W, H, "MPJVE by body region and device-location group (" + series[0].label + ")",
+                  "MPJVE (cm)", "device locations (group)", groups, kRegions, region, {}, "");
       },
       written);
   // The comparison table: per series, the combinations (supported order) then the device means.
@@ -297,7 +330,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
 
 std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
                                          const std::vector<std::vector<std::string>>& images, ColourMap map,
-                                         double max_m, const std::string& dir) {
+                                         double max_m, const std::string& dir, double image_scale) {
   overlay_font_face();  // fails early (before loading images) when the font is missing
   std::vector<cairo_surface_t*> loaded;
   double cell_w = 320, cell_h = 180;
@@ -309,12 +342,13 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
         cairo_surface_destroy(img);
         throw InputError(f + ": cannot read the image");
       }
-      cell_w = cairo_image_surface_get_width(img);
-      cell_h = cairo_image_surface_get_height(img);
+      cell_w = image_scale * cairo_image_surface_get_width(img);
+      cell_h = image_scale * cairo_image_surface_get_height(img);
       loaded.push_back(img);
     }
-  // The left margin fits the longest row label.
-  double left = 40;
+  // The left margin fits the longest row label; the width, at least the caption.
+  const std::string caption = "Each cell: ground truth (left) | prediction coloured by its vertex error (right)";
+  double left = 40, caption_w = 0;
   {
     cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
     cairo_t* cr = cairo_create(scratch);
@@ -325,11 +359,14 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
       cairo_text_extents(cr, r.c_str(), &e);
       left = std::max(left, e.x_advance + 20);
     }
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, caption.c_str(), &e);
+    caption_w = e.x_advance + 16;
     cairo_destroy(cr);
     cairo_surface_destroy(scratch);
   }
-  const double top = 40, bar = 80;
-  const double W = left + columns.size() * cell_w + bar, H = top + rows.size() * cell_h + 10;
+  const double top = 62, bar = 80;
+  const double W = std::max(caption_w, left + columns.size() * cell_w + bar), H = top + rows.size() * cell_h + 10;
   std::vector<std::string> written;
   try {
     write_figure_files(
@@ -338,6 +375,7 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
           cairo_set_source_rgb(cr, 1, 1, 1);
           cairo_paint(cr);
           cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+          text(cr, caption, 8, 22, 13);
           for (std::size_t c = 0; c < columns.size(); ++c)
             text(cr, columns[c], left + (c + 0.5) * cell_w, top - 12, 13, 0.5);
           std::size_t k = 0;
@@ -345,8 +383,12 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
             cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
             text(cr, rows[r], 8, top + r * cell_h + cell_h / 2, 13);
             for (std::size_t c = 0; c < images[r].size(); ++c) {
-              cairo_set_source_surface(cr, loaded[k++], left + c * cell_w, top + r * cell_h);
+              cairo_save(cr);
+              cairo_translate(cr, left + c * cell_w, top + r * cell_h);
+              cairo_scale(cr, image_scale, image_scale);
+              cairo_set_source_surface(cr, loaded[k++], 0, 0);
               cairo_paint(cr);
+              cairo_restore(cr);
             }
           }
           const double bx = left + columns.size() * cell_w + 20, by = top,
@@ -366,6 +408,7 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
             std::snprintf(label, sizeof label, "%.2g m", max_m * s / 2.0);
             text(cr, label, bx + 18, by + bh * (1 - s / 2.0) + 4, 11);
           }
+          text(cr, "vertex error", bx + 7, by - 8, 11, 0.5);
         },
         written);
   } catch (...) {

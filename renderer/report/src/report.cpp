@@ -36,7 +36,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kThumbW = 320, kThumbH = 180;
+constexpr int kThumbW = 320, kThumbH = 180;  // the page's video size: posters (the video's own frame, scaled)
+constexpr int kGridW = 640, kGridH = 360;    // the mesh grid's cells (drawn at half size, sharp in its 2× PNG)
+// Bumped when what an item's files show changes for the same inputs (overlay, posters), so that a rerun
+// redoes items an older build wrote. 2: the sequence's name in the overlay, posters from the video.
+constexpr int kItemRevision = 2;
 
 // FNV-1a, 64 bit: a stable digest of an item's inputs (std::hash is not stable across builds).
 struct Digest {
@@ -112,7 +116,7 @@ std::string model_digest(const PoseModel& model) {
 
 std::string video_digest(const ComparisonOptions& o) {
   std::ostringstream s;
-  s << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/" << static_cast<int>(o.view) << "/"
+  s << "r" << kItemRevision << "/" << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/" << static_cast<int>(o.view) << "/"
     << (o.second_row ? static_cast<int>(*o.second_row) : -1) << "/" << static_cast<int>(o.colour_map) << "/"
     << o.error_max_m << "/" << o.video.crf << "/" << o.video.preset;
   return s.str();
@@ -213,7 +217,8 @@ void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, c
             images.back().push_back(it.grid_thumbs[g].string());
     }
   }
-  write_mesh_grid(row_names, col_names, images, o.video.colour_map, o.video.error_max_m, dir.string());
+  write_mesh_grid(row_names, col_names, images, o.video.colour_map, o.video.error_max_m, dir.string(),
+                  static_cast<double>(kThumbW) / kGridW);
 }
 
 void write_index(const std::vector<Item>& items, const EvalResults& r, const ReportOptions& o, const fs::path& out) {
@@ -234,21 +239,21 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
     << ". Metrics: <a href=\"results.json\">results.json</a>, "
     << "table: <a href=\"figures/table.md\">Markdown</a>, <a href=\"figures/table.tex\">LaTeX</a>, <a "
        "href=\"figures/table.csv\">CSV</a>.</p>\n";
-  h << "<h2>Combinations</h2>\n<table><tr><th>combination</th><th>devices</th><th>MPJVE cm</th><th>MPJPE "
-       "cm</th><th>MPJRE °</th><th>jitter 10² m/s³</th></tr>\n";
+  h << "<h2>Combinations</h2>\n<table><tr><th>combination</th><th>devices</th><th>MPJRE °</th><th>MPJPE "
+       "cm</th><th>MPJVE cm</th><th>jitter 10² m/s³</th></tr>\n";
   char row[256];
   for (const LocationSet& c : o.combinations) {
     const PoseErrors& e = r.combinations.at(c.name());
     std::snprintf(
         row, sizeof row,
         "<tr><td><a href=\"#%s\">%s</a></td><td>%d</td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n",
-        c.name().c_str(), c.name().c_str(), c.size(), e.mpjve_cm, e.mpjpe_cm, e.mpjre_deg, e.jitter);
+        c.name().c_str(), c.name().c_str(), c.size(), e.mpjre_deg, e.mpjpe_cm, e.mpjve_cm, e.jitter);
     h << row;
   }
   for (const auto& [n, e] : r.devices) {
     std::snprintf(row, sizeof row,
                   "<tr><th>%s-device mean</th><td></td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n",
-                  n.c_str(), e.mpjve_cm, e.mpjpe_cm, e.mpjre_deg, e.jitter);
+                  n.c_str(), e.mpjre_deg, e.mpjpe_cm, e.mpjve_cm, e.jitter);
     h << row;
   }
   h << "</table>\n<h2>Figures</h2>\n";
@@ -408,19 +413,24 @@ struct ItemRenderer {
     ensure_directory(it.thumb.parent_path().string());
     ComparisonOptions vo = o.video;
     vo.combination = it.combination.name();
-    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it.video.string());
-    if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kThumbW, kThumbH, AntiAliasing::fxaa});
-    const auto thumbnail = [&](int f, const fs::path& path) {
+    vo.title = it.sequence->name;
+    const int poster_frame = frame_at(o.thumbnail_at, truth.frame_count());
+    Image poster;
+    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it.video.string(), {},
+                                                [&](int f, const Image& frame) {
+                                                  if (f == poster_frame) poster = frame.with_channels(3);
+                                                });
+    write_png(poster.resized(kThumbW, kThumbH), it.thumb.string());  // the page shows the video at this size
+    if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kGridW, kGridH, AntiAliasing::fxaa});
+    const std::vector<double> fractions = grid_fractions(o);
+    for (std::size_t g = 0; g < fractions.size(); ++g) {
+      const int f = frame_at(fractions[g], truth.frame_count());
       write_png(thumbs
                     ->render(comparison_scene(body, truth.frames[f], pred.frames[f], o.video, o.video.view,
-                                              static_cast<double>(kThumbW) / kThumbH))
+                                              static_cast<double>(kGridW) / kGridH))
                     .with_channels(3),
-                path.string());
-    };
-    thumbnail(frame_at(o.thumbnail_at, truth.frame_count()), it.thumb);
-    const std::vector<double> fractions = grid_fractions(o);
-    for (std::size_t g = 0; g < fractions.size(); ++g)
-      thumbnail(frame_at(fractions[g], truth.frame_count()), it.grid_thumbs[g]);
+                it.grid_thumbs[g].string());
+    }
     nlohmann::ordered_json j;
     j["sequence"] = it.sequence->name;
     j["combination"] = it.combination.name();

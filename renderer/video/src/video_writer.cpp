@@ -66,10 +66,28 @@ struct VideoWriter::Impl {
 
   ~Impl() {
     release();
-    if (mp4 && !finished && !tmp.empty()) {
+    if (!finished && !tmp.empty()) {  // the MP4's temporary, or the PNG sequence's staging folder
       std::error_code ec;
-      fs::remove(tmp, ec);
+      fs::remove_all(tmp, ec);
     }
+  }
+
+  static std::string frame_name(int f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", f);
+    return name;
+  }
+
+  // The PNG sequence, complete in its staging folder, replaces the folder's frames: moved in, then
+  // the frames a longer earlier sequence left beyond the new last are removed.
+  void commit_frames() {
+    std::error_code ec;
+    for (int f = 0; f < frames; ++f) {
+      fs::rename(fs::path(tmp) / frame_name(f), fs::path(path) / frame_name(f), ec);
+      if (ec) throw InputError((fs::path(path) / frame_name(f)).string() + ": cannot move into place (" + ec.message() + ")");
+    }
+    for (int f = frames; fs::exists(fs::path(path) / frame_name(f), ec); ++f) fs::remove(fs::path(path) / frame_name(f), ec);
+    fs::remove_all(tmp, ec);
   }
 
   void open_mp4() {
@@ -160,6 +178,13 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   m.height = height;
   m.options = options;
   m.mp4 = is_mp4(path);
+  if (!m.mp4) {  // a folder for frames, unless it names another video or image format
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* other : {".avi", ".mov", ".mkv", ".webm", ".gif", ".m4v", ".mpg", ".mpeg", ".png", ".jpg"})
+      if (ext == other)
+        throw InputError(path + ": unsupported video format '" + ext + "' (expected .mp4, or a folder for PNG frames)");
+  }
   if (width < 2 || height < 2)
     throw InputError(path + ": frames of " + std::to_string(width) + "×" + std::to_string(height) + " are too small");
   check_video_options(options, path);
@@ -178,6 +203,11 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     fs::create_directories(path, ec);
     if (!fs::is_directory(path))
       throw InputError(path + ": cannot create the frame folder" + (ec ? " (" + ec.message() + ")" : ""));
+    // Frames go to a hidden staging folder inside it until finish(): a run killed or stopped by a full
+    // disk leaves the folder's earlier sequence whole.
+    m.tmp = temporary_path_for((fs::path(path) / "frames").string());
+    if (!fs::create_directory(m.tmp, ec))
+      throw InputError(path + ": cannot create the frame folder's staging folder" + (ec ? " (" + ec.message() + ")" : ""));
   }
 }
 
@@ -201,9 +231,7 @@ void VideoWriter::write(const Image& frame) {
                      std::to_string(frame.height) + "×" + std::to_string(frame.channels) + ", the video is " +
                      std::to_string(m.width) + "×" + std::to_string(m.height) + " RGB(A)");
   if (!m.mp4) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%06d.png", m.frames);
-    write_png(frame.with_channels(3), (fs::path(m.path) / name).string());
+    write_png(frame.with_channels(3), (fs::path(m.tmp) / Impl::frame_name(m.frames)).string());
     ++m.frames;
     return;
   }
@@ -235,6 +263,7 @@ void VideoWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) return;
   if (!m.mp4) {
+    m.commit_frames();
     m.finished = true;
     return;
   }

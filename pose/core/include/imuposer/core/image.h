@@ -17,6 +17,9 @@ struct Image {
   }
   // A copy with `c` channels (dropping alpha, or adding an opaque one).
   Image with_channels(int c) const;
+  // A copy scaled to w × h, each output pixel the area-weighted mean of the input pixels it covers
+  // (OpenCV's INTER_AREA: no aliasing when shrinking). std::invalid_argument for a size ≤ 0.
+  Image resized(int w, int h) const;
 };
 
 }  // namespace imuposer

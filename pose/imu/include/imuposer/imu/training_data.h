@@ -12,6 +12,12 @@
 // for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
 // still counts in the split).
 //
+// A run writes its shards into OUT/.synth-staging/ and moves them into place only when all are written,
+// then manifest.json, then removes the shards of the previous manifest that the new one does not list:
+// a run killed or stopped by a full disk before that leaves the previous dataset whole (moving the
+// finished files is a few renames). One run at a time per folder: a second concurrent run into the same
+// OUT is refused (InputError) through the lock OUT/.synth.lock.
+//
 // With `imu_dir` the IMUs are not synthesized: each clip's recorded IMU file (imu/imu_file.h; the same
 // relative path below imu_dir, as `dataset import` writes them) is resampled to 25 Hz and turned about
 // the vertical with its motion (the heading mode applies to both). Recorded IMUs cannot be mirrored (a

@@ -26,8 +26,9 @@ struct ComparisonOptions {
   View view = View::front;
   std::optional<View> second_row;  // another view below (each row half the height)
   ColourMap colour_map = ColourMap::white_red;
-  double error_max_m = 1.0;
+  double error_max_m = 0.5;  // the colour map's top: typical per-vertex errors (5–30 cm) stay distinguishable
   std::string combination;  // shown with its pictogram when it names a location set
+  std::string title;        // the sequence's name, shown bottom left (empty: none)
   VideoOptions video;       // fps is taken from the motions
 };
 
@@ -38,9 +39,11 @@ Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& pre
                        const ComparisonOptions& options, View view, double aspect);
 
 // `truth` and `predicted` must have the same frame count and fps (InputError otherwise, naming both
-// counts). Returns the sequence's metrics (metrics.h). `progress(done, total)` after each frame.
+// counts). Returns the sequence's metrics (metrics.h). `progress(done, total)` after each frame;
+// `on_frame(f, image)` with each composed frame (RGBA, overlay drawn) as it goes to the encoder.
 PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted,
                                   const ComparisonOptions& options, const std::string& out,
-                                  const std::function<void(int, int)>& progress = {});
+                                  const std::function<void(int, int)>& progress = {},
+                                  const std::function<void(int, const Image&)>& on_frame = {});
 
 }  // namespace imuposer

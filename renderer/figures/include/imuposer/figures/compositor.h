@@ -1,7 +1,9 @@
 // The overlay of a comparison frame, drawn with cairo in DejaVu Sans (FreeType, anti-aliased) over a
 // rendered image: a label over each panel column, the combination's name with a body pictogram
 // marking which of the 5 locations carry a device, time and frame, this frame's MPJVE and MPJPE, and
-// a colour bar of the error map with its units. Sizes scale with the image height (legible at 720p).
+// a colour bar of the error map with its units, and the sequence's title. Sizes scale with the image
+// height: in proportion from 720p up, more slowly below it (as height^0.6), so that a 360p video's text
+// stays about 9 px or more.
 #pragma once
 #include <cmath>
 #include <memory>
@@ -18,12 +20,13 @@ struct FrameOverlay {
   std::vector<std::string> panel_labels = {"Ground truth",
                                            "Prediction (vertex error)"};  // one per column, left to right
   std::string combination;                                                // e.g. "lw_rp_h"; empty: no name or pictogram
+  std::string title;                                                      // the sequence's name, bottom left; empty: none
   LocationSet devices;                                                    // lit in the pictogram
   int frame = 0, frames = 0;                                              // 0-based frame of `frames`
   double time_s = 0;
   double mpjve_cm = NAN, mpjpe_cm = NAN;  // NaN: not shown
   ColourMap colour_map = ColourMap::white_red;
-  double error_max_m = 1.0;  // the colour bar spans 0 … this
+  double error_max_m = 0.5;  // the colour bar spans 0 … this
 };
 
 class Compositor {

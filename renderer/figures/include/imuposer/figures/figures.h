@@ -28,10 +28,12 @@ std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
 // Writes the files above into `dir` (created); returns their paths. InputError for an unwritable folder.
 std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir);
 
-// sample_meshes.svg/.pdf/.png in `dir`: images[row][column] (PNG files, all one size) under column labels
-// and beside row labels, with the colour bar of `map` over 0 … max_m metres. Returns the paths.
+// sample_meshes.svg/.pdf/.png in `dir`: images[row][column] (PNG files, all one size; each a truth |
+// prediction pair, as the caption says) under column labels and beside row labels, with the colour bar
+// of `map` over 0 … max_m metres. A cell is `image_scale` × the image's pixel size in figure units (the
+// PNG is drawn at 2×: 0.5 shows images at their own resolution there). Returns the paths.
 std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, const std::vector<std::string>& columns,
                                          const std::vector<std::vector<std::string>>& images, ColourMap map,
-                                         double max_m, const std::string& dir);
+                                         double max_m, const std::string& dir, double image_scale = 1.0);
 
 }  // namespace imuposer

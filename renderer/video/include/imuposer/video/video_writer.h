@@ -27,7 +27,9 @@ void check_video_options(const VideoOptions& options, const std::string& what);
 
 class VideoWriter {
  public:
-  // `path` ending in .mp4: H.264/MP4; anything else is a folder for frame_000000.png, ….
+  // `path` ending in .mp4: H.264/MP4; anything else but another video or image extension (.avi, .mov,
+  // .mkv, .webm, .gif, .m4v, .mpg, .mpeg, .png, .jpg: refused) is a folder for frame_000000.png, …,
+  // staged in a hidden folder inside it and moved in by finish().
   // Throws InputError naming the path for an unwritable place, and for bad options (fps ≤ 0, crf out of
   // range, unknown preset, a size below 2 × 2).
   VideoWriter(const std::string& path, int width, int height, const VideoOptions& options = {});
