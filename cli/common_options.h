@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "image_size.h"
 #include "imuposer/core/error.h"
@@ -53,6 +54,17 @@ CLI::Validator parsed_by(Parse parse, const std::string& description) {
 // A combination name (lw_rp_h, …; device_model.h's parse_location_set).
 inline CLI::Validator combination_check() {
   return parsed_by([](const std::string& v) { parse_location_set(v); }, "COMBINATION");
+}
+
+// Each name of a --combos list is a combination (a usage error otherwise; a name listed twice is the
+// list's problem, parse_combination_list's InputError, exit 1).
+inline void check_combination_names(const std::vector<std::string>& names, const std::string& flag) {
+  for (const std::string& n : names)
+    if (n != "all") try {
+        parse_location_set(n);
+      } catch (const InputError& e) {
+        throw CLI::ValidationError(flag, e.what());
+      }
 }
 
 // --size WIDTHxHEIGHT (16–8192 each; parsed by renderer parse_image_size). `note` is appended in brackets.

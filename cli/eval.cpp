@@ -51,6 +51,7 @@ void add_eval(CLI::App& app) {
       throw CLI::ValidationError("--record", "needs --model FILE (the shipped model is built in)");
     check_output_file(*out, "--out");
     if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
+      check_combination_names(*combos, "--combos");
       o->combinations = parse_combination_list(*combos, "--combos");
     }
     if (!noise_model->empty()) {

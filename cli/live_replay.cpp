@@ -93,7 +93,7 @@ std::pair<Location, double> parse_at(const std::string& text, const std::string&
     if (used != seconds.size() || !std::isfinite(t) || t < 0) throw std::invalid_argument(text);
     return {static_cast<Location>(l), t};
   } catch (const std::exception&) {
-    throw InputError(flag + " " + text + ": expected LOCATION@SECONDS, seconds ≥ 0 (e.g. lw@3.5)");
+    throw CLI::ValidationError(flag, text + ": expected LOCATION@SECONDS, seconds ≥ 0 (e.g. lw@3.5)");
   }
 }
 

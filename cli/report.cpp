@@ -89,6 +89,7 @@ void add_report(CLI::App& app) {
         std::vector<std::string> names;
         std::stringstream list(a->combos);
         for (std::string c; std::getline(list, c, ',');) names.push_back(c);
+        check_combination_names(names, "--combos");
         o.combinations = parse_combination_list(names, "--combos");
       }
       o.model = a->model;

@@ -64,15 +64,31 @@ inline int stdout_written() {
   return 1;
 }
 
+// `--out ""` (or `--out=`): a usage error for every command, before any work.
+inline int refuse_empty_out(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out=" || (a == "--out" && i + 1 < argc && argv[i + 1][0] == '\0')) {
+      std::cerr << "imuposer: error: --out: an empty path (give a file or folder name) (see --help)\n";
+      return 2;
+    }
+  }
+  return 0;
+}
+
 inline int run_app(CLI::App& app, int argc, char** argv) {
   if (const int rc = refuse_unknown_command(app, argc, argv)) return rc;
+  if (const int rc = refuse_empty_out(argc, argv)) return rc;
   keep_stdout_for_output(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command's own result code (imgdiff: 1 different, 2 unreadable)
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {  // --help, --version
+      app.exit(e);
+      return stdout_written();
+    }
     std::cerr << "imuposer: error: " << one_line(e.what()) << " (see --help)\n";
     return 2;
   } catch (const imuposer::InputError& e) {
