@@ -26,10 +26,10 @@ namespace {
 constexpr std::array<std::string_view, 10> kPresets = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
                                                        "medium",    "slow",      "slower",   "veryslow", "placebo"};
 
-bool is_mp4(const std::string& path) {
+std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".mp4";
+  return ext;
 }
 
 }  // namespace
@@ -177,10 +177,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   m.width = width;
   m.height = height;
   m.options = options;
-  m.mp4 = is_mp4(path);
+  const std::string ext = lower_extension(path);
+  m.mp4 = ext == ".mp4";
   if (!m.mp4) {  // a folder for frames, unless it names another video or image format
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     for (const char* other : {".avi", ".mov", ".mkv", ".webm", ".gif", ".m4v", ".mpg", ".mpeg", ".png", ".jpg"})
       if (ext == other)
         throw InputError(path + ": unsupported video format '" + ext + "' (expected .mp4, or a folder for PNG frames)");
