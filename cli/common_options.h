@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -118,18 +119,25 @@ inline void add_preset_option(CLI::App& cmd, std::string& preset, const std::str
                              "veryslow", "placebo"}));
 }
 
+// The whole of `text` as a finite number (std::nullopt for "", "3x", "nan", "inf", out of double's range).
+inline std::optional<double> parse_finite(const std::string& text) {
+  double x = 0;
+  std::size_t used = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
 // A finite number in [lo, hi] (CLI11's Range lets NaN and, with an infinite bound, inf through).
 inline CLI::Validator finite_range(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& v) -> std::string {
-        double x = 0;
-        std::size_t used = 0;
-        try {
-          x = std::stod(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != v.size() || !std::isfinite(x) || x < lo || x > hi) {
+        const std::optional<double> x = parse_finite(v);
+        if (!x || *x < lo || *x > hi) {
           std::ostringstream s;
           s << "'" << v << "' is not a number in [" << lo << ", " << hi << "]";
           return s.str();
@@ -165,11 +173,11 @@ CLI::Option* add_seed_option(CLI::App& cmd, Seed& seed, const std::string& what)
 // Before the work: `path` (given as `flag`) can be written — through a symlink, the file it names:
 // that file's folder exists and it is not a folder itself (nor a symlink loop). A standard stream, a
 // FIFO or a character device passes when `streams_ok` (outputs written with write_text_file: JSON,
-// PNG, …) and is refused otherwise (npz, MP4, meshes). InputError naming both otherwise.
+// PNG, …) and is refused otherwise (npz, MP4, meshes). InputError naming both otherwise. (An empty
+// `--out` never gets here: run_app refuses it for every command as a usage error.)
 inline void check_output_file(const std::string& path, const std::string& flag, bool streams_ok = true) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (path.empty()) throw CLI::ValidationError(flag, "an empty path (give a file name)");
   if (streams_ok && written_directly(path)) return;
   std::string target;
   try {

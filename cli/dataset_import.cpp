@@ -26,6 +26,7 @@
 #include "command_table.h"
 #include "commands.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/dip_imu.h"
@@ -44,9 +45,7 @@ struct Source {
 };
 
 bool has_extension(const fs::path& p, const std::string& ext) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ext;
+  return lower_extension(p) == ext;
 }
 
 // SUBJECT/…/NAME.pkl below `in` → subject SUBJECT, name …/NAME; a file directly in `in` (or `in`

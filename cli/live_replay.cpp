@@ -87,11 +87,9 @@ std::pair<Location, double> parse_at(const std::string& text, const std::string&
     if (s.size() != 1) throw std::invalid_argument(text);
     int l = 0;
     while (!s.has(static_cast<Location>(l))) ++l;
-    std::size_t used = 0;
-    const std::string seconds = text.substr(at + 1);
-    const double t = std::stod(seconds, &used);
-    if (used != seconds.size() || !std::isfinite(t) || t < 0) throw std::invalid_argument(text);
-    return {static_cast<Location>(l), t};
+    const std::optional<double> t = parse_finite(text.substr(at + 1));
+    if (!t || *t < 0) throw std::invalid_argument(text);
+    return {static_cast<Location>(l), *t};
   } catch (const std::exception&) {
     throw CLI::ValidationError(flag, text + ": expected LOCATION@SECONDS, seconds ≥ 0 (e.g. lw@3.5)");
   }

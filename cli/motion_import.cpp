@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "command_table.h"
 #include "commands.h"
@@ -19,6 +20,7 @@
 #include "flag_names.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/motion/retarget_map.h"
 #include "progress.h"
@@ -35,18 +37,12 @@ double parse_units(const std::string& text) {
   if (text == "cm") return 0.01;
   if (text == "mm") return 0.001;
   if (text == "in") return 0.0254;
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && v > 0 && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
+  if (const std::optional<double> v = parse_finite(text); v && *v > 0) return *v;
   throw InputError("--units " + text + ": expected m, dm, cm, mm, in or metres per file unit (> 0)");
 }
 
 bool is_motion_file(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string e = lower_extension(p);
   return e == ".bvh" || e == ".amc" || e == ".npz";
 }
 

@@ -9,6 +9,7 @@ add_executable(imuposer_tests
   core/pickle_test.cpp
   core/rotation_test.cpp
   core/text_file_test.cpp
+  core/held_temporary_test.cpp
   body/body_model_io_test.cpp
   body/forward_kinematics_test.cpp
   body/makehuman_import_test.cpp

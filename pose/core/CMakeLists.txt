@@ -8,6 +8,7 @@ imuposer_part(core
   src/rotation.cpp
   src/text_file.cpp
   src/file_lock.cpp
+  src/held_temporary.cpp
   src/image.cpp
   src/image_io.cpp
   src/image_diff.cpp

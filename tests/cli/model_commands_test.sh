@@ -93,6 +93,21 @@ done
 frames=$("$bin" motion info "$tmp/p.npz" --json | sed -n 's/.*"frames": \([0-9]*\).*/\1/p')
 "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/pngs" >/dev/null 2>&1
 check "render → one PNG per frame" test "$(ls "$tmp/pngs" | wc -l)" -eq "$frames"
+# A render killed mid-write (kill -9) leaves its hidden temporary; the next render of the same output
+# removes it once it is 10 minutes old and no process holds it (aged here with touch).
+mkdir "$tmp/killed"
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 1280x720 --out "$tmp/killed/k.mp4" >/dev/null 2>&1 &
+victim=$!
+for _ in $(seq 400); do compgen -G "$tmp/killed/.k.mp4.*.tmp" >/dev/null && break; sleep 0.05; done
+kill -9 $victim 2>/dev/null; wait $victim 2>/dev/null
+left=$(compgen -G "$tmp/killed/.k.mp4.*.tmp")
+check "a killed render leaves its temporary (and no output)" test -n "$left" -a ! -e "$tmp/killed/k.mp4"
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lw_rp_h --size 320x180 --out "$tmp/killed/k.mp4" >/dev/null 2>&1
+check "a recent one stays" test -e "$left"
+touch -d '20 minutes ago' $left
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --combo lw_rp_h --size 320x180 --out "$tmp/killed/k.mp4" >/dev/null 2>&1
+check "the next render removes it once old" test -z "$(ls -A "$tmp/killed" | grep -v '^k.mp4$')"
+check "…and writes its own" cmp -s "$tmp/cmp.mp4" "$tmp/killed/k.mp4"
 "$bin" predict --model "$tmp/m.npz" --imu "$tmp/shards/train_0000.npz" --combo h --out "$tmp/other.npz" >/dev/null
 expect_error "render: mismatched lengths" "not the same sequence?" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/other.npz" --size 320x180 --out "$tmp/x.mp4"
 expect_error "render: missing truth" "$tmp/none.npz" "$bin" render --truth "$tmp/none.npz" --pred "$tmp/p.npz" --out "$tmp/x.mp4"
@@ -141,6 +156,8 @@ expect_error "spec: unsupported combination" "'lw_rw_lp_rp' is not one of the 24
 echo '{"sequences": ["gone.npz"]}' >"$tmp/motions/a/spec2.json"
 expect_error "spec: missing file" "gone.npz: no such file" "$bin" report "$tmp/motions/a/spec2.json" --out "$tmp/r2"
 expect_error "report: unwritable folder" "cannot create the folder" "$bin" report --motions "$tmp/motions/a" --out /proc/imuposer_report
+expect_error "report: a broken model" "junk.pt: not a TorchScript module" "$bin" report --motions "$tmp/motions/a" --model "$tmp/junk.pt" --out "$tmp/r_junk"
+check "report: a broken model leaves no folder" test ! -e "$tmp/r_junk"
 expect_error "report: bad shard" "K must be 1 … N" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r2" --shard 3/2
 expect_error "figure: not results" "missing key 'combinations'" "$bin" figure "$tmp/motions/a/spec.json" --out "$tmp/figs2"
 rm -f "$tmp/motions/a/spec.json" "$tmp/motions/a/spec2.json"
@@ -225,6 +242,8 @@ if mount -t tmpfs -o size=4m tmpfs "$tmp/full" 2>/dev/null; then
   expect_exit "full disk: body export" 1 "No space left on device" "$bin" body export --out "$tmp/full/keep.ply"
   expect_exit "full disk: model convert .pt" 1 "No space left on device" "$bin" model convert --model "$tmp/m.npz" --out "$tmp/full/keep.pt"
   expect_exit "full disk: render a PNG sequence" 1 "No space left on device" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/full/frames"
+  expect_exit "full disk: render a PNG sequence into a new folder" 1 "No space left on device" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/full/new_frames"
+  check "full disk: the new frame folder removed" test ! -e "$tmp/full/new_frames"
   "$bin" synth --motions "$tmp/motions" --out "$tmp/full/shards" --val-subjects b --seed 1 >/dev/null 2>"$tmp/synth_full.err"
   check "full disk: synth over a dataset exits 1" test $? -eq 1
   check "full disk: synth says why" grep -qF "No space left on device" "$tmp/synth_full.err"

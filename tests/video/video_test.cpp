@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 
 #include "imuposer/core/image_io.h"
+#include "imuposer/core/text_file.h"
 #include "imuposer/video/video_reader.h"
 #include "imuposer/video/video_writer.h"
 #include "test_support.h"
@@ -142,6 +145,41 @@ TEST(Video, BadInputAndAbandonedWritersLeaveNothing) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temporary left: " << e.path();
   EXPECT_NE(error_of([&] { read_video((dir / "missing.mp4").string()); }).find("missing.mp4: cannot open as a video"),
             std::string::npos);
+  {
+    VideoWriter v((dir / "new_frames").string(), 40, 30);
+    v.write(test_frame(40, 30, 0));
+  }  // abandoned: the frame folder it created goes too
+  EXPECT_FALSE(fs::exists(dir / "new_frames"));
+}
+
+// What runs killed mid-write (kill -9: no destructor) leave — a half MP4, a PNG staging folder — is
+// removed by the next writer of the same output once untouched for 10 minutes; a fresh one stays
+// (it may be a live writer's on a host whose flocks this one cannot see).
+TEST(Video, KilledRunsTemporariesAreRemovedByTheNextWriter) {
+  const fs::path dir = test::scratch_dir();
+  const std::string mp4 = (dir / "clip.mp4").string();
+  const fs::path frames = dir / "frames";
+  fs::create_directories(frames);
+  const std::string old_mp4 = temporary_path_for(mp4), fresh_mp4 = temporary_path_for(mp4);
+  const std::string old_staging = temporary_path_for((frames / "frames").string());
+  std::ofstream(old_mp4) << "half";
+  std::ofstream(fresh_mp4) << "half";
+  fs::create_directories(old_staging);
+  std::ofstream(fs::path(old_staging) / "frame_000000.png") << "half";
+  const auto twenty_minutes_ago = fs::file_time_type::clock::now() - std::chrono::minutes(20);
+  fs::last_write_time(old_mp4, twenty_minutes_ago);
+  fs::last_write_time(old_staging, twenty_minutes_ago);
+
+  VideoWriter v(mp4, 64, 64);
+  v.write(test_frame(64, 64, 0));
+  v.finish();
+  EXPECT_FALSE(fs::exists(old_mp4));
+  EXPECT_TRUE(fs::exists(fresh_mp4));
+  VideoWriter p(frames.string(), 40, 30);
+  p.write(test_frame(40, 30, 0));
+  p.finish();
+  EXPECT_FALSE(fs::exists(old_staging));
+  EXPECT_TRUE(fs::exists(frames / "frame_000000.png"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/pickle.h"
 
 namespace imuposer {
@@ -240,9 +241,7 @@ NpzArchive body_model_to_npz(const BodyModel& b) {
 }
 
 BodyModel load_body_model(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".pkl") return body_model_from_pickle(path);
+  if (lower_extension(path) == ".pkl") return body_model_from_pickle(path);
   return body_model_from_npz(read_npz(path), path);
 }
 

@@ -136,7 +136,7 @@ std::string temporary_path_for(const std::string& path) {
   return (p.parent_path() / ("." + name + suffix)).string();
 }
 
-void remove_temporaries_of(const std::string& path) {
+std::vector<std::string> temporaries_of(const std::string& path) {
   std::string target = path;  // where temporary_path_for puts them
   try {
     target = output_target(path);
@@ -147,16 +147,24 @@ void remove_temporaries_of(const std::string& path) {
   const std::string name = p.filename().string();
   std::error_code ec;
   static const std::regex pattern(R"(\.(.+)\.[0-9]+-[0-9a-f]{8}-[0-9]+\.tmp)");
+  std::vector<std::string> found;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string f = it->path().filename().string();
     std::smatch m;
     if (!std::regex_match(f, m, pattern)) continue;
     const std::string stem = m[1];
     // NAME itself, or NAME shortened to fit 255 bytes (then the name is within 3 bytes of the limit).
-    if (stem == name || (name.compare(0, stem.size(), stem) == 0 && f.size() + 3 >= 255)) {
-      std::error_code ignored;
-      fs::remove_all(it->path(), ignored);
-    }
+    if (stem == name || (name.compare(0, stem.size(), stem) == 0 && f.size() + 3 >= 255))
+      found.push_back(it->path().string());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+void remove_temporaries_of(const std::string& path) {
+  for (const std::string& t : temporaries_of(path)) {
+    std::error_code ignored;
+    fs::remove_all(t, ignored);
   }
 }
 

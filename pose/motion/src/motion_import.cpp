@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/option_error.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/motion/asf_amc_reader.h"
@@ -14,11 +15,6 @@ namespace imuposer {
 namespace fs = std::filesystem;
 
 namespace {
-std::string lower_extension(const std::string& path) {
-  std::string e = fs::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
 }  // namespace
 
 std::string find_asf_for(const std::string& amc) {

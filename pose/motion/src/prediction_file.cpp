@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/npy.h"
 #include "imuposer/core/pickle.h"
 #include "imuposer/core/rotation.h"
@@ -48,9 +49,7 @@ Motion motion_from_pose_array(const NpyArray& a, double fps, const std::string& 
 }
 
 Motion read_prediction(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lower_extension(path);
   if (ext == ".npy")
     return motion_from_pose_array(parse_npy(read_binary_file(path, "prediction"), path), kOfficialPredictionFps, path);
   if (ext == ".pt") {  // torch.save(tensor) of the official model's output

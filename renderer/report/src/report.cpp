@@ -485,8 +485,8 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
                          const std::function<void(int, int, long)>& progress) {
   check_report_options(o);
   const fs::path out(o.out_dir);
+  const PoseModel model = PoseModel::load_or_default(o.model);  // a bad --model leaves no folder behind
   prepare_output_folder(out);
-  const PoseModel model = PoseModel::load_or_default(o.model);
   EstimateOptions estimate_options;  // default refinement weights
   estimate_options.refine = o.refine;
   estimate_options.online = o.online;

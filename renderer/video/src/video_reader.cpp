@@ -12,6 +12,7 @@ extern "C" {
 
 #include "av_error.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/text_file.h"
 
 namespace imuposer {
@@ -52,10 +53,6 @@ TopLevelBoxes walk_top_level_boxes(const std::string& path) {
   }
   out.tile_file = offset == file_size && seen_moov && seen_mdat;
   return out;
-}
-
-bool is_mp4_name(const std::string& path) {
-  return path.size() > 4 && path.compare(path.size() - 4, 4, ".mp4") == 0;
 }
 
 struct Resources {
@@ -142,7 +139,7 @@ VideoInfo read_video(const std::string& path, const std::function<void(const Ima
 
 VideoInfo probe_video(const std::string& path) {
   require_regular_file(path, "video");
-  const bool mp4 = is_mp4_name(path);
+  const bool mp4 = lower_extension(path) == ".mp4";
   const TopLevelBoxes boxes = mp4 ? walk_top_level_boxes(path) : TopLevelBoxes{};
   if (mp4 && !boxes.tile_file) throw InputError(path + ": damaged MP4 (its boxes do not fill the file exactly)");
   Resources r;

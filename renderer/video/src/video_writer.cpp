@@ -11,10 +11,13 @@ extern "C" {
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include "av_error.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
+#include "imuposer/core/held_temporary.h"
 #include "imuposer/core/image_io.h"
 #include "imuposer/core/text_file.h"
 
@@ -26,17 +29,12 @@ namespace {
 constexpr std::array<std::string_view, 10> kPresets = {"ultrafast", "superfast", "veryfast", "faster",   "fast",
                                                        "medium",    "slow",      "slower",   "veryslow", "placebo"};
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 }  // namespace
 
 struct VideoWriter::Impl {
-  std::string path, tmp;
-  bool mp4 = false, finished = false;
+  std::string path, tmp;  // tmp: held->path()
+  std::optional<HeldTemporary> held;  // the MP4's temporary, or the PNG sequence's staging folder
+  bool mp4 = false, finished = false, created_folder = false;
   int width = 0, height = 0, enc_w = 0, enc_h = 0, frames = 0;
   VideoOptions options;
   AVFormatContext* fmt = nullptr;
@@ -66,9 +64,10 @@ struct VideoWriter::Impl {
 
   ~Impl() {
     release();
-    if (!finished && !tmp.empty()) {  // the MP4's temporary, or the PNG sequence's staging folder
+    if (!finished) {
       std::error_code ec;
-      fs::remove_all(tmp, ec);
+      if (!tmp.empty()) fs::remove_all(tmp, ec);
+      if (created_folder) fs::remove(path, ec);  // the frame folder this writer made, if still empty
     }
   }
 
@@ -91,7 +90,9 @@ struct VideoWriter::Impl {
   }
 
   void open_mp4() {
-    tmp = temporary_path_for(path);
+    remove_abandoned_temporaries_of(path);  // of killed runs
+    held.emplace(path, HeldTemporary::Kind::file);
+    tmp = held->path();
     if (avformat_alloc_output_context2(&fmt, nullptr, "mp4", tmp.c_str()) < 0 || !fmt)
       fail("cannot set up an MP4 muxer", -1);
     const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
@@ -199,14 +200,16 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     m.rgb.assign(static_cast<std::size_t>(m.enc_w) * m.enc_h * 3, 0);
   } else {
     std::error_code ec;
+    m.created_folder = !fs::exists(path, ec);
     fs::create_directories(path, ec);
     if (!fs::is_directory(path))
       throw InputError(path + ": cannot create the frame folder" + (ec ? " (" + ec.message() + ")" : ""));
     // Frames go to a hidden staging folder inside it until finish(): a run killed or stopped by a full
     // disk leaves the folder's earlier sequence whole.
-    m.tmp = temporary_path_for((fs::path(path) / "frames").string());
-    if (!fs::create_directory(m.tmp, ec))
-      throw InputError(path + ": cannot create the frame folder's staging folder" + (ec ? " (" + ec.message() + ")" : ""));
+    const std::string staging_for = (fs::path(path) / "frames").string();
+    remove_abandoned_temporaries_of(staging_for);  // of killed runs
+    m.held.emplace(staging_for, HeldTemporary::Kind::folder);
+    m.tmp = m.held->path();
   }
 }
 

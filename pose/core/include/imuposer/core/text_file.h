@@ -47,6 +47,9 @@ std::string output_target(const std::string& path);
 // usual 255-byte file-name limit. Unique per process and per call, also across hosts sharing a folder.
 std::string temporary_path_for(const std::string& path);
 
+// Every temporary (file or folder) temporary_path_for made for `path`, of any process, in name order.
+std::vector<std::string> temporaries_of(const std::string& path);
+
 // Removes every temporary (file or folder) temporary_path_for made for `path`, of any process: for a
 // caller that knows no one else writes `path` now (it holds the item's lock), so what is left is
 // from a killed run.
