@@ -25,7 +25,9 @@ void add_demo(CLI::App& app) {
   auto size = std::make_shared<std::string>("640x360");
   cmd->add_option("--out", *out, "Output folder")->default_val("out/demo");
   add_size_option(*cmd, *size, "640x360");
-  cmd->callback([out, size] {
+  auto aa = std::make_shared<std::string>("fxaa");
+  add_aa_option(*cmd, *aa);
+  cmd->callback([out, size, aa] {
     const BodyModel body = load_default_body();
     ReportOptions o;
     o.title = "imuposer demo: motion capture × 24 device-location combinations (shipped model, refined)";
@@ -33,6 +35,7 @@ void add_demo(CLI::App& app) {
     for (auto& [name, motion] : sample_clips()) o.sequences.push_back({name, std::move(motion), std::nullopt, ""});
     if (o.sequences.empty()) throw InputError("this build has no sample clips (samples/mocap/*.npz)");
     parse_size(*size, o.video.width, o.video.height);
+    o.video.anti_aliasing = parse_anti_aliasing(*aa);
     o.out_dir = *out;
     const Progress progress("demo", "items");
     const ReportSummary s =

@@ -33,7 +33,8 @@ void print_report_summary(const ReportSummary& s, const std::string& out) {
 void add_report(CLI::App& app) {
   auto* cmd = add_command(app, "report");
   struct Args {
-    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", second_row, shard = "1/1",
+    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row,
+                                  shard = "1/1",
                                   body, imu;
     std::vector<std::string> motions;
     int crf = 20;
@@ -54,6 +55,7 @@ void add_report(CLI::App& app) {
   add_size_option(*cmd, a->size, "1280x720", "with --motions");
   add_crf_option(*cmd, a->crf, "with --motions");
   add_preset_option(*cmd, a->preset, "with --motions");
+  add_aa_option(*cmd, a->aa);
   cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)")
       ->check(view_check());
   cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")
@@ -98,6 +100,7 @@ void add_report(CLI::App& app) {
       parse_size(a->size, o.video.width, o.video.height);
       o.video.video.crf = a->crf;
       o.video.video.preset = a->preset;
+      o.video.anti_aliasing = parse_anti_aliasing(a->aa);
       if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
     }
     if (!a->out.empty()) o.out_dir = a->out;

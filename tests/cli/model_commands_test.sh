@@ -155,6 +155,8 @@ echo '{"sequences": ["walk.npz"], "combinations": ["lw_rw_lp_rp"]}' >"$tmp/motio
 expect_error "spec: unsupported combination" "'lw_rw_lp_rp' is not one of the 24" "$bin" report "$tmp/motions/a/spec.json" --out "$tmp/r2"
 echo '{"sequences": ["gone.npz"]}' >"$tmp/motions/a/spec2.json"
 expect_error "spec: missing file" "gone.npz: no such file" "$bin" report "$tmp/motions/a/spec2.json" --out "$tmp/r2"
+expect_exit "report: unknown --aa" 2 "--aa: unknown anti-aliasing 'msaa8'" "$bin" report --motions "$tmp/motions/a" --aa msaa8 --out "$tmp/r2"
+expect_exit "demo: unknown --aa" 2 "--aa: unknown anti-aliasing 'msaa8'" "$bin" demo --aa msaa8 --out "$tmp/r2"
 expect_error "report: unwritable folder" "cannot create the folder" "$bin" report --motions "$tmp/motions/a" --out /proc/imuposer_report
 expect_error "report: a broken model" "junk.pt: not a TorchScript module" "$bin" report --motions "$tmp/motions/a" --model "$tmp/junk.pt" --out "$tmp/r_junk"
 check "report: a broken model leaves no folder" test ! -e "$tmp/r_junk"

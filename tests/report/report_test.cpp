@@ -180,13 +180,23 @@ TEST(Report, BadSpecsFoldersAndNames) {
               read_report_spec(spec(R"({"sequences": ["m.npz"], "grid_frames": [1.5]})"), body());
             }).find("grid_frames: fractions"),
             std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["m.npz"], "aa": "msaa8"})"), body());
+            }).find("spec.json:aa: unknown anti-aliasing 'msaa8'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              read_report_spec(spec(R"({"sequences": ["m.npz"], "view": "back"})"), body());
+            }).find("spec.json:view: unknown view 'back'"),
+            std::string::npos);
   const ReportOptions ok = read_report_spec(
       spec(
-          R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90"})"),
+          R"({"sequences": ["m.npz", {"name": "again", "motion": "m.npz"}], "combinations": ["h"], "size": "160x90", "aa": "msaa4"})"),
       body());
   EXPECT_EQ(ok.sequences.size(), 2u);
   EXPECT_EQ(ok.sequences[0].name, "m");
   EXPECT_EQ(ok.video.width, 160);
+  EXPECT_EQ(ok.video.anti_aliasing, AntiAliasing::msaa4);
+  EXPECT_EQ(read_report_spec(spec(R"({"sequences": ["m.npz"]})"), body()).video.anti_aliasing, AntiAliasing::fxaa);
   ReportOptions o = small_report(dir / "x");
   o.sequences[1].name = "bad name";
   EXPECT_NE(error_of([&] { run_report(body(), o); }).find("sequence name 'bad name'"), std::string::npos);

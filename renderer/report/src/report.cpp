@@ -421,7 +421,7 @@ struct ItemRenderer {
                                                   if (f == poster_frame) poster = frame.with_channels(3);
                                                 });
     write_png(poster.resized(kThumbW, kThumbH), it.thumb.string());  // the page shows the video at this size
-    if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kGridW, kGridH, AntiAliasing::fxaa});
+    if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kGridW, kGridH, o.video.anti_aliasing});
     const std::vector<double> fractions = grid_fractions(o);
     for (std::size_t g = 0; g < fractions.size(); ++g) {
       const int f = frame_at(fractions[g], truth.frame_count());
@@ -565,7 +565,7 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
                                                 "combinations", "model",        "refine",
                                                 "online",       "size",         "crf",
                                                 "preset",       "view",         "second_row",
-                                                "out"};
+                                                "aa",           "out"};
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
@@ -662,8 +662,16 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
     }
     o.video.video.preset = j.value("preset", o.video.video.preset);
     check_video_options(o.video.video, path);
-    if (j.contains("view")) o.video.view = parse_view(j["view"].get<std::string>());
-    if (j.contains("second_row")) o.video.second_row = parse_view(j["second_row"].get<std::string>());
+    const auto field = [&](const char* key, const auto& parse) {  // the spec and the key named on a bad word
+      try {
+        parse(j[key].get<std::string>());
+      } catch (const InputError& e) {
+        throw InputError(path + ":" + key + ": " + e.what());
+      }
+    };
+    if (j.contains("view")) field("view", [&](const std::string& v) { o.video.view = parse_view(v); });
+    if (j.contains("second_row")) field("second_row", [&](const std::string& v) { o.video.second_row = parse_view(v); });
+    if (j.contains("aa")) field("aa", [&](const std::string& v) { o.video.anti_aliasing = parse_anti_aliasing(v); });
     if (j.contains("out")) o.out_dir = resolve(j["out"].get<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": " + std::string(e.what()));

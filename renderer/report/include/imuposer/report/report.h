@@ -73,7 +73,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
 // A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" |
 // "DIR" (every motion below, sequences_from_folder) | {"name", "motion": "a.npz", "imu": "a_imu.npz" (recorded IMUs,
 // optional)} | {"motions": "DIR", "imu": "DIR" (optional)} | {"name", "keyframes": "k.json"}], "combinations": "all" |
-// ["lw_rp_h", …], "model", "refine", "online", "size": "1280x720", "crf", "preset", "view", "second_row", "out"}; paths
+// ["lw_rp_h", …], "model", "refine", "online", "size": "1280x720", "crf", "preset", "view", "second_row", "aa", "out"}; paths
 // relative to the spec's folder. InputError naming the spec and the field for a missing file, an unknown combination or
 // key, a bad name or value.
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
