@@ -44,7 +44,7 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--fixed-windows", *fixed_windows,
                 "Cut the training windows at the same frames every epoch (default: from a random offset per sequence)");
   cmd->add_option("--max-seconds", o->max_seconds,
-                  "Stop after this much training time, with a checkpoint (0: no limit)")
+                  "Stop after the epoch that brings the run's training time past this, with a checkpoint; a resumed run counts the time before (0: no limit)")
       ->default_val(0);
   cmd->add_option("--device-bone-loss", o->device_bone_weight,
                   "Weight of a loss on the global orientation of the bones carrying a device (0: off)")

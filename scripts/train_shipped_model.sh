@@ -4,7 +4,9 @@
 # subject 6 as validation for early stopping; test: HDM05 mm tr + CMU subject 7, never trained on),
 # and, unless --open-data-only, every Bandai-Namco dataset-2 clip (unpacked by scripts/setup.sh into
 # build/data/; clips numbered 001–003 of each content and style held out for validation), then
-# synthesize IMUs and train in three stages (each one background run of at most MAX_SECONDS):
+# synthesize IMUs and train in three stages, each a fixed number of epochs (the shipped stages' 43, 46
+# and 24: a stage's length does not depend on the machine's speed or load), each one background run on
+# one core (about 92, 100 and 50 minutes on a quiet one):
 #   1. base: every sequence turned to a random heading (the model learns every facing direction);
 #   2. calibrated: fine-tuned from the base on sequences turned to face +Z at their start within
 #      ±HEADING_ERROR degrees (as a calibrated live system and the real datasets are), with a loss on the
@@ -18,9 +20,12 @@
 # --polish-from FILE: skip stages 1 and 2 and polish FILE (how the shipped default was made from the
 #   previous one; see the README).
 # Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only] [--polish-from FILE]
-#   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), EPOCHS (300), THREADS (2),
-#   MAX_SECONDS (5400 per stage), BATCH (64), NOISE (1: consumer-device noise augmentation),
-#   HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25), POLISH_EPOCHS (24).
+#   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), BASE_EPOCHS (43),
+#   CALIBRATED_EPOCHS (46), POLISH_EPOCHS (24), THREADS (2; the shipped files: 1), BATCH (64),
+#   NOISE (1: consumer-device noise augmentation), HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25),
+#   MAX_SECONDS (9000: a stage still running after 2.5 h of training, resumed time included, ends
+#   there with its best model so far — on a slow machine, fewer epochs than the recipe; the metadata
+#   records the epoch and seconds). Early stopping (patience 25 epochs) may end a stage sooner.
 # --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -107,21 +112,21 @@ JSON
 noise=()
 [ "${NOISE:-1}" = 1 ] && noise=(--noise)
 shared=(--batch-size "${BATCH:-64}" --threads "${THREADS:-2}" --patience 25 --seed 0 --meta "$work/meta.json"
-  --max-seconds "${MAX_SECONDS:-5400}" "${noise[@]}")
-common=("${shared[@]}" --epochs "${EPOCHS:-300}")
+  --max-seconds "${MAX_SECONDS:-9000}" "${noise[@]}")
 polish=("${shared[@]}" --epochs "${POLISH_EPOCHS:-24}" --lr-schedule cosine)
 if [ -z "$polish_from" ] && [ ! -f "$work/base.done" ]; then
   base_resume=""
   [ -n "$resume" ] && [ -d "$work/base.npz.ckpt" ] && base_resume=1
   OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_train" --out "$work/base.npz" --hidden "${HIDDEN:-128}" \
-    "${common[@]}" ${base_resume:+--resume}
+    "${shared[@]}" --epochs "${BASE_EPOCHS:-43}" ${base_resume:+--resume}
   touch "$work/base.done"
 fi
 if [ -z "$polish_from" ] && [ ! -f "$work/calibrated.done" ]; then
   cal_resume=""
   [ -n "$resume" ] && [ -d "$work/calibrated.npz.ckpt" ] && cal_resume=1
   OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/calibrated.npz" \
-    --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${common[@]}" ${cal_resume:+--resume}
+    --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${shared[@]}" --epochs "${CALIBRATED_EPOCHS:-46}" \
+    ${cal_resume:+--resume}
   touch "$work/calibrated.done"
 fi
 polish_resume=""

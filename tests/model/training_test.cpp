@@ -11,6 +11,7 @@
 #include <set>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 #include "imuposer/imu/training_data.h"
 #include "imuposer/model/pose_model.h"
 #include "test_support.h"
@@ -281,6 +282,25 @@ TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
   resume.max_epochs = 3;
   EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
             std::string::npos);
+}
+
+// --max-seconds bounds the whole run: a resumed run counts the seconds its checkpoint records.
+TEST(Training, MaxSecondsCountsTheTimeBeforeAResume) {
+  const fs::path dir = test::scratch_dir();
+  const SynthOptions so = two_subject_shards(dir);
+  TrainOptions o = tiny_run(so, dir, "bounded.npz");
+  o.max_epochs = 4;
+  o.max_seconds = 1e-9;
+  EXPECT_EQ(train_pose_model(test::default_body(), o).epochs, 1);
+  const std::string state_file = (dir / "bounded.npz.ckpt" / "state.json").string();
+  nlohmann::json state = nlohmann::json::parse(read_text_file(state_file, "state"));
+  state["seconds"] = 1000.0;  // as if the first epoch had taken 1000 s
+  write_text_file(state_file, state.dump());
+  o.resume = true;
+  o.max_seconds = 500;  // already past: one more epoch (the bound is checked after each), then stop
+  EXPECT_EQ(train_pose_model(test::default_body(), o).epochs, 2);
+  o.max_seconds = 1e6;
+  EXPECT_EQ(train_pose_model(test::default_body(), o).epochs, 4);
 }
 
 // A cosine run stopped after its first epoch and resumed ends where the uninterrupted run does.

@@ -257,7 +257,9 @@ class Trainer {
         summary_.early_stopped = true;
         break;
       }
-      if (o_.max_seconds > 0 && elapsed_() > o_.max_seconds) break;
+      // The whole run's time: a resumed run counts what its checkpoint records (a stage bounded to
+      // 2.5 h stays so when interrupted and resumed).
+      if (o_.max_seconds > 0 && elapsed_() + resumed_seconds_ > o_.max_seconds) break;
     }
     return summary_;
   }

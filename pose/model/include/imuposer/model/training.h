@@ -57,7 +57,7 @@ struct TrainOptions {
   int combinations_per_window = 1;
   std::string finetune;    // not empty: start from this model file's weights and architecture (not `architecture`)
   bool resume = false;     // continue from OUT.ckpt/
-  double max_seconds = 0;  // > 0: stop (with a checkpoint) after this much training time
+  double max_seconds = 0;  // > 0: stop (with a checkpoint) after the epoch that takes the run past this many seconds, time before a resume included
   // Consumer-device noise augmentation (device_noise.h): each window use draws, with its
   // combination, one of the device arrangements giving it and that arrangement's noise. Validation
   // windows get noise too, from a fixed per-window seed.
