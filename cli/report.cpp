@@ -47,16 +47,16 @@ void add_report(CLI::App& app) {
       "--imu", a->imu,
       "Recorded IMUs (`dataset import` output: the layout of the --motions folder) instead of virtual ones");
   cmd->add_option("--out", a->out, "Output folder (overrides the spec's)");
-  cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (with --motions)")->default_val("all");
+  cmd->add_option("--combos", a->combos, "all | lw,lw_rp_h,… (given with a spec: overrides its \"combinations\")")->default_val("all");
   add_model_option(*cmd, a->model, /*torchscript=*/true);
-  cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement (with --motions)");
+  cmd->add_flag("--no-refine", a->no_refine, "Skip joint-rotation refinement (overrides a spec's \"refine\")");
   cmd->add_flag("--online", a->online,
-                "Each frame from its 125-frame window's end, as the live system (with --motions; default offline)");
-  add_size_option(*cmd, a->size, "1280x720", "with --motions");
-  add_crf_option(*cmd, a->crf, "with --motions");
-  add_preset_option(*cmd, a->preset, "with --motions");
+                "Each frame from its 125-frame window's end, as the live system (overrides a spec's \"online\"; default offline)");
+  add_size_option(*cmd, a->size, "1280x720", "given with a spec: overrides its \"size\"");
+  add_crf_option(*cmd, a->crf, "given with a spec: overrides its \"crf\"");
+  add_preset_option(*cmd, a->preset, "given with a spec: overrides its \"preset\"");
   add_aa_option(*cmd, a->aa);
-  cmd->add_option("--second-row", a->second_row, "A second row from another view (with --motions)")
+  cmd->add_option("--second-row", a->second_row, "A second row from another view (overrides a spec's \"second_row\")")
       ->check(view_check());
   cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")
       ->default_val("1/1")
@@ -67,7 +67,7 @@ void add_report(CLI::App& app) {
           },
           "K/N"));
   add_body_option(*cmd, a->body);
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     const BodyModel body = load_body_or_default(a->body);
     ReportOptions o;
     if (!a->spec.empty()) {
@@ -87,22 +87,29 @@ void add_report(CLI::App& app) {
           throw InputError("--motions " + m + ": no such file or folder");
         }
       }
-      if (a->combos != "all") {
+    }
+    // With --motions the flags (or their defaults) set these; with a spec, a flag given overrides the
+    // spec's key, as --out and --model do.
+    const bool all_flags = a->spec.empty();
+    const auto given = [&](const char* flag) { return all_flags || cmd->count(flag) > 0; };
+    if (given("--combos")) {
+      if (a->combos == "all") {
+        o.combinations = supported_combinations();
+      } else {
         std::vector<std::string> names;
         std::stringstream list(a->combos);
         for (std::string c; std::getline(list, c, ',');) names.push_back(c);
         check_combination_names(names, "--combos");
         o.combinations = parse_combination_list(names, "--combos");
       }
-      o.model = a->model;
-      o.refine = !a->no_refine;
-      o.online = a->online;
-      parse_size(a->size, o.video.width, o.video.height);
-      o.video.video.crf = a->crf;
-      o.video.video.preset = a->preset;
-      o.video.anti_aliasing = parse_anti_aliasing(a->aa);
-      if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
     }
+    if (given("--no-refine")) o.refine = !a->no_refine;
+    if (given("--online")) o.online = a->online;
+    if (given("--size")) parse_size(a->size, o.video.width, o.video.height);
+    if (given("--crf")) o.video.video.crf = a->crf;
+    if (given("--preset")) o.video.video.preset = a->preset;
+    if (given("--aa")) o.video.anti_aliasing = parse_anti_aliasing(a->aa);
+    if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
     if (!a->out.empty()) o.out_dir = a->out;
     if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");
     if (!a->model.empty()) o.model = a->model;

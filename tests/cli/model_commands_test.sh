@@ -153,6 +153,11 @@ check "figure → PDF" grep -q "^%PDF-1" "$tmp/figs/accuracy_by_region.pdf"
 check "figure → CSV table" grep -qF "eval,lw_rp_h," "$tmp/figs/table.csv"
 echo '{"sequences": ["walk.npz"], "combinations": ["lw_rw_lp_rp"]}' >"$tmp/motions/a/spec.json"
 expect_error "spec: unsupported combination" "'lw_rw_lp_rp' is not one of the 24" "$bin" report "$tmp/motions/a/spec.json" --out "$tmp/r2"
+# A flag given with a spec overrides the spec's key (as --out and --model do); one not given leaves it.
+echo '{"sequences": ["walk.npz"], "combinations": ["lw"], "size": "160x90", "refine": false}' >"$tmp/motions/a/spec3.json"
+"$bin" report "$tmp/motions/a/spec3.json" --combos lw_rp_h --model "$tmp/m.npz" --out "$tmp/r_over" >/dev/null 2>&1
+check "report: --combos overrides the spec's combinations" test -s "$tmp/r_over/videos/walk/lw_rp_h.mp4" -a ! -e "$tmp/r_over/videos/walk/lw.mp4"
+check "report: the spec's refine stays when --no-refine is not given" grep -q '"refined": false' "$tmp/r_over/results.json"
 echo '{"sequences": ["gone.npz"]}' >"$tmp/motions/a/spec2.json"
 expect_error "spec: missing file" "gone.npz: no such file" "$bin" report "$tmp/motions/a/spec2.json" --out "$tmp/r2"
 expect_exit "report: unknown --aa" 2 "--aa: unknown anti-aliasing 'msaa8'" "$bin" report --motions "$tmp/motions/a" --aa msaa8 --out "$tmp/r2"
@@ -162,7 +167,7 @@ expect_error "report: a broken model" "junk.pt: not a TorchScript module" "$bin"
 check "report: a broken model leaves no folder" test ! -e "$tmp/r_junk"
 expect_error "report: bad shard" "K must be 1 … N" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r2" --shard 3/2
 expect_error "figure: not results" "missing key 'combinations'" "$bin" figure "$tmp/motions/a/spec.json" --out "$tmp/figs2"
-rm -f "$tmp/motions/a/spec.json" "$tmp/motions/a/spec2.json"
+rm -f "$tmp/motions/a/spec.json" "$tmp/motions/a/spec2.json" "$tmp/motions/a/spec3.json"
 
 # A full disk: a 64 KiB tmpfs (needs root; skipped where mounting is not allowed).
 mkdir -p "$tmp/full"

@@ -27,8 +27,8 @@ HeldTemporary::HeldTemporary(const std::string& path, Kind kind) : path_(tempora
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd_ < 0) throw InputError(path + ": cannot create a temporary (" + std::strerror(errno) + ")");
   }
-  // Fresh and uniquely named, so no one else holds it; where flock is missing (ENOLCK) the
-  // temporary is simply unheld and ages out like one of a killed run (see remove_abandoned_…).
+  // Fresh and uniquely named, so no one else holds it. Where the file system has no flock (ENOLCK)
+  // it stays unheld, and remove_abandoned_temporaries_of, unable to test a hold there, removes nothing.
   while (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EINTR) {
   }
 }
