@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "common_options.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/model/pose_model.h"
 
 namespace imuposer::cli {
@@ -24,12 +25,11 @@ void add_model_convert(CLI::App& model) {
   cmd->callback([in, out] {
     check_output_file(*out, "--out", /*streams_ok=*/false);
     const PoseModel m = PoseModel::load_or_default(*in);
-    const std::string ext = std::filesystem::path(*out).extension().string();
-    if (ext == ".npz") {
+    if (lower_extension(*out) == ".npz") {
       nlohmann::ordered_json meta = nlohmann::ordered_json::parse(m.metadata_json());
       if (m.is_torchscript()) meta["converted_from"] = in->empty() ? "the shipped model" : *in;
       m.save(*out, meta.dump());
-    } else if (ext == ".pt" || ext == ".pth" || ext == ".ts" || ext == ".torchscript") {
+    } else if (is_torchscript_path(*out)) {
       m.save_torchscript(*out);
     } else {
       throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");

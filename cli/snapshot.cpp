@@ -10,6 +10,7 @@
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/body/pose_file.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/image_io.h"
 #include "imuposer/gl/body_scene.h"
 #include "imuposer/gl/renderer.h"
@@ -50,7 +51,7 @@ Eigen::Vector3d parse_point(const std::string& text, const char* flag) {
 
 // A pose from a JSON pose file or one frame of an AMASS-layout .npz.
 Pose load_pose(const std::string& path, long frame, const BodyModel& body) {
-  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".npz") == 0) return read_amass_frame(path, frame);
+  if (lower_extension(path) == ".npz") return read_amass_frame(path, frame);
   return read_pose_file(path, body);
 }
 

@@ -2,6 +2,7 @@
 // folders refused at once, never blocking), temporaries are unique per process and call and fit
 // the file-name limit, and a write that fails leaves neither a partial target nor a temporary.
 #include "imuposer/core/text_file.h"
+#include "imuposer/core/file_extension.h"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -156,6 +157,13 @@ TEST(TextFile, TemporariesAreUniqueAndFitTheNameLimit) {
   const std::string kept = t.substr(1, t.find('.', 1) - 1);  // the (shortened) name between the dots
   EXPECT_LT(kept.size(), umlauts.size());
   EXPECT_EQ(kept.size() % 2, 0u) << "cut inside a character";
+}
+
+TEST(FileExtension, IsComparedInLowerCase) {
+  EXPECT_EQ(lower_extension("clip.BVH"), ".bvh");
+  EXPECT_EQ(lower_extension("a/b.Tar.GZ"), ".gz");
+  EXPECT_EQ(lower_extension("a.dir/file"), "");
+  EXPECT_EQ(lower_extension("a/.hidden"), "");
 }
 
 TEST(TextFile, TemporariesOfAKilledRunAreSweptAndNoOthers) {

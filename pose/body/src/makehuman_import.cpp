@@ -15,6 +15,7 @@
 #include "imuposer/body/rest_pose_alignment.h"
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/json_file.h"
 #include "imuposer/core/text_file.h"
 
@@ -113,7 +114,7 @@ std::vector<fs::path> target_files(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".target") out.push_back(e.path());
+    if (e.is_regular_file() && lower_extension(e.path()) == ".target") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
 }

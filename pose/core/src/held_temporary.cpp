@@ -17,10 +17,11 @@ namespace fs = std::filesystem;
 
 HeldTemporary::HeldTemporary(const std::string& path, Kind kind) : path_(temporary_path_for(path)) {
   if (kind == Kind::folder) {
-    if (::mkdir(path_.c_str(), 0777) != 0 ||
-        (fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) < 0) {
+    if (::mkdir(path_.c_str(), 0777) != 0)
+      throw InputError(path + ": cannot create a temporary (" + std::strerror(errno) + ")");
+    if ((fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) < 0) {
       const int e = errno;
-      ::rmdir(path_.c_str());
+      ::rmdir(path_.c_str());  // the folder just made, still empty
       throw InputError(path + ": cannot create a temporary (" + std::strerror(e) + ")");
     }
   } else {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/option_error.h"
 #include "imuposer/core/text_file.h"
 #include "pose_network.h"
@@ -144,12 +145,12 @@ void PoseModel::save(const std::string& path, const std::string& metadata_json) 
   impl_->input_heading = heading;
 }
 
-namespace {
-
 bool is_torchscript_path(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string ext = lower_extension(path);
   return ext == ".pt" || ext == ".pth" || ext == ".ts" || ext == ".torchscript";
 }
+
+namespace {
 
 std::string shape_text(c10::IntArrayRef sizes) {
   std::string s;

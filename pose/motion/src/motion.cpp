@@ -7,6 +7,7 @@
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/npz.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/motion/resample_grid.h"
@@ -28,7 +29,7 @@ std::vector<std::string> list_motions(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such folder");
   std::vector<std::string> files;
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_regular_file(ec) && it->path().extension() == ".npz") files.push_back(it->path().string());
+    if (it->is_regular_file(ec) && lower_extension(it->path()) == ".npz") files.push_back(it->path().string());
   if (ec) throw InputError(dir + ": cannot list (" + ec.message() + ")");
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError(dir + ": no .npz motions found");

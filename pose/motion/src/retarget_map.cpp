@@ -6,6 +6,7 @@
 #include <map>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/file_extension.h"
 #include "imuposer/core/option_error.h"
 #include "token_lines.h"
 
@@ -71,7 +72,7 @@ RetargetMap shipped_retarget_map(const std::string& name) {
 
 RetargetMap choose_retarget_map(const SkeletonClip& clip, const std::string& spec) {
   if (!spec.empty()) {
-    if (std::filesystem::exists(spec) || spec.find('/') != std::string::npos || spec.ends_with(".json"))
+    if (std::filesystem::exists(spec) || spec.find('/') != std::string::npos || lower_extension(spec) == ".json")
       return read_retarget_map(spec);
     return shipped_retarget_map(spec);
   }

@@ -32,7 +32,7 @@ constexpr std::array<std::string_view, 10> kPresets = {"ultrafast", "superfast",
 }  // namespace
 
 struct VideoWriter::Impl {
-  std::string path, tmp;  // tmp: held->path()
+  std::string path;
   std::optional<HeldTemporary> held;  // the MP4's temporary, or the PNG sequence's staging folder
   bool mp4 = false, finished = false, created_folder = false;
   int width = 0, height = 0, enc_w = 0, enc_h = 0, frames = 0;
@@ -66,7 +66,7 @@ struct VideoWriter::Impl {
     release();
     if (!finished) {
       std::error_code ec;
-      if (!tmp.empty()) fs::remove_all(tmp, ec);
+      if (held) fs::remove_all(held->path(), ec);
       if (created_folder) fs::remove(path, ec);  // the frame folder this writer made, if still empty
     }
   }
@@ -82,18 +82,17 @@ struct VideoWriter::Impl {
   void commit_frames() {
     std::error_code ec;
     for (int f = 0; f < frames; ++f) {
-      fs::rename(fs::path(tmp) / frame_name(f), fs::path(path) / frame_name(f), ec);
+      fs::rename(fs::path(held->path()) / frame_name(f), fs::path(path) / frame_name(f), ec);
       if (ec) throw InputError((fs::path(path) / frame_name(f)).string() + ": cannot move into place (" + ec.message() + ")");
     }
     for (int f = frames; fs::exists(fs::path(path) / frame_name(f), ec); ++f) fs::remove(fs::path(path) / frame_name(f), ec);
-    fs::remove_all(tmp, ec);
+    fs::remove_all(held->path(), ec);
   }
 
   void open_mp4() {
     remove_abandoned_temporaries_of(path);  // of killed runs
     held.emplace(path, HeldTemporary::Kind::file);
-    tmp = held->path();
-    if (avformat_alloc_output_context2(&fmt, nullptr, "mp4", tmp.c_str()) < 0 || !fmt)
+    if (avformat_alloc_output_context2(&fmt, nullptr, "mp4", held->path().c_str()) < 0 || !fmt)
       fail("cannot set up an MP4 muxer", -1);
     const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");
     if (!h264) throw InputError("this libavcodec has no libx264 encoder (Debian's libavcodec59 has one)");
@@ -126,7 +125,7 @@ struct VideoWriter::Impl {
       fail("cannot set up the stream", r);
     stream->time_base = codec->time_base;
     stream->avg_frame_rate = rate;
-    if (const int r = avio_open(&fmt->pb, tmp.c_str(), AVIO_FLAG_WRITE); r < 0) fail("cannot write", r);
+    if (const int r = avio_open(&fmt->pb, held->path().c_str(), AVIO_FLAG_WRITE); r < 0) fail("cannot write", r);
     AVDictionary* mux = nullptr;
     av_dict_set(&mux, "movflags", "+faststart", 0);
     const int r = avformat_write_header(fmt, &mux);
@@ -209,7 +208,6 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     const std::string staging_for = (fs::path(path) / "frames").string();
     remove_abandoned_temporaries_of(staging_for);  // of killed runs
     m.held.emplace(staging_for, HeldTemporary::Kind::folder);
-    m.tmp = m.held->path();
   }
 }
 
@@ -233,7 +231,7 @@ void VideoWriter::write(const Image& frame) {
                      std::to_string(frame.height) + "×" + std::to_string(frame.channels) + ", the video is " +
                      std::to_string(m.width) + "×" + std::to_string(m.height) + " RGB(A)");
   if (!m.mp4) {
-    write_png(frame.with_channels(3), (fs::path(m.tmp) / Impl::frame_name(m.frames)).string());
+    write_png(frame.with_channels(3), (fs::path(m.held->path()) / Impl::frame_name(m.frames)).string());
     ++m.frames;
     return;
   }
@@ -274,7 +272,7 @@ void VideoWriter::finish() {
   if (const int r = av_write_trailer(m.fmt); r < 0) m.fail("cannot write", r);
   if (m.fmt->pb->error < 0) m.fail("cannot write", m.fmt->pb->error);
   if (const int r = avio_closep(&m.fmt->pb); r < 0) m.fail("cannot write", r);
-  rename_into_place(m.tmp, m.path);
+  rename_into_place(m.held->path(), m.path);
   m.finished = true;
   m.release();
 }

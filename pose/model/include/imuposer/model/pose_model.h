@@ -34,6 +34,9 @@ struct ModelArchitecture {
 // The embedded shipped model file's bytes (empty when the build has none).
 std::span<const std::uint8_t> embedded_default_model_bytes();
 
+// Whether `path` names a TorchScript module by its extension: .pt, .pth, .ts or .torchscript (any case).
+bool is_torchscript_path(const std::string& path);
+
 class PoseModel {
  public:
   // A fresh network, initialized as PyTorch does, from `seed`.
