@@ -44,13 +44,34 @@ struct Source {
   std::string subject, name;
 };
 
+// A file or folder the walk found and did not read: named in the summary's "skipped", never dropped
+// silently.
+struct NotRead {
+  std::string file, reason;
+};
+
+// Why a directory entry named like an input (NAME.pkl, NAME.pt) is not read: a dangling link, a FIFO, a
+// socket, a device or a folder ("" for a regular file, which is read).
+std::string not_a_file(const fs::directory_entry& e) {
+  std::error_code ec;
+  const fs::file_status link = e.symlink_status(ec);
+  const fs::file_status target = fs::status(e.path(), ec);
+  if (fs::is_symlink(link) && !fs::exists(target)) return "a link to nothing (dangling), not read";
+  if (fs::is_regular_file(target)) return "";
+  if (fs::is_fifo(target)) return "a FIFO, not a file: not read";
+  if (fs::is_socket(target)) return "a socket, not a file: not read";
+  if (fs::is_block_file(target) || fs::is_character_file(target)) return "a device, not a file: not read";
+  if (fs::is_directory(target)) return "";  // walked into
+  return "not a regular file: not read";
+}
+
 bool has_extension(const fs::path& p, const std::string& ext) {
   return lower_extension(p) == ext;
 }
 
 // SUBJECT/…/NAME.pkl below `in` → subject SUBJECT, name …/NAME; a file directly in `in` (or `in`
 // itself) takes the name of its folder as the subject (paths made canonical first: "s_01/", ".").
-std::vector<Source> dip_sources(const fs::path& given) {
+std::vector<Source> dip_sources(const fs::path& given, std::vector<NotRead>& not_read) {
   std::error_code ec;
   if (!fs::exists(given, ec)) throw InputError(given.string() + ": no such file or folder");
   const fs::path in = fs::canonical(given, ec);
@@ -60,7 +81,12 @@ std::vector<Source> dip_sources(const fs::path& given) {
   std::vector<Source> out;
   for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (!it->is_regular_file() || !has_extension(it->path(), ".pkl")) continue;
+    if (!has_extension(it->path(), ".pkl")) continue;
+    if (const std::string why = not_a_file(*it); !why.empty()) {
+      not_read.push_back({it->path().string(), why});
+      continue;
+    }
+    if (!it->is_regular_file()) continue;
     const fs::path rel = it->path().lexically_relative(in);  // as walked: a symlink is its own name
     if (!rel.has_parent_path()) {
       out.push_back({it->path(), in.filename().string(), rel.stem().string()});
@@ -72,19 +98,35 @@ std::vector<Source> dip_sources(const fs::path& given) {
   }
   if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
   if (out.empty()) throw InputError(given.string() + ": no .pkl files (expected DIP-IMU's s_01 … s_10 folders)");
+  std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
 
 // The official preprocessing's sets below `given`: folders holding pose.pt, and .pt files outside
 // them (25 fps dicts); subject = the path below `given` with '/' as '_' (a file: without ".pt").
-std::vector<Source> processed_sources(const fs::path& given) {
+std::vector<Source> processed_sources(const fs::path& given, std::vector<NotRead>& not_read) {
   std::error_code ec;
   if (!fs::exists(given, ec)) throw InputError(given.string() + ": no such file or folder");
   const fs::path in = fs::canonical(given, ec);
   if (ec) throw InputError(given.string() + ": cannot open (" + ec.message() + ")");
   if (fs::is_regular_file(in, ec)) return {{in, in.stem().string(), ""}};
-  if (is_processed_set_folder(in.string())) return {{in, in.filename().string(), ""}};
+  // A set's own files are pose.pt, tran.pt, …; a set inside it is not part of it: named, not read.
+  const auto note_sets_inside = [&](const fs::path& set) {
+    std::error_code inner, st;
+    for (auto sub = fs::recursive_directory_iterator(set, inner); !inner && sub != fs::recursive_directory_iterator();
+         sub.increment(inner))
+      if (sub->is_directory(st) && is_processed_set_folder(sub->path().string())) {
+        not_read.push_back(
+            {sub->path().string(), "a set inside the set " + set.string() + ": not read (import it on its own)"});
+        sub.disable_recursion_pending();
+      }
+    std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
+  };
+  if (is_processed_set_folder(in.string())) {
+    note_sets_inside(in);
+    return {{in, in.filename().string(), ""}};
+  }
   if (!fs::is_directory(in, ec)) throw InputError(given.string() + ": not a file or folder");
   const auto subject_of = [&](const fs::path& p) {
     std::string s = p.lexically_relative(in).string();
@@ -98,6 +140,9 @@ std::vector<Source> processed_sources(const fs::path& given) {
     if (it->is_directory(st) && is_processed_set_folder(it->path().string())) {
       out.push_back({it->path(), subject_of(it->path()), ""});
       it.disable_recursion_pending();
+      note_sets_inside(it->path());
+    } else if (has_extension(it->path(), ".pt") && !not_a_file(*it).empty()) {
+      not_read.push_back({it->path().string(), not_a_file(*it)});
     } else if (it->is_regular_file(st) && has_extension(it->path(), ".pt")) {
       out.push_back({it->path(), subject_of(it->path().parent_path() / it->path().stem()), ""});
     }
@@ -106,6 +151,7 @@ std::vector<Source> processed_sources(const fs::path& given) {
   if (out.empty())
     throw InputError(given.string() +
                      ": no processed sets (folders with pose.pt, or .pt files: the official preprocessing's output)");
+  std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
@@ -194,7 +240,8 @@ void add_dataset_import(CLI::App& dataset) {
       throw CLI::ValidationError("--fps", "needed (1–1000) for the IMUPoser dataset (its files carry no frame rate: see its README)");
     const double fps = dip ? kDipFps : a->fps;
     if (!dip && fps != 0) check_frame_rate(fps, "--fps");
-    const std::vector<Source> sources = processed ? processed_sources(a->in) : dip_sources(a->in);
+    std::vector<NotRead> not_read;
+    const std::vector<Source> sources = processed ? processed_sources(a->in, not_read) : dip_sources(a->in, not_read);
     // Staged beside the output folder (same file system, so the final moves are renames); the output
     // folder itself is created only when everything has been read.
     const fs::path out = fs::absolute(a->out).lexically_normal();
@@ -203,7 +250,12 @@ void add_dataset_import(CLI::App& dataset) {
     std::error_code ec;
     if (!fs::is_directory(parent, ec)) throw InputError(a->out + ": no such folder " + parent.string());
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(a->out + ": exists and is not a folder");
-    const std::string prefix = "." + name + ".dataset-import-";
+    // The staging name: "." + NAME (cut to leave room) + ".dataset-import-" + PID-TOKEN + ".lock" ≤ 255 bytes.
+    std::string short_name = name.substr(0, std::min<std::size_t>(name.size(), 180));
+    while (!short_name.empty() && short_name.size() < name.size() &&
+           (static_cast<unsigned char>(name[short_name.size()]) & 0xC0) == 0x80)
+      short_name.pop_back();  // not inside a UTF-8 character
+    const std::string prefix = "." + short_name + ".dataset-import-";
     remove_stale_staging(parent, prefix);
     const fs::path staging = parent / (prefix + staging_token());
     const FileLock held = FileLock::acquire(staging.string() + ".lock");  // before the folder exists
@@ -225,6 +277,10 @@ void add_dataset_import(CLI::App& dataset) {
     long frames = 0;
     int sequences = 0;
     std::string report, skipped_lines;
+    for (const NotRead& n : not_read) {
+      summary["skipped"].push_back({{"file", n.file}, {"reason", n.reason}});
+      if (!a->json) skipped_lines += "imuposer: skipped " + n.file + ": " + n.reason + "\n";
+    }
     std::map<fs::path, std::string> written;  // staged file → the source it came from
     try {
       fs::create_directories(staging);

@@ -36,6 +36,7 @@ void add_demo(CLI::App& app) {
     if (o.sequences.empty()) throw InputError("this build has no sample clips (samples/mocap/*.npz)");
     parse_size(*size, o.video.width, o.video.height);
     o.video.anti_aliasing = parse_anti_aliasing(*aa);
+    check_size_for(o.video.width, o.video.height, o.video.anti_aliasing);
     o.out_dir = *out;
     const Progress progress("demo", "items");
     const ReportSummary s =

@@ -10,6 +10,7 @@
 // SIGINT/SIGTERM; then prints what it counted and writes --record (packets.tsv as it goes;
 // motions/live.npz and imu/live.npz at the end, for `report --motions DIR/motions --imu DIR/imu`).
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <nlohmann/json.hpp>
 #include <poll.h>
@@ -17,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -24,7 +26,6 @@
 #include <csignal>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <sys/resource.h>
@@ -56,25 +57,58 @@ extern "C" void on_calibrate(int) {
   g_calibrate = true;
 }
 
-// "8001-8005" or "8001,8003" → ports; InputError otherwise.
+// "8001-8005" or "8001,8003" → ports; std::invalid_argument naming what is wrong otherwise (every part
+// whole digits: "18001x" or "80a1" is not a port).
 std::vector<int> parse_ports(const std::string& text) {
   std::vector<int> out;
+  const auto number = [&](const std::string& part) {
+    int v = 0;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (part.empty() || part.size() > 5 || ec != std::errc() || end != part.data() + part.size())
+      throw std::invalid_argument(text);
+    return v;
+  };
   std::stringstream list(text);
   for (std::string part; std::getline(list, part, ',');) {
     const std::size_t dash = part.find('-');
-    try {
-      std::size_t used = 0;
-      const int a = std::stoi(part.substr(0, dash), &used);
-      const int b = dash == std::string::npos ? a : std::stoi(part.substr(dash + 1));
-      if (a < 1 || b > 65535 || b < a || b - a > 64) throw std::invalid_argument(part);
-      for (int p = a; p <= b; ++p) out.push_back(p);
-    } catch (const std::exception&) {
-      throw InputError("--ports " + text + ": expected ports 1–65535 as A-B or A,B,…");
-    }
+    const int a = number(part.substr(0, dash));
+    const int b = dash == std::string::npos ? a : number(part.substr(dash + 1));
+    if (a < 1 || b > 65535 || b < a || b - a > 64) throw std::invalid_argument(text);
+    for (int p = a; p <= b; ++p) out.push_back(p);
   }
-  if (out.empty()) throw InputError("--ports " + text + ": no ports");
+  if (out.empty() || text.back() == ',') throw std::invalid_argument(text);
   return out;
 }
+
+CLI::Validator ports_check() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        try {
+          parse_ports(v);
+        } catch (const std::invalid_argument&) {
+          return v + ": expected ports 1–65535 as A-B or A,B,… (at most 65 in a range)";
+        }
+        return "";
+      },
+      "PORTS");
+}
+
+CLI::Validator allow_check() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        try {
+          parse_address_ranges(v);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "ADDR[/BITS],...");
+}
+
+// What --record writes of bad datagrams: the first kFullBad of each kind, then one a second (a flood
+// of garbage must not fill the disk or cost the clock); the rest are counted in the file's last line.
+constexpr long kFullBad = 20;
 
 int bind_udp(const std::string& host, int port) {
   const Endpoint e = parse_endpoint(host + ":" + std::to_string(port), "--bind");
@@ -208,15 +242,21 @@ std::string body_json(const BodyModel& body) {
 CLI::App* add_live(CLI::App& app) {
   auto* cmd = add_command(app, "live");
   struct Args {
-    std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, view, model, body, record;
+    std::string bind = "0.0.0.0", ports = "8001-8005", out_udp, official_out, view, model, body, record, allow;
     double duration = 0, calibrate_at = -1, delay_ms = 0;
     int threads = 1;
-    bool no_refine = false, fp16 = false;
+    bool no_refine = false, fp16 = false, replace = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--bind", a->bind, "Address to receive on (0.0.0.0: every interface, for phones on the Wi-Fi)")
       ->default_val("0.0.0.0");
-  cmd->add_option("--ports", a->ports, "UDP ports, A-B or A,B,… (the apps' 8001–8005)")->default_val("8001-8005");
+  cmd->add_option("--ports", a->ports, "UDP ports, A-B or A,B,… (the apps' 8001–8005)")
+      ->default_val("8001-8005")
+      ->check(ports_check());
+  cmd->add_option("--allow", a->allow,
+                  "Take datagrams only from these sources, ADDR[/BITS],… (e.g. 192.168.1.0/24,127.0.0.1); others are "
+                  "counted (not_allowed) and dropped. Default: any source that reaches the ports")
+      ->check(allow_check());
   cmd->add_option("--out-udp", a->out_udp, "Send a JSON line per tick (pose, locations, feeds) to HOST:PORT");
   cmd->add_option("--official-out", a->official_out,
                   "Send the official receiver's text format (calibrated IMUs of its 5 slots) to HOST:PORT (its 7777)");
@@ -239,20 +279,26 @@ CLI::App* add_live(CLI::App& app) {
   cmd->add_option("--delay-ms", a->delay_ms,
                   "How far behind the clock devices are read: 0 takes the newest samples (lowest latency); ~60 "
                   "interpolates across network jitter")
-      ->default_val(0);
-  cmd->add_option("--duration", a->duration, "Stop after this many seconds (0: at SIGINT/SIGTERM)")->default_val(0);
-  cmd->add_option("--record", a->record, "Folder for packets.tsv, motions/live.npz and imu/live.npz");
+      ->default_val(0)
+      ->check(finite_range(0, 1000));
+  cmd->add_option("--duration", a->duration, "Stop after this many seconds (0: at SIGINT/SIGTERM)")
+      ->default_val(0)
+      ->check(finite_range(0, 1e9));
+  cmd->add_option("--record", a->record,
+                  "Folder for packets.tsv, motions/live.npz and imu/live.npz (new or empty; see --replace)");
+  cmd->add_flag("--replace", a->replace, "--record into a folder holding an earlier recording, replacing it");
   cmd->require_subcommand(0, 1);
   cmd->callback([a, cmd] {
     if (!cmd->get_subcommands().empty()) return;  // `live replay` ran instead
-    if (!(a->duration >= 0)) throw InputError("--duration must be ≥ 0");
-    if (!(a->delay_ms >= 0 && a->delay_ms <= 1000)) throw InputError("--delay-ms must be in 0–1000");
+    if (a->replace && a->record.empty()) throw CLI::ValidationError("--replace", "goes with --record DIR");
     const PoseModel model = PoseModel::load_or_default(a->model);
     if (model.is_torchscript()) throw InputError("--model " + a->model + ": live needs a .npz model (not TorchScript)");
     std::optional<Endpoint> out, official;
     if (!a->out_udp.empty()) out = parse_endpoint(a->out_udp, "--out-udp");
     if (!a->official_out.empty()) official = parse_endpoint(a->official_out, "--official-out");
     const std::vector<int> ports = parse_ports(a->ports);
+    const std::vector<AddressRange> allow =
+        a->allow.empty() ? std::vector<AddressRange>{} : parse_address_ranges(a->allow);
     std::unique_ptr<LiveView> view;
     if (!a->view.empty())
       view = std::make_unique<LiveView>(a->view, "--view", body_json(load_body_or_default(a->body)));
@@ -264,13 +310,42 @@ CLI::App* add_live(CLI::App& app) {
       return fd;
     };
     const int out_fd = out ? sender(*out) : -1, official_fd = official ? sender(*official) : -1;
-    std::ofstream packets;
+    // packets.tsv: lines gathered per tick and written with one write() each, so a killed run leaves whole
+    // lines (at most the last tick's missing) and a full disk shows at once.
+    int packets_fd = -1;
+    std::string packet_lines;
+    bool packets_failed = false;
     if (!a->record.empty()) {
       ensure_directory(a->record);
-      packets.open(fs::path(a->record) / "packets.tsv", std::ios::trunc);
-      if (!packets) throw InputError(a->record + "/packets.tsv: cannot write");
-      packets << "# receiver_seconds\tport\tdatagram (\\xNN escapes)\n";
+      const fs::path tsv = fs::path(a->record) / "packets.tsv";
+      if (!a->replace && !fs::is_empty(a->record))
+        throw InputError("--record " + a->record +
+                         ": holds files (an earlier recording?); give a new or empty folder, or --replace");
+      // O_EXCL: of two runs given one folder at once, the second stops here instead of sharing the file.
+      packets_fd = ::open(tsv.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (a->replace ? O_TRUNC : O_EXCL), 0644);
+      if (packets_fd < 0)
+        throw InputError(tsv.string() + (errno == EEXIST ? ": another run is recording into this folder"
+                                                         : std::string(": cannot write (") + std::strerror(errno) + ")"));
+      packet_lines = "# receiver_seconds\tport\tdatagram (\\xNN escapes)\n";
     }
+    const auto flush_packets = [&] {
+      if (packets_fd < 0 || packet_lines.empty() || packets_failed) return;
+      std::string_view rest = packet_lines;
+      while (!rest.empty()) {
+        const ssize_t n = ::write(packets_fd, rest.data(), rest.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+          packets_failed = true;
+          std::cerr << "live: " << a->record << "/packets.tsv: cannot write (" << std::strerror(errno)
+                    << "): datagrams are no longer recorded\n";
+          break;
+        }
+        rest.remove_prefix(static_cast<std::size_t>(n));
+      }
+      packet_lines.clear();
+    };
+    std::array<long, kPacketErrorKinds> bad_written{}, bad_unwritten{};
+    std::array<double, kPacketErrorKinds> bad_written_at{};
     std::signal(SIGINT, on_stop);
     std::signal(SIGTERM, on_stop);
     std::signal(SIGUSR1, on_calibrate);
@@ -293,6 +368,8 @@ CLI::App* add_live(CLI::App& app) {
     std::vector<double> arrivals;  // of the IMU datagrams since the last tick
     bool calibrated_at = false;
     std::array<bool, kPacketErrorKinds> reported{};
+    long not_allowed = 0, calibrations_ignored = 0;
+    std::array<double, 3> last_calibration{-1e9, -1e9, -1e9};  // "calibrate", "… lying", "… worn"
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
     if (view) std::cerr << "live: the view is at http://" << a->view << "/\n";
@@ -310,7 +387,10 @@ CLI::App* add_live(CLI::App& app) {
         alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
         for (;;) {  // everything waiting on this port
           iovec iov{buf, sizeof buf};
+          sockaddr_storage from{};
           msghdr msg{};
+          msg.msg_name = &from;
+          msg.msg_namelen = sizeof from;
           msg.msg_iov = &iov;
           msg.msg_iovlen = 1;
           msg.msg_control = control;
@@ -319,15 +399,53 @@ CLI::App* add_live(CLI::App& app) {
           if (n < 0) break;
           const double t = arrival_time(msg, now());
           const std::string_view d(buf, static_cast<std::size_t>(n));
-          if (packets) packets << t << '\t' << ports[i] << '\t' << escaped(d) << '\n';
+          const auto note = [&](PacketError e) {  // counted; logged once per kind
+            if (e == PacketError::none || reported[static_cast<int>(e)]) return;
+            reported[static_cast<int>(e)] = true;
+            std::cerr << "live: a bad datagram (" << packet_error_name(e) << ") on port " << ports[i]
+                      << "; further ones of this kind are counted, not logged\n";
+          };
+          const auto record = [&](PacketError e) {  // into packets.tsv; bad ones sampled
+            if (packets_fd < 0) return;
+            if (e != PacketError::none) {
+              const int k = static_cast<int>(e);
+              if (bad_written[k] >= kFullBad && t - bad_written_at[k] < 1) {
+                ++bad_unwritten[k];
+                return;
+              }
+              ++bad_written[k];
+              bad_written_at[k] = t;
+            }
+            std::ostringstream line;
+            line << t << '\t' << ports[i] << '\t' << escaped(d) << '\n';
+            packet_lines += line.str();
+          };
+          if (!allow.empty() && !address_in(allow, from)) {
+            ++not_allowed;
+            note(PacketError::not_allowed);
+            record(PacketError::not_allowed);
+            continue;
+          }
           const std::string_view command = d.substr(0, d.find_last_not_of("\r\n") + 1);
-          if (command == "calibrate") {
+          const int calibration = command == "calibrate" ? 0 : command == "calibrate lying" ? 1 : command == "calibrate worn" ? 2 : -1;
+          if (calibration >= 0) {
+            // A person calibrates once in seconds: repeats within 1 s are counted, not run (a flood of
+            // them would cost the clock and the log).
+            if (t - last_calibration[calibration] < 1) {
+              ++calibrations_ignored;
+              record(PacketError::too_frequent);
+              continue;
+            }
+            last_calibration[calibration] = t;
+            record(PacketError::none);
+          }
+          if (calibration == 0) {
             g_calibrate = true;
             continue;
           }
-          if (command == "calibrate lying" || command == "calibrate worn") {
+          if (calibration > 0) {
             double spread = 0;
-            const bool lying = command == "calibrate lying";
+            const bool lying = calibration == 1;
             const int n = lying ? live.calibrate_lying(t, &spread) : live.calibrate_worn(t, &spread);
             std::cerr << "live: "
                       << (lying ? "two-step calibration, step 1 (lying flat): "
@@ -340,11 +458,8 @@ CLI::App* add_live(CLI::App& app) {
           const long imu_before = live.counters().imu;
           const PacketError e = live.on_datagram(d, t);
           if (live.counters().imu > imu_before) arrivals.push_back(t);
-          if (e != PacketError::none && !reported[static_cast<int>(e)]) {  // once per kind
-            reported[static_cast<int>(e)] = true;
-            std::cerr << "live: a bad datagram (" << packet_error_name(e) << ") on port " << ports[i]
-                      << "; further ones of this kind are counted, not logged\n";
-          }
+          note(e);
+          record(e);
         }
       }
     };
@@ -391,6 +506,7 @@ CLI::App* add_live(CLI::App& app) {
           arrivals.clear();
         }
         next_tick += kTick;
+        flush_packets();
       }
       if (ending) break;
     }
@@ -399,12 +515,18 @@ CLI::App* add_live(CLI::App& app) {
     if (official_fd >= 0) ::close(official_fd);
     const LiveCounters& c = live.counters();
     std::ostringstream errors;
-    for (int e = 1; e < kPacketErrorKinds; ++e)
-      if (c.errors[e]) errors << " " << packet_error_name(static_cast<PacketError>(e)) << "=" << c.errors[e];
+    for (int e = 1; e < kPacketErrorKinds; ++e) {
+      const long n = c.errors[e] + (e == static_cast<int>(PacketError::not_allowed) ? not_allowed : 0);
+      if (n) errors << " " << packet_error_name(static_cast<PacketError>(e)) << "=" << n;
+    }
     std::cout << "live: " << c.ticks << " ticks (" << late << " late, " << c.ticks_without_devices
               << " without devices), " << c.datagrams << " datagrams (" << c.imu << " IMU, " << c.status
               << " status), bad:" << (errors.str().empty() ? " none" : errors.str())
-              << (send_failures ? ", " + std::to_string(send_failures) + " sends failed" : std::string()) << "\n";
+              << (send_failures ? ", " + std::to_string(send_failures) + " sends failed" : std::string())
+              << (calibrations_ignored
+                      ? ", " + std::to_string(calibrations_ignored) + " calibration commands ignored (within 1 s)"
+                      : std::string())
+              << "\n";
     if (view)
       std::cout << "live: the view answered " << view->requests() << " request(s); " << view->events_dropped()
                 << " pose(s) not sent to viewers reading too slowly\n";
@@ -440,9 +562,21 @@ CLI::App* add_live(CLI::App& app) {
       write_text_file((fs::path(a->record) / "ticks.json").string(), ticks.dump() + "\n");
       std::cout << "live: recorded " << recorded.size() << " ticks in " << a->record << "\n";
     }
-    if (!a->record.empty()) {  // packets.tsv is written as datagrams come: a failed write shows here
-      packets.close();
-      if (packets.fail()) throw InputError(a->record + "/packets.tsv: cannot write (the disk is full?): it is cut short");
+    if (packets_fd >= 0) {
+      long unwritten = 0;
+      std::ostringstream kinds;
+      for (int e = 1; e < kPacketErrorKinds; ++e)
+        if (bad_unwritten[e]) {
+          unwritten += bad_unwritten[e];
+          kinds << " " << packet_error_name(static_cast<PacketError>(e)) << "=" << bad_unwritten[e];
+        }
+      if (unwritten)
+        packet_lines += "# " + std::to_string(unwritten) + " bad datagrams not written (of each kind the first " +
+                        std::to_string(kFullBad) + ", then one a second):" + kinds.str() + "\n";
+      flush_packets();
+      const bool closed = ::close(packets_fd) == 0;
+      if (packets_failed || !closed)
+        throw InputError(a->record + "/packets.tsv: cannot write (the disk is full?): it is cut short");
     }
   });
   return cmd;

@@ -113,32 +113,39 @@ void add_live_replay(CLI::App& live) {
       ->required()
       ->check(combination_check());
   cmd->add_option("--to", a->to, "The live instance: HOST:PORT")->required();
-  cmd->add_option("--rate", a->rate, "Samples per second per device")->default_val(100);
-  cmd->add_option("--duration", a->duration, "Seconds to stream (the motion repeats; 0: once)")->default_val(0);
-  cmd->add_option("--loss", a->loss, "Share of datagrams dropped")->default_val(0);
-  cmd->add_option("--duplicate", a->duplicate, "Share of datagrams sent twice")->default_val(0);
-  cmd->add_option("--reorder", a->reorder, "Share of datagrams held back behind the next")->default_val(0);
-  cmd->add_option("--delay-ms", a->delay_ms, "Network delay")->default_val(0);
-  cmd->add_option("--jitter-ms", a->jitter_ms, "Uniform extra delay, 0 to this")->default_val(0);
+  cmd->add_option("--rate", a->rate, "Samples per second per device")->default_val(100)->check(finite_range(1, 1000));
+  cmd->add_option("--duration", a->duration, "Seconds to stream (the motion repeats; 0: once), at most a day")
+      ->default_val(0)
+      ->check(finite_range(0, 86400));
+  cmd->add_option("--loss", a->loss, "Share of datagrams dropped, [0, 1)")->default_val(0)->check(finite_range(0, 1));
+  cmd->add_option("--duplicate", a->duplicate, "Share of datagrams sent twice, [0, 1)")
+      ->default_val(0)
+      ->check(finite_range(0, 1));
+  cmd->add_option("--reorder", a->reorder, "Share of datagrams held back behind the next, [0, 1)")
+      ->default_val(0)
+      ->check(finite_range(0, 1));
+  cmd->add_option("--delay-ms", a->delay_ms, "Network delay, at most 60,000")
+      ->default_val(0)
+      ->check(finite_range(0, 60000));
+  cmd->add_option("--jitter-ms", a->jitter_ms, "Uniform extra delay, 0 to this, at most 60,000")
+      ->default_val(0)
+      ->check(finite_range(0, 60000));
   cmd->add_option("--leave", a->leave, "LOCATION@SECONDS: that device stops (e.g. lw@3)");
   cmd->add_option("--join", a->join, "LOCATION@SECONDS: that device starts late");
   cmd->add_flag("--phone-at-head", a->phone_at_head, "The head's device is the phone, in a call (not the earbuds)");
   CLI::Option* uwb_option = cmd->add_option("--uwb-period", a->uwb_period,
                                             "Seconds between the phone's UWB ranges to the watch (with both; 0: none)")
-                                ->default_val(0.5);
-  cmd->add_option("--uwb-noise", a->uwb_noise, "Gaussian error of a UWB range (m)")->default_val(0.08);
+                                ->default_val(0.5)
+                                ->check(finite_range(0, 1e6));
+  cmd->add_option("--uwb-noise", a->uwb_noise, "Gaussian error of a UWB range (m), [0, 10]")
+      ->default_val(0.08)
+      ->check(finite_range(0, 10));
   add_seed_option(*cmd, a->seed, "Seed of the impairments and the UWB error");
   add_body_option(*cmd, a->body);
   cmd->callback([a, uwb_option] {
     for (const auto& [v, name] :
          {std::pair{a->loss, "--loss"}, {a->duplicate, "--duplicate"}, {a->reorder, "--reorder"}})
-      if (!(v >= 0 && v < 1)) throw InputError(std::string(name) + " must be in [0, 1)");
-    if (!(a->rate >= 1 && a->rate <= 1000)) throw InputError("--rate must be in 1–1000 Hz");
-    if (!(a->delay_ms >= 0 && a->jitter_ms >= 0 && a->duration >= 0))
-      throw InputError("--delay-ms, --jitter-ms and --duration must be ≥ 0");
-    if (!(a->uwb_period >= 0 && a->uwb_period < 1e6))
-      throw InputError("--uwb-period must be a number of seconds in [0, 1e6) (0: no UWB)");
-    if (!(a->uwb_noise >= 0 && a->uwb_noise < 10)) throw InputError("--uwb-noise must be in [0, 10) m");
+      if (!(v < 1)) throw CLI::ValidationError(name, "must be below 1 (1 would drop or repeat every datagram)");
     const LocationSet set = parse_location_set(a->combo);
     std::vector<Device> devices = devices_for(set, a->combo, a->phone_at_head);
     for (const auto& [list, leaving] : {std::pair{&a->leave, true}, {&a->join, false}})
@@ -191,7 +198,8 @@ void add_live_replay(CLI::App& live) {
       bool operator>(const Pending& o) const { return at != o.at ? at > o.at : order > o.order; }
     };
     std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> queue;
-    long order = 0, sent = 0, dropped = 0;
+    long order = 0, sent = 0, dropped = 0, failed = 0;
+    int send_error = 0;
     std::optional<Pending> held;  // a reordered datagram: goes out after the next one
     const auto emit = [&](double t, std::string bytes) {
       if (u(rng) < a->loss) {
@@ -222,7 +230,12 @@ void add_live_replay(CLI::App& live) {
         const double wait = queue.top().at - clock();
         if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
         const std::string& b = queue.top().bytes;
-        if (::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&to.addr), to.len) >= 0) ++sent;
+        if (::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&to.addr), to.len) >= 0) {
+          ++sent;
+        } else {
+          if (!failed) send_error = errno;
+          ++failed;
+        }
         queue.pop();
       }
     };
@@ -265,7 +278,11 @@ void add_live_replay(CLI::App& live) {
     if (held) queue.push(*held);
     flush_until(1e300);
     ::close(fd);
-    std::cout << "replay: " << sent << " datagrams sent, " << dropped << " dropped, over " << seconds << " s\n";
+    if (sent == 0 && failed > 0)
+      throw InputError("--to " + a->to + ": no datagram could be sent (" + std::strerror(send_error) + ")");
+    std::cout << "replay: " << sent << " datagrams sent, " << dropped << " dropped"
+              << (failed ? ", " + std::to_string(failed) + " failed (" + std::strerror(send_error) + ")" : std::string())
+              << ", over " << seconds << " s\n";
   });
 }
 

@@ -74,21 +74,21 @@ void LiveView::publish(const std::string& json_line) {
     if (!c.events || c.closing) continue;
     if (c.out.size() > kMaxPendingBytes) {
       ++dropped_;
-      if (c.stalled_since == std::chrono::steady_clock::time_point{})
-        c.stalled_since = std::chrono::steady_clock::now();
       continue;
     }
-    c.stalled_since = {};
     c.out += event;
     write_some(c);
   }
 }
 
 void LiveView::write_some(Client& c) {
+  if (c.out.empty()) return;
+  if (c.behind_since == std::chrono::steady_clock::time_point{}) c.behind_since = std::chrono::steady_clock::now();
   while (!c.out.empty()) {
     const ssize_t n = ::send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n > 0) {
       c.out.erase(0, static_cast<std::size_t>(n));
+      if (c.out.empty()) c.behind_since = {};
       continue;
     }
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return;
@@ -167,12 +167,12 @@ void LiveView::service(int wait_ms) {
     }
     write_some(c);
   }
-  // Closed: answered and written, gone, or silent for 10 s without a request.
+  // Closed: answered and written, gone, silent without a request, or reading too slowly.
   const auto now = std::chrono::steady_clock::now();
+  const std::chrono::steady_clock::time_point never{};
   for (Client& c : clients_) {
-    if (!c.events && !c.closing && now - c.since > std::chrono::seconds(10)) c.closing = true;
-    if (c.events && c.stalled_since != std::chrono::steady_clock::time_point{} &&
-        now - c.stalled_since > std::chrono::seconds(10)) {  // a viewer that stopped reading: its slot goes
+    if (!c.events && !c.closing && now - c.since > kRequestTimeout) c.closing = true;
+    if (c.behind_since != never && now - c.behind_since > kSlowReaderTimeout) {  // its slot goes to others
       c.events = false;
       c.closing = true;
       c.out.clear();
@@ -188,9 +188,13 @@ void LiveView::service(int wait_ms) {
     for (;;) {
       const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (fd < 0) break;
-      if (static_cast<int>(clients_.size()) >= kMaxClients) {
+      if (static_cast<int>(clients_.size()) >= kMaxClients && !evict_one()) {
         const std::string busy = response("503 Service Unavailable", "text/plain", "too many viewers\n");
         (void)!::send(fd, busy.data(), busy.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        char discard[4096];  // a request already here, unread, would turn the close into a reset
+        while (::recv(fd, discard, sizeof discard, MSG_DONTWAIT) > 0) {
+        }
+        ::shutdown(fd, SHUT_WR);
         ::close(fd);
         continue;
       }
@@ -199,6 +203,26 @@ void LiveView::service(int wait_ms) {
       clients_.push_back(Client{fd, {}, {}, false, false, std::chrono::steady_clock::now(), {}});
     }
   }
+}
+
+bool LiveView::evict_one() {
+  std::size_t pick = clients_.size();
+  for (std::size_t i = 0; i < clients_.size(); ++i)  // the oldest without a request
+    if (!clients_[i].events && !clients_[i].closing && (pick == clients_.size() || clients_[i].since < clients_[pick].since))
+      pick = i;
+  if (pick == clients_.size())  // else the events client furthest behind
+    for (std::size_t i = 0; i < clients_.size(); ++i)
+      if (clients_[i].events && !clients_[i].out.empty() &&
+          (pick == clients_.size() || clients_[i].out.size() > clients_[pick].out.size()))
+        pick = i;
+  if (pick == clients_.size())  // else one that is closing (answered, its answer still queued)
+    for (std::size_t i = 0; i < clients_.size() && pick == clients_.size(); ++i)
+      if (clients_[i].closing && !clients_[i].events) pick = i;
+  if (pick == clients_.size()) return false;
+  ::close(clients_[pick].fd);
+  clients_.erase(clients_.begin() + static_cast<long>(pick));
+  ++evicted_;
+  return true;
 }
 
 }  // namespace imuposer::cli

@@ -62,6 +62,7 @@ void add_render(CLI::App& app) {
     o.error_max_m = a->error_max;
     o.gl = parse_gl_backend(a->gl);
     o.anti_aliasing = parse_anti_aliasing(a->aa);
+    check_size_for(o.width, o.height, o.anti_aliasing);
     o.video.crf = a->crf;
     o.video.preset = a->preset;
     if (!a->combo.empty()) parse_location_set(a->combo);  // a clear error for a typo

@@ -110,6 +110,7 @@ void add_report(CLI::App& app) {
     if (given("--preset")) o.video.video.preset = a->preset;
     if (given("--aa")) o.video.anti_aliasing = parse_anti_aliasing(a->aa);
     if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
+    check_size_for(o.video.width, o.video.height, o.video.anti_aliasing);
     if (!a->out.empty()) o.out_dir = a->out;
     if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");
     if (!a->model.empty()) o.model = a->model;

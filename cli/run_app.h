@@ -35,7 +35,11 @@ inline std::string one_line(std::string message) {
       out += "\\n";
     else if (c == '\r')
       out += "\\r";
-    else
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {  // an ESC from a file must not drive the terminal
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned char>(c));
+      out += b;
+    } else
       out += c;
   }
   return out;

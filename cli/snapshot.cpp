@@ -86,6 +86,7 @@ void run(const Args& a) {
   settings.width = w;
   settings.height = h;
   settings.anti_aliasing = parse_anti_aliasing(a.aa);
+  check_size_for(w, h, settings.anti_aliasing);
   Renderer renderer(backend, settings);
   std::cout << "gl: " << renderer.gl_description() << "\n";
   const Image image = renderer.render(scene);

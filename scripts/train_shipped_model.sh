@@ -18,7 +18,7 @@
 # and WORKDIR/imuposer_default.npz (stage 3: assets/models/imuposer_default.npz, the embedded default).
 # Resumable: rerun with --resume after an interruption (finished stages are kept).
 # --polish-from FILE: skip stages 1 and 2 and polish FILE (how the shipped default was made from the
-#   previous one; see the README).
+#   previous one; see docs/accuracy.md, "The shipped models").
 # Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only] [--polish-from FILE]
 #   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), BASE_EPOCHS (43),
 #   CALIBRATED_EPOCHS (46), POLISH_EPOCHS (24), THREADS (2; the shipped files: 1), BATCH (64),

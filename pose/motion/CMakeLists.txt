@@ -4,6 +4,7 @@ imuposer_part(motion
   src/motion.cpp
   src/heading.cpp
   src/prediction_file.cpp
+  src/plausible_values.cpp
   src/amass_frame.cpp
   src/skeleton_clip.cpp
   src/token_lines.cpp

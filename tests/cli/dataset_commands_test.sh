@@ -81,6 +81,20 @@ cp "$tmp/pk/dip_gap.pkl" "$tmp/ALLNAN/s_04/01.pkl"
 check "every sequence skipped: exit 0, zero sequences" grep -q '"sequences": 0' "$tmp/s4.json"
 
 # Bad input: one line naming it, exit 1 (2 for usage), nothing written.
+# Issue 28: every file named like an input and not read is named (a dangling link and a FIFO imported with
+# rc 0 and "skipped": []).
+mkdir -p "$tmp/DIPODD/s_01"
+cp "$tmp/pk/dip_py2.pkl" "$tmp/DIPODD/s_01/01.pkl"
+ln -s nowhere.pkl "$tmp/DIPODD/s_01/02.pkl"
+mkfifo "$tmp/DIPODD/s_01/03.pkl"
+"$bin" dataset import dip "$tmp/DIPODD" --out "$tmp/oddout" --json >"$tmp/odd.json" 2>"$tmp/odd.err"
+check "odd entries: exit 0" test $? -eq 0
+skipped_of() {  # SUMMARY.json: "FILE: REASON" per skipped entry
+  /usr/bin/python3 -c 'import json, sys; [print(s["file"] + ": " + s["reason"]) for s in json.load(open(sys.argv[1]))["skipped"]]' "$1"
+}
+check "odd entries: the dangling link named" grep -qx "$tmp/DIPODD/s_01/02.pkl: a link to nothing (dangling), not read" <(skipped_of "$tmp/odd.json")
+check "odd entries: the FIFO named" grep -qx "$tmp/DIPODD/s_01/03.pkl: a FIFO, not a file: not read" <(skipped_of "$tmp/odd.json")
+check "odd entries: the good one imported" grep -q '"sequences": 1' "$tmp/odd.json"
 expect_exit "no such folder" 1 "$tmp/none: no such file or folder" "$bin" dataset import dip "$tmp/none" --out "$tmp/o2"
 expect_exit "unknown format (usage)" 2 "" "$bin" dataset import amass "$tmp/DIP" --out "$tmp/o2"
 check "… naming the formats" grep -qF "FORMAT: amass not in {dip,imuposer,processed}" "$tmp/err"
@@ -116,6 +130,13 @@ assert np.array_equal(d["acc"], np.load(t + "/pk/imuposer.acc.npy").astype(np.fl
 assert np.array_equal(d["ori"].reshape(-1, 5, 3, 3), np.load(t + "/pk/imuposer.ori.npy").astype(np.float64))
 assert float(d["fps"]) == 25.0
 PY
+  # Issue 28: implausible values are refused at import, naming the file (they imported, as NaN poses or silently).
+  for bad in "huge_pose:an axis-angle of" "1e10_pose:an axis-angle of" "nan_betas:beta 0 is nan" "many_betas:5000 betas (at most 300)"; do
+    mkdir -p "$tmp/IPBAD_${bad%%:*}/P1"
+    cp "$tmp/pk/imuposer_${bad%%:*}.pkl" "$tmp/IPBAD_${bad%%:*}/P1/walking.pkl"
+    expect_exit "imuposer: ${bad%%:*} refused" 1 "${bad#*:}" "$bin" dataset import imuposer "$tmp/IPBAD_${bad%%:*}" --out "$tmp/ipbad" --fps 25
+  done
+  check "… and nothing written" test ! -e "$tmp/ipbad"
   "$bin" eval --motions "$tmp/ip/motions" --imu "$tmp/ip/imu" --combos lw_rp_h --out "$tmp/ip_results.json" >/dev/null
   check "eval on the IMUPoser dataset's recorded IMUs" grep -q '"imus": "recorded"' "$tmp/ip_results.json"
 else
@@ -190,7 +211,7 @@ PY
   printf '{"sequences": [{"motions": "pp/motions/DIP_IMU_test", "imu": "pp/imu/DIP_IMU_test"}, {"name": "accad", "motion": "pp/motions/AMASS_ACCAD/0000.npz"}], "combinations": ["h"]}' >"$tmp/ppmixed.json"
   expect_exit "a report mixing recorded and virtual IMUs" 1 "'accad': virtual IMUs, but '0000' has recorded ones" "$bin" report "$tmp/ppmixed.json" --out "$tmp/ppmixedrep"
   expect_exit "report --imu without the IMU files" 1 "no recorded IMUs for" "$bin" report --motions "$tmp/pp/motions" --imu "$tmp/pp/motions/DIP_IMU_test" --out "$tmp/ppx"
-  # The README's protocol spec, as shipped, on these files (one shard of it: 3 of its 72 items).
+  # The protocol spec of docs/datasets.md, as shipped, on these files (one shard of it: 3 of its 72 items).
   mkdir -p "$tmp/proto/docs/specs" "$tmp/proto/out/dip/test" "$tmp/proto/out/imuposer_data"
   cp "$src/docs/specs/paper_protocol.json" "$tmp/proto/docs/specs/"
   cp -r "$tmp/pp/motions/DIP_IMU_test" "$tmp/proto/out/dip/test/motions"
@@ -223,6 +244,15 @@ PY
   cp -r "$P/processed_imuposer/AMASS/ACCAD" "$tmp/coll/a/b"
   expect_exit "two sets, one subject" 1 "would both import as motions/a_b/0000.npz" "$bin" dataset import processed "$tmp/coll" --out "$tmp/ppo"
   check "nothing written on a collision" test ! -e "$tmp/ppo"
+  # Issue 28: a set inside a set was neither imported nor mentioned; a stride-0 pose.pt widened into 900,000 frames.
+  cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/nest"
+  cp -r "$P/processed_imuposer/AMASS/ACCAD" "$tmp/nest/inner"
+  "$bin" dataset import processed "$tmp/nest" --out "$tmp/nestout" --json >"$tmp/nest.json" 2>/dev/null
+  check "a set inside a set is named" grep -q "nest/inner: a set inside the set .*nest: not read (import it on its own)" <(skipped_of "$tmp/nest.json")
+  mkdir -p "$tmp/bcast"
+  cp "$tmp/pk/pt_stride0.pt" "$tmp/bcast/pose.pt"
+  cp "$P/processed_imuposer/DIP_IMU/test/vacc.pt" "$P/processed_imuposer/DIP_IMU/test/vrot.pt" "$tmp/bcast/" 2>/dev/null
+  expect_exit "a stride-0 pose.pt" 1 "stride-0 broadcast" "$bin" dataset import processed "$tmp/bcast" --out "$tmp/ppo"
   mkdir -p "$tmp/lnk/sub"
   cp -r "$P/processed_imuposer/DIP_IMU/test" "$tmp/lnk/set"
   ln -s ../set "$tmp/lnk/sub/up"
@@ -235,6 +265,7 @@ PY
   # A prediction saved with torch.save, rendered against its truth.
   "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/pred_rot.pt" --combo lw_rp_h --size 160x90 --out "$tmp/pred_pt.mp4" >/dev/null 2>&1
   check "render an official-model .pt prediction" test -s "$tmp/pred_pt.mp4"
+  expect_exit "render: a 1e300 prediction" 1 "pred_huge.npy: frame 0, joint 0: an axis-angle of" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/pred_huge.npy" --out "$tmp/x.mp4"
   expect_exit "a .pt holding a dict" 1 "tensors.pt:tensor: a dict (expected an array)" "$bin" render --truth "$tmp/imported/motions/s_01/01.npz" --pred "$tmp/pk/tensors.pt" --out "$tmp/x.mp4"
 else
   echo "SKIP: the processed .pt checks need Debian's python3-torch"

@@ -178,12 +178,12 @@ open(sys.argv[2], "w").close(); time.sleep(20)
 binder=$!
 for _ in $(seq 100); do [ -e "$tmp/bound" ] && break; sleep 0.1; done
 expect_exit "a port in use" 1 "127.0.0.1:$((base + 7)) is in use" "$bin" live --bind 127.0.0.1 --ports $((base + 7)) --duration 1
-expect_exit "bad ports" 1 "--ports abc: expected ports" "$bin" live --bind 127.0.0.1 --ports abc --duration 1
+expect_exit "bad ports" 2 "abc: expected ports" "$bin" live --bind 127.0.0.1 --ports abc --duration 1
 expect_exit "a bad output address" 1 "--out-udp nowhere: expected HOST:PORT" "$bin" live --bind 127.0.0.1 --ports $((base + 8)) --out-udp nowhere --duration 1
 expect_exit "replay: two phones" 1 "needs two phones" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lp_rp --to 127.0.0.1:$((base + 8))
 expect_exit "replay: leaving where no device is" 1 "no device at h" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --leave h@1 --to 127.0.0.1:$((base + 8))
 expect_exit "replay: a phone at the head without h" 1 "--phone-at-head: --combo lw has no device at the head" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw --phone-at-head --to 127.0.0.1:$((base + 8))
-expect_exit "replay: a negative UWB period" 1 "--uwb-period must be" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --uwb-period -1 --to 127.0.0.1:$((base + 8))
+expect_exit "replay: a negative UWB period" 2 "--uwb-period" "$bin" live replay --motion "$src/samples/mocap/walk.npz" --combo lw_rp --uwb-period -1 --to 127.0.0.1:$((base + 8))
 kill $binder 2>/dev/null
 
 # The replayed tracking study and the IMU-only placement model.

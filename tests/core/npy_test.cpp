@@ -113,6 +113,18 @@ TEST(Npy, RejectsBadInputWithMessagesNamingTheSource) {
                "truncated npy data");
   expect_error(raw_npy(1, "{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999, 99999999999), }", {}),
                "too large");
+  // Issue 28: a Fortran-order array of rank 10^6 (ones) ran past 60 s; rank is capped at 32.
+  std::string ones;
+  for (int i = 0; i < 1000000; ++i) ones += "1,";
+  expect_error(raw_npy(2, "{'descr': '<f8', 'fortran_order': True, 'shape': (" + ones + "), }", bytes_of<double>({1})),
+               "more than 32 dimensions");
+  std::string rank32;
+  for (int i = 0; i < 32; ++i) rank32 += "1,";
+  EXPECT_EQ(parse_npy(raw_npy(1, "{'descr': '<f8', 'fortran_order': True, 'shape': (" + rank32 + "), }",
+                              bytes_of<double>({1})),
+                      "rank32")
+                .shape.size(),
+            32u);
   auto file = raw_npy(1, "{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", bytes_of<double>({1}));
   file.resize(20);
   expect_error(file, "truncated npy header");

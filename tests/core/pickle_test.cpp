@@ -121,7 +121,11 @@ TEST(Pickle, TorchSaveFilesReadBackExactly) {
   const std::pair<const char*, const char*> hostile[] = {
       {"pt_count_overflow.pt", "torch storage '0' holds 0 bytes, not 2305843009213693952 elements"},
       {"pt_wide_stride.pt", "a tensor stride is an integer wider than 64 bits"},
-      {"pt_same_tensor.pt", "the arrays would take more memory than the file allows"},
+      {"pt_same_tensor.pt", "a tensor of 14400000 elements over a storage of 72 (a stride-0 broadcast beyond 16 MiB)"},
+      // Issue 28: rank without bound spun for hours; stride 0 widened one byte into 900,000 frames.
+      {"pt_high_rank.pt", "an array of more than 32 dimensions"},
+      {"pt_rank40.pt", "an array of more than 32 dimensions"},
+      {"pt_stride0.pt", "a stride-0 broadcast beyond 16 MiB"},
       {"pt_big_datapkl.pt", "archive/data.pkl declares 83886083 bytes, more than the file allows"}};
   for (const auto& [file, want] : hostile) {
     const std::string e = error_of([&] {
@@ -215,5 +219,43 @@ TEST(Pickle, RefusesGlobalsObjectArraysAndBrokenFilesWithOneLine) {
   EXPECT_NE(error_of([&] { load_body_model((dir / "empty.pkl").string()); }).find("v_template"), std::string::npos);
 }
 
+// Issue 28: storage blobs nested in storage blobs overflowed the stack (6,000 deep: SIGSEGV); a blob or an
+// _codecs.encode call replayed 4,000 times from the memo took gigabytes. Each is one InputError now, the
+// replays at the file's one memory budget (8× its size + 64 MiB), whatever made the bytes.
+TEST(Pickle, NestedBlobsAndMemoReplaysStopAtOneLine) {
+  if (test::python_pickle_dir().empty()) GTEST_SKIP() << test::kNeedPythonPickles;
+  const std::pair<const char*, const char*> hostile[] = {
+      {"nested_blobs.pkl", "pickle: a torch storage blob inside a storage blob"},
+      {"nested_blobs_seed.pkl", "pickle: a torch storage blob inside a storage blob"},
+      {"memo_replay.pkl", "would take more than 8× the file's size plus 64 MiB"},
+      {"memo_encode.pkl", "would take more than 8× the file's size plus 64 MiB"}};
+  for (const auto& [file, want] : hostile) {
+    const std::string path = (test::python_pickle_dir() / file).string();
+    const std::string e = error_of([&] { read_pickle_file(path); });
+    EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << e;
+    EXPECT_NE(e.find(want), std::string::npos) << file << ": " << e;
+  }
+  // The seeds' smaller replays (100 × 16 KiB) are within the budget: read, not refused.
+  for (const char* file : {"memo_replay_seed.pkl", "memo_encode_seed.pkl"}) {
+    const Pickle p = read_pickle_file((test::python_pickle_dir() / file).string());
+    EXPECT_EQ(p.root().items.size(), 100u) << file;
+  }
+}
+
+// Issue 28: an error quoting a file's bytes escapes control bytes (an ESC drove the terminal, a NUL cut the
+// message off); UTF-8 text stays readable.
+TEST(Pickle, ErrorsEscapeTheFilesControlBytes) {
+  const auto run = [](const std::string& b) {
+    const std::vector<std::uint8_t> v(b.begin(), b.end());
+    return error_of([&] { Pickle(v, "x.pkl"); });
+  };
+  static const char kFile[] = "\x80\x02" "cos\x1b[31m\nsys\0tem\xc3\xa9\n.";
+  const std::string e = run(std::string(kFile, sizeof kFile - 1));
+  EXPECT_NE(e.find("global 'os\\x1b[31m.sys\\x00tem\xc3\xa9' is not allowed"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\x1b'), std::string::npos) << e;
+  EXPECT_NE(e.find("(at byte"), std::string::npos) << e;  // nothing after the NUL was cut off
+}
+
 }  // namespace
 }  // namespace imuposer
+

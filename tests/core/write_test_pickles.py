@@ -188,6 +188,64 @@ def write_hostile_pt(torch, outdir):
     t = Tensor(Storage(torch.FloatStorage, "0", 72), 0, (200000, 72), (0, 1))
     write("pt_same_tensor.pt", [t] * 40, {"0": f72})
     write("pt_big_datapkl.pt", None, {}, pkl=b"\x80\x02]" + b"\x00" * (80 << 20), compression=zipfile.ZIP_DEFLATED)
+    # Issue 28: a tensor of rank 500,000 over a 1-byte storage (spun for hours in the reader), and one of rank
+    # 40 (a fuzz seed); stride-0 u8 tensors that widen a byte into 900,000 frames.
+    one = Storage(torch.ByteStorage, "0", 1)
+    write("pt_high_rank.pt", [Tensor(one, 0, (1,) * 500000, (0,) * 500000)], {"0": b"\x00"})
+    write("pt_rank40.pt", [Tensor(one, 0, (1,) * 40, (0,) * 40)], {"0": b"\x00"})
+    write("pt_stride0.pt", [Tensor(one, 0, (900000, 72), (0, 0))], {"0": b"\x00"})
+
+
+def legacy_storage_blob(storage_pickle, keys=b"\x80\x02]X\x01\x00\x00\x000a.", data=b"", info=b"\x80\x02}."):
+    """A legacy torch.save blob (what torch.storage._load_from_bytes reads), by hand: the pickles of the magic
+    number, the protocol version 1001, the system info and the storage, the key list, then per key its
+    element count (int64) and elements."""
+    magic = b"\x80\x02\x8a\x0a" + (0x1950A86A20F9469CFC6C).to_bytes(10, "little") + b"."
+    return magic + b"\x80\x02M\xe9\x03." + info + storage_pickle + keys + data
+
+
+def empty_byte_storage_pickle():  # ('storage', torch.ByteStorage, '0', 'cpu', 0) as a persistent id
+    return (b"\x80\x02(X\x07\x00\x00\x00storagectorch\nByteStorage\nX\x01\x00\x00\x000"
+            b"X\x03\x00\x00\x00cpuK\x00tQ.")
+
+
+def binbytes(b):
+    return b"B" + len(b).to_bytes(4, "little") + b
+
+
+def write_hostile_pickles(outdir):
+    """Issue 28's plain pickles (no torch needed): storage blobs nested inside storage blobs (6,000 deep
+    overflowed the stack; 40 deep is the fuzz seed), and one blob or one _codecs.encode call replayed from the
+    memo (4,000 × 1 MiB reached 4 GB; 100 × 16 KiB is the seed). Each must end in one InputError."""
+    load = b"ctorch.storage\n_load_from_bytes\n"
+
+    def nested(depth):
+        inner = empty_byte_storage_pickle()
+        for _ in range(depth):
+            inner = b"\x80\x02" + load + binbytes(legacy_storage_blob(inner, data=(0).to_bytes(8, "little"))) + b"\x85R."
+        return inner
+
+    for name, depth in (("nested_blobs.pkl", 6000), ("nested_blobs_seed.pkl", 40)):
+        with open(os.path.join(outdir, name), "wb") as f:
+            f.write(nested(depth))
+
+    def replay(blob_bytes, times):
+        # The blob's system info is a bytes value of blob_bytes: each call copies it, the storage is empty.
+        info = b"\x80\x02" + binbytes(b"\x00" * blob_bytes) + b"."
+        blob = legacy_storage_blob(empty_byte_storage_pickle(), data=(0).to_bytes(8, "little"), info=info)
+        body = b"\x80\x02](" + load + b"q\x00" + binbytes(blob) + b"q\x01\x85R" + b"h\x00h\x01\x85R" * (times - 1)
+        return body + b"e."
+
+    def encode_replay(chars, times):
+        text = b"X" + chars.to_bytes(4, "little") + b"a" * chars
+        body = b"\x80\x02](c_codecs\nencode\nq\x00" + text + b"q\x01X\x06\x00\x00\x00latin1q\x02\x86R"
+        return body + b"h\x00h\x01h\x02\x86R" * (times - 1) + b"e."
+
+    for name, data in (("memo_replay.pkl", replay(1 << 20, 4000)), ("memo_replay_seed.pkl", replay(16 << 10, 100)),
+                       ("memo_encode.pkl", encode_replay(1 << 20, 4000)),
+                       ("memo_encode_seed.pkl", encode_replay(16 << 10, 100))):
+        with open(os.path.join(outdir, name), "wb") as f:
+            f.write(data)
 
 
 def write_processed(torch, root, g):
@@ -344,6 +402,14 @@ def main():
         }
         with open(os.path.join(outdir, "imuposer_p1_walking.pkl"), "wb") as f:
             pickle.dump(imuposer, f)
+        # Issue 28: implausible values that imported silently (or as NaN poses): each must be refused.
+        for name, key, value in (("imuposer_huge_pose.pkl", "pose", 1e300 * torch.ones(n, 72, dtype=torch.float64)),
+                                 ("imuposer_1e10_pose.pkl", "pose", 1e10 * torch.ones(n, 72)),
+                                 ("imuposer_nan_betas.pkl", "betas", torch.full((10,), float("nan"))),
+                                 ("imuposer_many_betas.pkl", "betas", torch.zeros(5000))):
+            with open(os.path.join(outdir, name), "wb") as f:
+                pickle.dump(dict(imuposer, **{key: value}), f)
+        np.save(os.path.join(outdir, "pred_huge.npy"), np.full((40, 72), 1e300))
         write_processed(torch, os.path.join(outdir, "processed"), g)
         write_hostile_pt(torch, outdir)
         np.save(os.path.join(outdir, "imuposer.acc.npy"), acc5.numpy())
@@ -352,6 +418,7 @@ def main():
             a = t.numpy()
             a = a.astype(np.uint8) if a.dtype == np.bool_ else a
             np.save(os.path.join(outdir, "tensors." + k + ".npy"), np.array(a, order="C"))
+    write_hostile_pickles(outdir)
     with open(os.path.join(outdir, "object_array.pkl"), "wb") as f:
         pickle.dump({"x": np.array([1, "a"], dtype=object)}, f, protocol=2)
     with open(os.path.join(outdir, "os_system.pkl"), "wb") as f:

@@ -89,6 +89,11 @@ TEST(DeviceStream, DropoutsRestartsAndMemoryAreBounded) {
   for (int i = 0; i < 60000; ++i)
     long_run.add({0.01 * i, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()}, 0.01 * i);
   EXPECT_LE(long_run.size(), 202u);
+  // Issue 28: sensor times 1 µs apart never span keep_s: the count bounds what is kept (and so each add's cost).
+  DeviceStream flood;
+  for (int i = 0; i < 20000; ++i)
+    flood.add({1e-6 * i, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()}, 1e-6 * i);
+  EXPECT_EQ(flood.size(), StreamOptions{}.max_samples);
   // The app restarts: its sensor clock begins again, so the stream does.
   long_run.add({0.5, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero()}, 600.5);
   EXPECT_EQ(long_run.restarts(), 1);

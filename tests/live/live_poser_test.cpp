@@ -129,6 +129,43 @@ TEST(LivePoser, BadDatagramsAreCountedAndNoDeviceGivesTheRestPose) {
   EXPECT_EQ(live.counters().ticks_without_devices, 1);
 }
 
+// Issue 28: one datagram whose acceleration overflows float32 (1e60) stopped `live` ("predict: frame 41 has a
+// NaN or infinite IMU value"); a flood of 20,000 samples with sensor times 1 µs apart stalled the clock.
+// Now the first is out_of_range and the flood past max_samples_per_tick is too_frequent: the poses stay
+// finite and each device adds at most max_samples_per_tick samples a tick.
+TEST(LivePoser, NoDatagramStopsItAndAFloodIsBoundedPerTick) {
+  const PoseModel model = PoseModel::load_default();
+  const Motion motion = test::walking_motion(60, 25, 0.4);
+  const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
+  const int lw = static_cast<int>(Location::lw);
+  LivePoseOptions lo;
+  lo.refine = false;
+  LivePoser live(model, lo);
+  for (int f = 0; f < 50; ++f) {
+    const double t = f / 25.0;
+    live.on_datagram(message("left;watch", t, imu.orientation[f][lw], imu.acceleration[f][lw]), t + 0.01);
+    if (f == 41)
+      EXPECT_EQ(live.on_datagram(message("left;watch", t + 0.005, imu.orientation[f][lw], Eigen::Vector3d(1e60, 0, 0)),
+                                 t + 0.011),
+                PacketError::out_of_range);
+    const LiveFrame fr = live.tick(t + 0.01);
+    for (const Eigen::Matrix3d& R : fr.pose.rotations) ASSERT_TRUE(R.allFinite()) << "tick " << f;
+  }
+  EXPECT_EQ(live.counters().errors[static_cast<int>(PacketError::out_of_range)], 1);
+  const double t0 = 2.0;
+  long accepted = 0;
+  for (int i = 0; i < 20000; ++i)
+    if (live.on_datagram(message("left;watch", t0 + 1e-6 * i, imu.orientation[50][lw], imu.acceleration[50][lw]),
+                         t0 + 0.01) == PacketError::none)
+      ++accepted;
+  EXPECT_EQ(accepted, lo.max_samples_per_tick);
+  EXPECT_EQ(live.counters().errors[static_cast<int>(PacketError::too_frequent)], 20000 - lo.max_samples_per_tick);
+  live.tick(t0 + 0.02);  // a new tick: the device may send again
+  EXPECT_EQ(live.on_datagram(message("left;watch", t0 + 0.03, imu.orientation[51][lw], imu.acceleration[51][lw]),
+                             t0 + 0.03),
+            PacketError::none);
+}
+
 // Devices whose worlds are not the model's (each turned by its own A: what a phone's Z-up world is to
 // the model's Y-up one, plus a heading): before calibration the live input is A·bone; after the user
 // stands still in the rest pose and calibrate() runs, it is the bone's orientation in the model's world.

@@ -73,7 +73,16 @@ TEST(Packet, EveryMalformedDatagramIsOneErrorKind) {
   EXPECT_EQ(err("left;phone:1 2 0 0 0 0 0 0 5"), PacketError::bad_quaternion);
   EXPECT_EQ(err("left;phone;status:screen=maybe"), PacketError::bad_status);
   EXPECT_EQ(err("left;phone;status:colour=red"), PacketError::bad_status);
-  EXPECT_EQ(err("left;phone;status:uwb=-1"), PacketError::bad_status);
+  EXPECT_EQ(err("left;phone;status:uwb=-1"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;phone;status:uwb=5000"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;phone;status:t=1e300"), PacketError::out_of_range);
+  // Finite as a double, infinite as the model's float32 input: the issue-28 datagram that stopped `live`.
+  EXPECT_EQ(err("left;watch:1 2 1e60 0 0 0 0 0 1"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;watch:1 2 0 0 -1001 0 0 0 1"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;watch:-1 2 0 0 0 0 0 0 1"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;watch:1 1e11 0 0 0 0 0 0 1"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;watch:1 2 0 0 0 0 0 0 1 0 0 1e9"), PacketError::out_of_range);
+  EXPECT_EQ(err("left;watch:1 2 999 -999 0 0 0 0 1 3 -3 1"), PacketError::none);  // the bounds themselves pass
   EXPECT_EQ(err("left;phone;status:t=nan"), PacketError::not_finite);
   EXPECT_EQ(err("left;phone;nonsense:1"), PacketError::no_header);
   for (int e = 0; e < kPacketErrorKinds; ++e) EXPECT_STRNE(packet_error_name(static_cast<PacketError>(e)), "unknown");

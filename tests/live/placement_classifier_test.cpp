@@ -84,6 +84,19 @@ TEST(PlacementClassifier, TheTrackerDecidesWithHysteresis) {
   EXPECT_TRUE(*t.in_hand());
 }
 
+// Issue 28: samples 1 µs apart never span the window's seconds; the count bounds it (it grew without
+// bound, its features recomputed over all of it every 5 samples).
+TEST(PlacementClassifier, TheTrackersWindowIsBoundedByCount) {
+  const PlacementModel m = shipped_placement_model();
+  PlacementTracker t(m);
+  PlacementSample s = turning(0.1, 0.5).front();
+  for (int i = 0; i < 20000; ++i) {
+    s.time = 1e-6 * i;
+    t.add(s);
+  }
+  EXPECT_EQ(t.window_size(), PlacementTracker::kMaxWindowSamples);
+}
+
 // The shipped model on virtual phones of the sample clips (people it never saw).
 TEST(PlacementClassifier, TheShippedModelTellsPocketsFromHands) {
   const BodyModel body = load_default_body();

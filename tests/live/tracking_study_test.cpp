@@ -68,7 +68,7 @@ TEST(TrackingStudy, WithoutNoiseOnlyThePocketSideCanBeWrong) {
 }
 
 // The target: phone ≥ 95 % instance-wise, the watch and earbuds 100 % (5 participants here;
-// the README's 10 give 97.7 %). All but ~1 % of ticks of the phone's errors are its pocket side.
+// docs/live.md's 10 give 97.7 %). All but ~1 % of ticks of the phone's errors are its pocket side.
 TEST(TrackingStudy, WithStatusNoiseThePhoneIsPlacedRightInOver95PercentOfTicks) {
   long ticks = 0, correct = 0;
   for (std::uint64_t seed = 0; seed < 5; ++seed) {

@@ -101,6 +101,8 @@ Header parse_header(std::string_view h, const std::string& what) {
       ++i;
     }
     if (i < dims.size() && dims[i] == 'L') ++i;  // Python 2 longs
+    if (out.shape.size() >= kMaxArrayRank)
+      fail(what, "bad npy header: more than " + std::to_string(kMaxArrayRank) + " dimensions");
     if (v != 0 && total > std::numeric_limits<std::int64_t>::max() / v / 8)
       fail(what, "bad npy header: array too large");
     total *= v;

@@ -21,6 +21,7 @@ using Kind = PickleValue::Kind;
 // Values cost ~200 bytes each (2^20: ~200 MB at most); container items 4 (2^24: 64 MB).
 constexpr std::size_t kMaxStack = 1u << 20, kMaxMemo = 1u << 20, kMaxValues = 1u << 20, kMaxItems = 1u << 24;
 constexpr std::int64_t kMaxDenseElements = 1 << 24;  // 128 MB of doubles; SMPL-X J_regressor is 0.6M
+constexpr std::uint64_t kMaxBroadcastBytes = std::uint64_t{16} << 20;  // a stride-0 tensor, as doubles
 
 // A Python 2 str's bytes read as Latin-1, as UTF-8.
 std::string latin1_to_utf8(const std::string& s) {
@@ -117,11 +118,54 @@ struct DtypeInfo {
   bool big_endian = false;
 };
 
+// One file's memory bound, shared by its pickle and every storage blob inside it: array and storage
+// bytes (numpy arrays, tensors widened to doubles, zip members, legacy blobs), every string and bytes value a
+// nested blob or a REDUCE makes, and container items added (BUILD can copy a dict into itself, doubling
+// it each time). A memo GET replays a value without copying; a call replayed from the memo copies again,
+// and each copy counts.
+struct Budget {
+  std::uint64_t limit_bytes = 0, bytes = 0, items = 0;
+};
+
+// A file's text for an error message: control bytes (C0, DEL, C1) and bytes that are not UTF-8 escaped as
+// \xNN — an ESC would drive the terminal, a NUL cut the message off; valid UTF-8 text stays as it is.
+std::string printable(std::string_view s) {
+  std::string out;
+  const auto escape = [&](unsigned char u) {
+    char b[8];
+    std::snprintf(b, sizeof b, "\\x%02x", u);
+    out += b;
+  };
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c >= 0xc2 && c <= 0xdf ? 1 : c >= 0xe0 && c <= 0xef ? 2 : c >= 0xf0 && c <= 0xf4 ? 3 : 0;
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f)
+        escape(c);
+      else
+        out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    bool ok = n > 0 && s.size() - i > n;
+    for (std::size_t k = 1; ok && k <= n; ++k) ok = (static_cast<unsigned char>(s[i + k]) & 0xc0) == 0x80;
+    if (ok && c == 0xc2 && static_cast<unsigned char>(s[i + 1]) < 0xa0) ok = false;  // C1 controls U+0080–U+009F
+    if (!ok) {
+      escape(c);
+      ++i;
+      continue;
+    }
+    out.append(s.substr(i, n + 1));
+    i += n + 1;
+  }
+  return out;
+}
+
 class Machine {
  public:
   Machine(std::span<const std::uint8_t> data, const std::string& what, std::vector<PickleValue>& values,
-          bool torch_blob = false)
-      : d_(data), what_(what), values_(values), torch_blob_(torch_blob) {}
+          Budget& budget, bool torch_blob = false)
+      : d_(data), what_(what), values_(values), budget_(budget), torch_blob_(torch_blob) {}
 
   // Runs one pickle from `start` to its STOP; the root value's id. end() is the byte after STOP.
   std::uint32_t run(std::size_t start = 0);
@@ -130,10 +174,9 @@ class Machine {
   std::map<std::string, std::uint32_t> storages;
   // torch.save's zip layout: persistent ids name the archive's members PREFIX + "data/" + key, and the
   // arrays may take 8× the whole file (not only data.pkl). `zip` must outlive run().
-  void read_storages_from(const ZipReader* zip, std::string prefix, std::uint64_t file_bytes) {
+  void read_storages_from(const ZipReader* zip, std::string prefix) {
     zip_ = zip;
     zip_prefix_ = std::move(prefix);
-    budget_bytes_ = file_bytes;
   }
 
  private:
@@ -141,10 +184,10 @@ class Machine {
   std::size_t pos_ = 0, op_pos_ = 0;
   const std::string& what_;
   std::vector<PickleValue>& values_;
+  Budget& budget_;
   bool torch_blob_ = false;
   const ZipReader* zip_ = nullptr;
   std::string zip_prefix_;
-  std::uint64_t budget_bytes_ = d_.size();  // arrays may take 8× this plus 64 MiB
   std::string big_integer_;                 // the bytes of the last integer wider than 8 bytes
   std::vector<std::uint32_t> stack_;
   std::vector<std::size_t> marks_;
@@ -153,22 +196,19 @@ class Machine {
   // Globals and dtypes: the value ids that stand for them (kind object, text "module.name").
   std::unordered_map<std::uint32_t, Global> globals_;
   std::unordered_map<std::uint32_t, DtypeInfo> dtypes_;
-  // Bounds on what the program may build beyond its own bytes: container items added (BUILD can copy a
-  // dict into itself, doubling it each time) and array bytes (one bytes value may fill many arrays).
-  std::uint64_t items_added_ = 0, array_bytes_ = 0;
-  // Array and storage bytes (numpy arrays, tensors, zip members, legacy blobs) against one bound.
+  // Bytes against the file's one budget (see Budget).
   void spend_array_bytes(std::uint64_t bytes) {
-    array_bytes_ += bytes;
-    if (array_bytes_ > 8 * budget_bytes_ + (std::uint64_t{64} << 20))
-      fail("its storages and arrays would take more than 8× the file's size");
+    budget_.bytes += bytes;
+    if (budget_.bytes > budget_.limit_bytes)
+      fail("its storages, arrays and copies would take more than 8× the file's size plus 64 MiB");
   }
   void add_items(std::size_t n) {
-    items_added_ += n;
-    if (items_added_ > kMaxItems) fail("more than " + std::to_string(kMaxItems) + " container items");
+    budget_.items += n;
+    if (budget_.items > kMaxItems) fail("more than " + std::to_string(kMaxItems) + " container items");
   }
 
   [[noreturn]] void fail(const std::string& why) const {
-    throw InputError(what_ + ": pickle: " + why + " (at byte " + std::to_string(op_pos_) + ")");
+    throw InputError(what_ + ": pickle: " + printable(why) + " (at byte " + std::to_string(op_pos_) + ")");
   }
   void need(std::uint64_t n) const {
     if (n > d_.size() - pos_)
@@ -209,6 +249,7 @@ class Machine {
     return make(std::move(v));
   }
   std::uint32_t make_text(std::string s, Kind k, bool latin1 = false) {
+    if (torch_blob_) spend_array_bytes(s.size());  // a blob's bytes are a copy, not the file's
     PickleValue v;
     v.kind = k;
     v.text = std::move(s);
@@ -374,6 +415,8 @@ class Machine {
   std::vector<std::int64_t> shape_of(std::uint32_t id) {
     std::vector<std::int64_t> shape;
     std::uint64_t n = 1;
+    if (tuple(id, "the array shape").size() > kMaxArrayRank)
+      fail("an array of more than " + std::to_string(kMaxArrayRank) + " dimensions");
     for (const std::uint32_t d : tuple(id, "the array shape")) {
       const std::int64_t e = integer(d, "an array dimension");
       if (e < 0) fail("negative array dimension");
@@ -405,7 +448,7 @@ class Machine {
   // key its element count (int64) and raw little-endian elements.
   std::uint32_t load_torch_storage(const std::string& blob) {
     const std::span<const std::uint8_t> b(reinterpret_cast<const std::uint8_t*>(blob.data()), blob.size());
-    Machine m(b, what_, values_, true);
+    Machine m(b, what_, values_, budget_, true);
     m.run(0);
     static const std::string magic("\x6c\xfc\x9c\x46\xf9\x20\x6a\xa8\x50\x19", 10);
     if (m.big_integer_ != magic) fail("a torch storage without torch.save's magic number");
@@ -520,7 +563,11 @@ class Machine {
       }
       case Global::load_from_bytes: {  // _load_from_bytes(blob): a storage (legacy torch.save layout)
         if (a.size() != 1) fail("_load_from_bytes with " + std::to_string(a.size()) + " arguments");
-        const std::uint32_t storage = load_torch_storage(raw(a[0], "the storage's bytes"));
+        // A storage's blob holds a storage, never another blob (nesting them overflowed the stack).
+        if (torch_blob_) fail("a torch storage blob inside a storage blob");
+        const std::string blob = raw(a[0], "the storage's bytes");
+        spend_array_bytes(blob.size());  // the copy of the blob (a memo replay makes another)
+        const std::uint32_t storage = load_torch_storage(blob);
         spend_array_bytes(values_[storage].array.bytes.size());  // each call is a new copy
         push(storage);
         return;
@@ -542,7 +589,12 @@ class Machine {
         // read bytes not yet there.
         if (st.array.bytes.size() % es != 0 || st.array.bytes.size() / es != static_cast<std::uint64_t>(numel))
           fail("a tensor over a storage whose elements are not read yet");
-        spend_array_bytes(static_cast<std::uint64_t>(n) * es);
+        // Counted as doubles, the size readers widen to. A tensor larger than its storage repeats
+        // elements (stride 0): a few bytes of file could otherwise stand for gigabytes.
+        if (n > numel && static_cast<std::uint64_t>(n) * sizeof(double) > kMaxBroadcastBytes)
+          fail("a tensor of " + std::to_string(n) + " elements over a storage of " + std::to_string(numel) +
+               " (a stride-0 broadcast beyond " + std::to_string(kMaxBroadcastBytes >> 20) + " MiB)");
+        spend_array_bytes(static_cast<std::uint64_t>(n) * std::max<std::size_t>(es, sizeof(double)));
         std::vector<std::int64_t> stride(strides.size());
         for (std::size_t k = 0; k < strides.size(); ++k) stride[k] = integer(strides[k], "a tensor stride");
         v.array.bytes.resize(static_cast<std::size_t>(n) * es);
@@ -586,6 +638,7 @@ class Machine {
         const std::string enc = text(a[1]);
         if (enc != "latin1" && enc != "latin-1") fail("_codecs.encode to '" + enc + "' (expected latin1)");
         const std::string s = text(a[0]);
+        spend_array_bytes(s.size());  // a new bytes value per call (a memo replay makes another)
         std::string out;
         for (std::size_t i = 0; i < s.size(); ++i) {
           const auto c = static_cast<unsigned char>(s[i]);
@@ -1033,7 +1086,8 @@ Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what)
     throw InputError(
         what + ": a legacy torch.save file (PyTorch before 1.6): re-save it with torch.save in a current PyTorch");
   if (!looks_like_zip(data)) {
-    Machine m(data, what_, values_);
+    Budget budget{8 * static_cast<std::uint64_t>(data.size()) + (std::uint64_t{64} << 20)};
+    Machine m(data, what_, values_, budget);
     root_ = m.run();
     return;
   }
@@ -1061,8 +1115,9 @@ Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what)
                      " bytes, more than the file allows");
   const std::vector<std::uint8_t> program = zip.read(*pkl);
   const std::string where = what_ + ":" + pkl->name;  // Machine keeps a reference
-  Machine m(program, where, values_);
-  m.read_storages_from(&zip, prefix, data.size());
+  Budget budget{8 * static_cast<std::uint64_t>(data.size()) + (std::uint64_t{64} << 20)};
+  Machine m(program, where, values_, budget);
+  m.read_storages_from(&zip, prefix);
   root_ = m.run();
 }
 

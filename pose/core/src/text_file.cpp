@@ -128,7 +128,9 @@ std::string temporary_path_for(const std::string& path) {
   const fs::path p = output_target(path);
   const std::string suffix = "." + std::to_string(::getpid()) + "-" + token + "-" + std::to_string(counter++) + ".tmp";
   std::string name = p.filename().string();
-  std::size_t room = 255 - 1 - suffix.size();  // "." + NAME + suffix ≤ 255 bytes
+  // "." + NAME + suffix ≤ 247 bytes: libzip writes an npz through its own temporary, this name plus
+  // ".XXXXXX", and every name must stay within NAME_MAX (255).
+  std::size_t room = 255 - 8 - 1 - suffix.size();
   if (name.size() > room) {
     while (room > 0 && (static_cast<unsigned char>(name[room]) & 0xC0) == 0x80) --room;  // not inside a UTF-8 character
     name.resize(room);

@@ -6,6 +6,7 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/pickle.h"
 #include "imuposer/imu/imu_file.h"
+#include "imuposer/motion/plausible_values.h"
 #include "imuposer/motion/prediction_file.h"
 
 namespace imuposer {
@@ -66,15 +67,16 @@ ProcessedSequence make_sequence(const NpyArray& pose, const NpyArray* tran, cons
   }
   RecordedSequence r;
   r.motion = motion_from_pose_array(pose, fps, what + ": pose");
-  for (std::int64_t t = 0; t < n; ++t)
+  for (std::int64_t t = 0; t < n; ++t) {
     r.motion.frames[static_cast<std::size_t>(t)].translation = Eigen::Vector3d(tv[3 * t], tv[3 * t + 1], tv[3 * t + 2]);
+    check_translation(r.motion.frames[static_cast<std::size_t>(t)].translation, what + ": tran", t);
+  }
   if (shape) {
     const std::vector<double> b = shape->to_doubles();
-    if (shape->shape.size() != 1 || b.empty() || b.size() > 300)
-      throw InputError(what + ": shape (betas) of 1 to 300 numbers expected (one vector per sequence)");
-    for (const double x : b)
-      if (!std::isfinite(x)) throw InputError(what + ": shape (betas) holds NaN or infinite values");
-    r.motion.betas = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+    if (shape->shape.size() != 1 || b.empty())
+      throw InputError(what + ": shape (betas) of 1 to " + std::to_string(kMaxBetas) +
+                       " numbers expected (one vector per sequence)");
+    r.motion.betas = checked_betas(b, what + ": shape (betas)");
   }
   r.imu = imus_from_arrays(av, {static_cast<std::size_t>(acc_sites) * 3, 0}, ov,
                            {static_cast<std::size_t>(ori_sites) * 9, 0}, kSitesInOrder, static_cast<std::size_t>(n),

@@ -22,7 +22,8 @@ void DeviceStream::add(const StreamSample& s, double arrival_time) {
   }
   if (it != samples_.end()) ++late_;
   samples_.insert(it, sample);
-  while (samples_.size() > 2 && samples_.front().sensor_time < samples_.back().sensor_time - o_.keep_s)
+  while (samples_.size() > 2 && (samples_.front().sensor_time < samples_.back().sensor_time - o_.keep_s ||
+                                 samples_.size() > o_.max_samples))
     samples_.pop_front();
   double offset = samples_.front().arrival_offset;
   for (const StreamSample& k : samples_) offset = std::min(offset, k.arrival_offset);

@@ -14,7 +14,8 @@ const std::array<const char*, kDeviceKinds> kDeviceKindNames = {"phone", "watch"
 const char* packet_error_name(PacketError e) {
   static const char* names[kPacketErrorKinds] = {"none",        "empty",        "too_long",       "not_text",
                                                  "no_header",   "unknown_side", "unknown_device", "bad_number",
-                                                 "wrong_count", "not_finite",   "bad_quaternion", "bad_status"};
+                                                 "wrong_count", "not_finite",   "bad_quaternion", "bad_status",
+                                                 "out_of_range", "too_frequent", "not_allowed"};
   const auto i = static_cast<std::size_t>(e);
   return i < kPacketErrorKinds ? names[i] : "unknown";
 }
@@ -139,13 +140,12 @@ ParseResult parse_status(Side side, DeviceKind device, std::string_view body) {
       double x = 0;
       if (!parse_double(value, x)) return fail(PacketError::bad_status);
       if (!std::isfinite(x)) return fail(PacketError::not_finite);
-      if (key == "t") {
+      if (!(x >= 0 && x <= (key == "t" ? kMaxTime : kMaxUwbMetres))) return fail(PacketError::out_of_range);
+      if (key == "t")
         s.unix_time = x;
-        ok = true;
-      } else {
-        ok = x >= 0;
-        if (ok) s.uwb_m = x;
-      }
+      else
+        s.uwb_m = x;
+      ok = true;
     } else if (key == "screen") {
       ok = parse_on_off(value, "on", "off", s.screen_on);
     } else if (key == "proximity") {
@@ -206,6 +206,14 @@ ParseResult parse_packet(std::string_view datagram) {
     if (!parse_double(fields[i], v[i])) return fail(PacketError::bad_number);
     if (!std::isfinite(v[i])) return fail(PacketError::not_finite);
   }
+  const auto within = [&](std::size_t from, std::size_t to, double lo, double hi) {
+    for (std::size_t i = from; i < to && i < fields.size(); ++i)
+      if (!(v[i] >= lo && v[i] <= hi)) return false;
+    return true;
+  };
+  if (!within(0, 2, 0, kMaxTime) || !within(2, 5, -kMaxAcceleration, kMaxAcceleration) ||
+      !within(9, 12, -kMaxAngle, kMaxAngle))
+    return fail(PacketError::out_of_range);
   Packet p;
   p.kind = Packet::Kind::imu;
   ImuPacket& m = p.imu;

@@ -243,7 +243,10 @@ PlacementTracker::PlacementTracker(const PlacementModel& model, double window_s,
 void PlacementTracker::add(const PlacementSample& s) {
   if (!window_.empty() && s.time <= window_.back().time) return;  // late or repeated: the window stays ordered
   window_.push_back(s);
-  while (window_.size() > 2 && window_.back().time - window_.front().time > window_s_) window_.pop_front();
+  // By time, and by count (kMaxWindowSamples: a sender stepping by microseconds never spans window_s_).
+  while (window_.size() > 2 &&
+         (window_.back().time - window_.front().time > window_s_ || window_.size() > kMaxWindowSamples))
+    window_.pop_front();
   if (++since_ < 5 && hand_) return;  // decide every 5 samples
   since_ = 0;
   if (window_.back().time - window_.front().time < window_s_ * 0.95) return;

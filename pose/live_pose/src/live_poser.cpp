@@ -30,6 +30,10 @@ PacketError LivePoser::on_datagram(std::string_view datagram, double now) {
   switch (r.packet->kind) {
     case Packet::Kind::imu: {
       ImuPacket p = r.packet->imu;
+      if (++samples_this_tick_[key({p.device, p.side})] > o_.max_samples_per_tick) {
+        ++counters_.errors[static_cast<int>(PacketError::too_frequent)];
+        return PacketError::too_frequent;
+      }
       if (p.device == DeviceKind::earbuds) earbuds_to_phone_axes(p);
       ++counters_.imu;
       tracker_.on_imu(p, now);
@@ -111,6 +115,7 @@ LiveFrame LivePoser::tick(double now) {
   LiveFrame f;
   f.tick = counters_.ticks++;
   f.time = now;
+  samples_this_tick_.clear();
   const TrackingResult where = tracker_.locate(now);
   Row row;
   for (int l = 0; l < kLocationCount; ++l) {
@@ -125,6 +130,11 @@ LiveFrame LivePoser::tick(double now) {
     const DeviceCalibration& cal = c == calibrations_.end() ? kUncalibrated : c->second;
     f.acceleration[l] = cal.acceleration(s->orientation, s->acceleration);
     f.orientation[l] = cal.bone_orientation(s->orientation);
+    if (!f.acceleration[l].allFinite() || !f.orientation[l].allFinite()) {  // never from bounded packets
+      f.acceleration[l].setZero();
+      f.orientation[l].setZero();
+      continue;
+    }
     f.locations.bits |= static_cast<std::uint8_t>(1u << l);
     f.feeds[l] = where.feeds[l];
     row.at[l] = std::make_pair(f.acceleration[l], f.orientation[l]);

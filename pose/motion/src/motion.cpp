@@ -1,4 +1,5 @@
 #include "imuposer/motion/motion.h"
+#include "imuposer/motion/plausible_values.h"
 
 #include <algorithm>
 #include <cmath>
@@ -69,17 +70,18 @@ Motion amass_motion_from_archive(const NpzArchive& a, const std::string& path) {
     for (int j = 0; j < kSmplJointCount; ++j) {
       const int src = width == 72 ? j : smplh_joint_of_smpl_slot(j);
       const Eigen::Vector3d aa(row[3 * src], row[3 * src + 1], row[3 * src + 2]);
-      if (!aa.allFinite())
-        throw InputError(path + ":poses: frame " + std::to_string(f) + " holds NaN or infinite values");
-      pose.rotations[j] = axis_angle_to_matrix(aa);
+      pose.rotations[j] = checked_axis_angle(aa, path + ":poses", f, j);
     }
     pose.translation = Eigen::Vector3d(trans[3 * f], trans[3 * f + 1], trans[3 * f + 2]);
-    if (!pose.translation.allFinite())
-      throw InputError(path + ":trans: frame " + std::to_string(f) + " holds NaN or infinite values");
+    check_translation(pose.translation, path + ":trans", f);
   }
   if (a.count("betas")) {
-    const std::vector<double> b = npz_get(a, "betas", path).to_doubles();
-    m.betas = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+    const NpyArray& betas = npz_get(a, "betas", path);
+    if (betas.size() > static_cast<std::int64_t>(kMaxBetas))  // before widening
+      throw InputError(path + ":betas: " + std::to_string(betas.size()) + " betas (at most " +
+                       std::to_string(kMaxBetas) + ")");
+    const std::vector<double> b = betas.to_doubles();
+    m.betas = checked_betas(b, path + ":betas");
   }
   return m;
 }

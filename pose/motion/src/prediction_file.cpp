@@ -10,6 +10,7 @@
 #include "imuposer/core/pickle.h"
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/motion/plausible_values.h"
 
 namespace imuposer {
 
@@ -33,7 +34,7 @@ Motion motion_from_pose_array(const NpyArray& a, double fps, const std::string& 
     for (int j = 0; j < 24; ++j) {
       if (axis_angle) {
         const double* x = &v[static_cast<std::size_t>((f * 24 + j) * 3)];
-        p.rotations[j] = axis_angle_to_matrix(Eigen::Vector3d(x[0], x[1], x[2]));
+        p.rotations[j] = checked_axis_angle(Eigen::Vector3d(x[0], x[1], x[2]), what, static_cast<long>(f), j);
       } else {
         const double* x = &v[static_cast<std::size_t>((f * 24 + j) * 9)];
         Eigen::Matrix3d R;

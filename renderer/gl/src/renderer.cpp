@@ -110,6 +110,16 @@ void check_image_size(int width, int height) {
                      " is out of range (each side 16 to 8192 pixels)");
 }
 
+void check_render_size(int width, int height, AntiAliasing aa) {
+  check_image_size(width, height);
+  const int per_pixel = aa == AntiAliasing::msaa4 || aa == AntiAliasing::ssaa2 ? 4 : 1;
+  if (static_cast<long long>(width) * height * per_pixel > kMaxRenderSamples)
+    throw InputError("image size " + std::to_string(width) + "×" + std::to_string(height) + " with " +
+                     (aa == AntiAliasing::msaa4 ? "msaa4" : "ssaa2") +
+                     " anti-aliasing renders 4 samples a pixel: at most " + std::to_string(kMaxRenderSamples / 4) +
+                     " pixels (e.g. 4096×4096; or --aa fxaa)");
+}
+
 void parse_image_size(const std::string& text, const std::string& what, int& w, int& h) {
   const auto x = text.find('x');
   try {
@@ -310,7 +320,7 @@ void Renderer::Impl::render(const Scene& scene, Image& out) {
 }
 
 Renderer::Renderer(GlBackend backend, const RenderSettings& settings) {
-  check_image_size(settings.width, settings.height);
+  check_render_size(settings.width, settings.height, settings.anti_aliasing);
   impl_ = std::make_unique<Impl>(create_gl_context(backend), settings);
 }
 

@@ -20,6 +20,10 @@ std::size_t dtype_size(DType t);
 std::string dtype_descr(DType t);
 
 // An n-dimensional array, always held in C (row-major) order after parsing.
+// The most dimensions any reader here accepts (numpy's own limit is 64; SMPL files need 3): a header or
+// pickle declaring more is refused before any per-dimension work.
+inline constexpr std::size_t kMaxArrayRank = 32;
+
 struct NpyArray {
   DType dtype = DType::f64;
   std::vector<std::int64_t> shape;  // empty = scalar

@@ -29,6 +29,9 @@ struct StreamOptions {
   double hold_s = 0.5;     // the newest sample is held this long after it (then the device has stopped)
   double keep_s = 2.0;     // samples older than this behind the newest are dropped (bounded memory)
   double restart_s = 1.0;  // a sensor time this far behind the newest: the app restarted
+  // At most this many samples are kept (the oldest dropped first): keep_s of a 500 Hz device. Bounds
+  // each add's cost when a sender's sensor times step by microseconds.
+  std::size_t max_samples = 1024;
 };
 
 class DeviceStream {

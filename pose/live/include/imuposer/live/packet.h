@@ -48,8 +48,21 @@ enum class PacketError : std::uint8_t {
   not_finite,      // NaN or infinity
   bad_quaternion,  // |q| far from 1 (outside [0.9, 1.1]) or zero
   bad_status,      // a status pair that is not key=value with a known key and value
+  out_of_range,    // a number no phone sends (see the bounds below): finite, but not a reading
+  // Counted by the receiver, never returned by parse_packet:
+  too_frequent,  // more of one device's samples in one tick than LivePoseOptions::max_samples_per_tick
+  not_allowed,   // from a source outside `live --allow`
 };
-inline constexpr int kPacketErrorKinds = 12;
+inline constexpr int kPacketErrorKinds = 15;
+
+// What a phone, watch or earbuds can send (beyond: out_of_range). Consumer IMUs saturate at 16–32 g
+// (157–314 m/s²); 1000 m/s² (~100 g) leaves room for any of them and keeps every value finite in the
+// model's float32 input. Times are seconds ≥ 0 and before 2286 (1e10 s); roll/pitch/yaw are ignored
+// but bounded (radians, or degrees from an app that sends those); UWB ranges reach ~100 m.
+inline constexpr double kMaxAcceleration = 1000;  // m/s², each component
+inline constexpr double kMaxTime = 1e10;          // s, unix and sensor time, status t
+inline constexpr double kMaxAngle = 1000;         // the 12-number form's roll, pitch, yaw
+inline constexpr double kMaxUwbMetres = 1000;
 // "empty", "too_long", …: for logs and the server's counters.
 const char* packet_error_name(PacketError e);
 

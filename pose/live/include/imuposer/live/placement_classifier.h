@@ -96,6 +96,8 @@ class PlacementTracker {
   void set_world_up(const Eigen::Vector3d& up) { up_ = up.normalized(); }
   // nullopt until a window is full; true: in a hand.
   std::optional<bool> in_hand() const { return hand_; }
+  static constexpr std::size_t kMaxWindowSamples = 1024;  // window_s of a 500 Hz phone
+  std::size_t window_size() const { return window_.size(); }
 
  private:
   const PlacementModel& model_;

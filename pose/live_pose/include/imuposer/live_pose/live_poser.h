@@ -43,6 +43,11 @@ struct LivePoseOptions {
   double calibration_s = 1.5;   // the still interval calibrate() takes (the official receiver: 30 samples)
   int threads = 1;              // the network's (EigenPoseNetwork): 1 keeps ticks steady on shared cores
   bool fp16_recurrent = false;  // EigenPoseNetwork::Recurrent::fp16: ~half a tick's time at H = 512
+  // IMU samples one device may add between two ticks (more: counted as too_frequent, dropped). The apps
+  // send 25–100 Hz (≤ 4 a tick); 64 a tick (1,600 Hz) passes a burst after a Wi-Fi stall, and keeps a
+  // flood (20,000 datagrams/s of tiny sensor steps) from stalling the clock: what a device costs a tick
+  // is bounded by count, not only by the time its samples span.
+  int max_samples_per_tick = 64;
 };
 
 struct LiveFrame {
@@ -113,6 +118,7 @@ class LivePoser {
   std::map<int, std::vector<Eigen::Quaterniond>> still_samples(double now, double* spread_deg);
   void keep_calibration(int k, const DeviceCalibration& c);  // also the phone's vertical for the tracker
   std::deque<Row> window_;
+  std::map<int, int> samples_this_tick_;  // per device, reset by tick()
   LiveCounters counters_;
 };
 

@@ -45,6 +45,11 @@ class Renderer {
 
 // Throws InputError unless 16 ≤ width, height ≤ 8192.
 void check_image_size(int width, int height);
+// Throws InputError when the anti-aliasing's render target would hold more than kMaxRenderSamples
+// samples (msaa4 and ssaa2 take 4 per pixel: 8192×8192 with ssaa2 is a 16384² target, ~2 GB with its
+// depth; 4096×4096 is the largest square they allow).
+inline constexpr long long kMaxRenderSamples = 8192LL * 8192;
+void check_render_size(int width, int height, AntiAliasing aa);
 // "WIDTHxHEIGHT" → width, height within check_image_size's range; InputError naming `what` otherwise
 // (also for numbers too large for an int).
 void parse_image_size(const std::string& text, const std::string& what, int& width, int& height);
