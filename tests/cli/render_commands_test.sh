@@ -48,6 +48,17 @@ expect_exit "pose with 23 joints" 1 "has 23 joints (expected 24" "$bin" snapshot
 expect_exit "size 0x0" 2 "image size 0×0 is out of range" "$bin" snapshot --size 0x0 --out "$tmp/x.png"
 expect_exit "size 100000x100000" 2 "image size 100000×100000 is out of range" "$bin" snapshot --size 100000x100000 --out "$tmp/x.png"
 expect_exit "size not WxH" 2 "--size: 'big': expected WIDTHxHEIGHT" "$bin" snapshot --size big --out "$tmp/x.png"
+# Issue 28: a size the anti-aliasing cannot allocate is refused before work (it ended in std::bad_alloc).
+expect_exit "8192x8192 with ssaa2" 2 "image size 8192×8192 with ssaa2 anti-aliasing renders 4 samples a pixel" \
+  "$bin" render --truth "$src/samples/mocap/walk.npz" --pred "$src/samples/mocap/walk.npz" --size 8192x8192 --aa ssaa2 --out "$tmp/x.mp4"
+expect_exit "8192x4096 with msaa4 (a snapshot)" 2 "with msaa4 anti-aliasing" "$bin" snapshot --size 8192x4096 --aa msaa4 --out "$tmp/x.png"
+check "… nothing written" test ! -e "$tmp/x.mp4" -a ! -e "$tmp/x.png"
+# Issue 28: a legal 244-byte output name (libzip's temporary beside ours was too long; a staging folder too).
+long=$(printf 'n%.0s' $(seq 240))
+"$bin" predict --motion "$src/samples/mocap/walk.npz" --combo lw --out "$tmp/$long.npz" >/dev/null 2>"$tmp/long.err"
+check "a 244-byte .npz name" test -s "$tmp/$long.npz"
+"$bin" render --truth "$src/samples/mocap/walk.npz" --pred "$tmp/$long.npz" --size 160x90 --out "$tmp/$long.mp4" >/dev/null 2>&1
+check "a 244-byte .mp4 name" test -s "$tmp/$long.mp4"
 expect_exit "unknown view" 2 "unknown view 'back'" "$bin" snapshot --view back --out "$tmp/x.png"
 expect_exit "unknown GL back end" 2 "unknown GL back end 'glx'" "$bin" snapshot --gl glx --out "$tmp/x.png"
 expect_exit "unknown colour map" 2 "unknown colour map 'jet'" "$bin" snapshot --colour-map jet --out "$tmp/x.png"
