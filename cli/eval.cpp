@@ -13,6 +13,8 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/model/evaluation.h"
+#include "imuposer/motion/heading.h"
+#include "imuposer/scoring/prediction_folder.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -25,6 +27,22 @@ void add_eval(CLI::App& app) {
   auto combos = std::make_shared<std::vector<std::string>>();
   auto record = std::make_shared<std::string>();
   cmd->add_option("--motions", o->motions_dir, "Test motions (.npz, AMASS schema) below this folder")->required();
+  auto predictions = std::make_shared<PredictionEvalOptions>();
+  auto heading = std::make_shared<std::string>("calibrated");
+  auto* predictions_opt = cmd->add_option(
+      "--predictions", predictions->predictions_dir,
+      "Score another method's predictions instead of a model: DIR/SEQ/COMBO.(npz|npy|pt) per motion and "
+      "combination (README, \"Your own predictions\"); other labels than the 24 names (e.g. 6imu) are their own rows");
+  cmd->add_option("--pred-fps", predictions->prediction_fps, "Frame rate of the .npy/.pt predictions (resampled to 25 Hz)")
+      ->default_val(25)
+      ->check(finite_range(1, 1000))
+      ->needs(predictions_opt);
+  cmd->add_option("--pred-heading", *heading,
+                  "How the truth is framed for --predictions: calibrated (turned to face +Z at frame 0, as "
+                  "`predict --motion` outputs) or as-recorded")
+      ->default_val("calibrated")
+      ->check(CLI::IsMember({"calibrated", "as-recorded"}))
+      ->needs(predictions_opt);
   cmd->add_option("--imu", o->imu_dir,
                   "Recorded IMUs below this folder at the motions' relative paths (`dataset import`'s imu/), "
                   "instead of virtual ones");
@@ -46,7 +64,32 @@ void add_eval(CLI::App& app) {
   add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record,
                   "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
+  for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"})
+    predictions_opt->excludes(flag);
   cmd->callback([=] {
+    if (!predictions->predictions_dir.empty()) {  // another method's files, scored as a model's predictions are
+      check_output_file(*out, "--out");
+      predictions->motions_dir = o->motions_dir;
+      predictions->truth_heading = parse_heading_mode(*heading);
+      if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
+        check_combination_names(*combos, "--combos");
+        predictions->combinations = parse_combination_list(*combos, "--combos");
+      }
+      const BodyModel body = load_body_or_default(*body_path);
+      const Progress progress("eval", "items");
+      const EvalResults r =
+          evaluate_predictions(body, *predictions, [&](int done, int total) { progress(done, total, -1); });
+      write_results_json(r, *out);
+      std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.combinations.size()
+                << " combinations scored";
+      for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+      for (const auto& [n, e] : r.other_sets) std::cout << "; " << n << " MPJVE " << e.mpjve_cm << " cm";
+      std::cout << "\n";
+      if (!r.missing.empty())
+        std::cout << "missing: " << r.missing.size() << " predictions (listed in " << *out << " under \"missing\"), "
+                  << "first " << r.missing.front() << "\n";
+      return;
+    }
     if (!record->empty() && model_path->empty())  // before the evaluation, which takes minutes
       throw CLI::ValidationError("--record", "needs --model FILE (the shipped model is built in)");
     check_output_file(*out, "--out");

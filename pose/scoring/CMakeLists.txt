@@ -5,5 +5,6 @@ imuposer_part(scoring
   src/metrics.cpp
   src/results.cpp
   src/refinement.cpp
+  src/prediction_folder.cpp
 )
 target_link_libraries(imuposer_scoring PUBLIC imuposer::imu)

@@ -73,6 +73,43 @@ if "$py" -c 'import torch, numpy' 2>/dev/null; then
   "$bin" model convert --model "$tmp/official.pt" --out "$tmp/official.npz" >/dev/null
   "$bin" predict --model "$tmp/official.npz" --imu "$tmp/imu.npz" --combo lw_rw_lp_rp_h --out "$tmp/converted_pred.npz" >/dev/null
   check "its conversion to a model file too" "$py" "$src/tests/model/export_official_model.py" check "$tmp" "$tmp/converted_pred.npz"
+  # Issue 29: the official network run by PyTorch itself, its predictions saved with torch.save per sequence ×
+  # combination, scored by `eval --predictions`: the numbers of `eval --model official.pt` on the same IMUs.
+  io=$tmp/interop
+  mkdir -p "$io"
+  "$py" "$src/tests/scoring/official_predictions.py" "$io"
+  mkdir -p "$io/pred_wrong/P1/clip0"
+  cp "$io/pred60/P2/walk/lw.pt" "$io/pred_wrong/P1/clip0/lw.pt"
+  "$bin" eval --model "$io/official.pt" --motions "$io/motions" --imu "$io/imu" --combos lw,rp_h,lw_rp_h \
+    --out "$io/model.json" >/dev/null 2>&1
+  "$bin" eval --predictions "$io/pred" --motions "$io/motions" --pred-heading as-recorded --combos lw,rp_h,lw_rp_h \
+    --out "$io/files.json" >/dev/null 2>&1
+  # TransPose's shape and rate: (N, 216) at 60 Hz, one file under a combination name and one under a label.
+  "$bin" eval --predictions "$io/pred60" --motions "$io/motions60" --pred-fps 60 --pred-heading as-recorded \
+    --out "$io/60hz.json" >"$io/60hz.out" 2>/dev/null
+  "$py" - "$io" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: eval --predictions of PyTorch's own output equals eval --model"; }
+import json, sys
+d = sys.argv[1]
+a, b, c = (json.load(open(f"{d}/{f}.json")) for f in ("model", "files", "60hz"))
+worst = 0
+for section in ("combinations", "groups", "devices"):
+    assert set(a[section]) == set(b[section]), section
+    for k, v in a[section].items():
+        for m in ("mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter", "pelvis_yaw_deg"):
+            worst = max(worst, abs(v[m] - b[section][k][m]))
+assert worst <= 1e-6, worst
+assert b["sequences"] == 2 and "missing" not in b, b.get("missing")
+# The 60 Hz files hold the motion's own poses: resampled as the truth is, they score zero; the label is its own row.
+assert c["other_sets"]["6imu"]["mpjve_cm"] < 1e-6 and c["combinations"]["lw"]["mpjve_cm"] < 1e-6, c["other_sets"]
+assert list(c["combinations"]) == ["lw"] and "6imu" not in c["groups"] and len(c["missing"]) == 23
+PY
+  check "… and says what is missing" grep -q "missing: 23 predictions" "$io/60hz.out"
+  expect_exit "eval: --predictions beside --model" 2 "--model" "$bin" eval --predictions "$io/pred" --model "$io/official.pt" --motions "$io/motions" --out "$io/x.json"
+  expect_exit "eval: --pred-fps without --predictions" 2 "--pred-fps" "$bin" eval --pred-fps 60 --motions "$io/motions" --out "$io/x.json"
+  expect_exit "eval: predictions for none of the motions" 1 "no prediction for any motion" "$bin" eval --predictions "$io/pred60" --motions "$io/motions" --out "$io/x.json"
+  expect_exit "eval: a prediction of another length" 1 "clip0/lw.pt: 150 frames at 25 Hz, but its motion has 70" \
+    "$bin" eval --predictions "$io/pred_wrong" --motions "$io/motions" --combos lw --out "$io/x.json"
+  check "… nothing written" test ! -e "$io/x.json"
 else
   echo "SKIP: the PyTorch export checks need Debian's python3-torch (bash scripts/setup.sh installs it)"
 fi

@@ -158,6 +158,11 @@ EvalResults parse_results_json(const std::string& text, const std::string& what)
   r.refined = j.value("refined", false);
   r.noise = j.value("noise", false);
   r.recorded_imus = j.value("imus", std::string("virtual")) == "recorded";
+  if (j.contains("other_sets") && j["other_sets"].is_object())
+    for (const auto& [k, v] : j["other_sets"].items()) r.other_sets[k] = from_json(v, what + ":other_sets." + k);
+  if (j.contains("missing") && j["missing"].is_array())
+    for (const auto& m : j["missing"])
+      if (m.is_string()) r.missing.push_back(m.get<std::string>());
   compute_device_use(r);
   return r;
 }
@@ -176,6 +181,11 @@ std::string results_json(const EvalResults& r) {
   j["refined"] = r.refined;
   j["noise"] = r.noise;
   j["imus"] = r.recorded_imus ? "recorded" : "virtual";
+  if (!r.other_sets.empty()) {
+    j["other_sets"] = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : r.other_sets) j["other_sets"][k] = to_json(v);
+  }
+  if (!r.missing.empty()) j["missing"] = r.missing;
   j["units"] = {{"mpjre_deg", "degrees"},
                 {"mpjpe_cm", "cm"},
                 {"mpjve_cm", "cm"},

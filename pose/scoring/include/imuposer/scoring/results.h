@@ -26,6 +26,10 @@ struct DeviceUse {
 struct EvalResults {
   std::map<std::string, PoseErrors> combinations, groups, devices;  // devices: "1", "2", "3"
   std::map<std::string, DeviceUse> device_use;                      // per location name, from `combinations`
+  // Other sensor sets than the 24 combinations (a method's own, e.g. "6imu"; prediction_folder.h): their
+  // own rows, never in groups, devices or device_use. In results.json only when there are any.
+  std::map<std::string, PoseErrors> other_sets;
+  std::vector<std::string> missing;  // predictions scored from files: "SEQ/COMBO" without a file
   int sequences = 0;
   long frames = 0;  // per combination
   bool online = false, refined = false, noise = false;
@@ -44,7 +48,8 @@ void compute_device_use(EvalResults& r);
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}, "bone_rotation_deg": {"lw", ...}}, ...},
 // "groups": {...}, "devices": {"1", "2", "3"}, "device_use": {"lw": {"bone", "region",
 // "bone_rotation_deg": {"present", "absent"}, "region_mpjve_cm": {"present", "absent"},
-// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" | "recorded"};
+// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" | "recorded",
+// and when there are any, "other_sets": {"6imu": {...}} and "missing": ["SEQ/COMBO", ...]};
 // keys stable, NaN written as null. Written atomically.
 std::string results_json(const EvalResults& results);
 // results.json back (figures, reports); InputError naming `what` for missing keys.
