@@ -75,9 +75,6 @@ sys.exit(0 if r.status == 200 else 1)' "$((base + 9))"; then
   echo $? >"$work/$name.rc"
   wait
 }
-field() {  # FILE REGEX: the first number after REGEX
-  sed -n "s/.*$2\([0-9.]*\).*/\1/p" "$1" | head -1
-}
 
 run baseline 0
 run hostile 1
@@ -87,7 +84,7 @@ for name in baseline hostile; do
   grep -E "^live: [0-9]+ ticks|a tick took|packet in|peak memory" "$work/$name.out" | sed 's/^/   /'
   printf '   packets.tsv %s bytes\n' "$(stat -c %s "$work/rec_$name/packets.tsv" 2>/dev/null || echo 0)"
 done
-ticks=$(field "$work/hostile.out" "^live: ")
+ticks=$(sed -n 's/^live: \([0-9]*\) ticks.*/\1/p' "$work/hostile.out")
 late=$(sed -n 's/^live: [0-9]* ticks (\([0-9]*\) late.*/\1/p' "$work/hostile.out")
 base_ms=$(sed -n 's/.*packet in → pose out: \([0-9.]*\) ms median.*/\1/p' "$work/baseline.out")
 host_ms=$(sed -n 's/.*packet in → pose out: \([0-9.]*\) ms median.*/\1/p' "$work/hostile.out")
