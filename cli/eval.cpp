@@ -37,12 +37,11 @@ void add_eval(CLI::App& app) {
       ->default_val(25)
       ->check(finite_range(1, 1000))
       ->needs(predictions_opt);
-  cmd->add_option("--pred-heading", *heading,
-                  "How the truth is framed for --predictions: calibrated (turned to face +Z at frame 0, as "
-                  "`predict --motion` outputs) or as-recorded")
-      ->default_val("calibrated")
-      ->check(CLI::IsMember({"calibrated", "as-recorded"}))
-      ->needs(predictions_opt);
+  auto* heading_opt = cmd->add_option("--pred-heading", *heading,
+                                      "How the truth is framed for --predictions and --mean-pose: calibrated (turned "
+                                      "to face +Z at frame 0, as `predict --motion` outputs) or as-recorded")
+                          ->default_val("calibrated")
+                          ->check(CLI::IsMember({"calibrated", "as-recorded"}));
   cmd->add_option("--imu", o->imu_dir,
                   "Recorded IMUs below this folder at the motions' relative paths (`dataset import`'s imu/), "
                   "instead of virtual ones");
@@ -64,9 +63,38 @@ void add_eval(CLI::App& app) {
   add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record,
                   "Also store the results in the model file's metadata under evaluation.NAME (needs --model)");
-  for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"})
+  auto mean_of = std::make_shared<std::string>();
+  auto* mean_opt = cmd->add_option(
+      "--mean-pose", *mean_of,
+      "Score the mean-pose baseline instead of a model: the mean local joint rotations of the motions below this "
+      "folder (the training set's), as one constant prediction (README, \"Your own predictions\")");
+  mean_opt->excludes(predictions_opt);
+  for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"}) {
     predictions_opt->excludes(flag);
+    mean_opt->excludes(flag);
+  }
   cmd->callback([=] {
+    if (heading_opt->count() > 0 && predictions->predictions_dir.empty() && mean_of->empty())
+      throw CLI::ValidationError("--pred-heading", "goes with --predictions or --mean-pose");
+    if (!mean_of->empty()) {  // the mean-pose baseline
+      check_output_file(*out, "--out");
+      std::vector<LocationSet> combinations = supported_combinations();
+      if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
+        check_combination_names(*combos, "--combos");
+        combinations = parse_combination_list(*combos, "--combos");
+      }
+      const HeadingMode h = parse_heading_mode(*heading);
+      const BodyModel body = load_body_or_default(*body_path);
+      const Pose mean = mean_pose(list_motions(*mean_of), h);
+      const Progress progress("eval", "items");
+      const EvalResults r = evaluate_constant_pose(body, mean, o->motions_dir, h, combinations,
+                                                   [&](int done, int total) { progress(done, total, -1); });
+      write_results_json(r, *out);
+      std::cout << "wrote " << *out << ": the mean pose of " << *mean_of << " on " << r.sequences << " sequences";
+      for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+      std::cout << "\n";
+      return;
+    }
     if (!predictions->predictions_dir.empty()) {  // another method's files, scored as a model's predictions are
       check_output_file(*out, "--out");
       predictions->motions_dir = o->motions_dir;

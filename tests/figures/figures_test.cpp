@@ -27,6 +27,37 @@ TEST(Figures, ChartsMatchTheirGoldenImages) {
   test::update_or_compare(read_png((dir / "accuracy_by_region.png").string()), "figure_accuracy_by_region");
 }
 
+// Issue 29: the methods table in the paper's Table 2 shape, from hand-made results: a row per method with the
+// four metrics of its 1/2/3-device means, "-" where a method has no such mean, its own sensor sets below.
+TEST(Figures, TheMethodsTableHasARowPerMethod) {
+  const fs::path dir = test::scratch_dir();
+  const auto errors = [](double re, double pe, double ve, double jitter) {
+    PoseErrors e;
+    e.mpjre_deg = re;
+    e.mpjpe_cm = pe;
+    e.mpjve_cm = ve;
+    e.jitter = jitter;
+    return e;
+  };
+  EvalResults ours, mean, transpose;
+  ours.devices = {{"1", errors(20.04, 12.34, 13.96, 0.513)}, {"2", errors(18, 11, 12.5, 0.4)}, {"3", errors(16, 10, 11, 0.3)}};
+  mean.devices = {{"1", errors(30, 20, 22, 0)}, {"2", errors(30, 20, 22, 0)}, {"3", errors(30, 20, 22, 0)}};
+  transpose.other_sets = {{"6imu", errors(12, 7, 8, 1.234)}};
+  write_figures({{"ours", ours}, {"mean pose", mean}, {"TransPose", transpose}}, dir.string());
+  std::ifstream md(dir / "methods.md"), csv(dir / "methods.csv");
+  std::vector<std::string> lines, rows;
+  for (std::string l; std::getline(md, l);) lines.push_back(l);
+  for (std::string l; std::getline(csv, l);) rows.push_back(l);
+  ASSERT_EQ(lines.size(), 9u);
+  EXPECT_EQ(lines[2], "| ours | 20.0 | 12.3 | 14.0 | 0.51 | 18.0 | 11.0 | 12.5 | 0.40 | 16.0 | 10.0 | 11.0 | 0.30 |");
+  EXPECT_EQ(lines[3], "| mean pose | 30.0 | 20.0 | 22.0 | 0.00 | 30.0 | 20.0 | 22.0 | 0.00 | 30.0 | 20.0 | 22.0 | 0.00 |");
+  EXPECT_EQ(lines[4], "| TransPose | - | - | - | - | - | - | - | - | - | - | - | - |");
+  EXPECT_EQ(lines[8], "| TransPose | 6imu | 12.0 | 7.0 | 8.0 | 1.23 |");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1].substr(0, 37), "ours,20.0400,12.3400,13.9600,0.5130,1");
+  EXPECT_EQ(rows[3], "TransPose,,,,,,,,,,,,");
+}
+
 // Issue 14: each figure also as PDF (what LaTeX users include): vector, its font embedded, the same
 // bytes every time (a fixed creation date).
 TEST(Figures, PdfsRepeatByteForByteWithTheirFontEmbedded) {

@@ -163,5 +163,40 @@ TEST(PredictionFolder, PredictFilesScoreExactlyAsTheModelAndMissingOnesAreListed
             std::string::npos);
 }
 
+// The mean-pose baseline: per joint the rotation nearest the mean matrix. Two motions whose knee bends by +θ
+// and −θ average to no bend; one held rotation is its own mean; a motion scored against its own constant
+// pose has no error, and the baseline scores the same for every combination.
+TEST(PredictionFolder, TheMeanPoseIsTheChordalMeanAndAConstantPrediction) {
+  const fs::path dir = test::scratch_dir();
+  const auto held = [](double knee, double shoulder) {
+    Motion m;
+    m.fps = 30;
+    Pose p = identity_pose(24);
+    p.rotations[4] = axis_angle_to_matrix(Eigen::Vector3d(knee, 0, 0));
+    p.rotations[16] = axis_angle_to_matrix(Eigen::Vector3d(0, 0, shoulder));
+    m.frames.assign(40, p);
+    return m;
+  };
+  fs::create_directories(dir / "train");
+  write_amass_motion(held(0.6, 0.5), (dir / "train/a.npz").string());
+  write_amass_motion(held(-0.6, 0.5), (dir / "train/b.npz").string());
+  const Pose mean = mean_pose({(dir / "train/a.npz").string(), (dir / "train/b.npz").string()});
+  EXPECT_LT((mean.rotations[4] - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((mean.rotations[16] - axis_angle_to_matrix(Eigen::Vector3d(0, 0, 0.5))).cwiseAbs().maxCoeff(), 1e-12);
+  for (const Eigen::Matrix3d& R : mean.rotations) EXPECT_TRUE(is_rotation(R, 1e-12));
+  fs::create_directories(dir / "test");
+  write_amass_motion(held(0.6, 0.5), (dir / "test/a.npz").string());
+  const std::vector<LocationSet> combos = {parse_location_set("lw"), parse_location_set("lw_rp_h")};
+  const Pose own = mean_pose({(dir / "test/a.npz").string()});
+  const EvalResults zero =
+      evaluate_constant_pose(test::default_body(), own, (dir / "test").string(), HeadingMode::calibrated, combos);
+  EXPECT_LT(zero.combinations.at("lw_rp_h").mpjve_cm, 1e-9);
+  const EvalResults r =
+      evaluate_constant_pose(test::default_body(), mean, (dir / "test").string(), HeadingMode::calibrated, combos);
+  EXPECT_GT(r.combinations.at("lw").mpjve_cm, 1.0);  // the knee is off by 0.6 rad
+  EXPECT_EQ(r.combinations.at("lw").mpjve_cm, r.combinations.at("lw_rp_h").mpjve_cm);
+  EXPECT_EQ(r.sequences, 1);
+}
+
 }  // namespace
 }  // namespace imuposer

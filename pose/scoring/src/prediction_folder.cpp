@@ -4,7 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <regex>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_extension.h"
@@ -12,6 +16,7 @@
 #include "imuposer/motion/resample_grid.h"
 #include "imuposer/scoring/metrics.h"
 #include "imuposer/scoring/model_input.h"
+#include "imuposer/body/smpl_skeleton.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -94,6 +99,68 @@ Motion read_prediction_at_model_rate(const std::string& path, double fps, long t
   return m;
 }
 
+namespace {
+
+// What a method predicts for one motion: `combination(seq, combo, truth)` (nullopt: missing) and the other
+// sets' labels and predictions of that motion.
+struct MethodSource {
+  std::function<std::optional<Motion>(const std::string&, const LocationSet&, const Motion&)> combination;
+  std::function<std::vector<std::string>(const std::string&)> other_labels;
+  std::function<Motion(const std::string&, const std::string&, const Motion&)> other;
+};
+
+// Every motion below `motions_dir` framed as `heading` and resampled to 25 Hz, scored against what `source`
+// predicts for it. `found` counts the predictions scored.
+EvalResults score_method(const BodyModel& body, const std::string& motions_dir, HeadingMode heading,
+                         const std::vector<LocationSet>& combinations, const MethodSource& source,
+                         const std::function<void(int, int)>& progress, long& found) {
+  const std::vector<std::string> clips = list_motions(motions_dir);
+  std::map<std::string, std::vector<PoseErrors>> per_combo, per_other;
+  EvalResults r;
+  const int total = static_cast<int>(clips.size() * combinations.size());
+  int done = 0;
+  found = 0;
+  for (const std::string& clip : clips) {
+    const std::string seq = sequence_of(motions_dir, clip);
+    const Motion recorded = read_amass_motion(clip);
+    const Motion framed = heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded;
+    if (framed.frame_count() < 3) {  // as `eval` skips it
+      done += static_cast<int>(combinations.size());
+      continue;
+    }
+    const Motion truth = resample(framed, kModelFps);
+    bool any = false;
+    for (const LocationSet& c : combinations) {
+      if (const std::optional<Motion> p = source.combination(seq, c, truth)) {
+        per_combo[c.name()].push_back(pose_errors(body, *p, truth));
+        any = true;
+        ++found;
+      } else {
+        r.missing.push_back(seq + "/" + c.name());
+      }
+      if (progress) progress(++done, total);
+    }
+    if (source.other_labels)
+      for (const std::string& label : source.other_labels(seq)) {
+        per_other[label].push_back(pose_errors(body, source.other(seq, label, truth), truth));
+        any = true;
+        ++found;
+      }
+    if (any) {
+      ++r.sequences;
+      r.frames += truth.frame_count();
+    }
+  }
+  std::vector<LocationSet> scored;
+  for (const LocationSet& c : combinations)
+    if (per_combo.count(c.name())) scored.push_back(c);
+  aggregate_results(per_combo, scored, r);
+  for (const auto& [label, v] : per_other) r.other_sets[label] = mean_errors(v);
+  return r;
+}
+
+}  // namespace
+
 EvalResults evaluate_predictions(const BodyModel& body, const PredictionEvalOptions& o,
                                  const std::function<void(int, int)>& progress) {
   std::error_code ec;
@@ -105,55 +172,68 @@ EvalResults evaluate_predictions(const BodyModel& body, const PredictionEvalOpti
   bool any_file = false;
   for (std::size_t i = 0; i < clips.size() && !any_file; ++i) {
     const std::string seq = sequence_of(o.motions_dir, clips[i]);
-    for (const LocationSet& c : o.combinations) any_file = any_file || !prediction_path(o.predictions_dir, seq, c.name()).empty();
+    for (const LocationSet& c : o.combinations)
+      any_file = any_file || !prediction_path(o.predictions_dir, seq, c.name()).empty();
     any_file = any_file || !other_prediction_labels(o.predictions_dir, seq).empty();
   }
   if (!any_file)
     throw InputError(o.predictions_dir + ": no prediction for any motion of " + o.motions_dir +
                      " (expected DIR/SEQ/COMBO.npz|npy|pt, e.g. " + o.predictions_dir + "/" +
                      sequence_of(o.motions_dir, clips.front()) + "/lw_rp_h.npy)");
-  std::map<std::string, std::vector<PoseErrors>> per_combo, per_other;
-  EvalResults r;
-  const int total = static_cast<int>(clips.size() * o.combinations.size());
-  int done = 0;
+  MethodSource files;
+  files.combination = [&](const std::string& seq, const LocationSet& c, const Motion& truth) -> std::optional<Motion> {
+    const std::string p = prediction_path(o.predictions_dir, seq, c.name());
+    if (p.empty()) return std::nullopt;
+    return read_prediction_at_model_rate(p, o.prediction_fps, truth.frame_count());
+  };
+  files.other_labels = [&](const std::string& seq) { return other_prediction_labels(o.predictions_dir, seq); };
+  files.other = [&](const std::string& seq, const std::string& label, const Motion& truth) {
+    return read_prediction_at_model_rate(prediction_path(o.predictions_dir, seq, label), o.prediction_fps,
+                                         truth.frame_count());
+  };
   long found = 0;
-  for (const std::string& clip : clips) {
-    const std::string seq = sequence_of(o.motions_dir, clip);
-    const Motion recorded = read_amass_motion(clip);
-    const Motion framed = o.truth_heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded;
-    if (framed.frame_count() < 3) {  // as `eval` skips it
-      done += static_cast<int>(o.combinations.size());
-      continue;
-    }
-    const Motion truth = resample(framed, kModelFps);
-    bool any = false;
-    const auto score = [&](const std::string& path) {
-      any = true;
-      ++found;
-      return pose_errors(body, read_prediction_at_model_rate(path, o.prediction_fps, truth.frame_count()), truth);
-    };
-    for (const LocationSet& c : o.combinations) {
-      if (const std::string p = prediction_path(o.predictions_dir, seq, c.name()); !p.empty())
-        per_combo[c.name()].push_back(score(p));
-      else
-        r.missing.push_back(seq + "/" + c.name());
-      if (progress) progress(++done, total);
-    }
-    for (const std::string& label : other_prediction_labels(o.predictions_dir, seq))
-      per_other[label].push_back(score(prediction_path(o.predictions_dir, seq, label)));
-    if (any) {
-      ++r.sequences;
-      r.frames += truth.frame_count();
-    }
-  }
+  EvalResults r = score_method(body, o.motions_dir, o.truth_heading, o.combinations, files, progress, found);
   if (found == 0)  // every file found belongs to a motion too short to score
     throw InputError(o.predictions_dir + ": no prediction of a motion with 3 frames or more in " + o.motions_dir);
-  std::vector<LocationSet> scored;
-  for (const LocationSet& c : o.combinations)
-    if (per_combo.count(c.name())) scored.push_back(c);
-  aggregate_results(per_combo, scored, r);
-  for (const auto& [label, v] : per_other) r.other_sets[label] = mean_errors(v);
   return r;
+}
+
+Pose mean_pose(const std::vector<std::string>& motion_files, HeadingMode heading) {
+  if (motion_files.empty()) throw InputError("the mean pose needs motions (none given)");
+  std::vector<Eigen::Matrix3d> sum(kSmplJointCount, Eigen::Matrix3d::Zero());
+  long frames = 0;
+  for (const std::string& file : motion_files) {
+    const Motion recorded = read_amass_motion(file);
+    const Motion m = resample(heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded, kModelFps);
+    for (const Pose& p : m.frames)
+      for (int j = 0; j < kSmplJointCount; ++j) sum[j] += p.rotations[j];
+    frames += m.frame_count();
+  }
+  Pose out = identity_pose(kSmplJointCount);
+  for (int j = 0; j < kSmplJointCount; ++j) {  // the rotation nearest the mean matrix (Frobenius): U Vᵀ, det +1
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum[j] / static_cast<double>(frames),
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+    out.rotations[j] = svd.matrixU() * d * svd.matrixV().transpose();
+  }
+  return out;
+}
+
+EvalResults evaluate_constant_pose(const BodyModel& body, const Pose& pose, const std::string& motions_dir,
+                                   HeadingMode truth_heading, const std::vector<LocationSet>& combinations,
+                                   const std::function<void(int, int)>& progress) {
+  if (combinations.empty()) throw InputError("no location combinations to evaluate");
+  require_distinct(combinations, "evaluation");
+  MethodSource constant;
+  constant.combination = [&](const std::string&, const LocationSet&, const Motion& truth) -> std::optional<Motion> {
+    Motion m;
+    m.fps = kModelFps;
+    m.frames.assign(static_cast<std::size_t>(truth.frame_count()), pose);
+    return m;
+  };
+  long found = 0;
+  return score_method(body, motions_dir, truth_heading, combinations, constant, progress, found);
 }
 
 }  // namespace imuposer

@@ -257,6 +257,75 @@ std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSer
   return v;
 }
 
+namespace {
+
+std::string tex_escaped(const std::string& name) {
+  std::string t;
+  for (char ch : name) t += ch == '_' || ch == '&' || ch == '%' || ch == '#' ? std::string("\\") + ch : std::string(1, ch);
+  return t;
+}
+
+// methods.md/.tex/.csv, the paper's Table 2 shape: one row per series (method), MPJRE, MPJPE, MPJVE and jitter
+// for its 1-, 2- and 3-device means ("-" where a method has none); then each method's other sensor sets.
+void write_methods_table(const std::vector<FigureSeries>& series, const fs::path& dir, std::vector<std::string>& written) {
+  std::ostringstream md, tex, csv;
+  const char* counts[] = {"1", "2", "3"};
+  md << "| method";
+  for (const char* n : counts)
+    for (const char* m : {"MPJRE °", "MPJPE cm", "MPJVE cm", "jitter"})
+      md << " | " << n << (n[0] == '1' ? " device " : " devices ") << m;
+  md << " |\n|---";
+  for (int k = 0; k < 12; ++k) md << "|---";
+  md << "|\n";
+  csv << "method";
+  for (const char* n : counts)
+    for (const char* m : {"mpjre_deg", "mpjpe_cm", "mpjve_cm", "jitter"}) csv << "," << n << "_device_" << m;
+  csv << "\n";
+  tex << "\\begin{tabular}{l" << std::string(12, 'r') << "}\n\\toprule\n";
+  tex << "& \\multicolumn{4}{c}{1 device} & \\multicolumn{4}{c}{2 devices} & \\multicolumn{4}{c}{3 devices} \\\\\n";
+  tex << "Method";
+  for (int k = 0; k < 3; ++k) tex << " & MPJRE & MPJPE & MPJVE & Jitter";
+  tex << " \\\\\n\\midrule\n";
+  for (const FigureSeries& s : series) {
+    md << "| " << s.label;
+    csv << s.label;
+    tex << tex_escaped(s.label);
+    for (const char* n : counts) {
+      const auto it = s.results.devices.find(n);
+      for (int m = 0; m < 4; ++m) {
+        std::string v = "-", c = "";
+        if (it != s.results.devices.end()) {
+          const PoseErrors& e = it->second;
+          const double x[4] = {e.mpjre_deg, e.mpjpe_cm, e.mpjve_cm, e.jitter};
+          v = fixed(x[m], m == 3 ? 2 : 1);
+          c = fixed(x[m], 4);
+        }
+        md << " | " << v;
+        csv << "," << c;
+        tex << " & " << v;
+      }
+    }
+    md << " |\n";
+    csv << "\n";
+    tex << " \\\\\n";
+  }
+  tex << "\\bottomrule\n\\end{tabular}\n";
+  bool others = false;
+  for (const FigureSeries& s : series) others = others || !s.results.other_sets.empty();
+  if (others) {  // sensor sets of a method's own (not 1–3 of the five locations): not comparable column-wise
+    md << "\n| method | sensor set | MPJRE ° | MPJPE cm | MPJVE cm | jitter |\n|---|---|---|---|---|---|\n";
+    for (const FigureSeries& s : series)
+      for (const auto& [set, e] : s.results.other_sets)
+        md << "| " << s.label << " | " << set << " | " << fixed(e.mpjre_deg, 1) << " | " << fixed(e.mpjpe_cm, 1) << " | "
+           << fixed(e.mpjve_cm, 1) << " | " << fixed(e.jitter, 2) << " |\n";
+  }
+  write_text(dir / "methods.md", md.str(), written);
+  write_text(dir / "methods.tex", tex.str(), written);
+  write_text(dir / "methods.csv", csv.str(), written);
+}
+
+}  // namespace
+
 std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, const std::string& dir_text) {
   if (series.empty()) throw InputError("no results to draw");
   const fs::path dir(dir_text);
@@ -307,6 +376,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
       if (const auto it = s.results.combinations.find(c.name()); it != s.results.combinations.end())
         rows.emplace_back(c.name(), &it->second);
     for (const auto& [n, e] : s.results.devices) rows.emplace_back(n + (n == "1" ? " device" : " devices"), &e);
+    for (const auto& [n, e] : s.results.other_sets) rows.emplace_back(n, &e);  // a method's own sensor set
     for (const auto& [name, e] : rows) {
       const std::string tex_name = [&] {
         std::string t;
@@ -325,6 +395,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
   write_text(dir / "table.md", md.str(), written);
   write_text(dir / "table.tex", tex.str(), written);
   write_text(dir / "table.csv", csv.str(), written);
+  write_methods_table(series, dir, written);
   return written;
 }
 

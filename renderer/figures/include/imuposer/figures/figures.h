@@ -2,7 +2,10 @@
 //   accuracy_by_group.svg/.pdf/.png   MPJVE per device-location group (the 12, fewest devices first), bars
 //                                per series with ± one standard deviation (over the group's members)
 //   accuracy_by_region.svg/.pdf/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
-//   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination and 1/2/3-device means
+//   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination, 1/2/3-device means and
+//                                other sensor sets, per series
+//   methods.md, methods.tex, methods.csv  the paper's Table 2 shape: a row per series (method), the four metrics of
+//                                its 1-, 2- and 3-device means; then the methods' other sensor sets
 //   sample_meshes.svg/.pdf/.png       (write_mesh_grid) meshes coloured by error, frames × combinations, with the colour bar
 // Drawn with cairo (SVG, PDF and PNG from the same drawing), DejaVu Sans. Every file is written to a
 // temporary name and renamed. The numbers drawn are exactly those of the results (tests read them back).
