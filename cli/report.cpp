@@ -6,6 +6,7 @@
 #include "imuposer/report/report.h"
 
 #include <filesystem>
+#include <optional>
 #include <iostream>
 
 #include "command_table.h"
@@ -14,6 +15,9 @@
 #include "image_size.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
+#include "imuposer/scoring/regression_gate.h"
+#include "imuposer/scoring/results.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -35,7 +39,7 @@ void add_report(CLI::App& app) {
   struct Args {
     std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row,
                                   shard = "1/1",
-                                  body, imu;
+                                  body, imu, baseline, max_regression = "5%";
     std::vector<std::string> motions;
     int crf = 20;
     bool no_refine = false, online = false;
@@ -67,7 +71,21 @@ void add_report(CLI::App& app) {
           },
           "K/N"));
   add_body_option(*cmd, a->body);
+  auto* baseline_opt = cmd->add_option(
+      "--baseline", a->baseline,
+      "A regression gate for CI: compare this report's results with BASELINE_REPORT_DIR/results.json per "
+      "combination, write regressions.md/.json, exit 3 when a metric got worse past --max-regression");
+  cmd->add_option("--max-regression", a->max_regression,
+                  "With --baseline: the rise that counts as a regression, N% (any metric) or Ncm (MPJVE, MPJPE)")
+      ->default_val("5%")
+      ->check(parsed_by([](const std::string& v) { parse_regression_threshold(v); }, "N%|Ncm"))
+      ->needs(baseline_opt);
   cmd->callback([a, cmd] {
+    std::optional<EvalResults> baseline;  // read before any work: a wrong folder fails at once
+    if (!a->baseline.empty()) {
+      const std::string file = (fs::path(a->baseline) / "results.json").string();
+      baseline = parse_results_json(read_text_file(file, "baseline results"), file);
+    }
     const BodyModel body = load_body_or_default(a->body);
     ReportOptions o;
     if (!a->spec.empty()) {
@@ -119,6 +137,18 @@ void add_report(CLI::App& app) {
     const ReportSummary s =
         run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });
     print_report_summary(s, o.out_dir);
+    if (baseline && s.complete) {
+      const std::string file = (fs::path(o.out_dir) / "results.json").string();
+      const RegressionReport g = compare_results(
+          *baseline, parse_results_json(read_text_file(file, "results"), file), parse_regression_threshold(a->max_regression));
+      write_regression_report(g, a->baseline, o.out_dir);
+      std::cout << "regressions against " << a->baseline << ": " << g.regressed << " of " << g.combinations.size()
+                << " combinations past " << threshold_name(g.threshold) << " (" << (fs::path(o.out_dir) / "regressions.md").string()
+                << ")\n";
+      if (g.regressed > 0) throw CLI::RuntimeError(3);
+    } else if (baseline) {
+      std::cout << "regressions: checked by the run that completes the report\n";
+    }
   });
 }
 

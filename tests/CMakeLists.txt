@@ -31,6 +31,7 @@ add_executable(imuposer_tests
   scoring/model_input_test.cpp
   scoring/refinement_test.cpp
   scoring/prediction_folder_test.cpp
+  scoring/regression_gate_test.cpp
   model/eigen_pose_network_test.cpp
   model/evaluation_test.cpp
   model/pose_model_test.cpp

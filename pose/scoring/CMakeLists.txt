@@ -6,5 +6,6 @@ imuposer_part(scoring
   src/results.cpp
   src/refinement.cpp
   src/prediction_folder.cpp
+  src/regression_gate.cpp
 )
 target_link_libraries(imuposer_scoring PUBLIC imuposer::imu)

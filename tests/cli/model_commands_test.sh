@@ -184,6 +184,30 @@ check "report completes" grep -qF "complete — open $tmp/report/index.html" "$t
 check "report wrote results.json" grep -qF '"lw_rp_h"' "$tmp/report/results.json"
 "$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" >"$tmp/report2.out" 2>/dev/null
 check "a rerun skips finished items" grep -qF "0 rendered, 2 already done" "$tmp/report2.out"
+# Issue 29: the regression gate. Against itself: nothing regressed, exit 0; against a baseline whose MPJVE was
+# 20 % lower: every combination regressed, exit 3, regressions.md/.json naming them; a missing baseline: exit 1.
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" \
+  --baseline "$tmp/report" >"$tmp/gate0.out" 2>/dev/null
+check "gate: against itself exits 0" test $? -eq 0
+check "gate: … and says so" grep -qF "regressions against $tmp/report: 0 of 2 combinations past 5%" "$tmp/gate0.out"
+mkdir -p "$tmp/better"
+/usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+for c in r["combinations"].values(): c["mpjve_cm"] *= 0.8
+json.dump(r, open(sys.argv[2], "w"))' "$tmp/report/results.json" "$tmp/better/results.json"
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" \
+  --baseline "$tmp/better" --max-regression 10% >"$tmp/gate1.out" 2>/dev/null
+check "gate: a regression exits 3" test $? -eq 3
+check "gate: regressions.md names them" grep -q "2 of 2 combinations regressed past 10%" "$tmp/report/regressions.md"
+check "gate: regressions.json too" grep -q '"regressed": 2' "$tmp/report/regressions.json"
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" \
+  --baseline "$tmp/better" --max-regression 30% >/dev/null 2>&1
+check "gate: within a looser threshold exits 0" test $? -eq 0
+expect_exit "gate: no baseline results" 1 "$tmp/nothing/results.json" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r_gate" --baseline "$tmp/nothing"
+check "… before any work" test ! -e "$tmp/r_gate"
+expect_exit "gate: a bad threshold" 2 "--max-regression" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r_gate" --baseline "$tmp/report" --max-regression 5
+expect_exit "gate: a threshold without a baseline" 2 "--max-regression" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r_gate" --max-regression 5%
 "$bin" figure "$tmp/report/results.json" "$tmp/results.json" --labels mine,eval --out "$tmp/figs" >/dev/null
 check "figure → SVG" grep -qF "<svg" "$tmp/figs/accuracy_by_group.svg"
 check "figure → PDF" grep -q "^%PDF-1" "$tmp/figs/accuracy_by_region.pdf"
