@@ -32,12 +32,7 @@ TEST(Figures, ChartsMatchTheirGoldenImages) {
 TEST(Figures, TheMethodsTableHasARowPerMethod) {
   const fs::path dir = test::scratch_dir();
   const auto errors = [](double re, double pe, double ve, double jitter) {
-    PoseErrors e;
-    e.mpjre_deg = re;
-    e.mpjpe_cm = pe;
-    e.mpjve_cm = ve;
-    e.jitter = jitter;
-    return e;
+    return test::headline_errors(ve, pe, re, jitter);
   };
   EvalResults ours, mean, transpose;
   ours.devices = {{"1", errors(20.04, 12.34, 13.96, 0.513)}, {"2", errors(18, 11, 12.5, 0.4)}, {"3", errors(16, 10, 11, 0.3)}};

@@ -9,6 +9,16 @@
 
 namespace imuposer::test {
 
+// Hand-made errors of the four headline metrics (the rest zero).
+inline PoseErrors headline_errors(double mpjve_cm, double mpjpe_cm, double mpjre_deg, double jitter) {
+  PoseErrors e;
+  e.mpjve_cm = mpjve_cm;
+  e.mpjpe_cm = mpjpe_cm;
+  e.mpjre_deg = mpjre_deg;
+  e.jitter = jitter;
+  return e;
+}
+
 inline EvalResults fixed_results() {
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   for (const LocationSet& c : supported_combinations()) {

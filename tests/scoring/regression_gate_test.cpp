@@ -6,20 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../figures/fixed_results.h"
 #include "imuposer/core/text_file.h"
 #include "test_support.h"
 
 namespace imuposer {
 namespace {
 
-PoseErrors errors(double ve, double pe, double re, double jitter) {
-  PoseErrors e;
-  e.mpjve_cm = ve;
-  e.mpjpe_cm = pe;
-  e.mpjre_deg = re;
-  e.jitter = jitter;
-  return e;
-}
+constexpr auto errors = test::headline_errors;
 
 TEST(RegressionGate, RelativeAndAbsoluteThresholds) {
   EvalResults base, now;
