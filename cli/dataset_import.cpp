@@ -25,6 +25,7 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "common_options.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_extension.h"
 #include "imuposer/core/file_lock.h"
@@ -229,7 +230,8 @@ void add_dataset_import(CLI::App& dataset) {
   cmd->add_option("--out", a->out, "Output folder: motions/SUBJECT/NAME.npz and imu/SUBJECT/NAME.npz")->required();
   cmd->add_option("--fps", a->fps,
                   "The recording's frame rate in Hz (imuposer: required, its files carry none; dip: 60, fixed; "
-                  "processed: 60 for set folders, 25 for the 25 fps dicts)");
+                  "processed: 60 for set folders, 25 for the 25 fps dicts)")
+      ->check(finite_range(0, 1000));
   cmd->add_flag("--json", a->json, "Print a JSON summary (sequences, frames, subjects, skipped and why)");
   cmd->callback([a] {
     if (a->format != "dip" && a->format != "imuposer" && a->format != "processed")

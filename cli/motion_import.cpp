@@ -38,7 +38,7 @@ double parse_units(const std::string& text) {
   if (text == "mm") return 0.001;
   if (text == "in") return 0.0254;
   if (const std::optional<double> v = parse_finite(text); v && *v > 0) return *v;
-  throw InputError("--units " + text + ": expected m, dm, cm, mm, in or metres per file unit (> 0)");
+  throw InputError(text + ": expected m, dm, cm, mm, in or metres per file unit (> 0)");
 }
 
 bool is_motion_file(const fs::path& p) {
@@ -87,7 +87,8 @@ void add_motion_import(CLI::App& motion) {
   auto* fps = cmd->add_option("--fps", o->fps, "Frame rate of .amc files (default: HDM05's name suffix, else 120)");
   cmd->add_option("--rest", *rest, "Rest reference: auto, first-frame, zero-pose or none")->default_val("auto");
   cmd->add_option("--up", *up, "Up axis of the source: y or z (default: detected)");
-  cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)");
+  cmd->add_option("--units", *units, "Length unit of a BVH: m, dm, cm, mm, in or metres per unit (default: detected)")
+      ->check(parsed_by([](const std::string& v) { parse_units(v); }, "UNIT"));
   auto resample_fps = std::make_shared<double>(0);
   auto float32 = std::make_shared<bool>(false);
   auto* resample_option =

@@ -30,7 +30,7 @@ void add_train(CLI::App& app) {
   cmd->add_option("--epochs", o->max_epochs, "Most epochs")->default_val(100);
   cmd->add_option("--patience", o->patience, "Stop after this many epochs without a better validation loss")
       ->default_val(10);
-  cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4);
+  cmd->add_option("--lr", o->learning_rate, "Adam learning rate")->default_val(3e-4)->check(finite_range(1e-12, 10));
   auto schedule = std::make_shared<std::string>("constant");
   cmd->add_option(
          "--lr-schedule", *schedule,
@@ -45,13 +45,16 @@ void add_train(CLI::App& app) {
                 "Cut the training windows at the same frames every epoch (default: from a random offset per sequence)");
   cmd->add_option("--max-seconds", o->max_seconds,
                   "Stop after the epoch that brings the run's training time past this, with a checkpoint; a resumed run counts the time before (0: no limit)")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(finite_range(0, 1e9));
   cmd->add_option("--device-bone-loss", o->device_bone_weight,
                   "Weight of a loss on the global orientation of the bones carrying a device (0: off)")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(finite_range(0, 1e6));
   cmd->add_option("--joint-loss", o->joint_position_weight,
                   "Weight of the joint-position loss (forward kinematics, metres) beside the 6D rotation loss's 1")
-      ->default_val(1);
+      ->default_val(1)
+      ->check(finite_range(0, 1e6));
   cmd->add_option("--combinations-per-window", o->combinations_per_window,
                   "Each epoch uses each window under this many distinct device combinations (1: one drawn per use; "
                   "24: all, as the official code; an epoch is that many times longer)")

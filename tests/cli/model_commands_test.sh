@@ -273,7 +273,7 @@ expect_exit "report: the same combination in two spellings" 1 "combination 'h_lw
 expect_exit "unknown command" 2 "unknown command 'frobnicate'" "$bin" frobnicate
 expect_exit "unknown model command" 2 "unknown command 'frobnicate'" "$(dirname "$bin")/imuposer-model" frobnicate
 expect_exit "unknown flag" 2 "" "$bin" eval --no-such-flag
-expect_exit "train: negative learning rate" 1 "--lr must be a positive learning rate" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --lr -1
+expect_exit "train: negative learning rate" 2 "--lr: '-1' is not a number in" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --lr -1
 expect_exit "report: shard beyond int" 2 "K and N must be at most" "${rep[@]}" --out "$tmp/r3" --shard 1/2147483648
 mkfifo "$tmp/fifo.bvh" "$tmp/fifo.json"
 expect_exit "motion import of a FIFO" 1 "fifo.bvh: a FIFO, not a regular file" timeout 20 "$bin" motion import "$tmp/fifo.bvh" --out "$tmp/x.npz"

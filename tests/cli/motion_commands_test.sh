@@ -49,7 +49,7 @@ expect_exit "unknown joint in a map" 1 "names 'Skull' for SMPL head" "$bin" moti
 expect_exit "unknown shipped map" 1 "--map nope: no such shipped joint map" "$bin" motion import "$bvh" --map nope --out "$tmp/x.npz"
 expect_exit "missing output folder" 1 "does not exist" "$bin" motion import "$bvh" --out "$tmp/no/such/x.npz"
 expect_exit "bad --up" 1 "--up x: expected y or z" "$bin" motion import "$bvh" --up x --out "$tmp/x.npz"
-expect_exit "bad --units" 1 "--units parsecs" "$bin" motion import "$bvh" --units parsecs --out "$tmp/x.npz"
+expect_exit "bad --units" 2 "--units: parsecs: expected m" "$bin" motion import "$bvh" --units parsecs --out "$tmp/x.npz"
 expect_exit "--fps 0" 1 "--fps 0: frame rate 0 Hz is outside 1–1000 Hz" "$bin" motion import "$bvh" --fps 0 --out "$tmp/x.npz"
 expect_exit "bad --rest" 1 "--rest sometimes" "$bin" motion import "$bvh" --rest sometimes --out "$tmp/x.npz"
 expect_exit "missing input" 1 "$tmp/none.bvh: no such file" "$bin" motion import "$tmp/none.bvh" --out "$tmp/x.npz"
