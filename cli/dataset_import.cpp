@@ -99,7 +99,6 @@ std::vector<Source> dip_sources(const fs::path& given, std::vector<NotRead>& not
   }
   if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
   if (out.empty()) throw InputError(given.string() + ": no .pkl files (expected DIP-IMU's s_01 … s_10 folders)");
-  std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
@@ -122,7 +121,6 @@ std::vector<Source> processed_sources(const fs::path& given, std::vector<NotRead
             {sub->path().string(), "a set inside the set " + set.string() + ": not read (import it on its own)"});
         sub.disable_recursion_pending();
       }
-    std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
   };
   if (is_processed_set_folder(in.string())) {
     note_sets_inside(in);
@@ -142,17 +140,17 @@ std::vector<Source> processed_sources(const fs::path& given, std::vector<NotRead
       out.push_back({it->path(), subject_of(it->path()), ""});
       it.disable_recursion_pending();
       note_sets_inside(it->path());
-    } else if (has_extension(it->path(), ".pt") && !not_a_file(*it).empty()) {
-      not_read.push_back({it->path().string(), not_a_file(*it)});
-    } else if (it->is_regular_file(st) && has_extension(it->path(), ".pt")) {
-      out.push_back({it->path(), subject_of(it->path().parent_path() / it->path().stem()), ""});
+    } else if (has_extension(it->path(), ".pt")) {
+      if (const std::string why = not_a_file(*it); !why.empty())
+        not_read.push_back({it->path().string(), why});
+      else if (it->is_regular_file(st))
+        out.push_back({it->path(), subject_of(it->path().parent_path() / it->path().stem()), ""});
     }
   }
   if (ec) throw InputError(given.string() + ": cannot list (" + ec.message() + ")");
   if (out.empty())
     throw InputError(given.string() +
                      ": no processed sets (folders with pose.pt, or .pt files: the official preprocessing's output)");
-  std::sort(not_read.begin(), not_read.end(), [](const NotRead& a, const NotRead& b) { return a.file < b.file; });
   std::sort(out.begin(), out.end(), [](const Source& a, const Source& b) { return a.file < b.file; });
   return out;
 }
@@ -244,6 +242,7 @@ void add_dataset_import(CLI::App& dataset) {
     if (!dip && fps != 0) check_frame_rate(fps, "--fps");
     std::vector<NotRead> not_read;
     const std::vector<Source> sources = processed ? processed_sources(a->in, not_read) : dip_sources(a->in, not_read);
+    std::sort(not_read.begin(), not_read.end(), [](const NotRead& x, const NotRead& y) { return x.file < y.file; });
     // Staged beside the output folder (same file system, so the final moves are renames); the output
     // folder itself is created only when everything has been read.
     const fs::path out = fs::absolute(a->out).lexically_normal();

@@ -14,6 +14,7 @@
 #include "imuposer/core/file_lock.h"
 #include "imuposer/model/evaluation.h"
 #include "imuposer/motion/heading.h"
+#include "imuposer/scoring/mean_pose.h"
 #include "imuposer/scoring/prediction_folder.h"
 #include "progress.h"
 
@@ -74,50 +75,9 @@ void add_eval(CLI::App& app) {
     mean_opt->excludes(flag);
   }
   cmd->callback([=] {
-    if (heading_opt->count() > 0 && predictions->predictions_dir.empty() && mean_of->empty())
+    const bool from_files = !predictions->predictions_dir.empty(), baseline = !mean_of->empty();
+    if (heading_opt->count() > 0 && !from_files && !baseline)
       throw CLI::ValidationError("--pred-heading", "goes with --predictions or --mean-pose");
-    if (!mean_of->empty()) {  // the mean-pose baseline
-      check_output_file(*out, "--out");
-      std::vector<LocationSet> combinations = supported_combinations();
-      if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
-        check_combination_names(*combos, "--combos");
-        combinations = parse_combination_list(*combos, "--combos");
-      }
-      const HeadingMode h = parse_heading_mode(*heading);
-      const BodyModel body = load_body_or_default(*body_path);
-      const Pose mean = mean_pose(list_motions(*mean_of), h);
-      const Progress progress("eval", "items");
-      const EvalResults r = evaluate_constant_pose(body, mean, o->motions_dir, h, combinations,
-                                                   [&](int done, int total) { progress(done, total, -1); });
-      write_results_json(r, *out);
-      std::cout << "wrote " << *out << ": the mean pose of " << *mean_of << " on " << r.sequences << " sequences";
-      for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
-      std::cout << "\n";
-      return;
-    }
-    if (!predictions->predictions_dir.empty()) {  // another method's files, scored as a model's predictions are
-      check_output_file(*out, "--out");
-      predictions->motions_dir = o->motions_dir;
-      predictions->truth_heading = parse_heading_mode(*heading);
-      if (!combos->empty() && !(combos->size() == 1 && (*combos)[0] == "all")) {
-        check_combination_names(*combos, "--combos");
-        predictions->combinations = parse_combination_list(*combos, "--combos");
-      }
-      const BodyModel body = load_body_or_default(*body_path);
-      const Progress progress("eval", "items");
-      const EvalResults r =
-          evaluate_predictions(body, *predictions, [&](int done, int total) { progress(done, total, -1); });
-      write_results_json(r, *out);
-      std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.combinations.size()
-                << " combinations scored";
-      for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
-      for (const auto& [n, e] : r.other_sets) std::cout << "; " << n << " MPJVE " << e.mpjve_cm << " cm";
-      std::cout << "\n";
-      if (!r.missing.empty())
-        std::cout << "missing: " << r.missing.size() << " predictions (listed in " << *out << " under \"missing\"), "
-                  << "first " << r.missing.front() << "\n";
-      return;
-    }
     if (!record->empty() && model_path->empty())  // before the evaluation, which takes minutes
       throw CLI::ValidationError("--record", "needs --model FILE (the shipped model is built in)");
     check_output_file(*out, "--out");
@@ -125,14 +85,27 @@ void add_eval(CLI::App& app) {
       check_combination_names(*combos, "--combos");
       o->combinations = parse_combination_list(*combos, "--combos");
     }
-    if (!noise_model->empty()) {
-      o->noise_model = NoiseModel::from_json_file(*noise_model);
-      o->noise = true;
-    }
-    const PoseModel model = PoseModel::load_or_default(*model_path);
+    const HeadingMode heading_mode = parse_heading_mode(*heading);
     const BodyModel body = load_body_or_default(*body_path);
     const Progress progress("eval", "items");
-    const EvalResults r = evaluate_model(model, body, *o, [&](int done, int total) { progress(done, total, -1); });
+    const auto report = [&](int done, int total) { progress(done, total, -1); };
+    EvalResults r;
+    if (baseline) {  // the mean-pose baseline
+      r = evaluate_constant_pose(body, mean_pose(list_motions(*mean_of), heading_mode), o->motions_dir, heading_mode,
+                                 o->combinations, report);
+    } else if (from_files) {  // another method's files, scored as a model's predictions are
+      predictions->motions_dir = o->motions_dir;
+      predictions->truth_heading = heading_mode;
+      predictions->combinations = o->combinations;
+      r = evaluate_predictions(body, *predictions, report);
+    } else {
+      if (!noise_model->empty()) {
+        o->noise_model = NoiseModel::from_json_file(*noise_model);
+        o->noise = true;
+      }
+      const PoseModel model = PoseModel::load_or_default(*model_path);
+      r = evaluate_model(model, body, *o, report);
+    }
     write_results_json(r, *out);
     if (!record->empty()) {
       // Evals of one model may run side by side: each merges its record into the file as it is now,
@@ -145,8 +118,10 @@ void add_eval(CLI::App& app) {
       if (!o->imu_dir.empty()) meta["evaluation"][*record]["recorded_imus"] = o->imu_dir;
       current.save(*model_path, meta.dump());
     }
-    std::cout << "wrote " << *out << ": " << r.sequences << " sequences, " << r.frames << " frames per combination";
+    std::cout << "wrote " << *out << ": " << (baseline ? "the mean pose of " + *mean_of + " on " : std::string())
+              << r.sequences << " sequences, " << r.frames << " frames per combination";
     for (const auto& [n, e] : r.devices) std::cout << "; " << n << "-device MPJVE " << e.mpjve_cm << " cm";
+    for (const auto& [n, e] : r.other_sets) std::cout << "; " << n << " MPJVE " << e.mpjve_cm << " cm";
     std::cout << "\npelvis heading error:";
     for (const auto& [n, e] : r.devices) std::cout << " " << n << "-device " << std::lround(e.pelvis_yaw_deg) << "°";
     std::cout << "\ndevice bone rotation error, with / without the device:";
@@ -157,6 +132,9 @@ void add_eval(CLI::App& app) {
                 << degrees(u.bone_rotation_deg_absent);
     }
     std::cout << "\n";
+    if (!r.missing.empty())
+      std::cout << "missing: " << r.missing.size() << " predictions (listed in " << *out << " under \"missing\"), "
+                << "first " << r.missing.front() << "\n";
   });
 }
 

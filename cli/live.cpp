@@ -368,7 +368,7 @@ CLI::App* add_live(CLI::App& app) {
     std::vector<double> arrivals;  // of the IMU datagrams since the last tick
     bool calibrated_at = false;
     std::array<bool, kPacketErrorKinds> reported{};
-    long not_allowed = 0, calibrations_ignored = 0;
+    long calibrations_ignored = 0;
     std::array<double, 3> last_calibration{-1e9, -1e9, -1e9};  // "calibrate", "… lying", "… worn"
     std::vector<pollfd> polls;
     for (const int fd : fds) polls.push_back({fd, POLLIN, 0});
@@ -421,7 +421,7 @@ CLI::App* add_live(CLI::App& app) {
             packet_lines += line.str();
           };
           if (!allow.empty() && !address_in(allow, from)) {
-            ++not_allowed;
+            live.count_dropped(PacketError::not_allowed);
             note(PacketError::not_allowed);
             record(PacketError::not_allowed);
             continue;
@@ -515,10 +515,8 @@ CLI::App* add_live(CLI::App& app) {
     if (official_fd >= 0) ::close(official_fd);
     const LiveCounters& c = live.counters();
     std::ostringstream errors;
-    for (int e = 1; e < kPacketErrorKinds; ++e) {
-      const long n = c.errors[e] + (e == static_cast<int>(PacketError::not_allowed) ? not_allowed : 0);
-      if (n) errors << " " << packet_error_name(static_cast<PacketError>(e)) << "=" << n;
-    }
+    for (int e = 1; e < kPacketErrorKinds; ++e)
+      if (c.errors[e]) errors << " " << packet_error_name(static_cast<PacketError>(e)) << "=" << c.errors[e];
     std::cout << "live: " << c.ticks << " ticks (" << late << " late, " << c.ticks_without_devices
               << " without devices), " << c.datagrams << " datagrams (" << c.imu << " IMU, " << c.status
               << " status), bad:" << (errors.str().empty() ? " none" : errors.str())

@@ -13,6 +13,7 @@
 
 #include "flag_names.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/printable_text.h"
 #include "imuposer/core/text_file.h"
 
 namespace imuposer::cli {
@@ -27,22 +28,10 @@ inline int refuse_unknown_command(CLI::App& app, int argc, char** argv) {
   return 2;
 }
 
-// `message` on one line: a path holding a newline must not split the error into two.
-inline std::string one_line(std::string message) {
-  std::string out;
-  for (const char c : message) {
-    if (c == '\n')
-      out += "\\n";
-    else if (c == '\r')
-      out += "\\r";
-    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {  // an ESC from a file must not drive the terminal
-      char b[8];
-      std::snprintf(b, sizeof b, "\\x%02x", static_cast<unsigned char>(c));
-      out += b;
-    } else
-      out += c;
-  }
-  return out;
+// `message` on one line, safe for the terminal (printable_text: a path holding a newline must not split the
+// error, an ESC from a file must not drive the terminal).
+inline std::string one_line(const std::string& message) {
+  return imuposer::printable_text(message);
 }
 
 // When an argument names the standard output (`--out /dev/stdout`), the program's own messages go to

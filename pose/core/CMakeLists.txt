@@ -7,6 +7,7 @@ imuposer_part(core
   src/zip_reader.cpp
   src/rotation.cpp
   src/text_file.cpp
+  src/printable_text.cpp
   src/file_lock.cpp
   src/held_temporary.cpp
   src/image.cpp

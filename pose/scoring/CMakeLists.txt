@@ -6,6 +6,7 @@ imuposer_part(scoring
   src/results.cpp
   src/refinement.cpp
   src/prediction_folder.cpp
+  src/mean_pose.cpp
   src/regression_gate.cpp
 )
 target_link_libraries(imuposer_scoring PUBLIC imuposer::imu)

@@ -1,6 +1,7 @@
 // Other methods' predictions as a folder (prediction_folder.h): every layout and rate reads to the same
 // poses, missing files are listed, bad files are one InputError naming them, other sensor sets are their own
 // rows, and the shipped model's predictions written as files score exactly as `eval` scores the model.
+#include "imuposer/scoring/mean_pose.h"
 #include "imuposer/scoring/prediction_folder.h"
 
 #include <gtest/gtest.h>

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "imuposer/core/error.h"
+#include "imuposer/core/printable_text.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/core/zip_reader.h"
 
@@ -125,41 +126,8 @@ struct DtypeInfo {
 // and each copy counts.
 struct Budget {
   std::uint64_t limit_bytes = 0, bytes = 0, items = 0;
+  static Budget for_file(std::size_t file_bytes) { return {8 * std::uint64_t{file_bytes} + (std::uint64_t{64} << 20)}; }
 };
-
-// A file's text for an error message: control bytes (C0, DEL, C1) and bytes that are not UTF-8 escaped as
-// \xNN — an ESC would drive the terminal, a NUL cut the message off; valid UTF-8 text stays as it is.
-std::string printable(std::string_view s) {
-  std::string out;
-  const auto escape = [&](unsigned char u) {
-    char b[8];
-    std::snprintf(b, sizeof b, "\\x%02x", u);
-    out += b;
-  };
-  for (std::size_t i = 0; i < s.size();) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t n = c >= 0xc2 && c <= 0xdf ? 1 : c >= 0xe0 && c <= 0xef ? 2 : c >= 0xf0 && c <= 0xf4 ? 3 : 0;
-    if (c < 0x80) {
-      if (c < 0x20 || c == 0x7f)
-        escape(c);
-      else
-        out += static_cast<char>(c);
-      ++i;
-      continue;
-    }
-    bool ok = n > 0 && s.size() - i > n;
-    for (std::size_t k = 1; ok && k <= n; ++k) ok = (static_cast<unsigned char>(s[i + k]) & 0xc0) == 0x80;
-    if (ok && c == 0xc2 && static_cast<unsigned char>(s[i + 1]) < 0xa0) ok = false;  // C1 controls U+0080–U+009F
-    if (!ok) {
-      escape(c);
-      ++i;
-      continue;
-    }
-    out.append(s.substr(i, n + 1));
-    i += n + 1;
-  }
-  return out;
-}
 
 class Machine {
  public:
@@ -208,7 +176,7 @@ class Machine {
   }
 
   [[noreturn]] void fail(const std::string& why) const {
-    throw InputError(what_ + ": pickle: " + printable(why) + " (at byte " + std::to_string(op_pos_) + ")");
+    throw InputError(what_ + ": pickle: " + printable_text(why) + " (at byte " + std::to_string(op_pos_) + ")");
   }
   void need(std::uint64_t n) const {
     if (n > d_.size() - pos_)
@@ -415,9 +383,9 @@ class Machine {
   std::vector<std::int64_t> shape_of(std::uint32_t id) {
     std::vector<std::int64_t> shape;
     std::uint64_t n = 1;
-    if (tuple(id, "the array shape").size() > kMaxArrayRank)
-      fail("an array of more than " + std::to_string(kMaxArrayRank) + " dimensions");
-    for (const std::uint32_t d : tuple(id, "the array shape")) {
+    const std::vector<std::uint32_t>& dims = tuple(id, "the array shape");
+    if (dims.size() > kMaxArrayRank) fail("an array of more than " + std::to_string(kMaxArrayRank) + " dimensions");
+    for (const std::uint32_t d : dims) {
       const std::int64_t e = integer(d, "an array dimension");
       if (e < 0) fail("negative array dimension");
       if (e > 0 && n > (std::uint64_t{1} << 40) / static_cast<std::uint64_t>(e)) fail("array shape too large");
@@ -1086,7 +1054,7 @@ Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what)
     throw InputError(
         what + ": a legacy torch.save file (PyTorch before 1.6): re-save it with torch.save in a current PyTorch");
   if (!looks_like_zip(data)) {
-    Budget budget{8 * static_cast<std::uint64_t>(data.size()) + (std::uint64_t{64} << 20)};
+    Budget budget = Budget::for_file(data.size());
     Machine m(data, what_, values_, budget);
     root_ = m.run();
     return;
@@ -1115,7 +1083,7 @@ Pickle::Pickle(std::span<const std::uint8_t> data, const std::string& what)
                      " bytes, more than the file allows");
   const std::vector<std::uint8_t> program = zip.read(*pkl);
   const std::string where = what_ + ":" + pkl->name;  // Machine keeps a reference
-  Budget budget{8 * static_cast<std::uint64_t>(data.size()) + (std::uint64_t{64} << 20)};
+  Budget budget = Budget::for_file(data.size());
   Machine m(program, where, values_, budget);
   m.read_storages_from(&zip, prefix);
   root_ = m.run();

@@ -7,16 +7,12 @@
 #include <optional>
 #include <regex>
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
-
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_extension.h"
 #include "imuposer/motion/prediction_file.h"
 #include "imuposer/motion/resample_grid.h"
 #include "imuposer/scoring/metrics.h"
 #include "imuposer/scoring/model_input.h"
-#include "imuposer/body/smpl_skeleton.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -75,12 +71,11 @@ std::vector<std::string> other_prediction_labels(const std::string& dir, const s
 }
 
 Motion read_prediction_at_model_rate(const std::string& path, double fps, long truth_frames) {
-  Motion m = lower_extension(path) == ".npz" ? read_prediction(path) : [&] {
-    Motion p = read_prediction(path);  // .npy/.pt: read at the official 25 Hz; the rate given is theirs
+  Motion m = read_prediction(path);
+  if (lower_extension(path) != ".npz") {  // .npy/.pt carry no rate: the one given is theirs
     check_frame_rate(fps, path + ": the prediction rate");
-    p.fps = fps;
-    return p;
-  }();
+    m.fps = fps;
+  }
   const double rate = m.fps;
   const long given = m.frame_count();
   if (rate != kModelFps) m = resample(m, kModelFps);
@@ -196,28 +191,6 @@ EvalResults evaluate_predictions(const BodyModel& body, const PredictionEvalOpti
   if (found == 0)  // every file found belongs to a motion too short to score
     throw InputError(o.predictions_dir + ": no prediction of a motion with 3 frames or more in " + o.motions_dir);
   return r;
-}
-
-Pose mean_pose(const std::vector<std::string>& motion_files, HeadingMode heading) {
-  if (motion_files.empty()) throw InputError("the mean pose needs motions (none given)");
-  std::vector<Eigen::Matrix3d> sum(kSmplJointCount, Eigen::Matrix3d::Zero());
-  long frames = 0;
-  for (const std::string& file : motion_files) {
-    const Motion recorded = read_amass_motion(file);
-    const Motion m = resample(heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded, kModelFps);
-    for (const Pose& p : m.frames)
-      for (int j = 0; j < kSmplJointCount; ++j) sum[j] += p.rotations[j];
-    frames += m.frame_count();
-  }
-  Pose out = identity_pose(kSmplJointCount);
-  for (int j = 0; j < kSmplJointCount; ++j) {  // the rotation nearest the mean matrix (Frobenius): U Vᵀ, det +1
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum[j] / static_cast<double>(frames),
-                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-    out.rotations[j] = svd.matrixU() * d * svd.matrixV().transpose();
-  }
-  return out;
 }
 
 EvalResults evaluate_constant_pose(const BodyModel& body, const Pose& pose, const std::string& motions_dir,

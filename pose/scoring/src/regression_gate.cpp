@@ -60,17 +60,21 @@ RegressionReport compare_results(const EvalResults& baseline, const EvalResults&
     }
     CombinationChange cc;
     cc.combination = c.name();
-    const std::pair<const char*, double PoseErrors::*> metrics[] = {{"mpjve_cm", &PoseErrors::mpjve_cm},
-                                                                   {"mpjpe_cm", &PoseErrors::mpjpe_cm},
-                                                                   {"mpjre_deg", &PoseErrors::mpjre_deg},
-                                                                   {"jitter", &PoseErrors::jitter}};
-    for (const auto& [name, member] : metrics) {
+    struct Metric {
+      const char* name;
+      double PoseErrors::*member;
+      bool centimetres;  // gated by a threshold in cm too
+    };
+    static constexpr Metric metrics[] = {{"mpjve_cm", &PoseErrors::mpjve_cm, true},
+                                         {"mpjpe_cm", &PoseErrors::mpjpe_cm, true},
+                                         {"mpjre_deg", &PoseErrors::mpjre_deg, false},
+                                         {"jitter", &PoseErrors::jitter, false}};
+    for (const Metric& metric : metrics) {
       MetricChange m;
-      m.metric = name;
-      m.baseline = b->second.*member;
-      m.now = n->second.*member;
-      const bool cm = std::string(name).find("_cm") != std::string::npos;
-      m.gated = t.percent || cm;
+      m.metric = metric.name;
+      m.baseline = b->second.*metric.member;
+      m.now = n->second.*metric.member;
+      m.gated = t.percent || metric.centimetres;
       const double rise = m.now - m.baseline;
       m.regressed = m.gated && (t.percent ? m.baseline > 0 && rise / m.baseline * 100 > t.value : rise > t.value);
       cc.regressed = cc.regressed || m.regressed;

@@ -378,11 +378,7 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
     for (const auto& [n, e] : s.results.devices) rows.emplace_back(n + (n == "1" ? " device" : " devices"), &e);
     for (const auto& [n, e] : s.results.other_sets) rows.emplace_back(n, &e);  // a method's own sensor set
     for (const auto& [name, e] : rows) {
-      const std::string tex_name = [&] {
-        std::string t;
-        for (char ch : name) t += ch == '_' ? std::string("\\_") : std::string(1, ch);
-        return t;
-      }();
+      const std::string tex_name = tex_escaped(name);
       md << "| " << s.label << " | " << name << " | " << fixed(e->mpjre_deg, 1) << " | " << fixed(e->mpjpe_cm, 1)
          << " | " << fixed(e->mpjve_cm, 1) << " | " << fixed(e->jitter, 2) << " |\n";
       tex << s.label << " & " << tex_name << " & " << fixed(e->mpjre_deg, 1) << " & " << fixed(e->mpjpe_cm, 1) << " & "

@@ -79,6 +79,12 @@ class LivePoser {
   // One datagram received at receiver time `now`. Never throws for bad bytes: counted by kind.
   // Returns the error (PacketError::none for a packet).
   PacketError on_datagram(std::string_view datagram, double now);
+  // A datagram the receiver dropped before parsing (not_allowed: a source outside `live --allow`): counted
+  // with the rest.
+  void count_dropped(PacketError why) {
+    ++counters_.datagrams;
+    ++counters_.errors[static_cast<int>(why)];
+  }
   // Reference calibration of every device with samples: its mean orientation over the last calibration_s
   // becomes its rest orientation (the user stands still in the rest pose, facing forward). Returns the
   // number of devices calibrated; `spread_deg` gets the largest spread (a moving device shows here).

@@ -52,16 +52,8 @@ struct PredictionEvalOptions {
 EvalResults evaluate_predictions(const BodyModel& body, const PredictionEvalOptions& options,
                                           const std::function<void(int, int)>& progress = {});
 
-// The mean-pose baseline: the training motions' mean local joint rotations as one constant prediction of
-// every frame and combination — the yardstick every comparison table carries (a method that does not beat
-// it has learnt nothing from its IMUs). Per joint, the chordal L2 mean: the arithmetic mean of its rotation
-// matrices over every frame of every motion (each framed as `heading`, resampled to 25 Hz so that every
-// second counts the same), projected onto SO(3) by SVD (the rotation nearest it in the Frobenius norm). The
-// root's entry is its global orientation: with `calibrated` framing, upright, facing near +Z.
-Pose mean_pose(const std::vector<std::string>& motion_files, HeadingMode heading = HeadingMode::calibrated);
-
 // `pose` as the prediction of every frame of every motion below `motions_dir` and every combination, scored
-// as evaluate_predictions scores files.
+// as evaluate_predictions scores files (the mean-pose baseline: mean_pose.h).
 EvalResults evaluate_constant_pose(const BodyModel& body, const Pose& pose, const std::string& motions_dir,
                                    HeadingMode truth_heading, const std::vector<LocationSet>& combinations,
                                    const std::function<void(int, int)>& progress = {});
