@@ -1,6 +1,6 @@
 // `imuposer report SPEC.json [--out DIR] [--shard K/N]`, or flags for the common case:
 // `imuposer report --motions DIR|FILE... [--imu DIR] --out DIR [--combos all|lw,...] [--model FILE] [--no-refine]
-// [--online]
+// [--online] [--method NAME=model[:FILE]|predictions:DIR|mean-pose:DIR]... [--difference A,B]
 //                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
 // See imuposer/report/report.h for the outputs, resuming and sharding.
 #include "imuposer/report/report.h"
@@ -39,8 +39,9 @@ void add_report(CLI::App& app) {
   struct Args {
     std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row,
                                   shard = "1/1",
-                                  body, imu, baseline, max_regression = "5%";
-    std::vector<std::string> motions;
+                                  body, imu, baseline, max_regression = "5%", difference, pred_heading = "calibrated";
+    std::vector<std::string> motions, methods;
+    double pred_fps = 25;
     int crf = 20;
     bool no_refine = false, online = false;
   };
@@ -71,6 +72,25 @@ void add_report(CLI::App& app) {
           },
           "K/N"));
   add_body_option(*cmd, a->body);
+  auto* method_opt =
+      cmd->add_option("--method", a->methods,
+                      "A method to show and score, up to 4 side by side (repeat the flag): NAME=model[:FILE] (the "
+                      "shipped model, or a model file / TorchScript module), NAME=predictions:DIR (another tool's "
+                      "DIR/SEQ/COMBO.npz|npy|pt), NAME=mean-pose:TRAIN_DIR (the mean-pose baseline); overrides a "
+                      "spec's \"methods\"; default: the --model")
+          ->check(parsed_by([](const std::string& v) { parse_report_method(v); }, "NAME=KIND[:PATH]"));
+  cmd->add_option("--difference", a->difference,
+                  "A,B: a difference panel in every video, B's per-vertex error minus A's (blue where B is better)");
+  cmd->add_option("--pred-fps", a->pred_fps, "Frame rate of the --method predictions' .npy/.pt files")
+      ->default_val(25)
+      ->check(finite_range(1, 1000))
+      ->needs(method_opt);
+  cmd->add_option("--pred-heading", a->pred_heading,
+                  "How the truth was framed for the --method predictions: calibrated (facing +Z at frame 0, as "
+                  "`predict --motion` outputs) or as-recorded")
+      ->default_val("calibrated")
+      ->check(CLI::IsMember({"calibrated", "as-recorded"}))
+      ->needs(method_opt);
   auto* baseline_opt = cmd->add_option(
       "--baseline", a->baseline,
       "A regression gate for CI: compare this report's results with BASELINE_REPORT_DIR/results.json per "
@@ -132,6 +152,23 @@ void add_report(CLI::App& app) {
     if (!a->out.empty()) o.out_dir = a->out;
     if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");
     if (!a->model.empty()) o.model = a->model;
+    if (!a->methods.empty()) {
+      if (!a->model.empty()) throw CLI::ValidationError("--model", "give --model or --method NAME=model:FILE, not both");
+      o.methods.clear();
+      for (const std::string& text : a->methods) {
+        ReportMethod m = parse_report_method(text);
+        m.prediction_fps = a->pred_fps;
+        m.prediction_heading = parse_heading_mode(a->pred_heading);
+        o.methods.push_back(std::move(m));
+      }
+    }
+    if (!a->difference.empty()) {
+      const std::size_t comma = a->difference.find(',');
+      if (comma == std::string::npos || a->difference.find(',', comma + 1) != std::string::npos)
+        throw CLI::ValidationError("--difference", "'" + a->difference + "': expected A,B (two method names)");
+      o.difference = std::make_pair(a->difference.substr(0, comma), a->difference.substr(comma + 1));
+    }
+    check_report_methods(o);
     parse_shard(a->shard, o.shard, o.shards);
     const Progress progress("report", "items");
     const ReportSummary s =

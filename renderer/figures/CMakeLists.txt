@@ -5,6 +5,7 @@ imuposer_part(figures
   src/compositor.cpp
   src/overlay_font.cpp
   src/comparison_video.cpp
+  src/methods_video.cpp
   src/figures.cpp
 )
 target_link_libraries(imuposer_figures PUBLIC imuposer::gl imuposer::video imuposer::scoring PRIVATE PkgConfig::CAIRO)

@@ -1,14 +1,9 @@
 #include "imuposer/figures/comparison_video.h"
 
 #include <cmath>
-#include <condition_variable>
-#include <deque>
-#include <exception>
-#include <mutex>
-#include <thread>
-#include <utility>
 
 #include "imuposer/core/error.h"
+#include "encode_queue.h"
 #include "imuposer/figures/compositor.h"
 #include "imuposer/gl/body_scene.h"
 
@@ -28,79 +23,6 @@ Camera sequence_camera(const BodyModel& body, const Motion& truth, const Motion&
     all.hi = all.hi.cwiseMax(b.hi);
   }
   return frame_view(view, all, aspect);
-}
-
-// Frames handed from the drawing thread to an encoding thread (at most `capacity` waiting), so that
-// rendering the next frame overlaps encoding this one. The first encoder error is kept and rethrown.
-class EncodeQueue {
- public:
-  EncodeQueue(VideoWriter& writer, std::size_t capacity)
-      : writer_(writer), capacity_(capacity), thread_([this] { run(); }) {}
-  ~EncodeQueue() {  // on unwinding (push rethrew, or drawing threw): join, and drop the error kept
-    try {
-      close();
-    } catch (...) {
-    }
-  }
-
-  void push(Image frame) {
-    std::unique_lock lock(m_);
-    space_.wait(lock, [&] { return queue_.size() < capacity_ || error_; });
-    if (error_) std::rethrow_exception(error_);
-    queue_.push_back(std::move(frame));
-    ready_.notify_one();
-  }
-  // Waits for every frame to be encoded; rethrows the encoder's error.
-  void close() {
-    {
-      std::lock_guard lock(m_);
-      closed_ = true;
-      ready_.notify_one();
-    }
-    if (thread_.joinable()) thread_.join();
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-  }
-
- private:
-  void run() {
-    for (;;) {
-      Image frame;
-      {
-        std::unique_lock lock(m_);
-        ready_.wait(lock, [&] { return !queue_.empty() || closed_; });
-        if (queue_.empty()) return;
-        frame = std::move(queue_.front());
-        queue_.pop_front();
-        space_.notify_one();
-      }
-      try {
-        writer_.write(frame);
-      } catch (...) {
-        std::lock_guard lock(m_);
-        error_ = std::current_exception();
-        space_.notify_one();
-        return;
-      }
-    }
-  }
-
-  VideoWriter& writer_;
-  std::size_t capacity_;
-  std::mutex m_;
-  std::condition_variable ready_, space_;
-  std::deque<Image> queue_;
-  bool closed_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;
-};
-
-bool parse_devices(const std::string& name, LocationSet& out) {
-  try {
-    out = parse_location_set(name);
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
 }
 
 }  // namespace
@@ -140,7 +62,7 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   FrameOverlay overlay;
   overlay.combination = o.combination;
   overlay.title = o.title;
-  if (!parse_devices(o.combination, overlay.devices)) overlay.devices = {};
+  overlay.devices = overlay_devices(o.combination);
   overlay.colour_map = o.colour_map;
   overlay.error_max_m = o.error_max_m;
   overlay.frames = truth.frame_count();

@@ -11,6 +11,14 @@
 
 namespace imuposer {
 
+LocationSet overlay_devices(const std::string& combination) {
+  try {
+    return parse_location_set(combination);
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
 const char* overlay_font_path() {
   return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }
@@ -83,11 +91,11 @@ struct Compositor::Impl {
     }
   }
 
-  void colour_bar(ColourMap map, double max_m) {
-    const double u = unit(), bar_w = 16 * u, bar_h = 0.45 * height, x = width - 70 * u, y = 0.28 * height;
+  void colour_bar(const ColourBar& b) {
+    const double u = unit(), bar_w = 16 * u, x = b.right - 70 * u, y = b.top, bar_h = b.height;
     cairo_pattern_t* grad = cairo_pattern_create_linear(0, y + bar_h, 0, y);
     for (int k = 0; k <= 16; ++k) {
-      const Eigen::Vector3f c = map_colour(map, k / 16.0, 0.0, 1.0);
+      const Eigen::Vector3f c = map_colour(b.map, k / 16.0, 0.0, 1.0);
       cairo_pattern_add_color_stop_rgb(grad, k / 16.0, c.x(), c.y(), c.z());
     }
     cairo_rectangle(cr, x, y, bar_w, bar_h);
@@ -98,15 +106,15 @@ struct Compositor::Impl {
     cairo_set_line_width(cr, 1.0 * u);
     cairo_stroke(cr);
     for (int k = 0; k <= 4; ++k) {
-      const double v = max_m * k / 4.0, ty = y + bar_h * (1 - k / 4.0);
+      const double v = b.lo + (b.hi - b.lo) * k / 4.0, ty = y + bar_h * (1 - k / 4.0);
       char label[32];
-      std::snprintf(label, sizeof label, "%g", v);
+      std::snprintf(label, sizeof label, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
       cairo_move_to(cr, x + bar_w, ty);
       cairo_line_to(cr, x + bar_w + 4 * u, ty);
       cairo_stroke(cr);
       text(label, x + bar_w + 7 * u, ty + 5 * u, 14, 0.2, 0.2, 0.22);
     }
-    text("error (m)", x + bar_w / 2, y - 12 * u, 14, 0.2, 0.2, 0.22, 0.5);
+    text(b.caption, x + bar_w / 2, y - 12 * u, 14, 0.2, 0.2, 0.22, 0.5);
   }
 };
 
@@ -147,10 +155,18 @@ void Compositor::draw(Image& image, const FrameOverlay& o) {
   }
   cairo_surface_mark_dirty(m.surface);
   const double u = m.unit();
-  const int columns = static_cast<int>(o.panel_labels.size());
-  for (int c = 0; c < columns; ++c)
-    m.text(o.panel_labels[c], (c + 0.5) * m.width / columns, 40 * u, 24, 0.12, 0.12, 0.14, 0.5);
-  if (!o.combination.empty()) {
+  if (o.panels.empty()) {
+    const int columns = static_cast<int>(o.panel_labels.size());
+    for (int c = 0; c < columns; ++c)
+      m.text(o.panel_labels[c], (c + 0.5) * m.width / columns, 40 * u, 24, 0.12, 0.12, 0.14, 0.5);
+  }
+  for (const PanelText& p : o.panels) {
+    m.text(p.label, p.x + 0.5 * p.w, p.y + 34 * u, 22, 0.12, 0.12, 0.14, 0.5);
+    if (!p.detail.empty()) m.text(p.detail, p.x + 0.5 * p.w, p.y + 58 * u, 16, 0.3, 0.3, 0.33, 0.5);
+  }
+  if (!o.combination.empty() && o.compact_devices) {
+    m.pictogram(34 * u, 10 * u, 64 * u, o.devices);
+  } else if (!o.combination.empty()) {
     m.pictogram(22 * u + 30 * u, 62 * u, 90 * u, o.devices);
     m.text(o.combination, 110 * u, 100 * u, 22, 0.12, 0.12, 0.14);
     m.text(std::to_string(o.devices.size()) + (o.devices.size() == 1 ? " device location" : " device locations"),
@@ -164,7 +180,9 @@ void Compositor::draw(Image& image, const FrameOverlay& o) {
     std::snprintf(line, sizeof line, "MPJVE %.1f cm   MPJPE %.1f cm", o.mpjve_cm, o.mpjpe_cm);
     m.text(line, m.width - 22 * u, m.height - 24 * u, 18, 0.2, 0.2, 0.22, 1.0);
   }
-  m.colour_bar(o.colour_map, o.error_max_m);
+  if (o.bars.empty())
+    m.colour_bar({o.colour_map, 0, o.error_max_m, static_cast<double>(m.width), 0.28 * m.height, 0.45 * m.height});
+  for (const ColourBar& b : o.bars) m.colour_bar(b);
   cairo_surface_flush(m.surface);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* s = m.bgra.data() + i * 4;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "imuposer/core/error.h"
 
@@ -57,6 +58,12 @@ Eigen::Vector3f map_colour(ColourMap map, double value, double lo, double hi) {
       return interpolate(kViridis, 255.0f, t);
     case ColourMap::turbo:
       return interpolate(kTurbo, 1000.0f, t);
+    case ColourMap::blue_red: {  // RdBu's ends (33,102,172) and (178,24,43) through white
+      const Eigen::Vector3f white(1, 1, 1), blue(33 / 255.0f, 102 / 255.0f, 172 / 255.0f),
+          red(178 / 255.0f, 24 / 255.0f, 43 / 255.0f);
+      const float f = static_cast<float>(std::abs(2 * t - 1));
+      return (1 - f) * white + f * (t < 0.5 ? blue : red);
+    }
   }
   return {1, 1, 1};
 }

@@ -13,12 +13,15 @@
 #include <regex>
 #include <sstream>
 
+#include "digest.h"
+#include "method_sources.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/core/image_io.h"
 #include "imuposer/core/option_error.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
+#include "imuposer/figures/methods_video.h"
 #include "imuposer/gl/body_scene.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -40,44 +43,8 @@ constexpr int kThumbW = 320, kThumbH = 180;  // the page's video size: posters (
 constexpr int kGridW = 640, kGridH = 360;    // the mesh grid's cells (drawn at half size, sharp in its 2× PNG)
 // Bumped when what an item's files show changes for the same inputs (overlay, posters), so that a rerun
 // redoes items an older build wrote. 2: the sequence's name in the overlay, posters from the video.
-constexpr int kItemRevision = 2;
-
-// FNV-1a, 64 bit: a stable digest of an item's inputs (std::hash is not stable across builds).
-struct Digest {
-  std::uint64_t h = 1469598103934665603ULL;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
-  }
-  void text(const std::string& s) {
-    bytes(s.data(), s.size());
-    bytes("\0", 1);
-  }
-  void number(double v) { bytes(&v, sizeof v); }
-  std::string hex() const {
-    char b[17];
-    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-    return b;
-  }
-};
-
-void digest_motion(Digest& d, const Motion& m) {
-  d.number(m.fps);
-  for (const Pose& p : m.frames) {
-    for (const Eigen::Matrix3d& r : p.rotations) d.bytes(r.data(), sizeof(double) * 9);
-    d.bytes(p.translation.data(), sizeof(double) * 3);
-  }
-}
-
-void digest_sparse(Digest& d, const SparseRows& m) {
-  SparseRows c = m;
-  c.makeCompressed();
-  const Eigen::Index dims[2] = {c.rows(), c.cols()};
-  d.bytes(dims, sizeof dims);
-  d.bytes(c.valuePtr(), sizeof(double) * c.nonZeros());
-  d.bytes(c.innerIndexPtr(), sizeof(int) * c.nonZeros());
-  d.bytes(c.outerIndexPtr(), sizeof(int) * (c.outerSize() + 1));
-}
+// 3: methods (their predictions stored, the json's per-method errors).
+constexpr int kItemRevision = 3;
 
 // Everything of the body that reaches an item's output: its IMU sites and skinning (the synthesized
 // IMUs, the meshes drawn, the vertex errors) and its joints (the metrics).
@@ -95,21 +62,6 @@ std::string body_digest(const BodyModel& b) {
   for (const auto& [site, vertex] : b.sites) {
     d.text(site);
     d.number(vertex);
-  }
-  return d.hex();
-}
-
-std::string model_digest(const PoseModel& model) {
-  Digest d;
-  d.text(model.metadata_json());
-  try {
-    for (const auto& [name, a] : model.weights()) {
-      d.text(name);
-      const std::vector<double> v = a.to_doubles();
-      d.bytes(v.data(), v.size() * sizeof(double));
-    }
-  } catch (const InputError&) {
-    d.text("torchscript without official names");
   }
   return d.hex();
 }
@@ -132,14 +84,16 @@ struct Item {
   LocationSet combination;
   std::string rel_video, rel_thumb;
   fs::path video, thumb, json;
-  std::vector<fs::path> grid_thumbs;  // one per grid frame
+  std::vector<std::vector<fs::path>> grid_thumbs;  // [method][grid frame]
+  std::vector<fs::path> predictions;              // per method: predictions/METHOD/SEQ/COMBO.npz
   std::string stamp;
 };
 
 // Every file an item writes.
 std::vector<fs::path> item_files(const Item& it) {
   std::vector<fs::path> files = {it.video, it.thumb, it.json};
-  files.insert(files.end(), it.grid_thumbs.begin(), it.grid_thumbs.end());
+  for (const std::vector<fs::path>& g : it.grid_thumbs) files.insert(files.end(), g.begin(), g.end());
+  files.insert(files.end(), it.predictions.begin(), it.predictions.end());
   return files;
 }
 
@@ -148,13 +102,11 @@ fs::path claim_path(const Item& it) {
   return it.json.parent_path() / ("." + it.json.stem().string() + ".lock");
 }
 
-// The item's recorded metrics when its files are complete and carry `stamp`.
-bool finished(const Item& it, PoseErrors* errors) {
+// The item's recorded metrics (per method) when its files are complete and carry `stamp`.
+bool finished(const Item& it, std::vector<PoseErrors>* errors) {
   std::error_code ec;
-  if (!fs::is_regular_file(it.json, ec) || !fs::is_regular_file(it.video, ec) || !fs::is_regular_file(it.thumb, ec))
-    return false;
-  for (const fs::path& g : it.grid_thumbs)
-    if (!fs::is_regular_file(g, ec)) return false;
+  for (const fs::path& f : item_files(it))
+    if (!fs::is_regular_file(f, ec)) return false;
   try {
     const nlohmann::json j = nlohmann::json::parse(read_text_file(it.json.string(), "report item"));
     if (j.value("stamp", "") != it.stamp) return false;
@@ -162,7 +114,12 @@ bool finished(const Item& it, PoseErrors* errors) {
     if (!j.contains("video_bytes") || fs::file_size(it.video, ec) != j.at("video_bytes").get<std::uintmax_t>())
       return false;
     if (probe_video(it.video.string()).frames != j.at("frames").get<int>()) return false;
-    if (errors) *errors = parse_pose_errors_json(j.at("errors").dump(), it.json.string());
+    if (j.at("methods").size() != it.predictions.size()) return false;
+    if (errors) {
+      errors->clear();
+      for (const nlohmann::json& m : j.at("methods"))
+        errors->push_back(parse_pose_errors_json(m.at("errors").dump(), it.json.string()));
+    }
     return true;
   } catch (const std::exception&) {
     return false;  // unreadable: redo it
@@ -185,11 +142,10 @@ std::vector<double> grid_fractions(const ReportOptions& o) {
   return o.grid_frames.empty() ? std::vector<double>{o.thumbnail_at} : o.grid_frames;
 }
 
-// The grid of sample meshes (figures.h): sequences (at most 4) × grid frames as rows, the chosen
-// combinations as columns.
-// `frames[r]`: sequence r's frame count at 25 Hz.
-void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const std::vector<int>& frames,
-                       const fs::path& dir) {
+// The grid of sample meshes (figures.h): sequences (at most 4) × grid frames × methods as rows, the chosen
+// combinations as columns. `frames[r]`: sequence r's frame count at 25 Hz.
+void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, const std::vector<std::string>& methods,
+                       const std::vector<int>& frames, const fs::path& dir) {
   std::vector<LocationSet> cols;
   const std::vector<std::string> wanted = o.grid_combinations.empty()
                                               ? std::vector<std::string>{"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"}
@@ -205,23 +161,27 @@ void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, c
   const std::vector<double> fractions = grid_fractions(o);
   for (std::size_t r = 0; r < std::min<std::size_t>(o.sequences.size(), 4); ++r) {
     const int n = frames[r];
-    for (std::size_t g = 0; g < fractions.size(); ++g) {
-      char label[96];
-      std::snprintf(label, sizeof label, "%s, %.1f s", o.sequences[r].name.c_str(),
-                    frame_at(fractions[g], n) / kModelFps);
-      row_names.push_back(label);
-      images.emplace_back();
-      for (const LocationSet& c : cols)
-        for (const Item& it : items)
-          if (it.sequence == &o.sequences[r] && it.combination == c)
-            images.back().push_back(it.grid_thumbs[g].string());
-    }
+    for (std::size_t g = 0; g < fractions.size(); ++g)
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        char label[160];
+        std::snprintf(label, sizeof label, "%s, %.1f s%s%s", o.sequences[r].name.c_str(),
+                      frame_at(fractions[g], n) / kModelFps, methods.size() > 1 ? ", " : "",
+                      methods.size() > 1 ? methods[m].c_str() : "");
+        row_names.push_back(label);
+        images.emplace_back();
+        for (const LocationSet& c : cols)
+          for (const Item& it : items)
+            if (it.sequence == &o.sequences[r] && it.combination == c) images.back().push_back(it.grid_thumbs[m][g].string());
+      }
   }
   write_mesh_grid(row_names, col_names, images, o.video.colour_map, o.video.error_max_m, dir.string(),
                   static_cast<double>(kThumbW) / kGridW);
 }
 
-void write_index(const std::vector<Item>& items, const EvalResults& r, const ReportOptions& o, const fs::path& out) {
+// index.html: the methods' table (the paper's Table 2 shape), every combination's metrics per method (a user
+// picks the methods shown and the combination), the figures and the videos.
+void write_index(const std::vector<Item>& items, const std::vector<std::string>& methods,
+                 const std::vector<EvalResults>& results, const ReportOptions& o, const fs::path& out) {
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(o.title)
     << "</title>\n"
@@ -230,31 +190,74 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
        "border-bottom:1px solid "
        "#ddd;text-align:right}td:first-child,th:first-child{text-align:left}.grid{display:flex;flex-wrap:wrap;gap:12px}"
        ".card{width:320px}.card video{width:320px;height:180px;background:#eee}figure{display:inline-block;margin:0 "
-       "1em 1em 0}</style></head><body>\n"
+       "1em 1em 0}.picker{margin:1em 0}.picker label{margin-right:1em}</style></head><body>\n"
     << "<h1>" << html_escape(o.title) << "</h1>\n<p>" << o.sequences.size() << " sequences × " << o.combinations.size()
-    << " device-location combinations; " << (o.refine ? "refined" : "not refined")
+    << " device-location combinations";
+  if (methods.size() > 1) h << " × " << methods.size() << " methods";
+  h << "; " << (o.refine ? "refined" : "not refined")
     << (o.online ? "; online inference (each frame from its 125-frame window)" : "; offline inference") << "; "
     << (!o.sequences.empty() && o.sequences.front().imu ? "recorded IMUs"
                                                         : "virtual IMUs (synthesized from the motion)")
-    << ". Metrics: <a href=\"results.json\">results.json</a>, "
-    << "table: <a href=\"figures/table.md\">Markdown</a>, <a href=\"figures/table.tex\">LaTeX</a>, <a "
-       "href=\"figures/table.csv\">CSV</a>.</p>\n";
-  h << "<h2>Combinations</h2>\n<table><tr><th>combination</th><th>devices</th><th>MPJRE °</th><th>MPJPE "
-       "cm</th><th>MPJVE cm</th><th>jitter 10² m/s³</th></tr>\n";
-  char row[256];
-  for (const LocationSet& c : o.combinations) {
-    const PoseErrors& e = r.combinations.at(c.name());
-    std::snprintf(
-        row, sizeof row,
-        "<tr><td><a href=\"#%s\">%s</a></td><td>%d</td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n",
-        c.name().c_str(), c.name().c_str(), c.size(), e.mpjre_deg, e.mpjpe_cm, e.mpjve_cm, e.jitter);
-    h << row;
+    << ". Metrics: <a href=\"results.json\">results.json</a>";
+  if (methods.size() > 1) {
+    h << " (" << html_escape(methods.front()) << "; every method's in <code>results/</code>, side by side in <a "
+      << "href=\"comparison.json\">comparison.json</a>)";
   }
-  for (const auto& [n, e] : r.devices) {
+  h << ", table: <a href=\"figures/table.md\">Markdown</a>, <a href=\"figures/table.tex\">LaTeX</a>, <a "
+       "href=\"figures/table.csv\">CSV</a>; methods: <a href=\"figures/methods.md\">Markdown</a>, <a "
+       "href=\"figures/methods.tex\">LaTeX</a>, <a href=\"figures/methods.csv\">CSV</a>.</p>\n";
+  char row[512];
+  h << "<h2>Methods</h2>\n<table><tr><th>method</th><th>input</th>";
+  for (const char* n : {"1", "2", "3"}) h << "<th>MPJVE cm, " << n << " device" << (n[0] == '1' ? "" : "s") << "</th>";
+  h << "</tr>\n";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const ReportMethod& method = report_methods(o)[m];
+    h << "<tr class=\"m" << m << "\"><td>" << html_escape(methods[m]) << "</td><td>"
+      << report_method_kind_name(method.kind) << "</td>";
+    for (const char* n : {"1", "2", "3"}) {
+      const auto it = results[m].devices.find(n);
+      if (it == results[m].devices.end()) {
+        h << "<td></td>";
+      } else {
+        std::snprintf(row, sizeof row, "<td>%.1f</td>", it->second.mpjve_cm);
+        h << row;
+      }
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n<h2>Combinations</h2>\n";
+  h << "<div class=\"picker\">combination <select id=\"combo\" onchange=\"pick()\"><option value=\"all\">all</option>";
+  for (const LocationSet& c : o.combinations) h << "<option>" << c.name() << "</option>";
+  h << "</select>";
+  if (methods.size() > 1) {
+    h << " &nbsp; methods ";
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      h << "<label><input type=\"checkbox\" class=\"method\" value=\"" << m << "\" checked onchange=\"pick()\"> "
+        << html_escape(methods[m]) << "</label>";
+  }
+  h << "</div>\n<table><tr><th>combination</th><th>devices</th>";
+  for (std::size_t m = 0; m < methods.size(); ++m)
+    for (const char* metric : {"MPJRE °", "MPJPE cm", "MPJVE cm", "jitter 10² m/s³"})
+      h << "<th class=\"m" << m << "\">" << (methods.size() > 1 ? html_escape(methods[m]) + "<br>" : "") << metric
+        << "</th>";
+  h << "</tr>\n";
+  const auto cells = [&](const PoseErrors& e, std::size_t m) {
     std::snprintf(row, sizeof row,
-                  "<tr><th>%s-device mean</th><td></td><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.2f</td></tr>\n",
-                  n.c_str(), e.mpjre_deg, e.mpjpe_cm, e.mpjve_cm, e.jitter);
+                  "<td class=\"m%zu\">%.1f</td><td class=\"m%zu\">%.1f</td><td class=\"m%zu\">%.1f</td><td "
+                  "class=\"m%zu\">%.2f</td>",
+                  m, e.mpjre_deg, m, e.mpjpe_cm, m, e.mpjve_cm, m, e.jitter);
     h << row;
+  };
+  for (const LocationSet& c : o.combinations) {
+    h << "<tr class=\"combo\" data-combo=\"" << c.name() << "\"><td><a href=\"#" << c.name() << "\">" << c.name()
+      << "</a></td><td>" << c.size() << "</td>";
+    for (std::size_t m = 0; m < methods.size(); ++m) cells(results[m].combinations.at(c.name()), m);
+    h << "</tr>\n";
+  }
+  for (const auto& [n, e] : results.front().devices) {
+    h << "<tr><th>" << n << "-device mean</th><td></td>";
+    for (std::size_t m = 0; m < methods.size(); ++m) cells(results[m].devices.at(n), m);
+    h << "</tr>\n";
   }
   h << "</table>\n<h2>Figures</h2>\n";
   for (const char* f : {"accuracy_by_group", "accuracy_by_region"})
@@ -265,23 +268,46 @@ void write_index(const std::vector<Item>& items, const EvalResults& r, const Rep
        "alt=\"sample mesh predictions\"></a><figcaption><a href=\"figures/sample_meshes.svg\">SVG</a> · <a "
        "href=\"figures/sample_meshes.pdf\">PDF</a></figcaption></figure>\n<h2>Videos</h2>\n";
   for (const LocationSet& c : o.combinations) {
-    h << "<h3 id=\"" << c.name() << "\">" << c.name() << "</h3>\n<div class=\"grid\">\n";
+    h << "<section class=\"combo\" data-combo=\"" << c.name() << "\"><h3 id=\"" << c.name() << "\">" << c.name()
+      << "</h3>\n<div class=\"grid\">\n";
     for (const Item& it : items)
       if (it.combination == c)
         h << "<div class=\"card\"><video controls preload=\"none\" poster=\"" << it.rel_thumb << "\" src=\""
           << it.rel_video << "\"></video><br>" << html_escape(it.sequence->name) << "</div>\n";
-    h << "</div>\n";
+    h << "</div></section>\n";
   }
+  h << "<script>function pick(){const c=document.getElementById('combo').value;"
+       "document.querySelectorAll('.combo').forEach(e=>{e.hidden=c!=='all'&&e.dataset.combo!==c;});"
+       "document.querySelectorAll('input.method').forEach(b=>{document.querySelectorAll('.m'+b.value).forEach(e=>{"
+       "e.hidden=!b.checked;});});}</script>\n";
   h << "</body></html>\n";
   write_atomically(out / "index.html", h.str());
 }
 
 }  // namespace
 
+namespace {
+std::optional<std::pair<int, int>> difference_indices(const ReportOptions& o, const std::vector<ReportMethod>& methods);
+}  // namespace
+
 void check_sequence_name(const std::string& name, const std::string& what) {
   static const std::regex safe("[A-Za-z0-9_.-]+");
   if (!std::regex_match(name, safe) || name == "." || name == "..")
     throw InputError(what + " '" + name + "': use letters, digits, _ . - (a plain file name, not . or ..)");
+}
+
+void check_report_methods(const ReportOptions& o) {
+  const std::vector<ReportMethod> methods = report_methods(o);
+  if (methods.size() > static_cast<std::size_t>(kMaxMethodsPerVideo))
+    throw OptionError("method", "\x1f: " + std::to_string(methods.size()) + " methods, a report shows at most " +
+                                    std::to_string(kMaxMethodsPerVideo) + " side by side");
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    check_method_name(methods[i].name, "method name");
+    for (std::size_t k = 0; k < i; ++k)
+      if (methods[k].name == methods[i].name)
+        throw OptionError("method", "\x1f: the name '" + methods[i].name + "' is given twice");
+  }
+  difference_indices(o, methods);
 }
 
 void parse_shard(const std::string& text, int& shard, int& shards) {
@@ -302,6 +328,7 @@ namespace {
 
 // Everything about the options that can be wrong, before any prediction or file is made.
 void check_report_options(const ReportOptions& o) {
+  check_report_methods(o);
   if (o.sequences.empty()) throw InputError("the report has no sequences");
   if (o.combinations.empty()) throw InputError("the report has no combinations");
   require_distinct(o.combinations, "the report");
@@ -342,8 +369,10 @@ void prepare_output_folder(const fs::path& out) {
 }
 
 // Every item (sequence-major), with its paths under `out` and the stamp of its inputs; `common` is
-// the digest of what all items share (model, body, options).
-std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const std::string& common) {
+// the digest of what all items share (methods, body, options).
+std::vector<Item> make_items(const ReportOptions& o, const MethodSources& sources, const fs::path& out,
+                             const std::string& common) {
+  const std::vector<ReportMethod>& methods = sources.methods();
   std::vector<Item> items;
   for (const ReportSequence& s : o.sequences) {
     Digest md;
@@ -357,6 +386,7 @@ std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const 
           md.bytes(s.imu->orientation[f][l].data(), sizeof(double) * 9);
         }
     }
+    const std::string key = s.key.empty() ? s.name : s.key;
     for (const LocationSet& c : o.combinations) {
       Item it;
       it.sequence = &s;
@@ -365,13 +395,20 @@ std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const 
       it.rel_thumb = "thumbs/" + s.name + "/" + c.name() + ".png";
       it.video = out / it.rel_video;
       it.thumb = out / it.rel_thumb;
-      for (const double f : grid_fractions(o))
-        it.grid_thumbs.push_back(out / "thumbs" / s.name /
-                                 (c.name() + "@" + std::to_string(std::lround(f * 1000)) + ".png"));
+      for (const ReportMethod& m : methods) {
+        it.grid_thumbs.emplace_back();
+        // One method: COMBO@PERMILLE.png (as reports before methods); several: COMBO@PERMILLE.METHOD.png.
+        for (const double f : grid_fractions(o))
+          it.grid_thumbs.back().push_back(out / "thumbs" / s.name /
+                                          (c.name() + "@" + std::to_string(std::lround(f * 1000)) +
+                                           (methods.size() > 1 ? "." + m.name : "") + ".png"));
+        it.predictions.push_back(out / "predictions" / m.name / key / (c.name() + ".npz"));
+      }
       it.json = out / "items" / s.name / (c.name() + ".json");
       Digest d = md;
       d.text(c.name());
       d.text(common);
+      d.text(sources.item_digest(s, c));
       it.stamp = d.hex();
       items.push_back(std::move(it));
     }
@@ -379,36 +416,36 @@ std::vector<Item> make_items(const ReportOptions& o, const fs::path& out, const 
   return items;
 }
 
-// What rendering one item needs and keeps between items: the model, the thumbnail renderer, and each
-// sequence's IMUs and 25 Hz truth (made once per sequence).
+// The difference panel's method indices, from the names in the options.
+std::optional<std::pair<int, int>> difference_indices(const ReportOptions& o, const std::vector<ReportMethod>& methods) {
+  if (!o.difference) return std::nullopt;
+  const auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      if (methods[i].name == name) return static_cast<int>(i);
+    std::string names;
+    for (const ReportMethod& m : methods) names += (names.empty() ? "" : ", ") + m.name;
+    throw OptionError("difference", "\x1f: '" + name + "' is not one of the report's methods (" + names + ")");
+  };
+  const int a = index(o.difference->first), b = index(o.difference->second);
+  if (a == b) throw OptionError("difference", "\x1f: compares two different methods (got '" + o.difference->first + "' twice)");
+  return std::make_pair(a, b);
+}
+
+// What rendering one item needs and keeps between items: the methods' sources (each sequence's truth and
+// IMUs made once) and the thumbnail renderer.
 struct ItemRenderer {
   const BodyModel& body;
   const ReportOptions& o;
-  const MotionEstimator& estimator;
+  MethodSources& sources;
+  std::optional<std::pair<int, int>> difference;
   std::unique_ptr<Renderer> thumbs;
-  std::map<const ReportSequence*, std::pair<ImuSequence, Motion>> prepared;
 
-  const std::pair<ImuSequence, Motion>& inputs(const ReportSequence& s) {
-    auto& prep = prepared[&s];
-    if (prep.second.frame_count() == 0) {
-      const Motion framed = estimator.frame_motion(s.motion);
-      Motion truth = resample(framed, kModelFps);
-      if (!s.imu) {
-        prep = {synthesize_imus(body, framed, kModelFps), std::move(truth)};
-      } else {  // recorded (lengths checked by check_report_options): at 25 Hz, turned as the motion was
-        ImuSequence imu = imus_at_rate(*s.imu, kModelFps);
-        turn_imus(imu, facing_angle(framed, 0) - facing_angle(s.motion, 0));
-        prep = {std::move(imu), std::move(truth)};
-      }
-    }
-    return prep;
-  }
-
-  // Predicts, writes the video, thumbnails and (last: it marks the item finished) the item's json.
-  // Returns the frames rendered.
+  // Predicts, writes the video, thumbnails, predictions and (last: it marks the item finished) the item's
+  // json. Returns the frames rendered.
   int render(const Item& it) {
-    const auto& [imu, truth] = inputs(*it.sequence);
-    const Motion pred = estimator.estimate(imu, it.combination, "sequence '" + it.sequence->name + "'");
+    const Motion& truth = sources.truth(*it.sequence);
+    const std::vector<Motion> preds = sources.predict(*it.sequence, it.combination);
+    const std::vector<ReportMethod>& methods = sources.methods();
     ensure_directory(it.video.parent_path().string());
     ensure_directory(it.thumb.parent_path().string());
     ComparisonOptions vo = o.video;
@@ -416,20 +453,34 @@ struct ItemRenderer {
     vo.title = it.sequence->name;
     const int poster_frame = frame_at(o.thumbnail_at, truth.frame_count());
     Image poster;
-    const PoseErrors e = write_comparison_video(body, truth, pred, vo, it.video.string(), {},
-                                                [&](int f, const Image& frame) {
-                                                  if (f == poster_frame) poster = frame.with_channels(3);
-                                                });
+    const auto keep_poster = [&](int f, const Image& frame) {
+      if (f == poster_frame) poster = frame.with_channels(3);
+    };
+    std::vector<PoseErrors> errors;
+    if (methods.size() == 1 && !difference) {  // both bodies in one scene, the second row if asked
+      errors.push_back(write_comparison_video(body, truth, preds.front(), vo, it.video.string(), {}, keep_poster));
+    } else {
+      MethodsVideoOptions mo;
+      mo.video = vo;
+      mo.difference = difference;
+      std::vector<MethodPrediction> shown;
+      for (std::size_t m = 0; m < methods.size(); ++m) shown.push_back({methods[m].name, preds[m]});
+      errors = write_methods_video(body, truth, std::move(shown), mo, it.video.string(), keep_poster);
+    }
     write_png(poster.resized(kThumbW, kThumbH), it.thumb.string());  // the page shows the video at this size
     if (!thumbs) thumbs = std::make_unique<Renderer>(o.video.gl, RenderSettings{kGridW, kGridH, o.video.anti_aliasing});
     const std::vector<double> fractions = grid_fractions(o);
-    for (std::size_t g = 0; g < fractions.size(); ++g) {
-      const int f = frame_at(fractions[g], truth.frame_count());
-      write_png(thumbs
-                    ->render(comparison_scene(body, truth.frames[f], pred.frames[f], o.video, o.video.view,
-                                              static_cast<double>(kGridW) / kGridH))
-                    .with_channels(3),
-                it.grid_thumbs[g].string());
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      for (std::size_t g = 0; g < fractions.size(); ++g) {
+        const int f = frame_at(fractions[g], truth.frame_count());
+        write_png(thumbs
+                      ->render(comparison_scene(body, truth.frames[f], preds[m].frames[f], o.video, o.video.view,
+                                                static_cast<double>(kGridW) / kGridH))
+                      .with_channels(3),
+                  it.grid_thumbs[m][g].string());
+      }
+      ensure_directory(it.predictions[m].parent_path().string());
+      write_amass_motion(preds[m], it.predictions[m].string(), /*float32=*/true);
     }
     nlohmann::ordered_json j;
     j["sequence"] = it.sequence->name;
@@ -441,41 +492,92 @@ struct ItemRenderer {
     std::error_code size_error;
     j["video_bytes"] = fs::file_size(it.video, size_error);
     if (size_error) throw InputError(it.video.string() + ": cannot read back (" + size_error.message() + ")");
-    j["errors"] = nlohmann::ordered_json::parse(pose_errors_json(e));
+    j["methods"] = nlohmann::ordered_json::array();
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      nlohmann::ordered_json e;
+      e["name"] = methods[m].name;
+      e["prediction"] = fs::path(it.predictions[m]).lexically_relative(o.out_dir).generic_string();
+      e["errors"] = nlohmann::ordered_json::parse(pose_errors_json(errors[m]));
+      j["methods"].push_back(std::move(e));
+    }
     write_atomically(it.json, j.dump(2) + "\n");
     return truth.frame_count();
   }
 };
 
-// results.json, figures, the mesh grid and index.html, when every item (of every shard) is finished:
-// checked and written under one lock, so that runs finishing together cannot interleave, and the last
-// to finish sees every item. Returns whether they were written.
-bool write_summary(const std::vector<Item>& items, const ReportOptions& o, ItemRenderer& renderer,
+// comparison.json: the methods side by side, per combination, group and device count, the four metrics.
+std::string comparison_json(const std::vector<std::string>& methods, const std::vector<EvalResults>& results) {
+  nlohmann::ordered_json j;
+  j["methods"] = methods;
+  const auto metrics = [](const PoseErrors& e) {
+    nlohmann::ordered_json m;
+    m["mpjre_deg"] = e.mpjre_deg;
+    m["mpjpe_cm"] = e.mpjpe_cm;
+    m["mpjve_cm"] = e.mpjve_cm;
+    m["jitter"] = e.jitter;
+    return m;
+  };
+  for (const char* part : {"combinations", "groups", "devices"}) {
+    nlohmann::ordered_json p = nlohmann::ordered_json::object();
+    const auto of = [&](const EvalResults& r) -> const std::map<std::string, PoseErrors>& {
+      return std::string(part) == "combinations" ? r.combinations : std::string(part) == "groups" ? r.groups : r.devices;
+    };
+    for (const auto& [name, e] : of(results.front())) {
+      nlohmann::ordered_json row;
+      for (std::size_t m = 0; m < methods.size(); ++m)
+        if (of(results[m]).count(name)) row[methods[m]] = metrics(of(results[m]).at(name));
+      p[name] = std::move(row);
+    }
+    j[part] = std::move(p);
+  }
+  return j.dump(2) + "\n";
+}
+
+// results.json (the first method), results/METHOD.json and comparison.json (several methods), the figures,
+// the mesh grid and index.html, when every item (of every shard) is finished: checked and written under one
+// lock, so that runs finishing together cannot interleave, and the last to finish sees every item. Returns
+// whether they were written.
+bool write_summary(const std::vector<Item>& items, const ReportOptions& o, MethodSources& sources,
                    const fs::path& out) {
   const FileLock summary_lock = FileLock::acquire((out / ".summary.lock").string());
-  std::map<std::string, std::vector<PoseErrors>> per_combo;
+  const std::vector<ReportMethod>& methods = sources.methods();
+  std::vector<std::map<std::string, std::vector<PoseErrors>>> per_combo(methods.size());
   for (const Item& it : items) {
-    PoseErrors e;
+    std::vector<PoseErrors> e;
     if (!finished(it, &e)) return false;
-    per_combo[it.combination.name()].push_back(e);
+    for (std::size_t m = 0; m < methods.size(); ++m) per_combo[m][it.combination.name()].push_back(e[m]);
   }
-  EvalResults r;
-  r.sequences = static_cast<int>(o.sequences.size());
-  r.refined = o.refine;
-  r.online = o.online;
-  r.recorded_imus = !o.sequences.empty() && o.sequences.front().imu.has_value();  // all or none (checked)
   std::vector<int> frames_25hz;
+  long frames = 0;
   for (const ReportSequence& s : o.sequences) {
-    const auto it = renderer.prepared.find(&s);
-    frames_25hz.push_back(it != renderer.prepared.end() ? it->second.second.frame_count()
-                                                        : resample(s.motion, kModelFps).frame_count());
-    r.frames += frames_25hz.back();
+    frames_25hz.push_back(static_cast<int>(resampled_count(s.motion.frame_count(), s.motion.fps, kModelFps)));
+    frames += frames_25hz.back();
   }
-  aggregate_results(per_combo, o.combinations, r);
-  write_results_json(r, (out / "results.json").string());
-  write_figures({{o.label, r}}, (out / "figures").string());
-  write_sample_grid(items, o, frames_25hz, out / "figures");
-  write_index(items, r, o, out);
+  std::vector<std::string> names;
+  std::vector<EvalResults> results;
+  std::vector<FigureSeries> series;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    EvalResults r;
+    r.sequences = static_cast<int>(o.sequences.size());
+    r.refined = o.refine;
+    r.online = o.online;
+    r.recorded_imus = !o.sequences.empty() && o.sequences.front().imu.has_value();  // all or none (checked)
+    r.frames = frames;
+    aggregate_results(per_combo[m], o.combinations, r);
+    names.push_back(methods[m].name);
+    results.push_back(r);
+    series.push_back({methods.size() > 1 ? methods[m].name : o.label, r});
+  }
+  write_results_json(results.front(), (out / "results.json").string());
+  if (methods.size() > 1) {
+    ensure_directory((out / "results").string());
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      write_results_json(results[m], (out / "results" / (names[m] + ".json")).string());
+    write_atomically(out / "comparison.json", comparison_json(names, results));
+  }
+  write_figures(series, (out / "figures").string());
+  write_sample_grid(items, o, names, frames_25hz, out / "figures");
+  write_index(items, names, results, o, out);
   return true;
 }
 
@@ -485,22 +587,21 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
                          const std::function<void(int, int, long)>& progress) {
   check_report_options(o);
   const fs::path out(o.out_dir);
-  const PoseModel model = PoseModel::load_or_default(o.model);  // a bad --model leaves no folder behind
+  MethodSources sources(body, o);  // a bad method (model, folder, missing file) leaves no folder behind
+  const std::optional<std::pair<int, int>> difference = difference_indices(o, sources.methods());
   prepare_output_folder(out);
-  EstimateOptions estimate_options;  // default refinement weights
-  estimate_options.refine = o.refine;
-  estimate_options.online = o.online;
-  const MotionEstimator estimator(model, estimate_options);
-  std::string common = model_digest(model) + "/" + body_digest(body) + "/" + (o.refine ? "refine" : "raw") + "/" +
-                       (o.online ? "online/" : "") + video_digest(o.video) + "/" + std::to_string(o.thumbnail_at);
+  std::string common = sources.digest() + "/" + body_digest(body) + "/" + video_digest(o.video) + "/" +
+                       std::to_string(o.thumbnail_at) + (difference ? "/difference " + std::to_string(difference->first) +
+                                                                          "," + std::to_string(difference->second)
+                                                                    : std::string());
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
-  const std::vector<Item> items = make_items(o, out, common);
+  const std::vector<Item> items = make_items(o, sources, out, common);
   ReportSummary summary;
   std::vector<const Item*> mine;
   for (std::size_t i = 0; i < items.size(); ++i)
     if (static_cast<int>(i % o.shards) == o.shard - 1) mine.push_back(&items[i]);
   summary.items = static_cast<int>(mine.size());
-  ItemRenderer renderer{body, o, estimator, nullptr, {}};
+  ItemRenderer renderer{body, o, sources, difference, nullptr};
   long frames = 0;
   int done = 0;
   for (const Item* it : mine) {
@@ -523,7 +624,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
     }
     if (progress) progress(++done, summary.items, frames);
   }
-  summary.complete = write_summary(items, o, renderer, out);
+  summary.complete = write_summary(items, o, sources, out);
   return summary;
 }
 
@@ -539,6 +640,7 @@ std::vector<ReportSequence> sequences_from_folder(const std::string& motions_dir
     for (char& c : name)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-')) c = '_';
     s.name = name;
+    s.key = fs::path(f).lexically_relative(motions_dir).replace_extension().generic_string();
     s.motion = read_amass_motion(f);
     if (!imu_dir.empty()) {
       s.imu_path = (fs::path(imu_dir) / fs::path(f).lexically_relative(motions_dir)).string();
@@ -565,7 +667,8 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
                                                 "combinations", "model",        "refine",
                                                 "online",       "size",         "crf",
                                                 "preset",       "view",         "second_row",
-                                                "aa",           "out"};
+                                                "aa",           "out",          "methods",
+                                                "difference"};
   for (const auto& [k, v] : j.items())
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) throw InputError(path + ": unknown key '" + k + "'");
   const fs::path base = fs::path(path).parent_path();
@@ -647,6 +750,53 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body) {
           throw InputError(path + ":combinations: '" + set.name() + "' is not one of the 24 (see `imuposer combos`)");
     }
     if (j.contains("model")) o.model = resolve(j["model"].get<std::string>());
+    if (j.contains("methods")) {
+      if (j.contains("model")) throw InputError(path + ": give \"model\" or \"methods\", not both");
+      if (!j["methods"].is_array() || j["methods"].empty())
+        throw InputError(path + ":methods: expected a list of 1 to 4 methods");
+      for (std::size_t i = 0; i < j["methods"].size(); ++i) {
+        const nlohmann::json& mj = j["methods"][i];
+        const std::string where = path + ":methods[" + std::to_string(i) + "]";
+        if (!mj.is_object()) throw InputError(where + ": expected {\"name\", \"model\" | \"predictions\" | \"mean_pose\"}");
+        for (const auto& [k, v] : mj.items())
+          if (k != "name" && k != "model" && k != "predictions" && k != "mean_pose" && k != "fps" && k != "heading")
+            throw InputError(where + ": unknown key '" + k + "'");
+        ReportMethod m;
+        m.name = mj.value("name", std::string());
+        check_method_name(m.name, where + ": name");
+        const int kinds = static_cast<int>(mj.contains("model")) + static_cast<int>(mj.contains("predictions")) +
+                          static_cast<int>(mj.contains("mean_pose"));
+        if (kinds != 1) throw InputError(where + ": give one of \"model\", \"predictions\", \"mean_pose\"");
+        if (mj.contains("model")) {
+          m.kind = ReportMethod::Kind::model;
+          const std::string file = mj["model"].get<std::string>();
+          m.path = file.empty() ? "" : resolve(file);  // "": the shipped model
+        } else if (mj.contains("predictions")) {
+          m.kind = ReportMethod::Kind::predictions;
+          m.path = resolve(mj["predictions"].get<std::string>());
+        } else {
+          m.kind = ReportMethod::Kind::mean_pose;
+          m.path = resolve(mj["mean_pose"].get<std::string>());
+        }
+        if (mj.contains("fps")) {
+          m.prediction_fps = mj["fps"].get<double>();
+          if (!(m.prediction_fps >= 1 && m.prediction_fps <= 1000)) throw InputError(where + ":fps: expected 1 to 1000");
+        }
+        if (mj.contains("heading")) {
+          const std::string h = mj["heading"].get<std::string>();
+          if (h != "calibrated" && h != "as-recorded")
+            throw InputError(where + ":heading: expected calibrated or as-recorded (got '" + h + "')");
+          m.prediction_heading = parse_heading_mode(h);
+        }
+        o.methods.push_back(std::move(m));
+      }
+    }
+    if (j.contains("difference")) {
+      const nlohmann::json& d = j["difference"];
+      if (!d.is_array() || d.size() != 2 || !d[0].is_string() || !d[1].is_string())
+        throw InputError(path + ":difference: expected [\"A\", \"B\"] (two method names)");
+      o.difference = std::make_pair(d[0].get<std::string>(), d[1].get<std::string>());
+    }
     o.refine = j.value("refine", true);
     o.online = j.value("online", false);
     if (j.contains("size")) {

@@ -16,6 +16,22 @@
 
 namespace imuposer {
 
+// A panel's text: `label` centred over the panel whose left edge is `x` and top `y` (pixels), `w` wide, and
+// below it an optional `detail` line (e.g. the method's per-frame MPJVE).
+struct PanelText {
+  double x = 0, y = 0, w = 0;
+  std::string label, detail;
+};
+
+// A vertical colour bar of `map` over [lo, hi] (lo at the bottom), its right edge (with labels) at `right`,
+// from `top` down `height` pixels, `caption` above it.
+struct ColourBar {
+  ColourMap map = ColourMap::white_red;
+  double lo = 0, hi = 0.5;
+  double right = 0, top = 0, height = 0;
+  std::string caption = "error (m)";
+};
+
 struct FrameOverlay {
   std::vector<std::string> panel_labels = {"Ground truth",
                                            "Prediction (vertex error)"};  // one per column, left to right
@@ -27,6 +43,9 @@ struct FrameOverlay {
   double mpjve_cm = NAN, mpjpe_cm = NAN;  // NaN: not shown
   ColourMap colour_map = ColourMap::white_red;
   double error_max_m = 0.5;  // the colour bar spans 0 … this
+  std::vector<PanelText> panels;  // non-empty: these instead of panel_labels (grids of panels)
+  bool compact_devices = false;   // the pictogram alone, small, in the top-left corner (the name is elsewhere)
+  std::vector<ColourBar> bars;    // non-empty: these instead of the one error bar at the right edge
 };
 
 class Compositor {
@@ -44,6 +63,9 @@ class Compositor {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The locations a combination name lights in the pictogram; none when `combination` names no location set.
+LocationSet overlay_devices(const std::string& combination);
 
 // The font file the overlay uses (DejaVu Sans from fonts-dejavu-core).
 const char* overlay_font_path();

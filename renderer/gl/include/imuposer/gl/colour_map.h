@@ -7,7 +7,9 @@
 
 namespace imuposer {
 
-enum class ColourMap { white_red, viridis, turbo };
+// white_red, viridis, turbo: sequential (errors, 0 … max); blue_red: diverging (a difference of errors,
+// −max … +max: blue below the middle, white at it, red above; ColorBrewer's RdBu ends).
+enum class ColourMap { white_red, viridis, turbo, blue_red };
 
 // "white-red" | "viridis" | "turbo"; throws InputError naming `text` otherwise.
 ColourMap parse_colour_map(const std::string& text);

@@ -18,6 +18,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "imuposer/body/body_model.h"
@@ -25,6 +26,7 @@
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/motion/motion.h"
+#include "imuposer/report/report_method.h"
 
 namespace imuposer {
 
@@ -35,6 +37,9 @@ struct ReportSequence {
   // `eval --imu` does); nullopt: virtual IMUs synthesized from the motion.
   std::optional<ImuSequence> imu;
   std::string imu_path;  // where `imu` came from (for errors)
+  // Its SEQ in prediction folders (scoring/prediction_folder.h): the motion's path below its motions folder
+  // without ".npz" ('/'-separated); "" = `name`.
+  std::string key;
 };
 
 // Every motion below `motions_dir` (list_motions' order) as a sequence named by its path below it ('/' as
@@ -50,7 +55,12 @@ struct ReportOptions {
   std::vector<double> grid_frames;  // the mesh grid's frames per sequence, as fractions (default: thumbnail_at)
   std::vector<ReportSequence> sequences;
   std::vector<LocationSet> combinations = supported_combinations();
-  std::string model;   // model file or TorchScript module; "" = the shipped model
+  std::string model;   // model file or TorchScript module; "" = the shipped model (when `methods` is empty)
+  // Up to 4 methods shown side by side and scored alike (report_method.h); empty: one, the model `model`
+  // named `label`.
+  std::vector<ReportMethod> methods;
+  // A difference panel in every video: (A, B) method names, B's per-vertex error minus A's.
+  std::optional<std::pair<std::string, std::string>> difference;
   bool refine = true;  // joint-rotation refinement on the predictions
   bool online =
       false;  // each frame from its 125-frame window's end, as a live system (the paper's table); else offline
@@ -73,7 +83,9 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& options,
 // A report spec (JSON): {"title", "label", "thumbnail_at", "grid_frames", "grid_combinations", "sequences": ["a.npz" |
 // "DIR" (every motion below, sequences_from_folder) | {"name", "motion": "a.npz", "imu": "a_imu.npz" (recorded IMUs,
 // optional)} | {"motions": "DIR", "imu": "DIR" (optional)} | {"name", "keyframes": "k.json"}], "combinations": "all" |
-// ["lw_rp_h", …], "model", "refine", "online", "size": "1280x720", "crf", "preset", "view", "second_row", "aa", "out"}; paths
+// ["lw_rp_h", …], "model", "methods": [{"name", "model": FILE ("" = shipped) | "predictions": DIR | "mean_pose": DIR,
+// "fps" (predictions' .npy/.pt rate), "heading": "calibrated" | "as-recorded"}, …] (instead of "model"), "difference":
+// ["A", "B"], "refine", "online", "size": "1280x720", "crf", "preset", "view", "second_row", "aa", "out"}; paths
 // relative to the spec's folder. InputError naming the spec and the field for a missing file, an unknown combination or
 // key, a bad name or value.
 ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
@@ -81,6 +93,10 @@ ReportOptions read_report_spec(const std::string& path, const BodyModel& body);
 // InputError "WHAT 'NAME': use letters, digits, _ . - …" unless `name` is a plain file-name component
 // ([A-Za-z0-9_.-]+, not "." or ".."): sequence names become folder names under OUT.
 void check_sequence_name(const std::string& name, const std::string& what);
+
+// OptionError("method") for more than 4 methods or a name given twice, OptionError("difference") for a
+// difference naming a method not in the report (or one method twice): before any work.
+void check_report_methods(const ReportOptions& options);
 
 // "K/N" → shard K of N (1 ≤ K ≤ N); InputError otherwise.
 void parse_shard(const std::string& text, int& shard, int& shards);
