@@ -4,6 +4,7 @@
 //                  [--size WxH] [--crf N] [--preset P] [--second-row VIEW] [--shard K/N]`
 // See imuposer/report/report.h for the outputs, resuming and sharding.
 #include "imuposer/report/report.h"
+#include "imuposer/report/regression_images.h"
 
 #include <filesystem>
 #include <optional>
@@ -178,7 +179,7 @@ void add_report(CLI::App& app) {
       const std::string file = (fs::path(o.out_dir) / "results.json").string();
       const RegressionReport g = compare_results(
           *baseline, parse_results_json(read_text_file(file, "results"), file), parse_regression_threshold(a->max_regression));
-      write_regression_report(g, a->baseline, o.out_dir);
+      write_regression_report(g, a->baseline, o.out_dir, write_regression_images(body, o, g, a->baseline));
       std::cout << "regressions against " << a->baseline << ": " << g.regressed << " of " << g.combinations.size()
                 << " combinations past " << threshold_name(g.threshold) << " (" << (fs::path(o.out_dir) / "regressions.md").string()
                 << ")\n";

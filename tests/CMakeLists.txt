@@ -40,6 +40,7 @@ add_executable(imuposer_tests
   gl/shading_test.cpp
   video/video_test.cpp
   figures/comparison_video_test.cpp
+  figures/methods_video_test.cpp
   figures/compositor_test.cpp
   figures/figures_test.cpp
   report/report_test.cpp

@@ -313,3 +313,89 @@ TEST(Report, RefusesRepeatedCombinationsDotNamesAndBadNumbersBeforeAnyWork) {
 
 }  // namespace
 }  // namespace imuposer
+
+namespace imuposer {
+namespace {
+
+// A single-method report's stored predictions as another method's folder: the same numbers (float32 files:
+// within 1e-3 cm), a mean-pose baseline scored beside them, a changed file re-rendering its item alone, and a
+// missing one refused before any work.
+TEST(ReportMethods, SideBySideScoredAlikeAndStampedPerItem) {
+  const fs::path dir = test::scratch_dir();
+  ReportOptions single = small_report(dir / "one");
+  single.combinations = {parse_location_set("lw"), parse_location_set("lw_rp_h")};
+  ASSERT_TRUE(run_report(body(), single).complete);
+  ASSERT_TRUE(fs::is_regular_file(dir / "one" / "predictions" / "report" / "walk_a" / "lw.npz"));
+  fs::create_directories(dir / "train");
+  write_amass_motion(test::walking_motion(90, 30, 0.4), (dir / "train" / "t.npz").string());
+
+  ReportOptions o = single;
+  o.out_dir = (dir / "many").string();
+  o.methods = {{"ours", ReportMethod::Kind::model, ""},
+               {"copy", ReportMethod::Kind::predictions, (dir / "one" / "predictions" / "report").string()},
+               {"mean", ReportMethod::Kind::mean_pose, (dir / "train").string()}};
+  o.difference = std::make_pair("mean", "ours");
+  const ReportSummary s = run_report(body(), o);
+  EXPECT_EQ(s.rendered, 4);
+  ASSERT_TRUE(s.complete);
+  for (const char* f : {"results/ours.json", "results/copy.json", "results/mean.json", "comparison.json",
+                        "thumbs/walk_a/lw@375.copy.png", "predictions/mean/walk_b/lw_rp_h.npz", "figures/methods.md"})
+    EXPECT_TRUE(fs::is_regular_file(dir / "many" / f)) << f;
+  EXPECT_EQ(slurp(dir / "many" / "results.json"), slurp(dir / "many" / "results" / "ours.json"));
+  const nlohmann::json c = nlohmann::json::parse(slurp(dir / "many" / "comparison.json"));
+  EXPECT_EQ(c["methods"], nlohmann::json({"ours", "copy", "mean"}));
+  for (const char* combo : {"lw", "lw_rp_h"}) {
+    const nlohmann::json& row = c["combinations"][combo];
+    EXPECT_NEAR(row["copy"]["mpjve_cm"].get<double>(), row["ours"]["mpjve_cm"].get<double>(), 1e-3) << combo;
+    EXPECT_NEAR(row["copy"]["mpjre_deg"].get<double>(), row["ours"]["mpjre_deg"].get<double>(), 1e-3) << combo;
+    // The mean pose: one constant prediction (no jitter), scored as any method.
+    EXPECT_LT(row["mean"]["jitter"].get<double>(), 1e-6) << combo;
+    EXPECT_GT(row["mean"]["mpjve_cm"].get<double>(), 0.5) << combo;
+  }
+  // The single report's numbers are the first method's here.
+  const EvalResults one = parse_results_json(slurp(dir / "one" / "results.json"), "one");
+  const EvalResults ours = parse_results_json(slurp(dir / "many" / "results.json"), "many");
+  EXPECT_DOUBLE_EQ(one.combinations.at("lw").mpjve_cm, ours.combinations.at("lw").mpjve_cm);
+  const std::string page = slurp(dir / "many" / "index.html");
+  EXPECT_NE(page.find("class=\"method\" value=\"2\""), std::string::npos) << "a checkbox per method";
+  EXPECT_NE(page.find("<option>lw_rp_h</option>"), std::string::npos) << "the combination picker";
+  EXPECT_EQ(read_video((dir / "many" / "videos" / "walk_a" / "lw.mp4").string()).width, 160);
+
+  // One prediction file changes: that item alone is rendered again.
+  fs::copy_file(dir / "one" / "predictions" / "report" / "walk_a" / "lw_rp_h.npz",
+                dir / "one" / "predictions" / "report" / "walk_a" / "lw.npz", fs::copy_options::overwrite_existing);
+  const ReportSummary again = run_report(body(), o);
+  EXPECT_EQ(again.rendered, 1);
+  EXPECT_EQ(again.skipped, 3);
+
+  // A hole in a predictions folder stops the report before any work.
+  fs::remove(dir / "one" / "predictions" / "report" / "walk_b" / "lw.npz");
+  o.out_dir = (dir / "holed").string();
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("method 'copy': no prediction"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "holed"));
+}
+
+TEST(ReportMethods, BadMethodsAreRefusedBeforeAnyWork) {
+  const fs::path dir = test::scratch_dir();
+  ReportOptions o = small_report(dir / "r");
+  o.methods = {{"a", ReportMethod::Kind::model, ""}, {"a", ReportMethod::Kind::model, ""}};
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("'a' is given twice"), std::string::npos);
+  o.methods = std::vector<ReportMethod>(5, ReportMethod{});
+  for (int i = 0; i < 5; ++i) o.methods[i].name = "m" + std::to_string(i);
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("at most 4"), std::string::npos);
+  o.methods = {{"a", ReportMethod::Kind::model, ""}, {"b", ReportMethod::Kind::mean_pose, (dir / "nowhere").string()}};
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("nowhere: no such folder"), std::string::npos);
+  o.methods.resize(1);
+  o.difference = std::make_pair("a", "z");
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("'z' is not one of the report's methods (a)"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "r"));
+  for (const char* bad : {"x", "=model", "a b=model", "x=film", "x=predictions", "x=mean-pose:", "x=model:"})
+    EXPECT_THROW(parse_report_method(bad), InputError) << bad;
+  EXPECT_EQ(parse_report_method("x=model").path, "");
+  EXPECT_EQ(parse_report_method("x=predictions:a:b").path, "a:b");
+  EXPECT_EQ(parse_report_method("m=mean-pose:train").kind, ReportMethod::Kind::mean_pose);
+}
+
+}  // namespace
+}  // namespace imuposer

@@ -86,7 +86,8 @@ RegressionReport compare_results(const EvalResults& baseline, const EvalResults&
   return r;
 }
 
-void write_regression_report(const RegressionReport& r, const std::string& baseline_dir, const std::string& dir) {
+void write_regression_report(const RegressionReport& r, const std::string& baseline_dir, const std::string& dir,
+                             const std::map<std::string, std::string>& images) {
   const auto fmt = [](double v, int digits) {
     char b[32];
     std::snprintf(b, sizeof b, "%.*f", digits, v);
@@ -117,10 +118,16 @@ void write_regression_report(const RegressionReport& r, const std::string& basel
     nlohmann::ordered_json e;
     e["combination"] = c.combination;
     e["regressed"] = c.regressed;
+    if (images.count(c.combination)) e["image"] = images.at(c.combination);
     for (const MetricChange& m : c.metrics)
       e["metrics"][m.metric] = {{"baseline", m.baseline}, {"now", m.now}, {"change", m.now - m.baseline},
                                 {"gated", m.gated}, {"regressed", m.regressed}};
     j["combinations"].push_back(e);
+  }
+  if (!images.empty()) {
+    md << "\n## Worst frames\n\nEach regressed combination at the frame whose MPJVE rose most: ground truth | baseline | now | "
+          "now's per-vertex error minus the baseline's (red: worse now).\n\n";
+    for (const auto& [combination, image] : images) md << "### " << combination << "\n\n![" << combination << "](" << image << ")\n\n";
   }
   j["only_baseline"] = r.only_baseline;
   j["only_now"] = r.only_now;

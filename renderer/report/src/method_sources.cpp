@@ -1,5 +1,6 @@
 #include "method_sources.h"
 
+#include <cctype>
 #include <filesystem>
 #include <optional>
 
@@ -44,7 +45,10 @@ Motion framed_as(const Motion& m, HeadingMode mode) {
 std::vector<ReportMethod> report_methods(const ReportOptions& o) {
   if (!o.methods.empty()) return o.methods;
   ReportMethod m;
-  m.name = o.label;
+  m.name = o.label;  // a folder name (predictions/NAME/): the label's other characters as '_'
+  for (char& c : m.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-')) c = '_';
+  if (m.name.empty() || m.name == "." || m.name == "..") m.name = "report";
   m.path = o.model;
   return {m};
 }

@@ -212,7 +212,7 @@ void write_index(const std::vector<Item>& items, const std::vector<std::string>&
   h << "</tr>\n";
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const ReportMethod& method = report_methods(o)[m];
-    h << "<tr class=\"m" << m << "\"><td>" << html_escape(methods[m]) << "</td><td>"
+    h << "<tr class=\"m" << m << "\"><td>" << html_escape(methods.size() > 1 ? methods[m] : o.label) << "</td><td>"
       << report_method_kind_name(method.kind) << "</td>";
     for (const char* n : {"1", "2", "3"}) {
       const auto it = results[m].devices.find(n);

@@ -3,8 +3,9 @@
 // A metric has regressed when it rose by more than the threshold: "5%" (relative, every metric: MPJRE, MPJPE,
 // MPJVE, jitter) or "0.3cm" (absolute, the metrics in cm: MPJPE and MPJVE; MPJRE and jitter then shown, not
 // gated). Combinations scored in only one of the two are listed, not counted as regressions.
-// Not built yet: the images at each regressed combination's worst frame (baseline | now | difference).
+// The images of each regressed combination's worst frame: report/regression_images.h.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,8 @@ RegressionReport compare_results(const EvalResults& baseline, const EvalResults&
 // DIR/regressions.md (a table of every combination's changes, the regressed ones first, marked) and
 // DIR/regressions.json ({"threshold", "regressed": N, "combinations": [{"combination", "regressed",
 // "metrics": {NAME: {"baseline", "now", "change", "gated", "regressed"}}}], "only_baseline", "only_now"}),
-// both written atomically.
-void write_regression_report(const RegressionReport& report, const std::string& baseline_dir, const std::string& dir);
+// both written atomically. `images`: combination → its worst-frame image (relative to DIR), linked from both.
+void write_regression_report(const RegressionReport& report, const std::string& baseline_dir, const std::string& dir,
+                             const std::map<std::string, std::string>& images = {});
 
 }  // namespace imuposer

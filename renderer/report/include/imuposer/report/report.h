@@ -1,10 +1,15 @@
-// `imuposer report`: sequences × location combinations → for each item a comparison video
-// (comparison_video.h), a thumbnail and its metrics; then results.json (scoring/results.h's schema), the
-// figures and table (figures.h), a grid of sample meshes, and index.html. Layout under OUT:
-//   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png (+ COMBO@PERMILLE.png per grid frame)   items/SEQ/COMBO.json (metrics +
-//   input stamp) results.json   figures/…   index.html
+// `imuposer report`: sequences × location combinations, each shown for 1 to 4 methods (report_method.h) →
+// for each item a comparison video (comparison_video.h for one method without a difference panel, else
+// methods_video.h), a thumbnail, each method's prediction and metrics; then results.json (scoring/results.h's
+// schema; the first method's), the figures and tables (figures.h, a series per method), a grid of sample
+// meshes, and index.html. Layout under OUT:
+//   videos/SEQ/COMBO.mp4   thumbs/SEQ/COMBO.png (+ COMBO@PERMILLE.png per grid frame; with several methods
+//   COMBO@PERMILLE.METHOD.png)   predictions/METHOD/KEY/COMBO.npz (25 Hz, float32; KEY: ReportSequence::key)
+//   items/SEQ/COMBO.json (per-method metrics + input stamp)   results.json   with several methods:
+//   results/METHOD.json and comparison.json   figures/…   index.html
 // Resumable: an item whose items/…json carries the stamp of its current inputs (motion, combination,
-// model weights, refinement, video options) and whose video and thumbnail exist is skipped; every file
+// every method's input — model weights, the mean pose, the prediction files' bytes —, refinement, video
+// options) and whose files exist is skipped; every file
 // is written to a temporary name and renamed when complete, and an item's json is written last, so an
 // interrupted run loses at most the items in progress; an item counts as finished only when its
 // video still has the recorded size and parses with the recorded frame count. Runs sharing OUT:
@@ -57,7 +62,7 @@ struct ReportOptions {
   std::vector<LocationSet> combinations = supported_combinations();
   std::string model;   // model file or TorchScript module; "" = the shipped model (when `methods` is empty)
   // Up to 4 methods shown side by side and scored alike (report_method.h); empty: one, the model `model`
-  // named `label`.
+  // named `label` (its predictions/ folder: the label with characters outside [A-Za-z0-9_.-] as '_').
   std::vector<ReportMethod> methods;
   // A difference panel in every video: (A, B) method names, B's per-vertex error minus A's.
   std::optional<std::pair<std::string, std::string>> difference;
