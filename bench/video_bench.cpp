@@ -1,7 +1,8 @@
 // Comparison-video throughput at 1280×720 with two panels (truth | prediction coloured by error):
 // render + compose + encode end to end (write_comparison_video, H.264 veryfast), beside the renderer
 // alone (the same pair scenes) and the encoder alone (the same composed frame over and over), in the
-// same run. Target on 2 cores: ≥ 40 frames/s end to end.
+// same run. Target on 2 cores: ≥ 40 frames/s end to end. Then three methods beside the truth with the
+// difference panel (methods_video.h: 3 × 2 panels of 426 × 360, each drawn on its own): target ≥ 30 frames/s.
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/figures/comparison_video.h"
 #include "imuposer/figures/compositor.h"
+#include "imuposer/figures/methods_video.h"
 #include "imuposer/gl/body_scene.h"
 #include "summary_reporter.h"
 
@@ -119,6 +121,26 @@ int main(int argc, char** argv) {
                                })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
+  benchmark::RegisterBenchmark("EndToEndThreeMethods",
+                               [](benchmark::State& state) {
+                                 const auto [truth, pred] = motions();
+                                 Motion other = pred;  // a second and third method: the elbow lagging less, more
+                                 for (std::size_t f = 0; f < other.frames.size(); ++f)
+                                   other.frames[f].rotations[18] = truth.frames[(f + 3) % truth.frames.size()].rotations[18];
+                                 MethodsVideoOptions o;
+                                 o.video.combination = "lw_rp_h";
+                                 o.difference = std::make_pair(0, 1);
+                                 long n = 0;
+                                 for (auto _ : state) {
+                                   write_methods_video(body(), truth, {{"a", pred}, {"b", other}, {"c", truth}}, o,
+                                                       out_path());
+                                   n += kFrames;
+                                 }
+                                 state.counters["frames_per_second"] =
+                                     benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   return imuposer::bench::run_with_summary(argc, argv, [](imuposer::bench::Results& r) {
     std::filesystem::remove(out_path());
     const auto fps = [&](const char* name) { return r[name].counters["frames_per_second"]; };
@@ -129,5 +151,8 @@ int main(int argc, char** argv) {
     const double e2e = fps("EndToEnd");
     std::printf("  end to end      %6.1f frames/s = %.2f x the renderer alone   target >= 40: %s\n", e2e,
                 e2e / fps("RenderOnly"), e2e >= 40 ? "met" : "MISSED");
+    const double three = fps("EndToEndThreeMethods");
+    std::printf("  three methods + difference panel %6.1f frames/s = %.2f x one method   target >= 30: %s\n", three,
+                three / e2e, three >= 30 ? "met" : "MISSED");
   });
 }

@@ -33,6 +33,8 @@ inline std::string flag_for(const std::string& option) {
       {"device_bone_weight", "--device-bone-loss"},
       {"joint_position_weight", "--joint-loss"},
       {"refine_weights", "--refine-smoothing"},
+      {"method", "--method"},
+      {"difference", "--difference"},
   };
   const auto it = flags.find(option);
   return it == flags.end() ? option : it->second;

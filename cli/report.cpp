@@ -13,9 +13,11 @@
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
+#include "flag_names.h"
 #include "image_size.h"
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/option_error.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/scoring/regression_gate.h"
 #include "imuposer/scoring/results.h"
@@ -169,7 +171,15 @@ void add_report(CLI::App& app) {
         throw CLI::ValidationError("--difference", "'" + a->difference + "': expected A,B (two method names)");
       o.difference = std::make_pair(a->difference.substr(0, comma), a->difference.substr(comma + 1));
     }
-    check_report_methods(o);
+    try {  // from flags: a usage error (exit 2); from a spec: bad input naming it (exit 1)
+      check_report_methods(o);
+    } catch (const OptionError& e) {
+      const bool from_flags = e.option() == "method" ? !a->methods.empty() : !a->difference.empty();
+      const std::string flag = flag_for(e.option()), text = e.message_with(flag);
+      if (from_flags)
+        throw CLI::ValidationError(flag, text.rfind(flag + ": ", 0) == 0 ? text.substr(flag.size() + 2) : text);
+      throw InputError(a->spec + ": " + e.message_with(e.option() == "method" ? "methods" : "difference"));
+    }
     parse_shard(a->shard, o.shard, o.shards);
     const Progress progress("report", "items");
     const ReportSummary s =

@@ -208,6 +208,54 @@ expect_exit "gate: no baseline results" 1 "$tmp/nothing/results.json" "$bin" rep
 check "… before any work" test ! -e "$tmp/r_gate"
 expect_exit "gate: a bad threshold" 2 "--max-regression" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r_gate" --baseline "$tmp/report" --max-regression 5
 expect_exit "gate: a threshold without a baseline" 2 "--max-regression" "$bin" report --motions "$tmp/motions/a" --out "$tmp/r_gate" --max-regression 5%
+# Issue 29: methods side by side. The report's stored predictions are another method's folder, scored as the model
+# (float32 files: 1e-3); `eval --predictions` on them gives the report's numbers; the mean pose beside them.
+mkdir -p "$tmp/train_m" && cp "$tmp/motions/b/walk.npz" "$tmp/train_m/walk.npz"
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 320x180 --method tiny=model:"$tmp/m.npz" \
+  --method copy=predictions:"$tmp/report/predictions/report" --method mean=mean-pose:"$tmp/train_m" --difference mean,tiny \
+  --out "$tmp/methods" >"$tmp/methods.out" 2>/dev/null
+check "methods: the report completes" grep -qF "2 rendered, 0 already done; complete" "$tmp/methods.out"
+for f in results/tiny.json results/copy.json results/mean.json comparison.json figures/methods.md predictions/mean/walk/lw.npz; do
+  check "methods: $f" test -s "$tmp/methods/$f"
+done
+check "methods: a row per method in the table" test "$(grep -cE '^\| (tiny|copy|mean) \|' "$tmp/methods/figures/methods.md")" -eq 3
+"$bin" eval --predictions "$tmp/report/predictions/report" --motions "$tmp/motions/a" --combos lw,lw_rp_h --out "$tmp/ev_rep.json" >/dev/null 2>&1
+/usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: methods: one set of numbers inside and outside"; }
+import json, sys
+t = sys.argv[1]
+c = json.load(open(t + "/methods/comparison.json"))["combinations"]
+rep = json.load(open(t + "/report/results.json"))["combinations"]
+ev = json.load(open(t + "/ev_rep.json"))["combinations"]
+for combo in ("lw", "lw_rp_h"):
+    for metric in ("mpjve_cm", "mpjpe_cm", "mpjre_deg"):
+        a, b, r, e = c[combo]["tiny"][metric], c[combo]["copy"][metric], rep[combo][metric], ev[combo][metric]
+        assert abs(a - r) < 1e-9 and abs(b - a) < 1e-3 and abs(e - r) < 1e-3, (combo, metric, a, b, r, e)
+PY
+expect_exit "methods: a bad kind" 2 "'x=film': expected NAME=model" "$bin" report --motions "$tmp/motions/a" --method x=film --out "$tmp/r_m"
+expect_exit "methods: a name twice" 2 "--method: the name 'a' is given twice" "$bin" report --motions "$tmp/motions/a" --method a=model --method a=model --out "$tmp/r_m"
+expect_exit "methods: five" 2 "at most 4" "$bin" report --motions "$tmp/motions/a" --method a=model --method b=model --method c=model --method d=model --method e=model --out "$tmp/r_m"
+expect_exit "methods: a difference of an unknown method" 2 "--difference: 'z' is not one of the report's methods (a, b)" "$bin" report --motions "$tmp/motions/a" --method a=model --method b=model --difference a,z --out "$tmp/r_m"
+expect_exit "methods: a predictions folder with a hole" 1 "method 'p': no prediction" "$bin" report --motions "$tmp/motions" --method p=predictions:"$tmp/report/predictions/report" --out "$tmp/r_m"
+expect_exit "methods: --model and --method" 2 "--model" "$bin" report --motions "$tmp/motions/a" --model "$tmp/m.npz" --method a=model --out "$tmp/r_m"
+check "methods: bad methods leave no folder" test ! -e "$tmp/r_m"
+echo '{"sequences": ["walk.npz"], "methods": [{"name": "a", "model": ""}, {"name": "b", "film": "x"}]}' >"$tmp/motions/a/spec_m.json"
+expect_exit "methods: a spec's unknown key" 1 "spec_m.json:methods[1]: unknown key 'film'" "$bin" report "$tmp/motions/a/spec_m.json" --out "$tmp/r_m"
+rm -f "$tmp/motions/a/spec_m.json"
+# The gate's images: two reports of two models, each the other's baseline at 0 %: whichever regressed gets its
+# worst frame (1280×720), linked from regressions.md.
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/noisy.npz" --out "$tmp/noisy_report" >/dev/null 2>&1
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/m.npz" --out "$tmp/report" --baseline "$tmp/noisy_report" --max-regression 0% >/dev/null 2>&1
+s1=$?
+"$bin" report --motions "$tmp/motions/a" --combos lw,lw_rp_h --size 160x90 --model "$tmp/noisy.npz" --out "$tmp/noisy_report" --baseline "$tmp/report" --max-regression 0% >/dev/null 2>&1
+s2=$?
+check "gate images: one of two different models regressed against the other" test $((s1 + s2)) -ge 3
+images=$(find "$tmp/report/regressions" "$tmp/noisy_report/regressions" -name '*.png' 2>/dev/null | wc -l)
+check "gate images: one per regressed combination" test "$images" -ge 1
+for png in $(find "$tmp/report/regressions" "$tmp/noisy_report/regressions" -name '*.png' 2>/dev/null); do
+  check "gate images: $(basename "$png") is 1280x720" test "$(/usr/bin/python3 -c 'import struct,sys; d=open(sys.argv[1],"rb").read(24); print("%dx%d" % struct.unpack(">II", d[16:24]))' "$png")" = 1280x720
+  dir=$(dirname "$(dirname "$png")")
+  check "gate images: regressions.md links $(basename "$png")" grep -qF "](regressions/$(basename "$png"))" "$dir/regressions.md"
+done
 "$bin" figure "$tmp/report/results.json" "$tmp/results.json" --labels mine,eval --out "$tmp/figs" >/dev/null
 check "figure → SVG" grep -qF "<svg" "$tmp/figs/accuracy_by_group.svg"
 check "figure → PDF" grep -q "^%PDF-1" "$tmp/figs/accuracy_by_region.pdf"

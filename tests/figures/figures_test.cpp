@@ -24,7 +24,10 @@ TEST(Figures, ChartsMatchTheirGoldenImages) {
   for (auto& [name, e] : other.groups) e.mpjve_cm *= 0.8;
   write_figures({{"ours", test::fixed_results()}, {"baseline", other}}, dir.string());
   test::update_or_compare(read_png((dir / "accuracy_by_group.png").string()), "figure_accuracy_by_group");
-  test::update_or_compare(read_png((dir / "accuracy_by_region.png").string()), "figure_accuracy_by_region");
+  // Several series: a bar per method and region (figure_accuracy_by_region_methods); one: regions per group.
+  test::update_or_compare(read_png((dir / "accuracy_by_region.png").string()), "figure_accuracy_by_region_methods");
+  write_figures({{"ours", test::fixed_results()}}, (dir / "one").string());
+  test::update_or_compare(read_png((dir / "one" / "accuracy_by_region.png").string()), "figure_accuracy_by_region");
 }
 
 // Issue 29: the methods table in the paper's Table 2 shape, from hand-made results: a row per method with the
@@ -109,6 +112,31 @@ TEST(Figures, MeshGridMatchesItsGoldenImage) {
   // Uniform images scaled keep their colour: the two figures look the same but for a pixel or two at
   // each cell's edge, where the scaled image is filtered against the background (1.2 % measured).
   EXPECT_LT(compare_images(scaled, grid, 8).fraction, 0.02);
+}
+
+}  // namespace
+}  // namespace imuposer
+
+namespace imuposer {
+namespace {
+
+TEST(Figures, TheRegionFigureHasASeriesPerMethod) {
+  // Two methods: per region a bar each, the mean of the method's combinations (equal weight).
+  const auto with_regions = [](double arms, double legs) {
+    PoseErrors e = test::headline_errors(10, 8, 12, 0.5);
+    e.region_mpjve_cm = {{"arms", arms}, {"legs", legs}, {"torso", 3}, {"head", 4}};
+    return e;
+  };
+  EvalResults a, b;
+  a.combinations = {{"lw", with_regions(10, 6)}, {"lw_rp_h", with_regions(6, 4)}};
+  b.combinations = {{"lw", with_regions(20, 9)}};
+  const std::vector<std::vector<double>> v = region_figure_values({{"a", a}, {"b", b}});
+  ASSERT_EQ(v.size(), 2u);
+  ASSERT_EQ(v[0].size(), 4u);
+  EXPECT_DOUBLE_EQ(v[0][0], 8.0);   // arms: (10 + 6) / 2
+  EXPECT_DOUBLE_EQ(v[0][1], 5.0);   // legs
+  EXPECT_DOUBLE_EQ(v[1][0], 20.0);
+  EXPECT_DOUBLE_EQ(v[1][3], 4.0);   // head
 }
 
 }  // namespace

@@ -55,11 +55,12 @@ int group_devices(const std::string& group) {
 
 // A bar chart: categories along x (with `x_label` under them), `values[series][category]` (NaN: no
 // bar), optional error bars (`error_note` says what they are, bottom right). Categories are
-// banded by their device count (group_devices): a line between bands, "N device(s)" over each.
+// banded by their device count (group_devices) when `bands` (group names): a line between bands, "N device(s)"
+// over each.
 void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const std::string& y_label,
                const std::string& x_label, const std::vector<std::string>& categories,
                const std::vector<std::string>& series_labels, const std::vector<std::vector<double>>& values,
-               const std::vector<std::vector<double>>& errors, const std::string& error_note) {
+               const std::vector<std::vector<double>>& errors, const std::string& error_note, bool bands = true) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   const double left = 70, right = 20, top = 62, bottom = 150;
@@ -112,7 +113,7 @@ void bar_chart(cairo_t* cr, double W, double H, const std::string& title, const 
     text(cr, categories[c], left + (c + 0.5) * cw + 4, top + ph + 12, 11, 1.0, -M_PI / 4);
   }
   text(cr, x_label, left + pw / 2, H - 12, 13, 0.5);
-  for (std::size_t c = 0; c < categories.size();) {  // device-count bands
+  for (std::size_t c = 0; bands && c < categories.size();) {  // device-count bands
     std::size_t end = c;
     const int n = group_devices(categories[c]);
     while (end < categories.size() && group_devices(categories[end]) == n) ++end;
@@ -257,6 +258,22 @@ std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSer
   return v;
 }
 
+std::vector<std::vector<double>> region_figure_values(const std::vector<FigureSeries>& series) {
+  std::vector<std::vector<double>> v(series.size(), std::vector<double>(kRegions.size(), NAN));
+  for (std::size_t s = 0; s < series.size(); ++s)
+    for (std::size_t r = 0; r < kRegions.size(); ++r) {
+      double sum = 0;
+      int n = 0;
+      for (const auto& [name, e] : series[s].results.combinations)
+        if (const auto it = e.region_mpjve_cm.find(kRegions[r]); it != e.region_mpjve_cm.end()) {
+          sum += it->second;
+          ++n;
+        }
+      if (n > 0) v[s][r] = sum / n;
+    }
+  return v;
+}
+
 namespace {
 
 std::string tex_escaped(const std::string& name) {
@@ -351,19 +368,30 @@ std::vector<std::string> write_figures(const std::vector<FigureSeries>& series, 
                   "whiskers: ±1 SD over the group's combinations");
       },
       written);
-  std::vector<std::vector<double>> region(kRegions.size(), std::vector<double>(groups.size(), NAN));
-  for (std::size_t r = 0; r < kRegions.size(); ++r)
-    for (std::size_t g = 0; g < groups.size(); ++g)
-      if (const auto it = series[0].results.groups.find(groups[g]); it != series[0].results.groups.end())
-        if (const auto jt = it->second.region_mpjve_cm.find(kRegions[r]); jt != it->second.region_mpjve_cm.end())
-          region[r][g] = jt->second;
-  write_figure_files(
-      dir, "accuracy_by_region", 900, 480,
-      [&](cairo_t* cr, double W, double H) {
-        bar_chart(cr, W, H, "MPJVE by body region and device-location group (" + series[0].label + ")",
-                  "MPJVE (cm)", "device locations (group)", groups, kRegions, region, {}, "");
-      },
-      written);
+  if (series.size() == 1) {  // regions as the series, per group
+    std::vector<std::vector<double>> region(kRegions.size(), std::vector<double>(groups.size(), NAN));
+    for (std::size_t r = 0; r < kRegions.size(); ++r)
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        if (const auto it = series[0].results.groups.find(groups[g]); it != series[0].results.groups.end())
+          if (const auto jt = it->second.region_mpjve_cm.find(kRegions[r]); jt != it->second.region_mpjve_cm.end())
+            region[r][g] = jt->second;
+    write_figure_files(
+        dir, "accuracy_by_region", 900, 480,
+        [&](cairo_t* cr, double W, double H) {
+          bar_chart(cr, W, H, "MPJVE by body region and device-location group (" + series[0].label + ")",
+                    "MPJVE (cm)", "device locations (group)", groups, kRegions, region, {}, "");
+        },
+        written);
+  } else {  // methods as the series, per region: each the mean over its combinations (as the groups' means)
+    const std::vector<std::vector<double>> region = region_figure_values(series);
+    write_figure_files(
+        dir, "accuracy_by_region", 900, 480,
+        [&](cairo_t* cr, double W, double H) {
+          bar_chart(cr, W, H, "MPJVE by body region (mean over each method's combinations)", "MPJVE (cm)",
+                    "body region", kRegions, labels, region, {}, "", /*bands=*/false);
+        },
+        written);
+  }
   // The comparison table: per series, the combinations (supported order) then the device means.
   std::ostringstream md, tex, csv;
   csv << "series,combination,mpjre_deg,mpjpe_cm,mpjve_cm,jitter\n";

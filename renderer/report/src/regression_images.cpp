@@ -71,6 +71,8 @@ std::map<std::string, std::string> write_regression_images(const BodyModel& body
     if (!worst.sequence) continue;
     MethodsVideoOptions mo;
     mo.video = o.video;
+    mo.video.width = 1280;  // readable whatever size the report's videos are (a CI report is often small)
+    mo.video.height = 720;
     mo.video.combination = c.combination;
     mo.video.title = worst.sequence->name;
     mo.difference = std::make_pair(0, 1);

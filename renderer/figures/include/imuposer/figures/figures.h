@@ -1,7 +1,8 @@
 // The paper's figures and table from results.json files (scoring/results.h), one series per dataset:
 //   accuracy_by_group.svg/.pdf/.png   MPJVE per device-location group (the 12, fewest devices first), bars
 //                                per series with ± one standard deviation (over the group's members)
-//   accuracy_by_region.svg/.pdf/.png  MPJVE per body region (arms, legs, torso, head) for each group, first series
+//   accuracy_by_region.svg/.pdf/.png  MPJVE per body region (arms, legs, torso, head) for each group (one series), or
+//                                per region a bar per series (several: each the mean over its combinations)
 //   table.md, table.tex, table.csv  MPJRE °, MPJPE cm, MPJVE cm, jitter per combination, 1/2/3-device means and
 //                                other sensor sets, per series
 //   methods.md, methods.tex, methods.csv  the paper's Table 2 shape: a row per series (method), the four metrics of
@@ -25,6 +26,10 @@ struct FigureSeries {
 
 // The bar values of accuracy_by_group in drawing order: [series][group] MPJVE (NaN where a group is absent).
 std::vector<std::vector<double>> group_figure_values(const std::vector<FigureSeries>& series);
+// The region figure's values with several series: [series][region] (arms, legs, torso, head), each the mean
+// of the series' combinations' region MPJVE (every combination counts the same, as in the group means).
+std::vector<std::vector<double>> region_figure_values(const std::vector<FigureSeries>& series);
+
 // The group names along its x axis (those present in any series, combination_groups() order).
 std::vector<std::string> figure_groups(const std::vector<FigureSeries>& series);
 

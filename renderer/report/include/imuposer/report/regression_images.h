@@ -12,7 +12,7 @@
 
 namespace imuposer {
 
-// OUT/regressions/COMBO.png per regressed combination of `gate` (OUT = options.out_dir, a finished report).
+// OUT/regressions/COMBO.png (1280×720) per regressed combination of `gate` (OUT = options.out_dir, a finished report).
 // The worst frame: over the report's sequences that both reports hold, the largest rise of the per-frame MPJVE.
 // Returns combination → the image's path relative to OUT; a combination without a baseline prediction (a
 // baseline made before reports kept them) gets none. InputError for an unreadable prediction.
