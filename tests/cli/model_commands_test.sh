@@ -231,6 +231,17 @@ for combo in ("lw", "lw_rp_h"):
         a, b, r, e = c[combo]["tiny"][metric], c[combo]["copy"][metric], rep[combo][metric], ev[combo][metric]
         assert abs(a - r) < 1e-9 and abs(b - a) < 1e-3 and abs(e - r) < 1e-3, (combo, metric, a, b, r, e)
 PY
+if command -v chromium >/dev/null 2>&1; then  # the page's picker: one combination and one method chosen
+  sed 's|</body>|<script>document.getElementById("combo").value="lw";document.querySelector("input.method[value=\\"2\\"]").checked=false;pick();</script></body>|' \
+    "$tmp/methods/index.html" >"$tmp/methods/picked.html"
+  timeout 120 chromium --headless=new --no-sandbox --disable-gpu --allow-file-access-from-files --user-data-dir="$tmp/chromium" \
+    --virtual-time-budget=2000 --dump-dom "file://$tmp/methods/picked.html" >"$tmp/picked_dom.html" 2>/dev/null
+  rm -rf "$tmp/chromium"
+  check "methods: the picker hides the other combinations" grep -qF '<section class="combo" data-combo="lw_rp_h" hidden="">' "$tmp/picked_dom.html"
+  check "methods: … and keeps the chosen one" grep -qF '<section class="combo" data-combo="lw">' "$tmp/picked_dom.html"
+  check "methods: the unchecked method's columns hidden" grep -qF '<th class="m2" hidden="">' "$tmp/picked_dom.html"
+  check "methods: the others shown" grep -qF '<th class="m1">' "$tmp/picked_dom.html"
+fi
 expect_exit "methods: a bad kind" 2 "'x=film': expected NAME=model" "$bin" report --motions "$tmp/motions/a" --method x=film --out "$tmp/r_m"
 expect_exit "methods: a name twice" 2 "--method: the name 'a' is given twice" "$bin" report --motions "$tmp/motions/a" --method a=model --method a=model --out "$tmp/r_m"
 expect_exit "methods: five" 2 "at most 4" "$bin" report --motions "$tmp/motions/a" --method a=model --method b=model --method c=model --method d=model --method e=model --out "$tmp/r_m"

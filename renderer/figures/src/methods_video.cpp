@@ -141,7 +141,7 @@ struct MethodsFrames::Impl {
                     nb.c_str());
       overlay.panels.push_back({0.0 + r.x, 0.0 + r.y, 0.0 + r.w, nb + " vs " + na, line});
       overlay.bars.push_back({ColourMap::blue_red, -o.difference_max_m, o.difference_max_m, 0.0 + r.x + r.w,
-                              r.y + 0.28 * r.h, 0.45 * r.h, "B − A (m)"});
+                              r.y + 0.28 * r.h, 0.45 * r.h, "Δ error (m)"});
     }
     compositor.draw(out, overlay);
   }
