@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+
+#include "imuposer/core/shard.h"
 #include <string>
 #include <system_error>
 #include <vector>
@@ -190,6 +192,17 @@ inline void check_output_file(const std::string& path, const std::string& flag, 
     throw InputError(flag + " " + path + ": " + parent.string() +
                      (fs::exists(parent, ec) ? " is not a folder" : ": no such folder"));
   if (fs::is_directory(target, ec)) throw InputError(flag + " " + path + ": is a folder (give a file name)");
+}
+
+// `--shard K/N` (core/shard.h), checked as a usage error; `what`: what the share is of and what completes it.
+inline CLI::Option* add_shard_option(CLI::App& cmd, std::string& value, const std::string& what) {
+  return cmd.add_option("--shard", value, "K/N: " + what)
+      ->check(parsed_by(
+          [](const std::string& v) {
+            int k = 0, n = 0;
+            parse_shard(v, k, n);
+          },
+          "K/N"));
 }
 
 }  // namespace imuposer::cli

@@ -1,9 +1,10 @@
 // `imuposer eval --motions DIR [--imu DIR] --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
 //                [--refine [--refine-smoothing W]] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body
-//                FILE] [--record NAME]`
+//                FILE] [--record NAME] [--shard K/N | --merge]`
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <optional>
 #include <iostream>
 
 #include "command_table.h"
@@ -13,6 +14,8 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/model/evaluation.h"
+#include "imuposer/model/evaluation_shards.h"
+#include "imuposer/core/shard.h"
 #include "imuposer/motion/heading.h"
 #include "imuposer/scoring/mean_pose.h"
 #include "imuposer/scoring/prediction_folder.h"
@@ -70,6 +73,19 @@ void add_eval(CLI::App& app) {
       "Score the mean-pose baseline instead of a model: the mean local joint rotations of the motions below this "
       "folder (the training set's), as one constant prediction (README, \"Your own predictions\")");
   mean_opt->excludes(predictions_opt);
+  auto shard = std::make_shared<std::string>();
+  auto merge = std::make_shared<bool>(false);
+  auto* shard_opt =
+      add_shard_option(*cmd, *shard, "score this share of the motions (index mod N = K − 1) into OUT.parts/; the shard that completes the set writes OUT, byte for byte an unsharded run's (docs/scale.md)");
+  auto* merge_opt = cmd->add_flag("--merge", *merge,
+                                  "Write OUT from the shards in OUT.parts/ (the same flags as the shards'; fails "
+                                  "naming a shard that is missing or of another run)")
+                        ->excludes(shard_opt);
+  for (const char* flag : {"--shard", "--merge"}) {
+    predictions_opt->excludes(flag);
+    mean_opt->excludes(flag);
+  }
+  (void)merge_opt;
   for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"}) {
     predictions_opt->excludes(flag);
     mean_opt->excludes(flag);
@@ -104,7 +120,26 @@ void add_eval(CLI::App& app) {
         o->noise = true;
       }
       const PoseModel model = PoseModel::load_or_default(*model_path);
-      r = evaluate_model(model, body, *o, report);
+      if (shard->empty() && !*merge) {
+        r = evaluate_model(model, body, *o, report);
+      } else {  // sharded (evaluation_shards.h)
+        if (!record->empty()) throw CLI::ValidationError("--record", "goes with a whole run (or its --merge), not a shard");
+        const std::string digest = eval_run_digest(model, body, *o), parts = eval_parts_dir(*out);
+        if (!shard->empty()) {
+          int k = 0, n = 0;
+          parse_shard(*shard, k, n);
+          write_eval_shard(parts, digest, k, n, evaluate_clips(model, body, *o, k, n, report));
+          const std::optional<EvalResults> merged = merge_eval_shards(parts, digest, *o, n);
+          if (!merged) {
+            std::cout << "wrote shard " << k << " of " << n << " to " << parts
+                      << "; the shard that completes the set (or `eval --merge`) writes " << *out << "\n";
+            return;
+          }
+          r = *merged;
+        } else {
+          r = *merge_eval_shards(parts, digest, *o);
+        }
+      }
     }
     write_results_json(r, *out);
     if (!record->empty()) {

@@ -66,14 +66,7 @@ void add_report(CLI::App& app) {
   add_aa_option(*cmd, a->aa);
   cmd->add_option("--second-row", a->second_row, "A second row from another view (overrides a spec's \"second_row\")")
       ->check(view_check());
-  cmd->add_option("--shard", a->shard, "K/N: this run's share of the items (cluster job arrays)")
-      ->default_val("1/1")
-      ->check(parsed_by(
-          [](const std::string& v) {
-            int k = 0, n = 0;
-            parse_shard(v, k, n);
-          },
-          "K/N"));
+  add_shard_option(*cmd, a->shard, "this run's share of the items (cluster job arrays)")->default_val("1/1");
   add_body_option(*cmd, a->body);
   auto* method_opt =
       cmd->add_option("--method", a->methods,

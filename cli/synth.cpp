@@ -1,12 +1,14 @@
 // `imuposer synth --motions DIR --out DIR [--imu DIR] [--body FILE] [--val-fraction F | --val-subjects A,B]
 // [--no-mirror]
-//                 [--heading calibrated|random|as-recorded] [--heading-error DEG] [--seed N] [--shard-frames N]`
+//                 [--heading calibrated|random|as-recorded] [--heading-error DEG] [--seed N] [--shard-frames N]
+//                 [--shard K/N | --merge]`
 #include <iostream>
 
 #include "command_table.h"
 #include "commands.h"
 #include "common_options.h"
 #include "imuposer/body/body_model_io.h"
+#include "imuposer/core/shard.h"
 #include "imuposer/imu/training_data.h"
 #include "progress.h"
 
@@ -42,12 +44,23 @@ void add_synth(CLI::App& app) {
       ->excludes(heading_option);
   add_seed_option(*cmd, o->seed, "Seed of the split and the headings");
   cmd->add_option("--shard-frames", o->shard_frames, "Frames per shard before it is written")->default_val(100000);
-  cmd->callback([o, body_path, no_mirror, no_heading, heading] {
+  auto shard = std::make_shared<std::string>();
+  auto* shard_opt =
+      add_shard_option(*cmd, *shard, "make this share of the clips (index mod N = K − 1) into OUT/.synth-parts/; the shard that completes the set writes the dataset, byte for byte an unsharded run's (docs/scale.md)");
+  cmd->add_flag("--merge", o->merge, "Write the dataset from the shards' parts (the same flags as the shards')")
+      ->excludes(shard_opt);
+  cmd->callback([o, body_path, no_mirror, no_heading, heading, shard] {
     o->mirror = !*no_mirror;
+    if (!shard->empty()) parse_shard(*shard, o->shard, o->shards);
     o->heading = *no_heading ? HeadingMode::as_recorded : parse_heading_mode(*heading);
     const BodyModel body = load_body_or_default(*body_path);
     const Progress progress("synth", "clips");
     const SynthSummary s = synthesize_dataset(body, *o, progress);
+    if (!s.complete) {
+      std::cout << "wrote shard " << o->shard << " of " << o->shards << " to " << o->out_dir
+                << "/.synth-parts; the shard that completes the set (or `synth --merge`) writes the dataset\n";
+      return;
+    }
     std::cout << "wrote " << s.shards << " shards to " << o->out_dir << ": " << s.clips << " clips, " << s.sequences
               << " sequences, " << s.frames << " frames at 25 Hz; train subjects " << s.train_subjects.size()
               << ", val " << s.val_subjects.size() << "\n";

@@ -4,6 +4,7 @@ imuposer_part(body
   src/smpl_skeleton.cpp
   src/body_model.cpp
   src/body_model_io.cpp
+  src/body_digest.cpp
   src/default_body.cpp
   src/forward_kinematics.cpp
   src/skinning.cpp

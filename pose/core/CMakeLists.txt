@@ -9,6 +9,8 @@ imuposer_part(core
   src/text_file.cpp
   src/printable_text.cpp
   src/file_lock.cpp
+  src/shard.cpp
+  src/digest.cpp
   src/held_temporary.cpp
   src/image.cpp
   src/image_io.cpp

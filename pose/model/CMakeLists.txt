@@ -4,6 +4,8 @@ imuposer_part(model
   src/pose_model.cpp
   src/training.cpp
   src/evaluation.cpp
+  src/model_digest.cpp
+  src/evaluation_shards.cpp
   src/motion_estimator.cpp
   src/default_model.cpp
   src/eigen_pose_network.cpp

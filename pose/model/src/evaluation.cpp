@@ -17,30 +17,33 @@
 namespace imuposer {
 namespace fs = std::filesystem;
 
-EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
-                           const std::function<void(int, int)>& progress) {
+std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
+                                           int shard, int shards, const std::function<void(int, int)>& progress) {
   const std::vector<std::string> clips = list_motions(o.motions_dir);
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
   if (!o.imu_dir.empty() && o.noise)
     throw InputError("noise is for virtual IMUs: recorded IMUs (--imu) carry their devices' own");
+  if (shards < 1 || shard < 1 || shard > shards) throw InputError("bad shard");
   require_distinct(o.combinations, "evaluation");
-  std::map<std::string, std::vector<PoseErrors>> per_combo;
   const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement});
-  EvalResults r;
-  r.online = o.online;
-  r.refined = o.refine;
-  r.noise = o.noise;
-  r.recorded_imus = !o.imu_dir.empty();
-  int clip_index = -1;
-  const int total = static_cast<int>(clips.size() * o.combinations.size());
+  std::vector<ClipEvaluation> out;
+  int mine = 0;
+  for (std::size_t i = 0; i < clips.size(); ++i) mine += static_cast<int>(i % shards) == shard - 1;
+  const int total = mine * static_cast<int>(o.combinations.size());
   int done = 0;
-  for (const std::string& clip : clips) {
-    ++clip_index;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    if (static_cast<int>(i % shards) != shard - 1) continue;
+    const std::string& clip = clips[i];
+    ClipEvaluation e;
+    e.index = static_cast<int>(i);
+    e.clip = fs::path(clip).lexically_relative(o.motions_dir).generic_string();
     const Motion recorded = read_amass_motion(clip);
     const Motion m = estimator.frame_motion(recorded);
-    if (m.frame_count() < 3) {
+    if (m.frame_count() < 3) {  // too short for IMU synthesis (as in `synth`)
+      e.skipped = true;
       done += static_cast<int>(o.combinations.size());
-      continue;  // too short for IMU synthesis (as in `synth`)
+      out.push_back(std::move(e));
+      continue;
     }
     const Motion truth = resample(m, kModelFps);
     // The turn frame_motion gave (0 for models that take motions as recorded).
@@ -52,21 +55,45 @@ EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const 
       imu = read_recorded_imus(o.imu_dir, o.motions_dir, clip, kModelFps, truth.frame_count());
       turn_imus(imu, turn);
     }
-    ++r.sequences;
-    r.frames += truth.frame_count();
+    e.frames = truth.frame_count();
     for (std::size_t k = 0; k < o.combinations.size(); ++k) {
       const LocationSet& c = o.combinations[k];
       ImuSequence seen = imu;
-      if (o.noise) {
-        std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(clip_index) * 1009ULL + k);
+      if (o.noise) {  // seeded per (clip, combination): every shard draws what one run draws
+        std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(i) * 1009ULL + k);
         apply_device_noise(seen, draw_arrangement(c, rng), o.noise_model, rng);
       }
-      per_combo[c.name()].push_back(pose_errors(body, estimator.estimate(seen, c, clip), truth));
+      PoseErrors pe = pose_errors(body, estimator.estimate(seen, c, clip), truth);
+      pe.frame_mpjpe_cm.clear();  // per-frame series: not aggregated
+      pe.frame_mpjve_cm.clear();
+      e.errors.push_back(std::move(pe));
       if (progress) progress(++done, total);
     }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+EvalResults aggregate_clip_evaluations(const std::vector<ClipEvaluation>& clips, const EvalOptions& o) {
+  EvalResults r;
+  r.online = o.online;
+  r.refined = o.refine;
+  r.noise = o.noise;
+  r.recorded_imus = !o.imu_dir.empty();
+  std::map<std::string, std::vector<PoseErrors>> per_combo;
+  for (const ClipEvaluation& e : clips) {
+    if (e.skipped) continue;
+    ++r.sequences;
+    r.frames += e.frames;
+    for (std::size_t k = 0; k < o.combinations.size(); ++k) per_combo[o.combinations[k].name()].push_back(e.errors.at(k));
   }
   aggregate_results(per_combo, o.combinations, r);
   return r;
+}
+
+EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
+                           const std::function<void(int, int)>& progress) {
+  return aggregate_clip_evaluations(evaluate_clips(model, body, o, 1, 1, progress), o);
 }
 
 }  // namespace imuposer

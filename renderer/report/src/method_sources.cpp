@@ -8,6 +8,7 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/imu_file.h"
+#include "imuposer/model/model_digest.h"
 #include "imuposer/model/motion_estimator.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/motion/heading.h"
@@ -20,21 +21,6 @@ namespace imuposer {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string model_digest(const PoseModel& model) {
-  Digest d;
-  d.text(model.metadata_json());
-  try {
-    for (const auto& [name, a] : model.weights()) {
-      d.text(name);
-      const std::vector<double> v = a.to_doubles();
-      d.bytes(v.data(), v.size() * sizeof(double));
-    }
-  } catch (const InputError&) {
-    d.text("torchscript without official names");
-  }
-  return d.hex();
-}
 
 Motion framed_as(const Motion& m, HeadingMode mode) {
   return mode == HeadingMode::calibrated ? face_forward_at_start(m) : m;

@@ -15,6 +15,7 @@
 
 #include "digest.h"
 #include "method_sources.h"
+#include "imuposer/body/body_digest.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_lock.h"
 #include "imuposer/core/image_io.h"
@@ -45,26 +46,6 @@ constexpr int kGridW = 640, kGridH = 360;    // the mesh grid's cells (drawn at 
 // redoes items an older build wrote. 2: the sequence's name in the overlay, posters from the video.
 // 3: methods (their predictions stored, the json's per-method errors).
 constexpr int kItemRevision = 3;
-
-// Everything of the body that reaches an item's output: its IMU sites and skinning (the synthesized
-// IMUs, the meshes drawn, the vertex errors) and its joints (the metrics).
-std::string body_digest(const BodyModel& b) {
-  Digest d;
-  const Eigen::Index dims[4] = {b.v_template.rows(), b.faces.rows(), b.shape_dirs.cols(), b.pose_dirs.cols()};
-  d.bytes(dims, sizeof dims);
-  d.bytes(b.v_template.data(), sizeof(double) * b.v_template.size());
-  d.bytes(b.faces.data(), sizeof(int) * b.faces.size());
-  digest_sparse(d, b.joint_regressor);
-  digest_sparse(d, b.skinning_weights);
-  d.bytes(b.parents.data(), sizeof(int) * b.parents.size());
-  d.bytes(b.shape_dirs.data(), sizeof(double) * b.shape_dirs.size());
-  d.bytes(b.pose_dirs.data(), sizeof(double) * b.pose_dirs.size());
-  for (const auto& [site, vertex] : b.sites) {
-    d.text(site);
-    d.number(vertex);
-  }
-  return d.hex();
-}
 
 std::string video_digest(const ComparisonOptions& o) {
   std::ostringstream s;
@@ -310,19 +291,6 @@ void check_report_methods(const ReportOptions& o) {
   difference_indices(o, methods);
 }
 
-void parse_shard(const std::string& text, int& shard, int& shards) {
-  const std::regex re(R"((\d+)/(\d+))");
-  std::smatch m;
-  if (!std::regex_match(text, m, re)) throw OptionError("shard", "\x1f '" + text + "': expected K/N, e.g. 2/8");
-  try {
-    shard = std::stoi(m[1]);
-    shards = std::stoi(m[2]);
-  } catch (const std::out_of_range&) {
-    throw OptionError("shard", "\x1f '" + text + "': K and N must be at most 1000000");
-  }
-  if (shards > 1000000) throw OptionError("shard", "\x1f '" + text + "': K and N must be at most 1000000");
-  if (shards < 1 || shard < 1 || shard > shards) throw OptionError("shard", "\x1f '" + text + "': K must be 1 … N");
-}
 
 namespace {
 

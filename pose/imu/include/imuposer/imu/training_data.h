@@ -23,6 +23,15 @@
 // the vertical with its motion (the heading mode applies to both). Recorded IMUs cannot be mirrored (a
 // left device's data is not a right device's), so no mirrored copies are made. This is how a model is
 // fine-tuned on real devices (the paper: DIP-IMU subjects 1–8).
+//
+// Headings are drawn per sequence from a generator seeded by (seed, clip index, mirrored), so that a clip's
+// sequences do not depend on the clips before it. Sharded (`shard`/`shards`): each shard writes its clips'
+// sequences (the floats the shards store) to OUT/.synth-parts/clip-NNNNNNN.npz and a marker
+// done-K-of-N holding the digest of the run's inputs (manifest.json's "inputs": motions and recorded IMUs by
+// path, size and modification time, the body, every option); the shard that finds all N markers of that
+// digest packs the parts, in clip order, into exactly the shards and manifest an unsharded run writes (byte
+// for byte), then removes the parts. Shards of one run may run at once into the same OUT (only the packing
+// is locked); a part or marker of another run stops the merge, naming it.
 #pragma once
 #include <functional>
 #include <string>
@@ -46,6 +55,11 @@ struct SynthOptions {
   double heading_error_deg = 10;
   unsigned long long seed = 0;  // split, headings and errors are drawn from it: same seed, same bytes
   long shard_frames = 100000;   // a shard is written once it holds this many frames
+  // Sharded runs (issue 30): this run makes the clips whose index mod `shards` is `shard` − 1 into
+  // OUT/.synth-parts/, and the shard that finds every shard's marker there (with its inputs' digest) writes
+  // the dataset from them; `merge`: only that step. See the header.
+  int shard = 1, shards = 1;
+  bool merge = false;
 };
 
 struct SynthSummary {
@@ -53,6 +67,7 @@ struct SynthSummary {
   long frames = 0;  // output frames (25 Hz), all sequences
   std::vector<std::string> train_subjects, val_subjects;
   std::vector<std::string> skipped;  // clips (relative paths) with fewer than 3 frames, left out
+  bool complete = false;  // the dataset was written (a shard that is not the last one: false)
 };
 
 // Mirrors a motion left ↔ right (x → −x): left/right joints swap, rotations reflect.

@@ -38,4 +38,22 @@ struct EvalOptions {
 EvalResults evaluate_model(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
                            const std::function<void(int, int)>& progress = {});
 
+// One motion's share of an evaluation: what evaluate_model aggregates.
+struct ClipEvaluation {
+  int index = 0;      // in list_motions' order
+  std::string clip;   // its path below the motions folder
+  bool skipped = false;  // fewer than 3 frames: not scored
+  long frames = 0;    // at 25 Hz
+  std::vector<PoseErrors> errors;  // per combination, in the options' order
+};
+
+// The motions of shard `shard` of `shards` (index mod shards == shard − 1), scored. `progress` as above, over
+// this shard's items.
+std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
+                                           int shard = 1, int shards = 1,
+                                           const std::function<void(int, int)>& progress = {});
+
+// Every clip's records (all shards, in index order) → the results evaluate_model gives.
+EvalResults aggregate_clip_evaluations(const std::vector<ClipEvaluation>& clips, const EvalOptions& options);
+
 }  // namespace imuposer

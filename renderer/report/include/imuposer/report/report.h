@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "imuposer/body/body_model.h"
+#include "imuposer/core/shard.h"
 #include "imuposer/figures/comparison_video.h"
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -103,7 +104,6 @@ void check_sequence_name(const std::string& name, const std::string& what);
 // difference naming a method not in the report (or one method twice): before any work.
 void check_report_methods(const ReportOptions& options);
 
-// "K/N" → shard K of N (1 ≤ K ≤ N); InputError otherwise.
-void parse_shard(const std::string& text, int& shard, int& shards);
+// parse_shard: core/shard.h.
 
 }  // namespace imuposer
