@@ -34,6 +34,9 @@ inline std::string flag_for(const std::string& option) {
       {"joint_position_weight", "--joint-loss"},
       {"refine_weights", "--refine-smoothing"},
       {"method", "--method"},
+      {"world_size", "--world-size"},
+      {"rank", "--rank"},
+      {"master", "--master"},
       {"difference", "--difference"},
   };
   const auto it = flags.find(option);

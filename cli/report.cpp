@@ -116,7 +116,7 @@ void add_report(CLI::App& app) {
         } else if (fs::is_regular_file(m)) {
           if (!a->imu.empty())
             throw CLI::ValidationError("--imu", "DIR goes with --motions DIR (folders of the same layout)");
-          o.sequences.push_back({fs::path(m).stem().string(), read_amass_motion(m), std::nullopt, ""});
+          o.sequences.push_back({fs::path(m).stem().string(), read_amass_motion(m), std::nullopt, "", ""});
         } else {
           throw InputError("--motions " + m + ": no such file or folder");
         }

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -18,6 +19,29 @@
 #include "imuposer/model/training.h"
 
 namespace imuposer::cli {
+
+// The group from Slurm's environment when `srun` started this process as one of several tasks: SLURM_NTASKS
+// ranks, this one SLURM_PROCID, meeting on the job's first node (SLURM_JOB_NODELIST's first host: "n1",
+// "n[1-4]", "n[1,3]", "a,b") at IMUPOSER_MASTER_PORT or 29500 + SLURM_JOB_ID mod 1000.
+void from_slurm(TrainOptions& o) {
+  const char* tasks = std::getenv("SLURM_NTASKS");
+  const char* procid = std::getenv("SLURM_PROCID");
+  const char* nodes = std::getenv("SLURM_JOB_NODELIST");
+  if (!tasks || !procid || !nodes || std::atoi(tasks) < 2) return;
+  o.world_size = std::atoi(tasks);
+  o.rank = std::atoi(procid);
+  std::string first = nodes;
+  const std::size_t comma = first.find(','), bracket = first.find('[');
+  if (bracket != std::string::npos && (comma == std::string::npos || bracket < comma)) {
+    const std::size_t end = first.find_first_of(",-]", bracket + 1);
+    first = first.substr(0, bracket) + first.substr(bracket + 1, end - bracket - 1);
+  } else if (comma != std::string::npos) {
+    first = first.substr(0, comma);
+  }
+  const char* port = std::getenv("IMUPOSER_MASTER_PORT");
+  const char* job = std::getenv("SLURM_JOB_ID");
+  o.master = first + ":" + (port ? std::string(port) : std::to_string(29500 + (job ? std::atoi(job) % 1000 : 0)));
+}
 
 void add_train(CLI::App& app) {
   auto* cmd = add_command(app, "train");
@@ -66,10 +90,41 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
   cmd->add_option("--noise-model", *noise_model,
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
+  cmd->add_option("--dropout", o->architecture.dropout, "Dropout on the input (the paper's 0.2; 0 for runs that must "
+                                                         "repeat exactly across rank counts)")
+      ->default_val(0.2)
+      ->check(finite_range(0, 0.95));
+  auto* world_opt = cmd->add_option("--world-size", o->world_size,
+                                    "Data-parallel training over this many processes (PyTorch c10d, Gloo; docs/scale.md); "
+                                    "under `srun` read from SLURM_NTASKS")
+                        ->check(CLI::Range(1, 4096));
+  cmd->add_option("--rank", o->rank, "This process's rank, 0 … world size − 1 (under `srun`: SLURM_PROCID)")
+      ->needs(world_opt);
+  cmd->add_option("--master", o->master,
+                  "HOST:PORT where rank 0 listens and the ranks meet (under `srun`: the job's first node, port "
+                  "IMUPOSER_MASTER_PORT or 29500 + job id mod 1000)")
+      ->needs(world_opt)
+      ->check(parsed_by(
+          [](const std::string& v) {
+            const std::size_t colon = v.rfind(':');
+            const std::string port = colon == std::string::npos ? "" : v.substr(colon + 1);
+            if (colon == 0 || port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
+                std::stoi(port) < 1 || std::stoi(port) > 65535)
+              throw InputError("'" + v + "': expected HOST:PORT (port 1–65535)");
+          },
+          "HOST:PORT"));
+  cmd->add_option("--meet-timeout", o->rendezvous_timeout_s, "Seconds for the ranks to meet at --master")
+      ->default_val(60)
+      ->check(finite_range(1, 86400));
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
-  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule] {
+  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule, world_opt] {
     check_output_file(o->out, "--out", /*streams_ok=*/false);  // before hours of training
+    if (world_opt->count() == 0) from_slurm(*o);  // started by `srun --ntasks N`: Slurm says who is who
+    if (o->rank >= o->world_size)
+      throw CLI::ValidationError("--rank", std::to_string(o->rank) + ": a rank of " + std::to_string(o->world_size) +
+                                               " processes is 0 … " + std::to_string(o->world_size - 1));
+    if (o->world_size > 1 && o->master.empty()) throw CLI::ValidationError("--master", "HOST:PORT is needed with --world-size above 1");
     o->random_offsets = !*fixed_windows;
     o->lr_schedule = parse_schedule(*schedule);
     if (!noise_model->empty()) {

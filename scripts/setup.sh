@@ -28,7 +28,8 @@ packages=(
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libcairo2-dev fonts-dejavu-core
-  libtorch-dev libopenblas-dev
+  libtorch-dev libopenblas-dev libgloo-dev   # libgloo-dev: the Gloo headers of libtorch's distributed engine (train --world-size)
+  slurm-wlm munge               # tests: a single-node Slurm cluster runs the job scripts (scripts/slurm/)
   python3-torch python3-numpy   # tests: a TorchScript module exported as a PyTorch user would
   python3-scipy                 # tests: pickles in the layouts of SMPL .pkl (scipy.sparse) and DIP-IMU
   chromium                      # tests: the MP4s play in a browser's <video>

@@ -73,4 +73,61 @@ expect_exit "synth --shard 0/2" 2 "--shard" "$bin" synth --motions "$tmp/motions
 expect_exit "synth --shard 2/1" 2 "--shard" "$bin" synth --motions "$tmp/motions" --out "$tmp/x" --shard 2/1
 expect_exit "synth --merge of nothing" 1 "no shards to merge" "$bin" synth --motions "$tmp/motions" --out "$tmp/nothing" --merge
 
+# Data-parallel training: 2 ranks with batch 3 train the model 1 rank trains with batch 6 (dropout 0: the ranks'
+# dropout masks differ from one rank's). Tolerance 1e-5 on every weight and on the losses: the two sum each
+# gradient in another order (float32, ~1e-7 relative per sum), which 2 epochs of Adam steps grow to ~4e-7 here.
+"$bin" synth --motions "$tmp/motions" --out "$tmp/data" --val-subjects s2 >/dev/null 2>&1
+train=(train --data "$tmp/data" --hidden 16 --threads 1 --dropout 0)
+port=$((30000 + ($$ % 2000) * 4))
+"$bin" "${train[@]}" --epochs 2 --batch-size 6 --out "$tmp/one.npz" >/dev/null 2>"$tmp/one.log"
+"$bin" "${train[@]}" --epochs 2 --batch-size 3 --out "$tmp/two.npz" --world-size 2 --rank 1 --master 127.0.0.1:$port >/dev/null 2>"$tmp/r1.log" &
+"$bin" "${train[@]}" --epochs 2 --batch-size 3 --out "$tmp/two.npz" --world-size 2 --rank 0 --master 127.0.0.1:$port >"$tmp/r0.out" 2>"$tmp/two.log"
+check "train: rank 0 of 2 exits 0" test $? -eq 0
+wait
+check "train: rank 0 wrote the model" grep -qF "trained 2 epochs" "$tmp/r0.out"
+/usr/bin/python3 - "$tmp" <<'PY' && pass=$((pass + 1)) || { fail=$((fail + 1)); echo "FAIL: train: 2 ranks x batch 3 = 1 rank x batch 6"; }
+import io, json, sys, zipfile
+import numpy as np
+t = sys.argv[1]
+def load(p):
+    z = zipfile.ZipFile(p)
+    w = {n: np.load(io.BytesIO(z.read(n))) for n in z.namelist() if n != "meta.npy"}
+    meta = json.loads(bytes(np.load(io.BytesIO(z.read("meta.npy")))).decode())
+    return w, meta
+a, ma = load(t + "/one.npz")
+b, mb = load(t + "/two.npz")
+assert a.keys() == b.keys()
+worst = max(float(np.abs(a[k] - b[k]).max()) for k in a)
+assert worst < 1e-5, worst
+for key in ("val_loss", "train_loss"):
+    assert abs(ma["training"][key] - mb["training"][key]) < 1e-5, (key, ma["training"][key], mb["training"][key])
+assert mb["training"]["ranks"] == 2
+PY
+# --resume for the whole group: both ranks continue from rank 0's checkpoint.
+"$bin" "${train[@]}" --epochs 3 --batch-size 3 --out "$tmp/two.npz" --world-size 2 --rank 1 --master 127.0.0.1:$((port + 1)) --resume >/dev/null 2>&1 &
+"$bin" "${train[@]}" --epochs 3 --batch-size 3 --out "$tmp/two.npz" --world-size 2 --rank 0 --master 127.0.0.1:$((port + 1)) --resume >"$tmp/r0b.out" 2>/dev/null
+wait
+check "train --resume: the group continues to epoch 3" grep -qF "trained 3 epochs" "$tmp/r0b.out"
+# A rank killed mid-run: the other exits non-zero within 60 s, one line naming the group.
+"$bin" "${train[@]}" --epochs 100000 --patience 100000 --batch-size 3 --out "$tmp/k.npz" --world-size 2 --rank 1 --master 127.0.0.1:$((port + 2)) >/dev/null 2>&1 &
+victim=$!
+( "$bin" "${train[@]}" --epochs 100000 --patience 100000 --batch-size 3 --out "$tmp/k.npz" --world-size 2 --rank 0 --master 127.0.0.1:$((port + 2)) >/dev/null 2>"$tmp/k0.err"; echo $? >"$tmp/k0.rc" ) &
+survivor=$!
+sleep 3
+{ kill -9 $victim && wait $victim; } 2>/dev/null
+start=$(date +%s)
+while kill -0 $survivor 2>/dev/null && [ $(($(date +%s) - start)) -lt 90 ]; do sleep 0.2; done
+check "train: a killed rank ends the other within 60 s" test $(($(date +%s) - start)) -le 60
+check "… with exit 1" test "$(cat "$tmp/k0.rc" 2>/dev/null)" = 1
+check "… and one error line naming the group (after its epoch lines)" test "$(grep -c 'error' "$tmp/k0.err")" -eq 1 -a -n "$(tail -1 "$tmp/k0.err" | grep -F 'a rank stopped')"
+expect_exit "train --rank 2 --world-size 2" 2 "--rank: 2: a rank of 2 processes is 0 … 1" \
+  "$bin" train --data "$tmp/data" --out "$tmp/x.npz" --world-size 2 --rank 2 --master 127.0.0.1:$port
+expect_exit "train: --master without a port" 2 "--master: 'nohost': expected HOST:PORT" \
+  "$bin" train --data "$tmp/data" --out "$tmp/x.npz" --world-size 2 --rank 1 --master nohost
+expect_exit "train: several ranks without --master" 2 "--master" \
+  "$bin" train --data "$tmp/data" --out "$tmp/x.npz" --world-size 2 --rank 1
+expect_exit "train: an unreachable --master" 1 "--master 127.0.0.1:1: the 2 ranks did not meet within 3 s" \
+  "$bin" train --data "$tmp/data" --out "$tmp/x.npz" --world-size 2 --rank 1 --master 127.0.0.1:1 --meet-timeout 3
+check "… writes no model" test ! -e "$tmp/x.npz"
+
 finish

@@ -1,5 +1,7 @@
 #include "imuposer/model/training.h"
 
+#include "data_parallel.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -111,6 +113,12 @@ struct Batch {
   torch::Tensor devices;  // windows × 5: 1 where the window's combination has a device at the location
 };
 
+// Windows [first, first + count) of `b` (views).
+Batch slice_batch(const Batch& b, long first, long count) {
+  return {b.x.narrow(0, first, count), b.sixd.narrow(0, first, count), b.joints.narrow(0, first, count),
+          b.mask.narrow(0, first, count), b.devices.narrow(0, first, count)};
+}
+
 // Windows of kModelWindowFrames frames; a shorter one (a sequence shorter than a window) is padded by
 // holding its last frame — zero acceleration, the same orientations and pose, as a body that stands
 // still — and its padding is left out of the loss. (Equal lengths avoid packed sequences, which cost
@@ -171,10 +179,12 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
 // Mean over real frames of the 6D MSE plus `joint_weight` × the joint-position MSE, plus
 // `device_bone_weight` × the MSE of the global rotation matrices of the bones carrying a device (over
 // the devices present).
+// `whole` (data-parallel parts): the batch this part was cut from, whose frames and device frames normalize
+// each term (so the parts' losses sum to the whole batch's); null: this batch's own.
 torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& offsets, double joint_weight,
-                         double device_bone_weight) {
+                         double device_bone_weight, const Batch* whole = nullptr) {
   const torch::Tensor y = net->forward(b.x);
-  const torch::Tensor frames = b.mask.sum();
+  const torch::Tensor frames = (whole ? whole->mask : b.mask).sum();
   const torch::Tensor m = b.mask.unsqueeze(-1);
   const torch::Tensor rot_loss = ((y - b.sixd).pow(2) * m).sum() / (frames * kModelOutputWidth);
   const auto sizes = y.sizes();
@@ -189,7 +199,9 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
   }
   const torch::Tensor present = b.mask.unsqueeze(-1) * b.devices.unsqueeze(1);  // windows × frames × 5
   const torch::Tensor site_sq = (pred.site_rotations - truth_sites).pow(2).sum({-1, -2});
-  const torch::Tensor site_loss = (site_sq * present).sum() / (present.sum().clamp_min(1) * 9);
+  const torch::Tensor all_present =
+      whole ? whole->mask.unsqueeze(-1) * whole->devices.unsqueeze(1) : present;  // the normalizer's
+  const torch::Tensor site_loss = (site_sq * present).sum() / (all_present.sum().clamp_min(1) * 9);
   return rot_loss + joint_weight * joint_loss + device_bone_weight * site_loss;
 }
 
@@ -215,6 +227,7 @@ std::string options_digest(const TrainOptions& o) {
     << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
+    << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
     << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
 }
@@ -232,6 +245,8 @@ class Trainer {
 
   TrainSummary run() {
     check_options();
+    if (o_.world_size > 1)  // the group first: a wrong master fails before minutes of loading
+      group_ = std::make_unique<DataParallel>(o_.rank, o_.world_size, o_.master, o_.rendezvous_timeout_s);
     load_data();
     optimizer_ = std::make_unique<torch::optim::Adam>(net()->parameters(), torch::optim::AdamOptions(o_.learning_rate));
     remove_temporaries_of(ckpt().string());  // half-written checkpoints of killed runs
@@ -251,15 +266,21 @@ class Trainer {
       keep_if_best(p);
       p.best_val_loss = summary_.best_val_loss;
       p.epoch_done = true;
-      if (progress_) progress_(p);
-      write_checkpoint(epoch + 1);
+      if (progress_ && o_.rank == 0) progress_(p);
+      if (o_.rank == 0) write_checkpoint(epoch + 1);
       if (stale_ >= o_.patience) {
         summary_.early_stopped = true;
         break;
       }
       // The whole run's time: a resumed run counts what its checkpoint records (a stage bounded to
       // 2.5 h stays so when interrupted and resumed).
-      if (o_.max_seconds > 0 && elapsed_() + resumed_seconds_ > o_.max_seconds) break;
+      bool out_of_time = o_.max_seconds > 0 && elapsed_() + resumed_seconds_ > o_.max_seconds;
+      if (group_) {  // rank 0's clock decides for the group
+        torch::Tensor t = torch::tensor({o_.rank == 0 && out_of_time ? 1.0f : 0.0f});
+        group_->sum(t);
+        out_of_time = t.item<float>() > 0;
+      }
+      if (out_of_time) break;
     }
     return summary_;
   }
@@ -271,6 +292,27 @@ class Trainer {
     return std::max(1, threads);
   }
   PoseNetwork& net() { return model_.impl().network; }
+
+  // Every parameter's gradient and `part_loss` summed over the ranks in one collective; returns the summed
+  // loss (the whole batch's). A parameter without a gradient (a rank with no windows) counts as zeros.
+  double sum_gradients(const torch::Tensor& part_loss) {
+    std::vector<torch::Tensor> pieces;
+    std::vector<torch::Tensor> params = net()->parameters();
+    for (torch::Tensor& q : params) {
+      if (!q.grad().defined()) q.mutable_grad() = torch::zeros_like(q);
+      pieces.push_back(q.grad().reshape({-1}));
+    }
+    pieces.push_back(part_loss.to(torch::kFloat32).reshape({-1}));
+    torch::Tensor flat = torch::cat(pieces);
+    group_->sum(flat);
+    long at = 0;
+    for (torch::Tensor& q : params) {
+      const long n = q.numel();
+      q.mutable_grad().copy_(flat.narrow(0, at, n).view_as(q));
+      at += n;
+    }
+    return flat[at].item<double>();
+  }
   fs::path ckpt() const { return o_.out + ".ckpt"; }
 
   void check_options() const {
@@ -286,6 +328,11 @@ class Trainer {
       throw OptionError("joint_position_weight", "\x1f must be a weight in [0, 1e6)");
     if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
       throw OptionError("combinations_per_window", "\x1f must be 1–24");
+    if (o_.world_size < 1) throw OptionError("world_size", "\x1f must be positive");
+    if (o_.rank < 0 || o_.rank >= o_.world_size)
+      throw OptionError("rank", "\x1f " + std::to_string(o_.rank) + ": a rank of " + std::to_string(o_.world_size) +
+                                    " processes is 0 … " + std::to_string(o_.world_size - 1));
+    if (o_.world_size > 1 && o_.master.empty()) throw OptionError("master", "\x1f HOST:PORT is needed with several ranks");
   }
 
   // The manifest's train and val shards, the body's bone offsets, the combinations and noise.
@@ -380,22 +427,39 @@ class Trainer {
     net()->train();
     TrainProgress p;
     p.epoch = epoch + 1;
-    p.batches = static_cast<int>((order.size() + o_.batch_size - 1) / o_.batch_size);
+    const std::size_t global = static_cast<std::size_t>(o_.batch_size) * static_cast<std::size_t>(o_.world_size);
+    p.batches = static_cast<int>((order.size() + global - 1) / global);
     p.best_val_loss = summary_.best_val_loss;
     double loss_sum = 0;
     long windows_done = 0;
     const double epoch_start = elapsed_();
-    for (std::size_t first = 0; first < order.size(); first += static_cast<std::size_t>(o_.batch_size)) {
-      const std::size_t count = std::min<std::size_t>(o_.batch_size, order.size() - first);
+    for (std::size_t first = 0; first < order.size(); first += global) {
+      const std::size_t count = std::min<std::size_t>(global, order.size() - first);
+      // Every rank makes the whole batch (the same draws), then trains on its part of it.
       const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed,
                                  combo_of.empty() ? nullptr : &combo_of);
       optimizer_->zero_grad();
-      const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight);
-      loss.backward();
+      double loss_value = 0;
+      if (!group_) {
+        const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight);
+        loss.backward();
+        loss_value = loss.item<double>();
+      } else {
+        const long mine_first = std::min<long>(static_cast<long>(count), static_cast<long>(o_.rank) * o_.batch_size);
+        const long mine = std::min<long>(static_cast<long>(count) - mine_first, o_.batch_size);
+        torch::Tensor part_loss = torch::zeros({1});
+        if (mine > 0) {
+          const torch::Tensor loss = batch_loss(net(), slice_batch(b, mine_first, mine), offsets_,
+                                                o_.joint_position_weight, o_.device_bone_weight, &b);
+          loss.backward();
+          part_loss = loss.detach().reshape({1});
+        }
+        loss_value = sum_gradients(part_loss);
+      }
       optimizer_->step();
-      loss_sum += loss.item<double>() * static_cast<double>(count);
+      loss_sum += loss_value * static_cast<double>(count);
       windows_done += static_cast<long>(count);
-      p.batch = static_cast<int>(first / o_.batch_size) + 1;
+      p.batch = static_cast<int>(first / global) + 1;
       p.train_loss = loss_sum / static_cast<double>(windows_done);
       p.windows_per_second = static_cast<double>(windows_done) / std::max(1e-9, elapsed_() - epoch_start);
       if (progress_) progress_(p);
@@ -412,13 +476,21 @@ class Trainer {
     torch::NoGradGuard no_grad;
     std::vector<std::size_t> order(val_.windows.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    for (std::size_t first = 0; first < order.size(); first += 256) {
+    long batch_index = 0;
+    for (std::size_t first = 0; first < order.size(); first += 256, ++batch_index) {
+      if (batch_index % o_.world_size != o_.rank) continue;  // the ranks share the batches, then sum
       const std::size_t count = std::min<std::size_t>(256, order.size() - first);
       const Batch b = make_batch(val_, order, first, count, combos_, nullptr, noise_, acc_scale_, o_.seed);
       const double frames = b.mask.sum().item<double>();
       val_sum +=
           batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight).item<double>() * frames;
       val_frames += static_cast<long>(frames);
+    }
+    if (group_) {
+      torch::Tensor t = torch::tensor({val_sum, static_cast<double>(val_frames)}, torch::kFloat64);
+      group_->sum(t);
+      val_sum = t[0].item<double>();
+      val_frames = static_cast<long>(t[1].item<double>());
     }
     return val_frames > 0 ? val_sum / static_cast<double>(val_frames) : train_loss;
   }
@@ -457,7 +529,8 @@ class Trainer {
     meta["input_heading"] = heading_mode_name(shard_heading_ == HeadingMode::calibrated ? HeadingMode::calibrated
                                                                                         : HeadingMode::as_recorded);
     meta["training"]["seconds"] = elapsed_() + resumed_seconds_;
-    model_.save(o_.out, meta.dump());
+    if (o_.world_size > 1) meta["training"]["ranks"] = o_.world_size;
+    if (o_.rank == 0) model_.save(o_.out, meta.dump());
   }
 
   // The checkpoint goes into a fresh folder, then is swapped in, so that a kill at any point leaves a
@@ -520,6 +593,7 @@ class Trainer {
   int stale_ = 0, start_epoch_ = 0;
   double resumed_seconds_ = 0;
   std::function<double()> elapsed_;
+  std::unique_ptr<DataParallel> group_;  // several ranks only
   std::string model_metadata_at_start_ = model_.metadata_json();  // the fine-tuned model's (finetune only)
   nlohmann::ordered_json heading_;  // the shards' heading mode and calibration error, as recorded in the metadata
   HeadingMode shard_heading_ = HeadingMode::as_recorded;

@@ -64,6 +64,19 @@ struct TrainOptions {
   bool noise = false;
   NoiseModel noise_model = NoiseModel::defaults();
   std::string metadata_json = "{}";  // extra metadata for the model file (training data, licence, …)
+  // Data-parallel training (issue 30; PyTorch's c10d with Gloo): `world_size` processes, this one `rank`
+  // (0 … world_size − 1), meeting at `master` (HOST:PORT, where rank 0 listens). Every rank draws the same
+  // epoch (windows, order, combinations, noise) and makes each global batch of batch_size × world_size
+  // windows; rank r trains on its batch_size of them; the loss of each part is normalized by the whole
+  // batch's frames, so the gradients summed over the ranks are the whole batch's: world_size ranks with
+  // batch B train the model one rank trains with batch world_size × B (to float rounding; with dropout 0, as
+  // the ranks' dropout masks differ from one rank's). Validation is split over the ranks and summed. Rank 0
+  // alone writes the model and checkpoints; --resume reads them on every rank. A rank that stops ends the
+  // others with an InputError.
+  int world_size = 1, rank = 0;
+  std::string master;
+  double rendezvous_timeout_s = 60;   // for the group to form
+  double collective_timeout_s = 300;  // for one collective (a rank that is alive but stuck)
 };
 
 struct TrainProgress {
