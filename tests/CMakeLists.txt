@@ -94,10 +94,13 @@ add_test(NAME cli.model_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.scale_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scale_commands_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_test.sh $<TARGET_FILE:imuposer> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Label `cli`: the tests of the imuposer command. .ci/run runs them in the release build only and the
 # unit tests again under the sanitizers (`ctest -LE cli` on a build of the imuposer_tests target).
 set_tests_properties(cli.body_commands cli.render_commands cli.dataset_commands cli.live_commands cli.live_hostile
-  cli.motion_commands cli.demo cli.model_commands cli.scale_commands PROPERTIES LABELS cli)
+  cli.motion_commands cli.demo cli.model_commands cli.scale_commands cli.slurm PROPERTIES LABELS cli)
 
 # cmake/Parts.cmake refuses a link against the data flow: a downward link configures, an upward one
 # fails with a message naming both parts (a fresh configure of tests/cmake/part_dependencies each).
