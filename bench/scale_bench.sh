@@ -2,8 +2,8 @@
 # The cost curve (issue 30): import → synth → one training epoch → eval (all 24 combinations) on 1×, 4× and
 # 16× a fixed motion set — the seven sample clips (samples/mocap, 861 frames at 60 Hz, 14.4 s), copied under
 # new subject names — each stage a fresh process, its wall time and peak resident memory (GNU time) printed.
-# Streaming stages keep memory flat while time grows linearly; training holds its shards in memory (it grows
-# with the data by design). Then one epoch on the 16× set with 2 ranks (train --world-size 2, a thread each)
+# Time must grow linearly and peak memory stay within 1.5× of the smallest run's (training holds its training
+# frames in memory, so its peak grows slowly with the data: docs/scale.md). Then one epoch on the 16× set with 2 ranks (train --world-size 2, a thread each)
 # against 1 rank (2 threads), the same global batch, in the same run.
 # Usage: bench/scale_bench.sh [--scales "1 4 16"] [--build DIR (build)]   Exit: 0 linear and flat, 3 not.
 set -u
@@ -65,9 +65,9 @@ for stage in ("import", "synth", "train", "eval"):
     # costs make small runs dearer per unit, never cheaper).
     per_lo, per_hi = t[lo] / lo, t[hi] / hi
     linear = per_hi <= 1.5 * per_lo
-    flat = m[hi] <= 1.5 * m[lo] or stage == "train"
+    flat = m[hi] <= 1.5 * m[lo]
     ok = ok and linear and flat
     print(f"{stage:6s} s per unit: {per_lo:.2f} at {lo}x, {per_hi:.2f} at {hi}x ({'linear' if linear else 'NOT LINEAR'}); "
-          f"peak {m[lo]:.0f} → {m[hi]:.0f} MiB ({'flat' if flat else 'GROWS'}{', by design: the shards in memory' if stage == 'train' else ''})")
+          f"peak {m[lo]:.0f} → {m[hi]:.0f} MiB ({'flat' if flat else 'GROWS'})")
 sys.exit(0 if ok else 3)
 PY
