@@ -124,7 +124,7 @@ void add_eval(CLI::App& app) {
         r = evaluate_model(model, body, *o, report);
       } else {  // sharded (evaluation_shards.h)
         if (!record->empty()) throw CLI::ValidationError("--record", "goes with a whole run (or its --merge), not a shard");
-        const std::string digest = eval_run_digest(model, body, *o), parts = eval_parts_dir(*out);
+        const std::string digest = eval_run_digest(model, body, *o, *model_path), parts = eval_parts_dir(*out);
         if (!shard->empty()) {
           int k = 0, n = 0;
           parse_shard(*shard, k, n);

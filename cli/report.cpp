@@ -7,6 +7,7 @@
 #include "imuposer/report/regression_images.h"
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <iostream>
 
@@ -147,6 +148,8 @@ void add_report(CLI::App& app) {
     check_size_for(o.video.width, o.video.height, o.video.anti_aliasing);
     if (!a->out.empty()) o.out_dir = a->out;
     if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");
+    if (!a->model.empty() && !o.methods.empty() && a->methods.empty())
+      throw CLI::ValidationError("--model", "the spec names its \"methods\" (give methods with --method NAME=model:FILE)");
     if (!a->model.empty()) o.model = a->model;
     if (!a->methods.empty()) {
       if (!a->model.empty()) throw CLI::ValidationError("--model", "give --model or --method NAME=model:FILE, not both");
@@ -182,7 +185,13 @@ void add_report(CLI::App& app) {
       const std::string file = (fs::path(o.out_dir) / "results.json").string();
       const RegressionReport g = compare_results(
           *baseline, parse_results_json(read_text_file(file, "results"), file), parse_regression_threshold(a->max_regression));
-      write_regression_report(g, a->baseline, o.out_dir, write_regression_images(body, o, g, a->baseline));
+      write_regression_report(g, a->baseline, o.out_dir);  // first: the images below are best-effort
+      try {
+        const std::map<std::string, std::string> images = write_regression_images(body, o, g, a->baseline);
+        if (!images.empty()) write_regression_report(g, a->baseline, o.out_dir, images);
+      } catch (const InputError& e) {
+        std::cerr << "imuposer: warning: regressions: no worst-frame images (" << e.what() << ")\n";
+      }
       std::cout << "regressions against " << a->baseline << ": " << g.regressed << " of " << g.combinations.size()
                 << " combinations past " << threshold_name(g.threshold) << " (" << (fs::path(o.out_dir) / "regressions.md").string()
                 << ")\n";

@@ -20,24 +20,32 @@
 
 namespace imuposer::cli {
 
-// The group from Slurm's environment when `srun` started this process as one of several tasks: SLURM_NTASKS
-// ranks, this one SLURM_PROCID, meeting on the job's first node (SLURM_JOB_NODELIST's first host: "n1",
-// "n[1-4]", "n[1,3]", "a,b") at IMUPOSER_MASTER_PORT or 29500 + SLURM_JOB_ID mod 1000.
+// The group from Slurm's environment when `srun` started this process as one of several tasks: SLURM_STEP_NUM_TASKS
+// ranks, this one SLURM_PROCID, meeting on the step's first node (SLURM_STEP_NODELIST's first host: "n1",
+// "n[1-4]", "n[1,3]", "a,b"; IMUPOSER_MASTER_ADDR instead, where node names do not resolve to the address
+// the ranks should use) at IMUPOSER_MASTER_PORT or 29500 + SLURM_JOB_ID mod 1000.
 void from_slurm(TrainOptions& o) {
-  const char* tasks = std::getenv("SLURM_NTASKS");
+  // srun's step variables (the batch script and `salloc` shells have SLURM_NTASKS too, but no step of N tasks).
+  const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
   const char* procid = std::getenv("SLURM_PROCID");
-  const char* nodes = std::getenv("SLURM_JOB_NODELIST");
+  const char* nodes = std::getenv("SLURM_STEP_NODELIST");
   if (!tasks || !procid || !nodes || std::atoi(tasks) < 2) return;
   o.world_size = std::atoi(tasks);
   o.rank = std::atoi(procid);
-  std::string first = nodes;
-  const std::size_t comma = first.find(','), bracket = first.find('[');
-  if (bracket != std::string::npos && (comma == std::string::npos || bracket < comma)) {
-    const std::size_t end = first.find_first_of(",-]", bracket + 1);
-    first = first.substr(0, bracket) + first.substr(bracket + 1, end - bracket - 1);
-  } else if (comma != std::string::npos) {
-    first = first.substr(0, comma);
+  // The first host: up to the first ',' outside brackets; "n[1-4]-ib" → "n1-ib".
+  const std::string list = nodes;
+  std::string first;
+  for (std::size_t i = 0; i < list.size();) {
+    if (list[i] == ',') break;
+    if (list[i] == '[') {
+      const std::size_t end = list.find(']', i), stop = list.find_first_of(",-]", i + 1);
+      first += list.substr(i + 1, stop - i - 1);
+      i = end == std::string::npos ? list.size() : end + 1;
+      continue;
+    }
+    first += list[i++];
   }
+  if (const char* addr = std::getenv("IMUPOSER_MASTER_ADDR"); addr && *addr) first = addr;  // a name that resolves
   const char* port = std::getenv("IMUPOSER_MASTER_PORT");
   const char* job = std::getenv("SLURM_JOB_ID");
   o.master = first + ":" + (port ? std::string(port) : std::to_string(29500 + (job ? std::atoi(job) % 1000 : 0)));

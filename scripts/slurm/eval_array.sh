@@ -16,4 +16,9 @@ set -euo pipefail
 motions=$1 out=$2
 shift 2
 bin=${IMUPOSER:-${SLURM_SUBMIT_DIR:-.}/build/bin/imuposer}
-exec "$bin" eval --motions "$motions" --out "$out" --shard "${SLURM_ARRAY_TASK_ID:?not an array task}/${SLURM_ARRAY_TASK_COUNT:?}" "$@"
+# K of N: the array task's id (arrays start at 1) of the array's task count, or of IMUPOSER_SHARDS when given —
+# to run task 3 of 8 again: sbatch --array=3 --export=ALL,IMUPOSER_SHARDS=8 ...
+k=${SLURM_ARRAY_TASK_ID:?not an array task (sbatch --array=1-N)}
+n=${IMUPOSER_SHARDS:-${SLURM_ARRAY_TASK_COUNT:?}}
+[ "$k" -ge 1 ] || { echo "$0: array task ids start at 1 (--array=1-N), got $k" >&2; exit 2; }
+exec "$bin" eval --motions "$motions" --out "$out" --shard "$k/$n" "$@"

@@ -1,7 +1,8 @@
 #!/bin/bash
 # Data-parallel training as one Slurm job of N tasks (issue 30): `srun` starts a rank per task; each reads
 # its rank, the rank count and the master (the job's first node) from Slurm's environment (SLURM_PROCID,
-# SLURM_NTASKS, SLURM_JOB_NODELIST; port IMUPOSER_MASTER_PORT or 29500 + job id mod 1000) and they train
+# SLURM_NTASKS, SLURM_JOB_NODELIST, or IMUPOSER_MASTER_ADDR; port IMUPOSER_MASTER_PORT or 29500 + job id
+# mod 1000) and they train
 # through PyTorch's c10d with Gloo. --batch-size is per rank: N ranks with batch B train as one with N × B.
 # Rank 0 writes OUT and OUT.ckpt/ (on a shared file system for --resume).
 #   sbatch --ntasks=4 scripts/slurm/train_ranks.sh DATA OUT.npz [train flags, e.g. --batch-size 64 --epochs 100]

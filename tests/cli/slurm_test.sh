@@ -77,6 +77,7 @@ cp "$src/samples/mocap/kick.npz" "$tmp/motions/s2/"
 cp "$src/samples/mocap/squat.npz" "$src/samples/mocap/reach.npz" "$tmp/motions/s3/"
 echo '{"sequences": [{"motions": "motions"}], "combinations": ["lw", "lw_rp_h"], "size": "160x90"}' >"$tmp/spec.json"
 export IMUPOSER=$bin
+getent hosts "$host" >/dev/null || export IMUPOSER_MASTER_ADDR=127.0.0.1  # the node's name does not resolve here
 cd "$tmp" || exit 1
 sub() { sbatch --parsable --chdir="$tmp" "$@"; }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <optional>
 #include <random>
+#include <regex>
 #include <set>
 
 #include "imuposer/body/smpl_skeleton.h"
@@ -188,8 +189,9 @@ SynthPlan plan_synthesis(const BodyModel& body, const SynthOptions& o) {
   for (const std::string& v : p.val) d.text(v);
   d.text(std::string(p.recorded ? "recorded" : "virtual") + (p.mirror ? "/mirror" : "") + "/" +
          heading_mode_name(o.heading));
-  for (const double v : {o.heading_error_deg, static_cast<double>(o.seed), static_cast<double>(o.shard_frames)})
-    d.number(v);
+  d.number(o.heading_error_deg);
+  d.bytes(&o.seed, sizeof o.seed);
+  d.bytes(&o.shard_frames, sizeof o.shard_frames);
   p.digest = d.hex();
   return p;
 }
@@ -311,6 +313,8 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
   SynthSummary summary;
   if (sharded && !o.merge) {  // this shard's clips into parts, then its marker; the last shard merges
     ensure_directory(parts.string());
+    // A rerun of this shard: its marker of an earlier try goes first, so no merge counts it before it is done.
+    fs::remove(parts / ("done-" + std::to_string(o.shard) + "-of-" + std::to_string(o.shards)), ec);
     int done = 0;
     for (std::size_t i = 0; i < p.clips.size(); ++i) {
       if (static_cast<int>(i % o.shards) != o.shard - 1) continue;
@@ -349,11 +353,26 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
     // Every shard's marker, of this run: else (a shard) leave the merge to the last, or (--merge) say what is missing.
     int shards = o.shards;
     if (o.merge) {
+      // N from the markers of this run (their text is its digest); markers of other runs are named below.
       shards = 0;
+      std::string other;
+      static const std::regex marker_name("done-([0-9]+)-of-([0-9]+)");
       for (const fs::directory_entry& e : fs::directory_iterator(parts, ec)) {
         const std::string n = e.path().filename().string();
-        if (n.rfind("done-", 0) == 0) shards = std::stoi(n.substr(n.find("-of-") + 4));
+        std::smatch m;
+        if (!std::regex_match(n, m, marker_name) || m[2].length() > 7) continue;
+        if (read_text_file(e.path().string(), "shard marker") != p.digest + "\n") {
+          other = e.path().string();
+          continue;
+        }
+        const int count = std::stoi(m[2]);
+        if (shards != 0 && count != shards)
+          throw InputError(e.path().string() + ": a shard of " + std::to_string(count) + ", another of this run's is one of " +
+                           std::to_string(shards) + " (remove the parts of the older try)");
+        shards = count;
       }
+      if (shards == 0 && !other.empty())
+        throw InputError(other + ": a shard of another run (its motions, body or options differ from these; nothing merged)");
       if (shards == 0) {  // already merged (the parts are removed after the manifest is written), or never sharded
         if (merged_already()) return summary;
         throw InputError(parts.string() + ": no shards to merge (run `synth --shard K/N` with the same flags first)");

@@ -18,7 +18,8 @@ struct DataParallel::Impl {
   std::string master;
 };
 
-DataParallel::DataParallel(int rank, int world, const std::string& master, double timeout_s)
+DataParallel::DataParallel(int rank, int world, const std::string& master, double timeout_s,
+                           double collective_timeout_s)
     : impl_(std::make_unique<Impl>()), rank_(rank), world_(world) {
   const std::size_t colon = master.rfind(':');
   if (colon == std::string::npos || colon == 0) throw InputError("--master '" + master + "': expected HOST:PORT");
@@ -41,7 +42,8 @@ DataParallel::DataParallel(int rank, int world, const std::string& master, doubl
     so.waitWorkers = true;
     so.timeout = timeout;
     impl_->store = c10::make_intrusive<c10d::TCPStore>(host, so);
-    auto options = c10d::ProcessGroupGloo::Options::create(timeout);
+    auto options = c10d::ProcessGroupGloo::Options::create(
+        std::chrono::milliseconds(static_cast<long long>(collective_timeout_s * 1000)));
     // Loopback masters (tests, one machine): the loopback device; else the interface this host's name
     // resolves to (a cluster node's).
     const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "::1";

@@ -15,7 +15,10 @@ class DataParallel {
   // Joins the group of `world` ranks as `rank` at `master` ("HOST:PORT"; rank 0 listens there). InputError
   // naming the master when the group does not form within `timeout_s` (an unreachable or wrong master, a
   // rank that never came).
-  DataParallel(int rank, int world, const std::string& master, double timeout_s = 60);
+  // `collective_timeout_s`: how long one collective waits for a rank that is alive but slow (loading, rank
+  // 0's checkpoint); a rank that dies closes its connections and is noticed at once.
+  DataParallel(int rank, int world, const std::string& master, double timeout_s = 60,
+               double collective_timeout_s = 1800);
   ~DataParallel();
   DataParallel(const DataParallel&) = delete;
   DataParallel& operator=(const DataParallel&) = delete;

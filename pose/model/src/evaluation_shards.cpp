@@ -44,10 +44,11 @@ nlohmann::json record_json(const ClipEvaluation& e) {
 
 std::string eval_parts_dir(const std::string& out) { return out + ".parts"; }
 
-std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const EvalOptions& o) {
+std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const EvalOptions& o,
+                            const std::string& model_path) {
   Digest d;
   d.text("eval/1");
-  d.text(model_digest(model));
+  d.text(model_digest(model, model_path));
   d.text(body_digest(body));
   for (const std::string& clip : list_motions(o.motions_dir)) {
     digest_file_facts(d, clip, o.motions_dir);
@@ -63,7 +64,7 @@ std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const
       d.number(v);
   if (o.noise) {
     d.text("noise");
-    d.number(static_cast<double>(o.seed));
+    d.bytes(&o.seed, sizeof o.seed);
     digest_noise(d, o.noise_model.phone);
     digest_noise(d, o.noise_model.watch);
     digest_noise(d, o.noise_model.earbuds);
@@ -92,19 +93,32 @@ std::optional<EvalResults> merge_eval_shards(const std::string& parts_dir, const
   const FileLock lock = FileLock::acquire((fs::path(parts_dir) / ".merge.lock").string());
   static const std::regex name("shard-([0-9]+)-of-([0-9]+)\\.json");
   int shards = count;
-  std::string first;
+  std::string first, other;  // a file of this run's N; one of another run
   for (const fs::directory_entry& e : fs::directory_iterator(parts_dir, ec)) {
     if (count != 0) break;  // a shard's own count: other runs' files do not matter
     std::smatch m;
     const std::string file = e.path().filename().string();
-    if (!std::regex_match(file, m, name)) continue;
+    if (!std::regex_match(file, m, name) || m[2].length() > 7) continue;
+    std::string run;
+    try {
+      run = nlohmann::json::parse(read_text_file(e.path().string(), "eval shard")).at("run").get<std::string>();
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(e.path().string() + ": damaged (run that shard again)");
+    }
+    if (run != digest) {  // another run's (an earlier N, other inputs): named only when nothing is of this run
+      other = e.path().string();
+      continue;
+    }
     const int n = std::stoi(m[2]);
     if (shards != 0 && n != shards)
       throw InputError(e.path().string() + ": a shard of " + std::to_string(n) + ", but " + first + " is one of " +
-                       std::to_string(shards) + " (shards of two runs in one folder: remove the stale ones)");
+                       std::to_string(shards) + " (two tries of this run with other shard counts: remove the older)");
     shards = n;
     if (first.empty()) first = e.path().string();
   }
+  if (shards == 0 && !other.empty())
+    throw InputError(other + ": a shard of another run (its model, motions, body or options differ from these; "
+                     "nothing merged)");
   if (shards == 0) throw InputError(parts_dir + ": no shards to merge (run `eval --shard K/N` with the same --out first)");
   std::vector<ClipEvaluation> all;
   for (int k = 1; k <= shards; ++k) {

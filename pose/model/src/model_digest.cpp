@@ -2,10 +2,11 @@
 
 #include "imuposer/core/digest.h"
 #include "imuposer/core/error.h"
+#include "imuposer/core/text_file.h"
 
 namespace imuposer {
 
-std::string model_digest(const PoseModel& model) {
+std::string model_digest(const PoseModel& model, const std::string& source) {
   Digest d;
   d.text(model.metadata_json());
   try {
@@ -16,6 +17,10 @@ std::string model_digest(const PoseModel& model) {
     }
   } catch (const InputError&) {
     d.text("torchscript without official names");
+    if (!source.empty()) {
+      const std::vector<std::uint8_t> bytes = read_binary_file(source, "TorchScript module");
+      d.bytes(bytes.data(), bytes.size());
+    }
   }
   return d.hex();
 }

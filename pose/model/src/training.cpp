@@ -246,11 +246,13 @@ class Trainer {
   TrainSummary run() {
     check_options();
     if (o_.world_size > 1)  // the group first: a wrong master fails before minutes of loading
-      group_ = std::make_unique<DataParallel>(o_.rank, o_.world_size, o_.master, o_.rendezvous_timeout_s);
+      group_ = std::make_unique<DataParallel>(o_.rank, o_.world_size, o_.master, o_.rendezvous_timeout_s,
+                                              o_.collective_timeout_s);
     load_data();
     optimizer_ = std::make_unique<torch::optim::Adam>(net()->parameters(), torch::optim::AdamOptions(o_.learning_rate));
     remove_temporaries_of(ckpt().string());  // half-written checkpoints of killed runs
     if (o_.resume) resume();
+    if (group_) broadcast_parameters();  // every replica starts from rank 0's weights
     const auto t0 = std::chrono::steady_clock::now();
     elapsed_ = [t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     summary_.epochs = start_epoch_;
@@ -292,6 +294,22 @@ class Trainer {
     return std::max(1, threads);
   }
   PoseNetwork& net() { return model_.impl().network; }
+
+  // Rank 0's parameters on every rank (a sum in which the others contribute zeros).
+  void broadcast_parameters() {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> pieces;
+    std::vector<torch::Tensor> params = net()->parameters();
+    for (const torch::Tensor& q : params) pieces.push_back(q.detach().reshape({-1}));
+    torch::Tensor flat = torch::cat(pieces);
+    if (o_.rank != 0) flat.zero_();
+    group_->sum(flat);
+    long at = 0;
+    for (torch::Tensor& q : params) {
+      q.copy_(flat.narrow(0, at, q.numel()).view_as(q));
+      at += q.numel();
+    }
+  }
 
   // Every parameter's gradient and `part_loss` summed over the ranks in one collective; returns the summed
   // loss (the whole batch's). A parameter without a gradient (a rank with no windows) counts as zeros.
@@ -381,8 +399,9 @@ class Trainer {
   }
 
   void resume() {
+    std::error_code swap_error;  // several ranks may repair it at once: one rename wins, the others find it done
     if (!fs::is_directory(ckpt()) && fs::is_directory(o_.out + ".ckpt.old"))
-      fs::rename(o_.out + ".ckpt.old", ckpt());  // killed mid-swap
+      fs::rename(o_.out + ".ckpt.old", ckpt(), swap_error);  // killed mid-swap
     if (!fs::is_directory(ckpt())) throw InputError(ckpt().string() + ": no checkpoint to resume from");
     nlohmann::json state;
     try {
@@ -407,7 +426,9 @@ class Trainer {
   // One pass over the training windows (tiled from a random offset per sequence when random_offsets),
   // shuffled, in batches with freshly drawn combinations (and noise).
   TrainProgress train_epoch(int epoch) {
-    torch::manual_seed(o_.seed * 1000003ULL + static_cast<unsigned long long>(epoch));  // dropout: same on resume
+    // Dropout: the same on resume; each rank its own masks (rank 0's are one rank's).
+    torch::manual_seed(o_.seed * 1000003ULL + static_cast<unsigned long long>(epoch) +
+                       static_cast<unsigned long long>(o_.rank) * 7919ULL);
     if (o_.random_offsets) train_.windows = training_windows(train_.sequences, &rng_);
     const double lr = scheduled_learning_rate(o_, epoch);
     for (auto& group : optimizer_->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
@@ -462,7 +483,7 @@ class Trainer {
       p.batch = static_cast<int>(first / global) + 1;
       p.train_loss = loss_sum / static_cast<double>(windows_done);
       p.windows_per_second = static_cast<double>(windows_done) / std::max(1e-9, elapsed_() - epoch_start);
-      if (progress_) progress_(p);
+      if (progress_ && o_.rank == 0) progress_(p);
     }
     return p;
   }

@@ -104,13 +104,19 @@ nlohmann::ordered_json to_json(const DeviceUse& u) {
   return j;
 }
 
+// A number results.json wrote: null is NaN (written as null), so that what was written reads back as it was.
+double number_at(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = j.at(key);
+  return v.is_null() ? NAN : v.get<double>();
+}
+
 PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
   PoseErrors e;
   try {
-    e.mpjre_deg = j.at("mpjre_deg").get<double>();
-    e.mpjpe_cm = j.at("mpjpe_cm").get<double>();
-    e.mpjve_cm = j.at("mpjve_cm").get<double>();
-    e.jitter = j.at("jitter").get<double>();
+    e.mpjre_deg = number_at(j, "mpjre_deg");
+    e.mpjpe_cm = number_at(j, "mpjpe_cm");
+    e.mpjve_cm = number_at(j, "mpjve_cm");
+    e.jitter = number_at(j, "jitter");
     e.truth_jitter = j.value("truth_jitter", 0.0);
     e.mpjve_cm_sd = j.value("mpjve_cm_sd", 0.0);
     e.frames = j.value("frames", 0L);

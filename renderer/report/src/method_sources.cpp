@@ -58,6 +58,10 @@ struct MethodSources::Impl {
   Impl(const BodyModel& b, const ReportOptions& options) : body(b), o(options), methods(report_methods(options)) {}
 
   Prepared& prepare(const ReportSequence& s, HeadingMode mode, bool imu) {
+    // Items come sequence-major: a sequence's data are dropped when the next one starts (memory stays one
+    // sequence's, however many a report has).
+    for (auto it = prepared.begin(); it != prepared.end();)
+      it = it->first.first != &s ? prepared.erase(it) : std::next(it);
     Prepared& p = prepared[{&s, mode}];
     if (p.truth.frame_count() == 0) {
       p.framed = framed_as(s.motion, mode);
@@ -93,7 +97,7 @@ MethodSources::MethodSources(const BodyModel& body, const ReportOptions& o) : im
         m.models.back() = std::make_unique<PoseModel>(PoseModel::load_or_default(method.path));
         m.estimators.back() = std::make_unique<MotionEstimator>(*m.models.back(), eo);
         m.framing.push_back(m.models.back()->input_heading());
-        d.text(model_digest(*m.models.back()));
+        d.text(model_digest(*m.models.back(), method.path));
         d.text(std::string(o.refine ? "refine" : "raw") + (o.online ? "/online" : ""));
         break;
       }

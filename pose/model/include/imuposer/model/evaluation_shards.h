@@ -22,7 +22,9 @@ namespace imuposer {
 std::string eval_parts_dir(const std::string& out);
 
 // The digest of everything that makes an evaluation's numbers (see above).
-std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const EvalOptions& options);
+// `model_path`: the model's file ("" for the shipped model).
+std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const EvalOptions& options,
+                            const std::string& model_path = "");
 
 // Writes shard K of N's records (atomically; a rerun of that shard replaces them).
 void write_eval_shard(const std::string& parts_dir, const std::string& digest, int shard, int shards,

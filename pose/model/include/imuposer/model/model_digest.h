@@ -1,5 +1,5 @@
 // A model's digest (core/digest.h) over its metadata and weights: report stamps and sharded runs use it to
-// tell one model from another (a TorchScript module without the official names: its metadata only).
+// tell one model from another.
 #pragma once
 #include <string>
 
@@ -7,6 +7,8 @@
 
 namespace imuposer {
 
-std::string model_digest(const PoseModel& model);
+// `source`: the file the model came from; a TorchScript module without the official names is digested by that
+// file's bytes (its weights are not readable by name).
+std::string model_digest(const PoseModel& model, const std::string& source = "");
 
 }  // namespace imuposer

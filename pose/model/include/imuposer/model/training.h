@@ -76,7 +76,7 @@ struct TrainOptions {
   int world_size = 1, rank = 0;
   std::string master;
   double rendezvous_timeout_s = 60;   // for the group to form
-  double collective_timeout_s = 300;  // for one collective (a rank that is alive but stuck)
+  double collective_timeout_s = 1800;  // for one collective (a rank alive but slow: loading, rank 0's checkpoint)
 };
 
 struct TrainProgress {
