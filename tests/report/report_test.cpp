@@ -368,6 +368,15 @@ TEST(ReportMethods, SideBySideScoredAlikeAndStampedPerItem) {
   EXPECT_EQ(again.rendered, 1);
   EXPECT_EQ(again.skipped, 3);
 
+  // A damaged prediction file stops the report before any item, naming it.
+  const fs::path damaged = dir / "one" / "predictions" / "report" / "walk_b" / "lw.npz";
+  const std::string kept = slurp(damaged);
+  write_text_file(damaged.string(), "not a prediction");
+  o.out_dir = (dir / "damaged").string();
+  EXPECT_NE(error_of([&] { run_report(body(), o); }).find("walk_b/lw.npz"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "damaged"));
+  write_text_file(damaged.string(), kept);
+
   // A hole in a predictions folder stops the report before any work.
   fs::remove(dir / "one" / "predictions" / "report" / "walk_b" / "lw.npz");
   o.out_dir = (dir / "holed").string();

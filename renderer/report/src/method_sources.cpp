@@ -129,6 +129,13 @@ MethodSources::MethodSources(const BodyModel& body, const ReportOptions& o) : im
         if (missing > 0)
           throw InputError("method '" + method.name + "': no prediction " + first + ".npz|npy|pt" +
                            (missing > 1 ? " (and " + std::to_string(missing - 1) + " more of the report's items)" : ""));
+        // Each file read once now too (layout, frame count, plausible values): a bad one stops the report
+        // before any item is rendered, naming it.
+        for (const ReportSequence& s : o.sequences)
+          for (const LocationSet& c : o.combinations)
+            read_prediction_at_model_rate(prediction_path(method.path, s.key.empty() ? s.name : s.key, c.name()),
+                                          method.prediction_fps,
+                                          resampled_count(s.motion.frame_count(), s.motion.fps, kModelFps));
         break;
       }
     }
