@@ -191,8 +191,9 @@ void write_index(const std::vector<Item>& items, const std::vector<std::string>&
   h << "<h2>Methods</h2>\n<table><tr><th>method</th><th>input</th>";
   for (const char* n : {"1", "2", "3"}) h << "<th>MPJVE cm, " << n << " device" << (n[0] == '1' ? "" : "s") << "</th>";
   h << "</tr>\n";
+  const std::vector<ReportMethod> kinds = report_methods(o);
   for (std::size_t m = 0; m < methods.size(); ++m) {
-    const ReportMethod& method = report_methods(o)[m];
+    const ReportMethod& method = kinds[m];
     h << "<tr class=\"m" << m << "\"><td>" << html_escape(methods.size() > 1 ? methods[m] : o.label) << "</td><td>"
       << report_method_kind_name(method.kind) << "</td>";
     for (const char* n : {"1", "2", "3"}) {
