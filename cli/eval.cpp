@@ -77,7 +77,7 @@ void add_eval(CLI::App& app) {
   auto merge = std::make_shared<bool>(false);
   auto* shard_opt =
       add_shard_option(*cmd, *shard, "score this share of the motions (index mod N = K − 1) into OUT.parts/; the shard that completes the set writes OUT, byte for byte an unsharded run's (docs/scale.md)");
-  auto* merge_opt = cmd->add_flag("--merge", *merge,
+  cmd->add_flag("--merge", *merge,
                                   "Write OUT from the shards in OUT.parts/ (the same flags as the shards'; fails "
                                   "naming a shard that is missing or of another run)")
                         ->excludes(shard_opt);
@@ -85,7 +85,6 @@ void add_eval(CLI::App& app) {
     predictions_opt->excludes(flag);
     mean_opt->excludes(flag);
   }
-  (void)merge_opt;
   for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"}) {
     predictions_opt->excludes(flag);
     mean_opt->excludes(flag);

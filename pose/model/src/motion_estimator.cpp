@@ -39,7 +39,7 @@ Motion MotionEstimator::estimate(const ImuSequence& imu, LocationSet present, co
 }
 
 Motion MotionEstimator::frame_motion(const Motion& motion) const {
-  return model_.input_heading() == HeadingMode::calibrated ? face_forward_at_start(motion) : motion;
+  return framed_as(motion, model_.input_heading());
 }
 
 }  // namespace imuposer

@@ -46,4 +46,8 @@ Motion face_forward_at_start(const Motion& m) {
   return rotate_heading(m, -facing_angle(m, 0));
 }
 
+Motion framed_as(const Motion& motion, HeadingMode mode) {
+  return mode == HeadingMode::calibrated ? face_forward_at_start(motion) : motion;
+}
+
 }  // namespace imuposer

@@ -16,7 +16,7 @@ Pose mean_pose(const std::vector<std::string>& motion_files, HeadingMode heading
   long frames = 0;
   for (const std::string& file : motion_files) {
     const Motion recorded = read_amass_motion(file);
-    const Motion m = resample(heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded, kModelFps);
+    const Motion m = resample(framed_as(recorded, heading), kModelFps);
     for (const Pose& p : m.frames)
       for (int j = 0; j < kSmplJointCount; ++j) sum[j] += p.rotations[j];
     frames += m.frame_count();

@@ -118,7 +118,7 @@ EvalResults score_method(const BodyModel& body, const std::string& motions_dir, 
   for (const std::string& clip : clips) {
     const std::string seq = sequence_of(motions_dir, clip);
     const Motion recorded = read_amass_motion(clip);
-    const Motion framed = heading == HeadingMode::calibrated ? face_forward_at_start(recorded) : recorded;
+    const Motion framed = framed_as(recorded, heading);
     if (framed.frame_count() < 3) {  // as `eval` skips it
       done += static_cast<int>(combinations.size());
       continue;

@@ -11,6 +11,11 @@
 
 namespace imuposer {
 
+double overlay_unit(int height) {
+  const double r = height / 720.0;
+  return r >= 1 ? r : std::pow(r, 0.6);
+}
+
 LocationSet overlay_devices(const std::string& combination) {
   try {
     return parse_location_set(combination);
@@ -34,10 +39,7 @@ struct Compositor::Impl {
     if (surface) cairo_surface_destroy(surface);
   }
 
-  double unit() const {  // 1 at 720p; see the header
-    const double r = height / 720.0;
-    return r >= 1 ? r : std::pow(r, 0.6);
-  }
+  double unit() const { return overlay_unit(height); }
 
   void text(const std::string& s, double x, double y, double size, double r, double g, double b, double align = 0.0) {
     cairo_set_font_size(cr, size * unit());

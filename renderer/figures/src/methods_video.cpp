@@ -79,8 +79,7 @@ struct MethodsFrames::Impl {
       }
     }
     // Room above the bodies for the panels' two lines of text (~70 px at 720p, compositor.h's scale).
-    const double u = o.video.height >= 720 ? o.video.height / 720.0 : std::pow(o.video.height / 720.0, 0.6);
-    const double text = std::min(0.3, 72 * u / p.h);
+    const double text = std::min(0.3, 72 * overlay_unit(o.video.height) / p.h);
     all.hi.y() += (all.hi.y() - all.lo.y()) * text / (1 - text);
     camera = frame_view(o.video.view, all, static_cast<double>(p.w) / p.h);
   }

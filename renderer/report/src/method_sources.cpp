@@ -22,9 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Motion framed_as(const Motion& m, HeadingMode mode) {
-  return mode == HeadingMode::calibrated ? face_forward_at_start(m) : m;
-}
 
 }  // namespace
 

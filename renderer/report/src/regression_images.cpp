@@ -57,15 +57,19 @@ std::map<std::string, std::string> write_regression_images(const BodyModel& body
       Motion before = read_prediction_at_model_rate(was, kModelFps, truth.frame_count());
       Motion after = read_prediction_at_model_rate(is, kModelFps, truth.frame_count());
       const PoseErrors eb = pose_errors(body, before, truth), ea = pose_errors(body, after, truth);
+      bool better = false;  // this sequence holds a worse frame than those before it
       for (int f = 0; f < truth.frame_count(); ++f) {
         const double rise = ea.frame_mpjve_cm[f] - eb.frame_mpjve_cm[f];
         if (rise > worst.rise) {
-          worst.sequence = &s;
           worst.frame = f;
           worst.rise = rise;
-          worst.baseline = before;
-          worst.now = after;
+          better = true;
         }
+      }
+      if (better) {  // kept once per sequence, not per frame
+        worst.sequence = &s;
+        worst.baseline = std::move(before);
+        worst.now = std::move(after);
       }
     }
     if (!worst.sequence) continue;

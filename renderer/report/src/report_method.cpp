@@ -39,15 +39,13 @@ ReportMethod parse_report_method(const std::string& text) {
   const std::string rest = text.substr(eq + 1);
   const std::size_t colon = rest.find(':');
   const std::string kind = rest.substr(0, colon), path = colon == std::string::npos ? "" : rest.substr(colon + 1);
-  if (kind == "model") {
-    m.kind = ReportMethod::Kind::model;
-  } else if (kind == "predictions") {
-    m.kind = ReportMethod::Kind::predictions;
-  } else if (kind == "mean-pose") {
-    m.kind = ReportMethod::Kind::mean_pose;
-  } else {
-    throw OptionError("method", usage);
-  }
+  bool known = false;
+  for (const ReportMethod::Kind k : {ReportMethod::Kind::model, ReportMethod::Kind::predictions, ReportMethod::Kind::mean_pose})
+    if (kind == report_method_kind_name(k)) {
+      m.kind = k;
+      known = true;
+    }
+  if (!known) throw OptionError("method", usage);
   if (m.kind != ReportMethod::Kind::model && path.empty())
     throw OptionError("method", "\x1f '" + text + "': " + kind + " needs a folder (NAME=" + kind + ":DIR)");
   if (colon != std::string::npos && path.empty()) throw OptionError("method", usage);

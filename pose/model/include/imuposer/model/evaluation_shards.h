@@ -3,7 +3,8 @@
 // OUT.parts/shard-K-of-N.json: its per-motion records and the digest of the run's inputs (the model's weights
 // and metadata, the body, every motion's and recorded IMU file's path, size and modification time, the
 // combinations and the options that change a number). The shard that finds every one of the N files present
-// with its digest merges them (under OUT.parts/.merge.lock, so shards finishing together merge once), and
+// with its digest merges them (under OUT.parts/.merge.lock, so shards finishing together merge one after the
+// other, writing the same bytes), and
 // `--merge` with the same inputs does the same on demand: results.json is then byte for byte the one an
 // unsharded run writes (the records round-trip exactly through JSON; aggregation runs in motion order).
 // The parts stay (a merge can be repeated); remove OUT.parts when done.

@@ -25,5 +25,8 @@ Motion rotate_heading(const Motion& motion, double radians);
 double facing_angle(const Motion& motion, int frame = 0);
 // The motion turned so that frame 0 faces +Z (an empty motion is returned as it is).
 Motion face_forward_at_start(const Motion& motion);
+// A recorded motion framed as `mode` says: calibrated = face_forward_at_start, else as it is (random is a
+// training-time draw, not a framing: as it is).
+Motion framed_as(const Motion& motion, HeadingMode mode);
 
 }  // namespace imuposer

@@ -64,6 +64,10 @@ class Compositor {
   std::unique_ptr<Impl> impl_;
 };
 
+// The overlay's size unit for an image `height` pixels high (1 at 720p; see the header): what every length of
+// the overlay is a multiple of.
+double overlay_unit(int height);
+
 // The locations a combination name lights in the pictogram; none when `combination` names no location set.
 LocationSet overlay_devices(const std::string& combination);
 
