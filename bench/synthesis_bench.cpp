@@ -1,6 +1,11 @@
 // IMU synthesis throughput on one core: source frames per second through synthesize_imus (sites-only
 // skinning, acceleration, resampling to 25 Hz), beside the same positions taken from full-mesh
 // skinning in the same run. Target (issue 4): ≥ 1 million source frames/s per core.
+// Issue 32's augmentations, per use of one 5 s training window (125 frames at 25 Hz): tempo by resampling
+// the window's IMUs (change_tempo, what training does) against resynthesizing the window's 600 source
+// frames at the new tempo (what putting tempo in synth per window use would cost); placement on the
+// window; one proportioned body (drawn per sequence in synth). Training runs ~100 windows/s on one
+// core (docs/accuracy.md), i.e. ~10 ms a window: the summary gives each cost as a share of that.
 // Run: taskset -c 0 build/bin/synthesis_bench
 #include <benchmark/benchmark.h>
 
@@ -9,7 +14,10 @@
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/body/skinning.h"
 #include "imuposer/core/rotation.h"
+#include "imuposer/body/body_family.h"
 #include "imuposer/imu/imu_synthesis.h"
+#include "imuposer/imu/placement.h"
+#include "imuposer/imu/tempo.h"
 #include "summary_reporter.h"
 
 namespace {
@@ -64,7 +72,63 @@ void BM_FullMeshSitePositions(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * motion().frame_count());
 }
 
+// One window's source: 5 s of the motion at 120 Hz (600 frames), and its IMUs at 25 Hz.
+const Motion& window_motion() {
+  static const Motion m = [] {
+    Motion w = motion();
+    w.frames.resize(600);
+    return w;
+  }();
+  return m;
+}
+const ImuSequence& window_imus() {
+  static const ImuSequence s = synthesize_imus(body(), window_motion());
+  return s;
+}
+
+void BM_WindowTempoResampled(benchmark::State& state) {
+  for (auto _ : state) {
+    ImuSequence s = change_tempo(window_imus(), 1.25, 125);
+    benchmark::DoNotOptimize(s.acceleration.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_WindowTempoResynthesized(benchmark::State& state) {
+  Motion faster = window_motion();
+  faster.fps *= 1.25;
+  for (auto _ : state) {
+    ImuSequence s = synthesize_imus(body(), faster);
+    benchmark::DoNotOptimize(s.acceleration.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_WindowPlacement(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  const PlacementModel m = PlacementModel::defaults();
+  for (auto _ : state) {
+    ImuSequence s = window_imus();
+    apply_placement(s, draw_placement(m, rng));
+    benchmark::DoNotOptimize(s.acceleration.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ProportionedBody(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  for (auto _ : state) {
+    BodyModel b = proportioned_body(body(), draw_proportions(rng));
+    benchmark::DoNotOptimize(b.v_template.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 BENCHMARK(BM_SynthesizeImus)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WindowTempoResampled)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowTempoResynthesized)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowPlacement)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ProportionedBody)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FullMeshSitePositions)->Unit(benchmark::kMillisecond);
 
 }  // namespace
@@ -76,5 +140,15 @@ int main(int argc, char** argv) {
     std::printf(
         "\nsynthesis: %.2f M source frames/s (sites-only) vs %.3f M (full mesh) = %.0f x; target >= 1 M/s: %s\n",
         s / 1e6, f / 1e6, s / f, s >= 1e6 ? "met" : "MISSED");
+    const double resampled = 1e3 / r["BM_WindowTempoResampled"].counters["items_per_second"],
+                 resynthesized = 1e3 / r["BM_WindowTempoResynthesized"].counters["items_per_second"],
+                 placed = 1e3 / r["BM_WindowPlacement"].counters["items_per_second"],
+                 proportioned = 1e3 / r["BM_ProportionedBody"].counters["items_per_second"];
+    std::printf(
+        "augmentation per window use (ms): tempo resampled %.3f vs resynthesized %.3f (%.0f x); placement %.3f; "
+        "share of a ~10 ms training window: tempo %.1f %%, resynthesis %.1f %%, placement %.1f %%; "
+        "a proportioned body %.2f ms (once per sequence in synth)\n",
+        resampled, resynthesized, resynthesized / resampled, placed, resampled / 10 * 100, resynthesized / 10 * 100,
+        placed / 10 * 100, proportioned);
   });
 }

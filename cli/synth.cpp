@@ -1,5 +1,5 @@
 // `imuposer synth --motions DIR --out DIR [--imu DIR] [--body FILE] [--val-fraction F | --val-subjects A,B]
-// [--no-mirror]
+// [--no-mirror] [--bodies fixed|proportions|shapes]
 //                 [--heading calibrated|random|as-recorded] [--heading-error DEG] [--seed N] [--shard-frames N]
 //                 [--shard K/N | --merge]`
 #include <iostream>
@@ -42,15 +42,25 @@ void add_synth(CLI::App& app) {
       ->default_val(10);
   cmd->add_flag("--no-random-heading", *no_heading, "Same as --heading as-recorded (older spelling)")
       ->excludes(heading_option);
-  add_seed_option(*cmd, o->seed, "Seed of the split and the headings");
+  auto bodies = std::make_shared<std::string>("fixed");
+  cmd->add_option("--bodies", *bodies,
+                  "Body of each virtual sequence: fixed (the --body as given), proportions (its segment lengths "
+                  "and girth drawn per sequence) or shapes (betas drawn per sequence: SMPL or MakeHuman bodies); "
+                  "body_family.h gives the ranges")
+      ->default_val("fixed")
+      ->check(CLI::IsMember({"fixed", "proportions", "shapes"}));
+  add_seed_option(*cmd, o->seed, "Seed of the split, the headings and the bodies");
   cmd->add_option("--shard-frames", o->shard_frames, "Frames per shard before it is written")->default_val(100000);
   auto shard = std::make_shared<std::string>();
   auto* shard_opt =
       add_shard_option(*cmd, *shard, "make this share of the clips (index mod N = K − 1) into OUT/.synth-parts/; the shard that completes the set writes the dataset, byte for byte an unsharded run's (docs/scale.md)");
   cmd->add_flag("--merge", o->merge, "Write the dataset from the shards' parts (the same flags as the shards')")
       ->excludes(shard_opt);
-  cmd->callback([o, body_path, no_mirror, no_heading, heading, shard] {
+  cmd->callback([o, body_path, no_mirror, no_heading, heading, shard, bodies] {
     o->mirror = !*no_mirror;
+    o->bodies = parse_body_family(*bodies);
+    if (o->bodies != BodyFamily::fixed && !o->imu_dir.empty())
+      throw CLI::ValidationError("--bodies", "recorded IMUs (--imu) come from their wearer's body; --bodies is for virtual ones");
     if (!shard->empty()) parse_shard(*shard, o->shard, o->shards);
     o->heading = *no_heading ? HeadingMode::as_recorded : parse_heading_mode(*heading);
     const BodyModel body = load_body_or_default(*body_path);

@@ -1,9 +1,11 @@
 // `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
 //                 [--patience P] [--lr LR] [--lr-schedule constant|cosine] [--seed S] [--threads T] [--resume]
 //                 [--max-seconds S]
-//                 [--noise [--noise-model FILE.json]] [--meta EXTRA.json] [--body FILE]`
+//                 [--noise [--noise-model FILE.json]] [--placement] [--tempo LOW,HIGH] [--meta EXTRA.json]
+//                 [--body FILE]`
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <cstdlib>
@@ -98,6 +100,13 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--noise", o->noise, "Consumer-device noise augmentation (a device arrangement per window use)");
   cmd->add_option("--noise-model", *noise_model,
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
+  cmd->add_flag("--placement", o->placement,
+                "Device-placement augmentation: each window use moves and turns its devices on their limbs within "
+                "placement.h's bounds (docs/pose-model.md, \"Augmentations\")");
+  auto tempo = std::make_shared<std::string>();
+  cmd->add_option("--tempo", *tempo,
+                  "LOW,HIGH: tempo augmentation, each training window use played at a factor drawn log-uniformly in "
+                  "[LOW, HIGH] (e.g. 0.8,1.25; 0 < LOW <= 1 <= HIGH <= 4)");
   cmd->add_option("--dropout", o->architecture.dropout, "Dropout on the input (the paper's 0.2; 0 for runs that must "
                                                          "repeat exactly across rank counts)")
       ->default_val(0.2)
@@ -126,13 +135,25 @@ void add_train(CLI::App& app) {
       ->check(finite_range(1, 86400));
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
-  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule, world_opt] {
+  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule, world_opt, tempo] {
     check_output_file(o->out, "--out", /*streams_ok=*/false);  // before hours of training
     if (world_opt->count() == 0) from_slurm(*o);  // started by `srun --ntasks N`: Slurm says who is who
     if (o->rank >= o->world_size)
       throw CLI::ValidationError("--rank", std::to_string(o->rank) + ": a rank of " + std::to_string(o->world_size) +
                                                " processes is 0 … " + std::to_string(o->world_size - 1));
     if (o->world_size > 1 && o->master.empty()) throw CLI::ValidationError("--master", "HOST:PORT is needed with --world-size above 1");
+    if (!tempo->empty()) {
+      const std::size_t comma = tempo->find(',');
+      char* end = nullptr;
+      const std::string low = comma == std::string::npos ? "" : tempo->substr(0, comma),
+                        high = comma == std::string::npos ? "" : tempo->substr(comma + 1);
+      o->tempo_low = low.empty() ? NAN : std::strtod(low.c_str(), &end);
+      const bool low_ok = !low.empty() && end && *end == 0;
+      o->tempo_high = high.empty() ? NAN : std::strtod(high.c_str(), &end);
+      const bool high_ok = !high.empty() && end && *end == 0;
+      if (!low_ok || !high_ok || !(o->tempo_low > 0 && o->tempo_low <= 1 && o->tempo_high >= 1 && o->tempo_high <= 4))
+        throw CLI::ValidationError("--tempo", "'" + *tempo + "': expected LOW,HIGH with 0 < LOW <= 1 <= HIGH <= 4 (e.g. 0.8,1.25)");
+    }
     o->random_offsets = !*fixed_windows;
     o->lr_schedule = parse_schedule(*schedule);
     if (!noise_model->empty()) {

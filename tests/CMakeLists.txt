@@ -16,6 +16,7 @@ add_executable(imuposer_tests
   body/mesh_export_test.cpp
   body/pose_file_test.cpp
   body/procedural_body_test.cpp
+  body/body_family_test.cpp
   body/rigged_mesh_import_test.cpp
   body/skinning_test.cpp
   motion/heading_test.cpp
@@ -26,6 +27,8 @@ add_executable(imuposer_tests
   imu/device_noise_test.cpp
   imu/dip_imu_test.cpp
   imu/imu_synthesis_test.cpp
+  imu/tempo_test.cpp
+  imu/placement_test.cpp
   imu/training_data_test.cpp
   scoring/metrics_test.cpp
   scoring/model_input_test.cpp

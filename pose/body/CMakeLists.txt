@@ -14,6 +14,7 @@ imuposer_part(body
   src/surface_nets.cpp
   src/skinning_weights_diffusion.cpp
   src/procedural_body.cpp
+  src/body_family.cpp
   src/imu_site_placement.cpp
   src/rest_pose_alignment.cpp
   src/makehuman_import.cpp

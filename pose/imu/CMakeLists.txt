@@ -4,6 +4,8 @@ imuposer_part(imu
   src/device_model.cpp
   src/imu_synthesis.cpp
   src/device_noise.cpp
+  src/placement.cpp
+  src/tempo.cpp
   src/training_data.cpp
   src/imu_file.cpp
   src/dip_imu.cpp

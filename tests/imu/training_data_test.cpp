@@ -10,6 +10,7 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/npz.h"
 #include "imuposer/core/rotation.h"
+#include "imuposer/core/text_file.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/motion/heading.h"
@@ -95,6 +96,59 @@ TEST(TrainingData, SameSeedSameBytes) {
     const std::string a((std::istreambuf_iterator<char>(x)), {}), b((std::istreambuf_iterator<char>(y)), {});
     EXPECT_EQ(a, b) << e.path().filename();
   }
+}
+
+// --bodies proportions: each sequence on its own drawn body, recorded per sequence and in the manifest;
+// the same seed gives the same bytes; orientations and pose targets are the fixed body's, accelerations
+// not; --bodies shapes on a body without betas is refused before anything is written.
+TEST(TrainingData, DrawnBodiesChangeOnlyTheAccelerationsAndRepeatPerSeed) {
+  const auto dir = test::scratch_dir();
+  const fs::path motions = make_motions(dir);
+  const BodyModel body = load_default_body();
+  auto run = [&](const char* out, BodyFamily family) {
+    SynthOptions o;
+    o.motions_dir = motions.string();
+    o.out_dir = (dir / out).string();
+    o.seed = 5;
+    o.bodies = family;
+    synthesize_dataset(body, o);
+    return o;
+  };
+  run("fixed", BodyFamily::fixed);
+  run("a", BodyFamily::proportions);
+  run("b", BodyFamily::proportions);
+  const nlohmann::json manifest = nlohmann::json::parse(read_text_file((dir / "a" / "manifest.json").string(), "m"));
+  EXPECT_EQ(manifest["bodies"]["family"], "proportions");
+  EXPECT_EQ(manifest["bodies"]["seed"], 5);
+  for (const auto& e : fs::directory_iterator(dir / "a")) {
+    if (e.path().extension() != ".npz") continue;
+    std::ifstream x(e.path(), std::ios::binary), y(dir / "b" / e.path().filename(), std::ios::binary);
+    const std::string a((std::istreambuf_iterator<char>(x)), {}), b((std::istreambuf_iterator<char>(y)), {});
+    EXPECT_EQ(a, b) << e.path().filename();
+    const NpzArchive drawn = read_npz(e.path().string()), fixed = read_npz((dir / "fixed" / e.path().filename()).string());
+    EXPECT_EQ(drawn.at("ori").to_doubles(), fixed.at("ori").to_doubles());
+    EXPECT_EQ(drawn.at("pose").to_doubles(), fixed.at("pose").to_doubles());
+    const std::vector<double> da = drawn.at("acc").to_doubles(), fa = fixed.at("acc").to_doubles();
+    double diff = 0, norm = 0;
+    for (std::size_t i = 0; i < da.size(); ++i) diff += (da[i] - fa[i]) * (da[i] - fa[i]), norm += fa[i] * fa[i];
+    EXPECT_GT(std::sqrt(diff / norm), 0.005) << "the drawn bodies' lever arms change the accelerations";
+    EXPECT_LT(std::sqrt(diff / norm), 0.5);
+    const auto meta_bytes = drawn.at("meta").to_int64();
+    const std::string text(meta_bytes.begin(), meta_bytes.end());
+    for (const auto& q : nlohmann::json::parse(text)["sequences"]) {
+      const double stature = q["body"]["stature"].get<double>(), girth = q["body"]["girth"].get<double>();
+      EXPECT_GE(stature, 0.9);
+      EXPECT_LE(stature, 1.1);
+      EXPECT_GE(girth, 0.88);
+      EXPECT_LE(girth, 1.21);
+    }
+  }
+  SynthOptions shapes;
+  shapes.motions_dir = motions.string();
+  shapes.out_dir = (dir / "shapes").string();
+  shapes.bodies = BodyFamily::shapes;
+  EXPECT_NE(test::error_of([&] { synthesize_dataset(body, shapes); }).find("has no shape blend shapes"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "shapes" / "manifest.json"));
 }
 
 TEST(TrainingData, MirrorAndHeadingAreRigidAndReversible) {

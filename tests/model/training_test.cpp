@@ -117,6 +117,45 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
             std::string::npos);
 }
 
+// Placement and tempo augmentation (issue 32): seeded (two runs, the same weights), recorded in the
+// metadata, part of the checkpoint's options, and they change what is learned.
+TEST(Training, PlacementAndTempoAugmentationAreSeededAndRecorded) {
+  const fs::path dir = test::scratch_dir();
+  const SynthOptions so = two_subject_shards(dir);
+  auto options = [&](const std::string& name, bool placement, double low, double high) {
+    TrainOptions o = tiny_run(so, dir, name);
+    o.placement = placement;
+    o.tempo_low = low;
+    o.tempo_high = high;
+    return o;
+  };
+  auto train = [&](const std::string& name, bool placement, double low, double high) {
+    train_pose_model(test::default_body(), options(name, placement, low, high));
+    return PoseModel::load((dir / name).string());
+  };
+  const PoseModel a = train("a.npz", true, 0.8, 1.25), b = train("b.npz", true, 0.8, 1.25),
+                  clean = train("clean.npz", false, 1, 1), placed = train("placed.npz", true, 1, 1),
+                  tempo = train("tempo.npz", false, 0.8, 1.25);
+  const ModelMatrix in = test::random_model_input(30, 2);
+  EXPECT_EQ((a.predict_offline(in) - b.predict_offline(in)).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_GT((placed.predict_offline(in) - clean.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
+  EXPECT_GT((tempo.predict_offline(in) - clean.predict_offline(in)).cwiseAbs().maxCoeff(), 1e-4f);
+  const nlohmann::json meta = nlohmann::json::parse(a.metadata_json())["training"];
+  EXPECT_EQ(meta["tempo_augmentation"]["low"], 0.8);
+  EXPECT_EQ(meta["tempo_augmentation"]["high"], 1.25);
+  EXPECT_EQ(meta["placement_augmentation"]["lw"]["twist_deg"], 20.0);
+  const nlohmann::json plain = nlohmann::json::parse(clean.metadata_json())["training"];
+  EXPECT_FALSE(plain.contains("tempo_augmentation"));
+  EXPECT_FALSE(plain.contains("placement_augmentation"));
+  TrainOptions resume = options("clean.npz", true, 1, 1);
+  resume.resume = true;
+  resume.max_epochs = 3;
+  EXPECT_NE(error_of([&] { train_pose_model(test::default_body(), resume); }).find("was written with other options"),
+            std::string::npos);
+  TrainOptions bad = options("bad.npz", false, 1.1, 1.25);
+  EXPECT_THROW(train_pose_model(test::default_body(), bad), std::exception);
+}
+
 // The device-bone and joint-position loss weights change what is learned and are recorded (a negative
 // one is refused naming it); fine-tuning starts from the given
 // model (its architecture, not --hidden) and records it; calibrated shards make a calibrated model.

@@ -154,6 +154,9 @@ SynthPlan plan_synthesis(const BodyModel& body, const SynthOptions& o) {
   if (!(o.heading_error_deg >= 0 && o.heading_error_deg <= 180))
     throw OptionError("heading_error_deg", "\x1f must be in [0, 180]");
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards) throw OptionError("shard", "\x1f: K must be 1 … N");
+  if (o.bodies == BodyFamily::shapes && body.shape_count() == 0)
+    throw InputError("--bodies shapes: the body '" + body.name +
+                     "' has no shape blend shapes (betas); give an SMPL or MakeHuman body, or use --bodies proportions");
   SynthPlan p;
   p.recorded = !o.imu_dir.empty();
   p.mirror = o.mirror && !p.recorded;
@@ -190,10 +193,37 @@ SynthPlan plan_synthesis(const BodyModel& body, const SynthOptions& o) {
   d.text(std::string(p.recorded ? "recorded" : "virtual") + (p.mirror ? "/mirror" : "") + "/" +
          heading_mode_name(o.heading));
   d.number(o.heading_error_deg);
+  if (o.bodies != BodyFamily::fixed) d.text(std::string("bodies/") + body_family_name(o.bodies));
   d.bytes(&o.seed, sizeof o.seed);
   d.bytes(&o.shard_frames, sizeof o.shard_frames);
   p.digest = d.hex();
   return p;
+}
+
+// Synthesizes `seq` (already turned) on a body drawn from o.bodies for clip i's sequence `mirrored`, the
+// root's travel about its first frame scaled by the drawn body's leg length; returns what was drawn.
+nlohmann::ordered_json synthesize_on_drawn_body(const BodyModel& body, const SynthOptions& o, std::size_t i,
+                                                int mirrored, Motion seq, ImuSequence& imu) {
+  std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(i) * 1009ULL +
+                      static_cast<unsigned long long>(mirrored) + 0x5bd1e995ULL);
+  auto scale_travel = [&seq](double k) {
+    if (seq.frames.empty()) return;
+    const Eigen::Vector3d first = seq.frames[0].translation;
+    for (Pose& f : seq.frames) f.translation = first + k * (f.translation - first);
+  };
+  auto round3 = [](double x) { return std::round(x * 1000) / 1000; };
+  if (o.bodies == BodyFamily::proportions) {
+    const BodyProportions b = draw_proportions(rng);
+    scale_travel(b.stature * b.leg);
+    imu = synthesize_imus(proportioned_body(body, b), seq, kFps);
+    return {{"stature", round3(b.stature)}, {"arm", round3(b.arm)}, {"leg", round3(b.leg)}, {"girth", round3(b.girth)}};
+  }
+  seq.betas = draw_shape(body, rng);
+  scale_travel(leg_length_ratio(body, seq.betas));
+  imu = synthesize_imus(body, seq, kFps);
+  nlohmann::ordered_json betas = nlohmann::ordered_json::array();
+  for (Eigen::Index b = 0; b < seq.betas.size(); ++b) betas.push_back(round3(seq.betas[b]));
+  return {{"betas", betas}};
 }
 
 // Clip i's sequences (itself, then its mirror), or none for a clip under 3 frames. Its headings are drawn from a
@@ -216,17 +246,21 @@ std::optional<std::vector<SequenceFloats>> synthesize_clip(const BodyModel& body
     if (yaw != 0.0) seq = rotate_heading(seq, yaw);
     const Motion targets = resample(seq, kFps);
     ImuSequence imu;
+    nlohmann::ordered_json body_info;
     if (p.recorded) {
       imu = read_recorded_imus(o.imu_dir, o.motions_dir, path, kFps, targets.frame_count());
       turn_imus(imu, yaw);
-    } else {
+    } else if (o.bodies == BodyFamily::fixed) {
       imu = synthesize_imus(body, seq, kFps);
+    } else {
+      body_info = synthesize_on_drawn_body(body, o, i, mirrored, seq, imu);
     }
-    out.push_back(sequence_floats(imu, targets,
-                                  {{"source", fs::relative(p.clips[i], o.motions_dir).string()},
+    nlohmann::ordered_json info = {{"source", fs::relative(p.clips[i], o.motions_dir).string()},
                                    {"subject", p.subject_of(p.clips[i], o.motions_dir)},
                                    {"mirrored", mirrored == 1},
-                                   {"heading_deg", yaw * 180 / M_PI}}));
+                                   {"heading_deg", yaw * 180 / M_PI}};
+    if (!body_info.is_null()) info["body"] = body_info;
+    out.push_back(sequence_floats(imu, targets, info));
   }
   return out;
 }
@@ -444,6 +478,7 @@ SynthSummary synthesize_dataset(const BodyModel& body, const SynthOptions& o,
       {"imus", p.recorded ? "recorded" : "virtual"},
       {"heading", heading_mode_name(o.heading)},
       {"heading_error_deg", o.heading == HeadingMode::calibrated ? o.heading_error_deg : 0.0},
+      {"bodies", {{"family", body_family_name(p.recorded ? BodyFamily::fixed : o.bodies)}, {"seed", o.seed}}},
       {"inputs", p.digest}};
   // Commit: the previous manifest's shards, the finished shards moved into place, the new manifest,
   // then the previous shards the new manifest does not list.

@@ -22,6 +22,8 @@
 #include "imuposer/core/rotation.h"
 #include "imuposer/core/text_file.h"
 #include "imuposer/imu/device_model.h"
+#include "imuposer/imu/placement.h"
+#include "imuposer/imu/tempo.h"
 #include "pose_network.h"
 
 namespace imuposer {
@@ -108,6 +110,31 @@ TorchPose forward_kinematics_torch(const torch::Tensor& local, const torch::Tens
   return {torch::stack(pos, -2), torch::stack(sites, -3)};
 }
 
+// Pose targets of a window played at another tempo: each joint's rotation slerped between the two source
+// frames `at` names (through its 6D form), root-relative joint positions interpolated linearly.
+void tempo_targets(const Split& s, long start, const std::vector<TempoSample>& at, std::vector<float>& sixd,
+                   std::vector<float>& joints) {
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const long a = start + at[i].frame, b = at[i].u > 0 ? a + 1 : a;
+    const double u = at[i].u;
+    for (int j = 0; j < J; ++j) {
+      Eigen::Matrix<double, 6, 1> x, y;
+      for (int c = 0; c < 6; ++c) {
+        x[c] = s.sixd[static_cast<std::size_t>(a * kModelOutputWidth + 6 * j + c)];
+        y[c] = s.sixd[static_cast<std::size_t>(b * kModelOutputWidth + 6 * j + c)];
+      }
+      const Eigen::Matrix<double, 6, 1> r =
+          u > 0 ? matrix_to_6d(slerp(sixd_to_matrix(x), sixd_to_matrix(y), u)) : x;
+      for (int c = 0; c < 6; ++c) sixd[i * kModelOutputWidth + 6 * static_cast<std::size_t>(j) + c] = static_cast<float>(r[c]);
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t o = static_cast<std::size_t>(j) * 3 + static_cast<std::size_t>(c);
+        joints[i * J * 3 + o] = static_cast<float>((1 - u) * s.joints[static_cast<std::size_t>(a) * J * 3 + o] +
+                                                   u * s.joints[static_cast<std::size_t>(b) * J * 3 + o]);
+      }
+    }
+  }
+}
+
 struct Batch {
   torch::Tensor x, sixd, joints, mask;
   torch::Tensor devices;  // windows × 5: 1 where the window's combination has a device at the location
@@ -126,9 +153,27 @@ Batch slice_batch(const Batch& b, long first, long count) {
 // `rng` draws the combinations (and the noise); without it (validation) window w gets combination
 // w mod 24 and noise from a seed of its own.
 // `combo_of` (parallel to `order`), when given, names each use's combination instead of drawing it.
+// Augmentations of a window use beside noise (issue 32): with `placement`, the devices sit where
+// draw_placement puts them (validation: from a fixed per-window seed, as noise); tempo factors in
+// [tempo_low, tempo_high] (training only: validation keeps the recorded tempo). Off, a window is exactly
+// what it was before these existed (the same draws, the same floats).
+struct WindowAugmentation {
+  const NoiseModel* noise = nullptr;
+  const PlacementModel* placement = nullptr;
+  double tempo_low = 1, tempo_high = 1;
+};
+
+// The end of the sequence holding `frame`.
+long sequence_end(const Split& s, long frame) {
+  const auto it = std::upper_bound(s.sequences.begin(), s.sequences.end(), frame,
+                                   [](long f, const std::pair<long, long>& q) { return f < q.second; });
+  return it == s.sequences.end() ? s.frames() : it->second;
+}
+
 Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::size_t first, std::size_t count,
-                 const std::vector<LocationSet>& combos, std::mt19937_64* rng, const NoiseModel* noise,
+                 const std::vector<LocationSet>& combos, std::mt19937_64* rng, const WindowAugmentation& aug,
                  double acc_scale, unsigned long long seed, const std::vector<int>* combo_of = nullptr) {
+  const NoiseModel* noise = aug.noise;
   const int width = kModelWindowFrames;
   const auto n = static_cast<long>(count);
   Batch b;
@@ -139,13 +184,34 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
   b.devices = torch::zeros({n, kLocationCount});
   for (long k = 0; k < n; ++k) {
     const std::size_t w = order[first + static_cast<std::size_t>(k)];
-    const auto [start, len] = s.windows[w];
+    const auto [start, window_len] = s.windows[w];
+    int len = window_len;
     const LocationSet combo = combo_of
                                   ? combos[static_cast<std::size_t>((*combo_of)[first + static_cast<std::size_t>(k)])]
                               : rng ? combos[std::uniform_int_distribution<std::size_t>(0, combos.size() - 1)(*rng)]
                                     : combos[w % combos.size()];
+    const double tempo = rng ? draw_tempo(aug.tempo_low, aug.tempo_high, *rng) : 1.0;
+    std::vector<TempoSample> at;  // with a tempo ≠ 1: where each frame of the window reads the sequence
+    if (tempo != 1.0) {
+      at = tempo_samples(sequence_end(s, start) - start, width, tempo);
+      len = static_cast<int>(at.size());
+    }
     ModelMatrix in(width, kModelInputWidth);
-    in.topRows(len) = Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, len, kModelInputWidth);
+    if (tempo != 1.0 || aug.placement) {
+      const long src_len = tempo != 1.0 ? at.back().frame + (at.back().u > 0 ? 2 : 1) : len;
+      ImuSequence imu = imu_from_model_input(
+          Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, src_len, kModelInputWidth),
+          acc_scale);
+      if (tempo != 1.0) imu = change_tempo(imu, tempo, width);
+      if (aug.placement) {
+        std::mt19937_64 fixed(seed * 7919ULL + w + 0x9e3779b97f4a7c15ULL);
+        apply_placement(imu, draw_placement(*aug.placement, rng ? *rng : fixed));
+      }
+      in.topRows(len) = model_input(imu, LocationSet{0x1f}, acc_scale);
+    } else {
+      in.topRows(len) =
+          Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, len, kModelInputWidth);
+    }
     for (int r = len; r < width; ++r) {
       in.row(r) = in.row(len - 1);
       in.row(r).head(15).setZero();
@@ -160,10 +226,17 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
       mask_model_input(in, combo);
     }
     b.x[k].copy_(torch::from_blob(in.data(), {width, kModelInputWidth}, torch::kFloat32));
-    b.sixd[k].narrow(0, 0, len).copy_(torch::from_blob(const_cast<float*>(s.sixd.data() + start * kModelOutputWidth),
-                                                       {len, kModelOutputWidth}, torch::kFloat32));
-    b.joints[k].narrow(0, 0, len).copy_(
-        torch::from_blob(const_cast<float*>(s.joints.data() + start * J * 3), {len, J, 3}, torch::kFloat32));
+    if (tempo != 1.0) {
+      std::vector<float> sixd(static_cast<std::size_t>(len) * kModelOutputWidth), joints(static_cast<std::size_t>(len) * J * 3);
+      tempo_targets(s, start, at, sixd, joints);
+      b.sixd[k].narrow(0, 0, len).copy_(torch::from_blob(sixd.data(), {len, kModelOutputWidth}, torch::kFloat32));
+      b.joints[k].narrow(0, 0, len).copy_(torch::from_blob(joints.data(), {len, J, 3}, torch::kFloat32));
+    } else {
+      b.sixd[k].narrow(0, 0, len).copy_(torch::from_blob(
+          const_cast<float*>(s.sixd.data() + start * kModelOutputWidth), {len, kModelOutputWidth}, torch::kFloat32));
+      b.joints[k].narrow(0, 0, len).copy_(
+          torch::from_blob(const_cast<float*>(s.joints.data() + start * J * 3), {len, J, 3}, torch::kFloat32));
+    }
     if (len < width) {
       b.sixd[k]
           .narrow(0, len, width - len)
@@ -226,10 +299,23 @@ std::string options_digest(const TrainOptions& o) {
     << (o.device_bone_weight != 0 ? "bones" + digest_number(o.device_bone_weight) + "/" : "")
     << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
+    << (o.placement ? "placement/" : "")
+    << (o.tempo_low != 1 || o.tempo_high != 1 ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
     << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
+}
+
+// The placement bounds as the model's metadata records them (placement.h's units).
+nlohmann::ordered_json placement_json(const PlacementModel& m) {
+  nlohmann::ordered_json j;
+  for (int l = 0; l < kLocationCount; ++l) {
+    const PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
+    j[kLocationNames[static_cast<std::size_t>(l)]] = {
+        {"along_m", b.along_m}, {"across_m", b.across_m}, {"twist_deg", b.twist_deg}, {"tilt_deg", b.tilt_deg}};
+  }
+  return j;
 }
 
 // train_pose_model's state and its steps (see training.h).
@@ -346,6 +432,8 @@ class Trainer {
       throw OptionError("joint_position_weight", "\x1f must be a weight in [0, 1e6)");
     if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
       throw OptionError("combinations_per_window", "\x1f must be 1–24");
+    if (!(o_.tempo_low > 0 && o_.tempo_low <= 1 && o_.tempo_high >= 1 && o_.tempo_high <= 4))
+      throw OptionError("tempo", "\x1f must be LOW,HIGH with 0 < LOW ≤ 1 ≤ HIGH ≤ 4 (e.g. 0.8,1.25)");
     if (o_.world_size < 1) throw OptionError("world_size", "\x1f must be positive");
     if (o_.rank < 0 || o_.rank >= o_.world_size)
       throw OptionError("rank", "\x1f " + std::to_string(o_.rank) + ": a rank of " + std::to_string(o_.world_size) +
@@ -392,7 +480,10 @@ class Trainer {
     for (int j = 1; j < J; ++j)
       for (int c = 0; c < 3; ++c) offsets_[j][c] = static_cast<float>(rest(j, c) - rest(kSmplParents[j], c));
     combos_ = supported_combinations();
-    noise_ = o_.noise ? &o_.noise_model : nullptr;
+    augmentation_.noise = o_.noise ? &o_.noise_model : nullptr;
+    augmentation_.placement = o_.placement ? &o_.placement_model : nullptr;
+    augmentation_.tempo_low = o_.tempo_low;
+    augmentation_.tempo_high = o_.tempo_high;
     summary_.train_windows = static_cast<long>(train_.windows.size());
     summary_.val_windows = static_cast<long>(val_.windows.size());
     summary_.best_val_loss = HUGE_VAL;
@@ -457,7 +548,7 @@ class Trainer {
     for (std::size_t first = 0; first < order.size(); first += global) {
       const std::size_t count = std::min<std::size_t>(global, order.size() - first);
       // Every rank makes the whole batch (the same draws), then trains on its part of it.
-      const Batch b = make_batch(train_, order, first, count, combos_, &rng_, noise_, acc_scale_, o_.seed,
+      const Batch b = make_batch(train_, order, first, count, combos_, &rng_, augmentation_, acc_scale_, o_.seed,
                                  combo_of.empty() ? nullptr : &combo_of);
       optimizer_->zero_grad();
       double loss_value = 0;
@@ -501,7 +592,7 @@ class Trainer {
     for (std::size_t first = 0; first < order.size(); first += 256, ++batch_index) {
       if (batch_index % o_.world_size != o_.rank) continue;  // the ranks share the batches, then sum
       const std::size_t count = std::min<std::size_t>(256, order.size() - first);
-      const Batch b = make_batch(val_, order, first, count, combos_, nullptr, noise_, acc_scale_, o_.seed);
+      const Batch b = make_batch(val_, order, first, count, combos_, nullptr, augmentation_, acc_scale_, o_.seed);
       const double frames = b.mask.sum().item<double>();
       val_sum +=
           batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight).item<double>() * frames;
@@ -541,6 +632,9 @@ class Trainer {
     meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
     meta["training"]["joint_position_loss_weight"] = o_.joint_position_weight;
     meta["training"]["combinations_per_window"] = o_.combinations_per_window;
+    if (o_.placement) meta["training"]["placement_augmentation"] = placement_json(o_.placement_model);
+    if (o_.tempo_low != 1 || o_.tempo_high != 1)
+      meta["training"]["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
     meta["training"]["headings"] = heading_;
     if (!o_.finetune.empty()) {
       const auto base = nlohmann::ordered_json::parse(model_metadata_at_start_);
@@ -609,7 +703,7 @@ class Trainer {
   Split train_, val_;
   torch::Tensor offsets_;
   std::vector<LocationSet> combos_;
-  const NoiseModel* noise_ = nullptr;
+  WindowAugmentation augmentation_;
   TrainSummary summary_;
   int stale_ = 0, start_epoch_ = 0;
   double resumed_seconds_ = 0;

@@ -8,7 +8,7 @@
 // Shard `OUT/{train,val}_NNNN.npz`: acc (N,5,3) m/s² and ori (N,5,9) row-major rotations, in the
 // location order lw rw lp rp h; pose (N,72) axis-angle and trans (N,3) at 25 Hz; starts (S+1,) the
 // first frame of each sequence; meta (uint8 JSON: fps and per-sequence source, subject, mirrored,
-// heading_deg: the turn applied). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
+// heading_deg: the turn applied; body: the drawn body's proportions or betas, with a body family). OUT/manifest.json lists the shards, the subjects of each split, and the clips skipped
 // for having fewer than 3 frames (IMU synthesis takes a second difference; such a clip's subject
 // still counts in the split).
 //
@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "imuposer/body/body_family.h"
 #include "imuposer/body/body_model.h"
 #include "imuposer/motion/heading.h"
 #include "imuposer/motion/motion.h"
@@ -53,6 +54,11 @@ struct SynthOptions {
   // first frame, then by a uniform calibration error in ±heading_error_deg; random = by a uniform angle.
   HeadingMode heading = HeadingMode::calibrated;
   double heading_error_deg = 10;
+  // Each virtual sequence synthesized on its own body drawn from this family of the given body
+  // (body_family.h; issue 32), from a generator seeded by (seed, clip, mirrored) apart from the headings';
+  // the root's travel scaled with the drawn body's legs. fixed: every sequence on the body as given.
+  // Pose targets stay the motion's (the model predicts rotations). Not with recorded IMUs.
+  BodyFamily bodies = BodyFamily::fixed;
   unsigned long long seed = 0;  // split, headings and errors are drawn from it: same seed, same bytes
   long shard_frames = 100000;   // a shard is written once it holds this many frames
   // Sharded runs (issue 30): this run makes the clips whose index mod `shards` is `shard` − 1 into

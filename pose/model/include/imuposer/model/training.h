@@ -22,6 +22,7 @@
 
 #include "imuposer/body/body_model.h"
 #include "imuposer/imu/device_noise.h"
+#include "imuposer/imu/placement.h"
 #include "imuposer/model/pose_model.h"
 
 namespace imuposer {
@@ -63,6 +64,15 @@ struct TrainOptions {
   // windows get noise too, from a fixed per-window seed.
   bool noise = false;
   NoiseModel noise_model = NoiseModel::defaults();
+  // Placement augmentation (placement.h; issue 32): each window use draws where its devices sit on their
+  // limbs (offsets move the accelerations by the lever arm, mounting rotations turn the orientations),
+  // applied before noise; validation windows from a fixed per-window seed, as noise.
+  bool placement = false;
+  PlacementModel placement_model = PlacementModel::defaults();
+  // Tempo augmentation (tempo.h; issue 32): each training window use plays its motion at a factor drawn
+  // log-uniformly in [tempo_low, tempo_high] (accelerations × f², rotations and targets resampled);
+  // 1, 1: off. Validation keeps the recorded tempo. 0 < tempo_low ≤ 1 ≤ tempo_high ≤ 4.
+  double tempo_low = 1, tempo_high = 1;
   std::string metadata_json = "{}";  // extra metadata for the model file (training data, licence, …)
   // Data-parallel training (issue 30; PyTorch's c10d with Gloo): `world_size` processes, this one `rank`
   // (0 … world_size − 1), meeting at `master` (HOST:PORT, where rank 0 listens). Every rank draws the same
