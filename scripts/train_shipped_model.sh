@@ -49,29 +49,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 bin=${BIN:-build/bin/imuposer}  # BIN: a copy of the binaries, so that rebuilding does not touch a running stage
-data=../shared/data/mocap
-bandai=build/data/dataset/Bandai-Namco-Research-Motiondataset-2/data
-if [ -z "$open_only" ] && [ ! -d "$bandai" ]; then
-  echo "train_shipped_model.sh: $bandai is missing (scripts/setup.sh unpacks it; or pass --open-data-only)" >&2
-  exit 1
-fi
-mkdir -p "$work"
-if [ ! -f "$work/val_subjects" ]; then  # written last: an interrupted import starts again
-  rm -rf "$work/motions_all" "$work/bandai_all" "$work/motions_train" "$work/motions_test"
-  "$bin" motion import "$data" --out "$work/motions_all" >/dev/null
-  mkdir -p "$work/motions_train" "$work/motions_test"
-  for s in bd bk dg 001 002 003 005 006; do mv "$work/motions_all/$s" "$work/motions_train/"; done
-  for s in mm tr 007; do mv "$work/motions_all/$s" "$work/motions_test/"; done
-  val=006
-  if [ -z "$open_only" ]; then
-    "$bin" motion import "$bandai" --out "$work/bandai_all" >/dev/null
-    mkdir -p "$work/motions_train/bandai" "$work/motions_train/bandai_val"
-    find "$work/bandai_all" -name '*_00[123].npz' -exec mv -t "$work/motions_train/bandai_val/" {} +
-    find "$work/bandai_all" -name '*.npz' -exec mv -t "$work/motions_train/bandai/" {} +
-    val=006,bandai_val
-  fi
-  echo "$val" >"$work/val_subjects"
-fi
+BIN=$bin bash scripts/import_training_motions.sh "$work" ${open_only:+--open-data-only}
 val=$(cat "$work/val_subjects")
 if [ -z "$polish_from" ] && [ ! -f "$work/shards_train/manifest.json" ]; then  # stage 1's shards
   "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" \

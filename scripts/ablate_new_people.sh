@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Reproduces docs/accuracy.md's "New people" ablation (issue 32): the shipped default fine-tuned EPOCHS (12)
+# epochs with the learning rate falling from 3e-4 to 0 (cosine), device-bone loss 0.25, noise on, one core
+# each, under five recipes at equal compute —
+#   control    the same calibrated shards, no new variation (what more fine-tuning alone does)
+#   placement  + train --placement
+#   tempo      + train --tempo 0.8,1.25
+#   bodies     shards from synth --bodies proportions
+#   all        the three together
+# then scores each (and the default itself) offline, noise off, on the test actors (all, and HDM05 mm, tr,
+# CMU 7 apart) and on validation subject CMU 6: WORKDIR/runs/NAME/{test,test_mm,test_tr,test_007,val}.json.
+# Resumable: a finished step is skipped. About 25 minutes of training and 10 of evaluation per recipe on a
+# quiet core; LANES=2 runs two recipes at once.
+# Usage: bash scripts/ablate_new_people.sh WORKDIR [RECIPE ...]   (BIN, EPOCHS, LANES)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=${1:?usage: ablate_new_people.sh WORKDIR [control|placement|tempo|bodies|all ...]}
+shift
+recipes=("$@")
+[ ${#recipes[@]} -gt 0 ] || recipes=(control placement tempo bodies all)
+bin=${BIN:-build/bin/imuposer}
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+BIN=$bin bash scripts/import_training_motions.sh "$work"
+val=$(cat "$work/val_subjects")
+for family in fixed proportions; do
+  [ -f "$work/shards_$family/manifest.json" ] ||
+    "$bin" synth --motions "$work/motions_train" --out "$work/shards_$family" --val-subjects "$val" \
+      --heading calibrated --heading-error 10 --bodies "$family" >/dev/null
+done
+score() {  # MODEL OUTDIR
+  for s in mm tr 007; do
+    [ -f "$2/test_$s.json" ] || "$bin" eval --model "$1" --motions "$work/motions_test/$s" --out "$2/test_$s.json" >/dev/null
+  done
+  [ -f "$2/test.json" ] || "$bin" eval --model "$1" --motions "$work/motions_test" --out "$2/test.json" >/dev/null
+  [ -f "$2/val.json" ] || "$bin" eval --model "$1" --motions "$work/motions_train/006" --out "$2/val.json" >/dev/null
+}
+recipe() {  # NAME
+  local name=$1 out=$work/runs/$1 shards=$work/shards_fixed extra=()
+  case "$name" in
+    control) ;;
+    placement) extra=(--placement) ;;
+    tempo) extra=(--tempo 0.8,1.25) ;;
+    bodies) shards=$work/shards_proportions ;;
+    all) shards=$work/shards_proportions extra=(--placement --tempo 0.8,1.25) ;;
+    *) echo "ablate_new_people.sh: unknown recipe '$name' (control, placement, tempo, bodies, all)" >&2; return 2 ;;
+  esac
+  mkdir -p "$out"
+  if [ ! -f "$out/model.done" ]; then
+    local resume=()
+    [ -d "$out/model.npz.ckpt" ] && resume=(--resume)
+    "$bin" train --data "$shards" --out "$out/model.npz" --finetune assets/models/imuposer_default.npz \
+      --device-bone-loss 0.25 --batch-size 64 --threads 1 --patience 25 --seed 0 --noise --epochs "${EPOCHS:-12}" \
+      --lr-schedule cosine "${extra[@]}" "${resume[@]}" 2>"$out/train.log" >/dev/null
+    touch "$out/model.done"
+  fi
+  score "$out/model.npz" "$out"
+  echo "$name: $out"
+}
+mkdir -p "$work/runs/default"
+score assets/models/imuposer_default.npz "$work/runs/default"
+lanes=${LANES:-1}
+running=0
+for r in "${recipes[@]}"; do
+  recipe "$r" &
+  running=$((running + 1))
+  if [ "$running" -ge "$lanes" ]; then wait -n; running=$((running - 1)); fi
+done
+wait
