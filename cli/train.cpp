@@ -1,7 +1,7 @@
 // `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
 //                 [--patience P] [--lr LR] [--lr-schedule constant|cosine] [--seed S] [--threads T] [--resume]
 //                 [--max-seconds S]
-//                 [--noise [--noise-model FILE.json]] [--placement] [--tempo LOW,HIGH] [--meta EXTRA.json]
+//                 [--noise [--noise-model FILE.json]] [--placement [--placement-model FILE.json]] [--tempo LOW,HIGH] [--meta EXTRA.json]
 //                 [--body FILE]`
 #include <unistd.h>
 
@@ -103,6 +103,9 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--placement", o->placement,
                 "Device-placement augmentation: each window use moves and turns its devices on their limbs within "
                 "placement.h's bounds (docs/pose-model.md, \"Augmentations\")");
+  auto placement_model = std::make_shared<std::string>();
+  cmd->add_option("--placement-model", *placement_model,
+                  "Placement bounds per location (JSON; default: the built-in ones); implies --placement");
   auto tempo = std::make_shared<std::string>();
   cmd->add_option("--tempo", *tempo,
                   "LOW,HIGH: tempo augmentation, each training window use played at a factor drawn log-uniformly in "
@@ -135,7 +138,7 @@ void add_train(CLI::App& app) {
       ->check(finite_range(1, 86400));
   cmd->add_option("--meta", *meta_path, "JSON object merged into the model's metadata (training data, licence, ...)");
   add_body_option(*cmd, *body_path);
-  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule, world_opt, tempo] {
+  cmd->callback([o, body_path, meta_path, noise_model, fixed_windows, schedule, world_opt, tempo, placement_model] {
     check_output_file(o->out, "--out", /*streams_ok=*/false);  // before hours of training
     if (world_opt->count() == 0) from_slurm(*o);  // started by `srun --ntasks N`: Slurm says who is who
     if (o->rank >= o->world_size)
@@ -159,6 +162,10 @@ void add_train(CLI::App& app) {
     if (!noise_model->empty()) {
       o->noise_model = NoiseModel::from_json_file(*noise_model);
       o->noise = true;
+    }
+    if (!placement_model->empty()) {
+      o->placement_model = PlacementModel::from_json_file(*placement_model);
+      o->placement = true;
     }
     if (!meta_path->empty()) {
       o->metadata_json = read_text_file(*meta_path, "metadata (--meta)");

@@ -7,8 +7,9 @@
 #   tempo      + train --tempo 0.8,1.25
 #   bodies     shards from synth --bodies proportions
 #   all        the three together
-# then scores each (and the default itself) offline, noise off, on the test actors (all, and HDM05 mm, tr,
-# CMU 7 apart) and on validation subject CMU 6: WORKDIR/runs/NAME/{test,test_mm,test_tr,test_007,val}.json.
+# then scores each (and the default itself) offline, noise off, on the test actors (HDM05 mm, tr, CMU 7 apart;
+# the whole test set is their frame-weighted combination) and on validation motion (CMU 6; the 70 Bandai-Namco
+# validation clips numbered 001): WORKDIR/runs/NAME/{test_mm,test_tr,test_007,val,val_bandai}.json.
 # Resumable: a finished step is skipped. About 25 minutes of training and 10 of evaluation per recipe on a
 # quiet core; LANES=2 runs two recipes at once.
 # Usage: bash scripts/ablate_new_people.sh WORKDIR [RECIPE ...]   (BIN, EPOCHS, LANES)
@@ -22,6 +23,11 @@ bin=${BIN:-build/bin/imuposer}
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 BIN=$bin bash scripts/import_training_motions.sh "$work"
 val=$(cat "$work/val_subjects")
+if [ ! -d "$work/val_bandai001" ]; then  # the validation clips numbered 001 (links)
+  mkdir -p "$work/val_bandai001.tmp"
+  for f in "$work"/motions_train/bandai_val/*_001.npz; do [ -e "$f" ] && ln -sf "$(realpath "$f")" "$work/val_bandai001.tmp/"; done
+  mv "$work/val_bandai001.tmp" "$work/val_bandai001"
+fi
 for family in fixed proportions; do
   [ -f "$work/shards_$family/manifest.json" ] ||
     "$bin" synth --motions "$work/motions_train" --out "$work/shards_$family" --val-subjects "$val" \
@@ -31,8 +37,9 @@ score() {  # MODEL OUTDIR
   for s in mm tr 007; do
     [ -f "$2/test_$s.json" ] || "$bin" eval --model "$1" --motions "$work/motions_test/$s" --out "$2/test_$s.json" >/dev/null
   done
-  [ -f "$2/test.json" ] || "$bin" eval --model "$1" --motions "$work/motions_test" --out "$2/test.json" >/dev/null
   [ -f "$2/val.json" ] || "$bin" eval --model "$1" --motions "$work/motions_train/006" --out "$2/val.json" >/dev/null
+  [ -f "$2/val_bandai.json" ] ||
+    "$bin" eval --model "$1" --motions "$work/val_bandai001" --out "$2/val_bandai.json" >/dev/null
 }
 recipe() {  # NAME
   local name=$1 out=$work/runs/$1 shards=$work/shards_fixed extra=()

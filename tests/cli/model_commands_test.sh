@@ -29,6 +29,19 @@ check "train reports epochs" grep -qF "trained 2 epochs" "$tmp/train.out"
 "$bin" train --data "$tmp/shards" --out "$tmp/m.npz" --hidden 8 --batch-size 4 --epochs 3 --threads 1 --resume >"$tmp/resume.out" 2>/dev/null
 check "resume continues to epoch 3" grep -qF "trained 3 epochs" "$tmp/resume.out"
 
+# New people (issue 32): a body per sequence in synth, placement and tempo in training.
+"$bin" synth --motions "$tmp/motions" --out "$tmp/shards_people" --val-subjects b --bodies proportions >/dev/null 2>&1
+check "synth --bodies proportions records the family" grep -q '"family": "proportions"' "$tmp/shards_people/manifest.json"
+"$bin" train --data "$tmp/shards_people" --out "$tmp/people.npz" --hidden 8 --batch-size 4 --epochs 1 --threads 1 \
+  --placement --tempo 0.8,1.25 >/dev/null 2>&1
+check "train --placement --tempo" test -s "$tmp/people.npz"
+expect_exit "synth: an unknown body family" 2 "--bodies: tall not in" "$bin" synth --motions "$tmp/motions" --out "$tmp/x_shards" --bodies tall
+expect_exit "synth: shapes of a body without betas" 1 "has no shape blend shapes" "$bin" synth --motions "$tmp/motions" --out "$tmp/x_shards" --bodies shapes
+check "a refused synth wrote nothing" test ! -e "$tmp/x_shards/manifest.json"
+expect_exit "synth: drawn bodies for recorded IMUs" 2 "--bodies: recorded IMUs" "$bin" synth --motions "$tmp/motions" --imu "$tmp/motions" --out "$tmp/x_shards" --bodies proportions
+expect_exit "train: a tempo range not around 1" 2 "--tempo: '1.1,1.3'" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --tempo 1.1,1.3
+expect_exit "train: a tempo that is not LOW,HIGH" 2 "--tempo: '0.8'" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --tempo 0.8
+
 "$bin" predict --model "$tmp/m.npz" --motion "$tmp/motions/a/walk.npz" --combo lw_rp_h --out "$tmp/p.npz" >/dev/null
 check "predict --motion" test -s "$tmp/p.npz"
 "$bin" motion info "$tmp/p.npz" --json >"$tmp/p.json"

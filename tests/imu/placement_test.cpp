@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "imuposer/core/error.h"
 
 #include "imuposer/core/rotation.h"
 
@@ -85,6 +89,41 @@ TEST(Placement, TheLeverArmAddsTheCentripetalAccelerationAndTheMountTurnsTheDevi
     EXPECT_LT(rotation_angle_between(s.orientation[i][0], before.orientation[i][0] * p.mount[0]), 1e-12);
     EXPECT_EQ(s.acceleration[i][1], before.acceleration[i][1]);  // other locations keep theirs
   }
+}
+
+}  // namespace
+}  // namespace imuposer
+
+namespace imuposer {
+namespace {
+
+// A JSON file overrides the bounds it names (here: no rotations, offsets only) and keeps the others;
+// unknown locations or fields and negative values are one error naming the file and the field.
+TEST(Placement, JsonBoundsOverrideTheDefaultsAndBadOnesAreNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / "imuposer-test-placement-json";
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  };
+  const PlacementModel m = PlacementModel::from_json_file(write("ok.json", R"({"lw": {"twist_deg": 0, "tilt_deg": 0}})"));
+  EXPECT_EQ(m.bounds[0].twist_deg, 0.0);
+  EXPECT_EQ(m.bounds[0].along_m, PlacementModel::defaults().bounds[0].along_m);
+  EXPECT_EQ(m.bounds[1].twist_deg, PlacementModel::defaults().bounds[1].twist_deg);
+  auto error = [&](const std::string& text) {
+    try {
+      PlacementModel::from_json_file(write("bad.json", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(R"({"knee": {}})").find("bad.json:knee: unknown location"), std::string::npos);
+  EXPECT_NE(error(R"({"lw": {"twist": 1}})").find("bad.json:lw.twist: unknown placement bound"), std::string::npos);
+  EXPECT_NE(error(R"({"lw": {"along_m": -1}})").find("bad.json:lw.along_m: expected a number"), std::string::npos);
+  EXPECT_NE(error("[1]").find("expected an object"), std::string::npos);
+  EXPECT_NE(error("{").find("not valid JSON"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "imuposer/core/error.h"
+#include "imuposer/core/json_file.h"
+
 #include "imuposer/core/rotation.h"
 
 namespace imuposer {
@@ -21,6 +24,31 @@ PlacementModel PlacementModel::defaults() {
   PlacementModel m;
   const PlacementBounds wrist{0.04, 0.01, 20, 5}, pocket{0.05, 0.02, 15, 10}, head{0.01, 0.01, 10, 5};
   m.bounds = {wrist, wrist, pocket, pocket, head};
+  return m;
+}
+
+PlacementModel PlacementModel::from_json_file(const std::string& path) {
+  const nlohmann::json j = read_json_file(path, "placement model");
+  if (!j.is_object()) throw InputError(path + ": expected an object of locations (lw, rw, lp, rp, h)");
+  PlacementModel m = defaults();
+  for (const auto& [location, fields] : j.items()) {
+    int l = 0;
+    while (l < kLocationCount && location != kLocationNames[static_cast<std::size_t>(l)]) ++l;
+    if (l == kLocationCount) throw InputError(path + ":" + location + ": unknown location (expected lw, rw, lp, rp or h)");
+    if (!fields.is_object()) throw InputError(path + ":" + location + ": expected an object");
+    PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
+    const std::pair<const char*, double*> names[] = {
+        {"along_m", &b.along_m}, {"across_m", &b.across_m}, {"twist_deg", &b.twist_deg}, {"tilt_deg", &b.tilt_deg}};
+    for (const auto& [key, value] : fields.items()) {
+      double* field = nullptr;
+      for (const auto& [name, f] : names)
+        if (key == name) field = f;
+      if (!field) throw InputError(path + ":" + location + "." + key + ": unknown placement bound");
+      if (!value.is_number() || !(value.get<double>() >= 0) || value.get<double>() > 180)
+        throw InputError(path + ":" + location + "." + key + ": expected a number in [0, 180]");
+      *field = value.get<double>();
+    }
+  }
   return m;
 }
 

@@ -288,6 +288,17 @@ std::string digest_number(double w) {
   return b;
 }
 
+// The placement bounds as the model's metadata records them (placement.h's units).
+nlohmann::ordered_json placement_json(const PlacementModel& m) {
+  nlohmann::ordered_json j;
+  for (int l = 0; l < kLocationCount; ++l) {
+    const PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
+    j[kLocationNames[static_cast<std::size_t>(l)]] = {
+        {"along_m", b.along_m}, {"across_m", b.across_m}, {"twist_deg", b.twist_deg}, {"tilt_deg", b.tilt_deg}};
+  }
+  return j;
+}
+
 std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
@@ -299,23 +310,12 @@ std::string options_digest(const TrainOptions& o) {
     << (o.device_bone_weight != 0 ? "bones" + digest_number(o.device_bone_weight) + "/" : "")
     << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
-    << (o.placement ? "placement/" : "")
+    << (o.placement ? "placement" + placement_json(o.placement_model).dump() + "/" : "")
     << (o.tempo_low != 1 || o.tempo_high != 1 ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
     << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
-}
-
-// The placement bounds as the model's metadata records them (placement.h's units).
-nlohmann::ordered_json placement_json(const PlacementModel& m) {
-  nlohmann::ordered_json j;
-  for (int l = 0; l < kLocationCount; ++l) {
-    const PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
-    j[kLocationNames[static_cast<std::size_t>(l)]] = {
-        {"along_m", b.along_m}, {"across_m", b.across_m}, {"twist_deg", b.twist_deg}, {"tilt_deg", b.tilt_deg}};
-  }
-  return j;
 }
 
 // train_pose_model's state and its steps (see training.h).

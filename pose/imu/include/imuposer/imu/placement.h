@@ -38,6 +38,10 @@ struct PlacementModel {
   // Wrists: along ±4 cm, across ±1 cm, twist ±20°, tilt ±5°; pockets: along ±5 cm, across ±2 cm, twist
   // ±15°, tilt ±10°; head: ±1 cm, twist ±10° (about the vertical), tilt ±5°. The reasons are in the source.
   static PlacementModel defaults();
+  // {"lw": {"along_m": ..., "across_m": ..., "twist_deg": ..., "tilt_deg": ...}, "rw": {...}, ...}: missing
+  // locations and fields keep their defaults (e.g. every twist and tilt 0: offsets only). InputError naming
+  // the file and field for unknown names or negative values.
+  static PlacementModel from_json_file(const std::string& path);
 };
 
 struct Placement {
