@@ -2,6 +2,7 @@ add_executable(imuposer
   main.cpp
   body_info.cpp
   body_generate.cpp
+  body_proportions.cpp
   body_convert.cpp
   body_export.cpp
   snapshot.cpp

@@ -19,11 +19,14 @@ struct Command {
 };
 
 inline constexpr std::array kCommands = {
-    Command{"body", "Body models: inspect, generate, convert, export", Program::core},
+    Command{"body", "Body models: inspect, generate, convert, proportion, export", Program::core},
     Command{"body info", "Print a body model's sizes, joints, height and IMU sites", Program::core},
     Command{"body generate", "Generate the procedural default body (assets/bodies/default_body.npz)", Program::core},
     Command{"body convert",
             "Convert a MakeHuman folder, a rigged mesh (glTF/FBX/Collada) or SMPL's .pkl into a body model",
+            Program::core},
+    Command{"body proportions",
+            "Another person's build from a body: its segment lengths and girth scaled (what synth --bodies draws)",
             Program::core},
     Command{"body export", "Write a body (optionally posed) as a mesh with vertex colours, for MeshLab or Blender",
             Program::core},

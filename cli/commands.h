@@ -6,6 +6,7 @@ namespace imuposer::cli {
 
 void add_body_info(CLI::App& body);
 void add_body_generate(CLI::App& body);
+void add_body_proportions(CLI::App& body);
 void add_body_convert(CLI::App& body);
 void add_body_export(CLI::App& body);
 void add_snapshot(CLI::App& app);

@@ -1,5 +1,6 @@
 // `imuposer eval --motions DIR [--imu DIR] --out results.json [--model FILE] [--combos all|lw_rp_h,...] [--online]
-//                [--refine [--refine-smoothing W]] [--noise [--noise-model FILE.json] [--seed N]] [--batch N] [--body
+//                [--refine [--refine-smoothing W]] [--noise [--noise-model FILE.json]] [--placement [--placement-model
+//                FILE.json]] [--seed N] [--batch N] [--body
 //                FILE] [--record NAME] [--shard K/N | --merge]`
 #include <nlohmann/json.hpp>
 
@@ -62,7 +63,12 @@ void add_eval(CLI::App& app) {
   cmd->add_flag("--noise", o->noise, "Consumer-device noise on the synthesized IMUs (device_noise.h)");
   cmd->add_option("--noise-model", *noise_model,
                   "Noise budgets per device (JSON; default: the built-in ones); implies --noise");
-  add_seed_option(*cmd, o->seed, "Seed of the noise draws");
+  cmd->add_flag("--placement", o->placement,
+                "Devices moved and turned on their limbs (placement.h's bounds, drawn per sequence and combination)");
+  auto placement_model = std::make_shared<std::string>();
+  cmd->add_option("--placement-model", *placement_model,
+                  "Placement bounds per location (JSON, as train's); implies --placement");
+  add_seed_option(*cmd, o->seed, "Seed of the noise and placement draws");
   cmd->add_option("--batch", o->batch, "Online windows per forward pass")->default_val(64)->check(CLI::Range(1, 65536));
   add_body_option(*cmd, *body_path);
   cmd->add_option("--record", *record,
@@ -85,7 +91,8 @@ void add_eval(CLI::App& app) {
     predictions_opt->excludes(flag);
     mean_opt->excludes(flag);
   }
-  for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--record"}) {
+  for (const char* flag : {"--model", "--imu", "--online", "--refine", "--noise", "--noise-model", "--placement",
+                           "--placement-model", "--record"}) {
     predictions_opt->excludes(flag);
     mean_opt->excludes(flag);
   }
@@ -117,6 +124,10 @@ void add_eval(CLI::App& app) {
       if (!noise_model->empty()) {
         o->noise_model = NoiseModel::from_json_file(*noise_model);
         o->noise = true;
+      }
+      if (!placement_model->empty()) {
+        o->placement_model = PlacementModel::from_json_file(*placement_model);
+        o->placement = true;
       }
       const PoseModel model = PoseModel::load_or_default(*model_path);
       if (shard->empty() && !*merge) {

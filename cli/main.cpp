@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   imuposer::cli::add_body_info(*body);
   imuposer::cli::add_body_generate(*body);
   imuposer::cli::add_body_convert(*body);
+  imuposer::cli::add_body_proportions(*body);
   imuposer::cli::add_body_export(*body);
   imuposer::cli::add_snapshot(app);
   imuposer::cli::add_imgdiff(app);

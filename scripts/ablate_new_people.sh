@@ -4,21 +4,22 @@
 # each, under five recipes at equal compute —
 #   control    the same calibrated shards, no new variation (what more fine-tuning alone does)
 #   placement  + train --placement
+#   offsets    + train --placement-model with every twist and tilt 0 (the devices moved, not turned)
 #   tempo      + train --tempo 0.8,1.25
 #   bodies     shards from synth --bodies proportions
 #   all        the three together
 # then scores each (and the default itself) offline, noise off, on the test actors (HDM05 mm, tr, CMU 7 apart;
 # the whole test set is their frame-weighted combination) and on validation motion (CMU 6; the 70 Bandai-Namco
 # validation clips numbered 001): WORKDIR/runs/NAME/{test_mm,test_tr,test_007,val,val_bandai}.json.
-# Resumable: a finished step is skipped. About 25 minutes of training and 10 of evaluation per recipe on a
+# Prints the table (scripts/ablation_table.py). Resumable: a finished step is skipped. About 25 minutes of training and 10 of evaluation per recipe on a
 # quiet core; LANES=2 runs two recipes at once.
 # Usage: bash scripts/ablate_new_people.sh WORKDIR [RECIPE ...]   (BIN, EPOCHS, LANES)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-work=${1:?usage: ablate_new_people.sh WORKDIR [control|placement|tempo|bodies|all ...]}
+work=${1:?usage: ablate_new_people.sh WORKDIR [control|placement|offsets|tempo|bodies|all ...]}
 shift
 recipes=("$@")
-[ ${#recipes[@]} -gt 0 ] || recipes=(control placement tempo bodies all)
+[ ${#recipes[@]} -gt 0 ] || recipes=(control placement offsets tempo bodies all)
 bin=${BIN:-build/bin/imuposer}
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 BIN=$bin bash scripts/import_training_motions.sh "$work"
@@ -46,10 +47,13 @@ recipe() {  # NAME
   case "$name" in
     control) ;;
     placement) extra=(--placement) ;;
+    offsets)
+      echo '{"lw": {"twist_deg": 0, "tilt_deg": 0}, "rw": {"twist_deg": 0, "tilt_deg": 0}, "lp": {"twist_deg": 0, "tilt_deg": 0}, "rp": {"twist_deg": 0, "tilt_deg": 0}, "h": {"twist_deg": 0, "tilt_deg": 0}}' >"$work/offsets_only.json"
+      extra=(--placement-model "$work/offsets_only.json") ;;
     tempo) extra=(--tempo 0.8,1.25) ;;
     bodies) shards=$work/shards_proportions ;;
     all) shards=$work/shards_proportions extra=(--placement --tempo 0.8,1.25) ;;
-    *) echo "ablate_new_people.sh: unknown recipe '$name' (control, placement, tempo, bodies, all)" >&2; return 2 ;;
+    *) echo "ablate_new_people.sh: unknown recipe '$name' (control, placement, offsets, tempo, bodies, all)" >&2; return 2 ;;
   esac
   mkdir -p "$out"
   if [ ! -f "$out/model.done" ]; then
@@ -73,3 +77,4 @@ for r in "${recipes[@]}"; do
   if [ "$running" -ge "$lanes" ]; then wait -n; running=$((running - 1)); fi
 done
 wait
+python3 scripts/ablation_table.py "$work"

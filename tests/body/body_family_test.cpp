@@ -47,6 +47,7 @@ TEST(BodyFamily, ProportionedBodiesHaveTheDrawnSizes) {
   const BodyProportions p{1.08, 1.03, 0.97, 1.15};
   const BodyModel big = proportioned_body(body, p);
   EXPECT_NEAR(big.height() / body.height(), p.stature, 0.015);
+  EXPECT_NEAR(big.v_template.col(1).minCoeff(), body.v_template.col(1).minCoeff(), 1e-12);  // feet on the floor
   const Vertices j0 = body.rest_joints(), j1 = big.rest_joints();
   auto length = [](const Vertices& j, int a, int b) { return (j.row(a) - j.row(b)).norm(); };
   // Joints are regressed from the new skin: within 3 mm of the scaled segment.

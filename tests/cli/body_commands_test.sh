@@ -20,6 +20,18 @@ check "generate equals the shipped asset" cmp -s "$tmp/gen1.npz" "$src/assets/bo
 "$bin" body info --body "$tmp/gen1.npz" --json >"$tmp/info2.json"
 check "generated body reads back" grep -qF '"joints": 24' "$tmp/info2.json"
 
+# body proportions: another build, 1.08 × as tall (within 1.5 %), feet on the floor; bad factors are usage errors.
+"$bin" body proportions --stature 1.08 --girth 1.15 --out "$tmp/tall.npz" >/dev/null
+check "body proportions wrote a body" test -s "$tmp/tall.npz"
+"$bin" body info --body "$tmp/tall.npz" --json >"$tmp/tall.json"
+check "a proportioned body is taller by its stature factor" /usr/bin/python3 -c "
+import json, sys
+a, b = json.load(open('$tmp/info.json')), json.load(open('$tmp/tall.json'))
+sys.exit(0 if abs(b['height_m'] / a['height_m'] - 1.08) < 0.015 else 1)"
+expect_exit "body proportions: a factor out of range" 2 "--stature: '3' is not a number in [0.5, 2]" "$bin" body proportions --stature 3 --out "$tmp/x.npz"
+expect_exit "body proportions: a missing body" 1 "nope.npz" "$bin" body proportions --body "$tmp/nope.npz" --out "$tmp/x.npz"
+check "a refused proportions wrote nothing" test ! -e "$tmp/x.npz"
+
 # export in every format, rest and posed, rigged.
 for ext in ply obj glb; do
   "$bin" body export --pose "$src/samples/poses/bent.json" --out "$tmp/bent.$ext" >/dev/null
@@ -67,6 +79,6 @@ for c in body snapshot imgdiff combos motion synth train predict eval model rend
 done
 "$bin" predict --help >"$tmp/phelp.txt" 2>&1
 check "predict --help (from imuposer-model) has the table's description" grep -qF "Estimate full-body pose from IMUs" "$tmp/phelp.txt"
-check "--body reads the same everywhere" test "$( { "$bin" synth --help; "$bin" predict --help; "$bin" report --help; } 2>&1 | grep -- '--body' | sed 's/  */ /g' | sort -u | wc -l)" -eq 1
+check "--body reads the same everywhere" test "$( { "$bin" synth --help; "$bin" predict --help; "$bin" report --help; } 2>&1 | grep -- '--body TEXT' | sed 's/  */ /g' | sort -u | wc -l)" -eq 1
 
 finish

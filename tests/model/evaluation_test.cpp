@@ -2,6 +2,8 @@
 #include "imuposer/model/evaluation.h"
 
 #include <gtest/gtest.h>
+
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -21,8 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(Evaluation, NoiseIsSeededAndChangesTheErrors) {
-  const fs::path dir = test::scratch_dir();
+// A seeded draw on the test IMUs (noise, placement): switched on by `on`, it changes the errors, repeats
+// per seed and is recorded in results.json under `key`; returns the options, on, for further checks.
+EvalOptions expect_seeded_draw(const fs::path& dir, const std::function<void(EvalOptions&)>& on, const char* key) {
   fs::create_directories(dir / "test" / "s");
   write_amass_motion(test::walking_motion(240, 60, 0.3), (dir / "test" / "s" / "clip.npz").string());
   const PoseModel model({16, 2, 0.0}, 4);
@@ -30,17 +33,34 @@ TEST(Evaluation, NoiseIsSeededAndChangesTheErrors) {
   o.motions_dir = (dir / "test").string();
   o.combinations = {parse_location_set("lw_rp_h")};
   const EvalResults clean = evaluate_model(model, test::default_body(), o);
-  o.noise = true;
+  on(o);
   const EvalResults n1 = evaluate_model(model, test::default_body(), o),
                     n2 = evaluate_model(model, test::default_body(), o);
-  o.seed = 9;
-  const EvalResults n3 = evaluate_model(model, test::default_body(), o);
+  EvalOptions other = o;
+  other.seed = 9;
+  const EvalResults n3 = evaluate_model(model, test::default_body(), other);
   const auto mpjve = [](const EvalResults& r) { return r.combinations.at("lw_rp_h").mpjve_cm; };
   EXPECT_EQ(mpjve(n1), mpjve(n2));
   EXPECT_NE(mpjve(n1), mpjve(clean));
   EXPECT_NE(mpjve(n1), mpjve(n3));
-  EXPECT_TRUE(nlohmann::json::parse(results_json(n1))["noise"].get<bool>());
-  EXPECT_FALSE(nlohmann::json::parse(results_json(clean))["noise"].get<bool>());
+  EXPECT_TRUE(nlohmann::json::parse(results_json(n1))[key].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(results_json(clean)).value(key, false));
+  return o;
+}
+
+TEST(Evaluation, NoiseIsSeededAndChangesTheErrors) {
+  expect_seeded_draw(test::scratch_dir(), [](EvalOptions& o) { o.noise = true; }, "noise");
+}
+
+// eval --placement (issue 32): devices moved on their limbs, seeded per (clip, combination); absent from
+// results.json without it; refused for recorded IMUs.
+TEST(Evaluation, PlacementIsSeededChangesTheErrorsAndIsRecorded) {
+  const fs::path dir = test::scratch_dir();
+  EvalOptions o = expect_seeded_draw(dir, [](EvalOptions& e) { e.placement = true; }, "placement");
+  o.imu_dir = dir.string();
+  EXPECT_NE(test::error_of([&] { evaluate_model(PoseModel({16, 2, 0.0}, 4), test::default_body(), o); })
+                .find("placement is for virtual IMUs"),
+            std::string::npos);
 }
 
 // eval --imu: recorded IMUs at the motions' relative paths. IMUs recorded from a motion facing 40° off

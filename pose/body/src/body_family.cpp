@@ -79,6 +79,8 @@ BodyModel proportioned_body(const BodyModel& body, const BodyProportions& s) {
     }
     out.v_template.row(v) = y.transpose();
   }
+  // Its feet stay where the body's were (the pelvis rises with longer legs).
+  out.v_template.col(1).array() += body.v_template.col(1).minCoeff() - out.v_template.col(1).minCoeff();
   // Shape and pose blend shapes are offsets of the body as given: scaled by its overall size.
   out.shape_dirs *= s.stature;
   out.pose_dirs *= s.stature;

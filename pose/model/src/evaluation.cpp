@@ -23,6 +23,8 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
   if (o.combinations.empty()) throw InputError("no location combinations to evaluate");
   if (!o.imu_dir.empty() && o.noise)
     throw InputError("noise is for virtual IMUs: recorded IMUs (--imu) carry their devices' own");
+  if (!o.imu_dir.empty() && o.placement)
+    throw InputError("placement is for virtual IMUs: recorded IMUs (--imu) come from where their devices were");
   if (shards < 1 || shard < 1 || shard > shards) throw InputError("bad shard");
   require_distinct(o.combinations, "evaluation");
   const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement});
@@ -59,6 +61,10 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
     for (std::size_t k = 0; k < o.combinations.size(); ++k) {
       const LocationSet& c = o.combinations[k];
       ImuSequence seen = imu;
+      if (o.placement) {  // seeded per (clip, combination), apart from the noise
+        std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(i) * 1009ULL + k + 0x9e3779b97f4a7c15ULL);
+        apply_placement(seen, draw_placement(o.placement_model, rng));
+      }
       if (o.noise) {  // seeded per (clip, combination): every shard draws what one run draws
         std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(i) * 1009ULL + k);
         apply_device_noise(seen, draw_arrangement(c, rng), o.noise_model, rng);
@@ -79,6 +85,7 @@ EvalResults aggregate_clip_evaluations(const std::vector<ClipEvaluation>& clips,
   r.online = o.online;
   r.refined = o.refine;
   r.noise = o.noise;
+  r.placement = o.placement;
   r.recorded_imus = !o.imu_dir.empty();
   std::map<std::string, std::vector<PoseErrors>> per_combo;
   for (const ClipEvaluation& e : clips) {

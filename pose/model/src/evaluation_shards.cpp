@@ -62,6 +62,12 @@ std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const
     for (const double v : {static_cast<double>(o.refinement.iterations), o.refinement.prior_weight,
                            o.refinement.damping, o.refinement.smoothing_weight})
       d.number(v);
+  if (o.placement) {
+    d.text("placement");
+    d.bytes(&o.seed, sizeof o.seed);
+    for (const PlacementBounds& b : o.placement_model.bounds)
+      for (const double v : {b.along_m, b.across_m, b.twist_deg, b.tilt_deg}) d.number(v);
+  }
   if (o.noise) {
     d.text("noise");
     d.bytes(&o.seed, sizeof o.seed);

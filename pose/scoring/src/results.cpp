@@ -163,6 +163,7 @@ EvalResults parse_results_json(const std::string& text, const std::string& what)
   r.online = j.value("mode", std::string("offline")) == "online";
   r.refined = j.value("refined", false);
   r.noise = j.value("noise", false);
+  r.placement = j.value("placement", false);
   r.recorded_imus = j.value("imus", std::string("virtual")) == "recorded";
   if (j.contains("other_sets") && j["other_sets"].is_object())
     for (const auto& [k, v] : j["other_sets"].items()) r.other_sets[k] = from_json(v, what + ":other_sets." + k);
@@ -186,6 +187,7 @@ std::string results_json(const EvalResults& r) {
   j["mode"] = r.online ? "online" : "offline";
   j["refined"] = r.refined;
   j["noise"] = r.noise;
+  if (r.placement) j["placement"] = true;
   j["imus"] = r.recorded_imus ? "recorded" : "virtual";
   if (!r.other_sets.empty()) {
     j["other_sets"] = nlohmann::ordered_json::object();

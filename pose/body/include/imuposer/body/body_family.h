@@ -45,7 +45,8 @@ BodyProportions draw_proportions(std::mt19937_64& rng);
 // `body` with its segment lengths × stature (arms × arm, legs × leg as well) and every segment's
 // cross-section × stature × girth: each joint moves with its parent's scaled offset, each vertex with the
 // joints that skin it (v' = Σ_j w_vj (J'_j + A_j (v − J_j)), A_j scaling along joint j's bone and across it).
-// Joints are still the body's regressor applied to the new skin (within a few millimetres of J').
+// Joints are still the body's regressor applied to the new skin (within a few millimetres of J'); the
+// lowest vertex stays at the body's height (feet on its floor).
 // Needs SMPL's 24 joints (InputError otherwise).
 BodyModel proportioned_body(const BodyModel& body, const BodyProportions& proportions);
 

@@ -10,6 +10,7 @@
 
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/device_noise.h"
+#include "imuposer/imu/placement.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/scoring/refinement.h"
 #include "imuposer/scoring/results.h"
@@ -31,6 +32,11 @@ struct EvalOptions {
   // k, an arrangement giving k and its noise drawn from a generator seeded by (seed, i, k).
   bool noise = false;
   NoiseModel noise_model = NoiseModel::defaults();
+  // Device placement (placement.h; issue 32) on the synthesized IMUs, before the noise: for sequence i and
+  // combination k, a placement drawn from a generator seeded by (seed, i, k) apart from the noise's — how
+  // a model fares with devices worn off their sites.
+  bool placement = false;
+  PlacementModel placement_model = PlacementModel::defaults();
   unsigned long long seed = 0;
 };
 

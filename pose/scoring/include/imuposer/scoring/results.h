@@ -33,6 +33,7 @@ struct EvalResults {
   int sequences = 0;
   long frames = 0;  // per combination
   bool online = false, refined = false, noise = false;
+  bool placement = false;  // devices moved and turned on their limbs (eval --placement; results.json only when true)
   bool recorded_imus = false;  // scored on recorded IMUs (eval --imu), not virtual ones
 };
 
