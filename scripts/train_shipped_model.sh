@@ -26,6 +26,10 @@
 #   MAX_SECONDS (9000: a stage still running after 2.5 h of training, resumed time included, ends
 #   there with its best model so far — on a slow machine, fewer epochs than the recipe; the metadata
 #   records the epoch and seconds). Early stopping (patience 25 epochs) may end a stage sooner.
+#   New people (issue 32; measured not to pay on the test actors, docs/accuracy.md "New people", so off in
+#   the shipped recipe): BODIES (fixed; proportions: stages 2 and 3 on shards with a body drawn per
+#   sequence), PLACEMENT (0; 1: train --placement in stages 2 and 3), TEMPO (empty; e.g. 0.8,1.25: train
+#   --tempo in stages 2 and 3).
 # --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -55,10 +59,19 @@ if [ -z "$polish_from" ] && [ ! -f "$work/shards_train/manifest.json" ]; then  #
   "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" \
     --heading random
 fi
-if [ ! -f "$work/shards_calibrated/manifest.json" ]; then
-  "$bin" synth --motions "$work/motions_train" --out "$work/shards_calibrated" --val-subjects "$val" \
-    --heading calibrated --heading-error "${HEADING_ERROR:-10}"
+bodies=${BODIES:-fixed}
+calibrated=$work/shards_calibrated
+[ "$bodies" = fixed ] || calibrated=$work/shards_calibrated_$bodies
+if [ ! -f "$calibrated/manifest.json" ]; then
+  "$bin" synth --motions "$work/motions_train" --out "$calibrated" --val-subjects "$val" \
+    --heading calibrated --heading-error "${HEADING_ERROR:-10}" --bodies "$bodies"
 fi
+people=()  # stages 2 and 3
+[ "${PLACEMENT:-0}" = 1 ] && people+=(--placement)
+[ -n "${TEMPO:-}" ] && people+=(--tempo "$TEMPO")
+people_note=""
+[ "$bodies" = fixed ] || people_note="; stages 2 and 3 on a body drawn per sequence (synth --bodies $bodies)"
+[ ${#people[@]} -eq 0 ] || people_note="$people_note; stages 2 and 3 with train ${people[*]}"
 hdm05='HDM05: CC BY-SA 3.0 (M. Mueller et al., Documentation Mocap Database HDM05, Tech. Report CG-2007-2, Universitaet Bonn, 2007)'
 cmu='CMU: free for all uses (mocap.cs.cmu.edu, NSF EIA-0196217)'
 bn='Bandai-Namco Research Motiondataset-2: CC BY-NC 4.0 (M. Kobayashi et al., Motion Capture Dataset for Practical Use of AI-based Motion Editing and Stylization, arXiv:2306.08861, 2023)'
@@ -78,7 +91,7 @@ polish_note=""
 cat >"$work/meta.json" <<JSON
 {
   "training_data": {
-    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored; stage 1, base: random headings; stage 2, calibrated, and stage 3, polish (cosine learning rate): facing +Z at each clip's start within ±${HEADING_ERROR:-10} degrees)${polish_note}",
+    "source": "../shared/data/mocap imported with \`imuposer motion import\`, virtual IMUs from \`imuposer synth\` on the embedded procedural body (mirrored; stage 1, base: random headings; stage 2, calibrated, and stage 3, polish (cosine learning rate): facing +Z at each clip's start within ±${HEADING_ERROR:-10} degrees)${polish_note}${people_note}",
     "train": "$train_desc",
     "validation": "$val_desc",
     "test": "HDM05 actors mm, tr; CMU subject 7 (never trained on)",
@@ -102,13 +115,13 @@ fi
 if [ -z "$polish_from" ] && [ ! -f "$work/calibrated.done" ]; then
   cal_resume=""
   [ -n "$resume" ] && [ -d "$work/calibrated.npz.ckpt" ] && cal_resume=1
-  OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/calibrated.npz" \
-    --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${shared[@]}" --epochs "${CALIBRATED_EPOCHS:-46}" \
+  OPENBLAS_NUM_THREADS=1 "$bin" train --data "$calibrated" --out "$work/calibrated.npz" \
+    --finetune "$work/base.npz" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${shared[@]}" "${people[@]}" --epochs "${CALIBRATED_EPOCHS:-46}" \
     ${cal_resume:+--resume}
   touch "$work/calibrated.done"
 fi
 polish_resume=""
 [ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && polish_resume=1
-OPENBLAS_NUM_THREADS=1 "$bin" train --data "$work/shards_calibrated" --out "$work/imuposer_default.npz" \
-  --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" \
+OPENBLAS_NUM_THREADS=1 "$bin" train --data "$calibrated" --out "$work/imuposer_default.npz" \
+  --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" "${people[@]}" \
   ${polish_resume:+--resume}
