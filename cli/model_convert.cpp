@@ -1,7 +1,8 @@
-// `imuposer model convert [--model IN] --out OUT`: a model file (.npz) or TorchScript module (.pt,
+// `imuposer model convert [--model IN] [--meta EXTRA.json] --out OUT`: a model file (.npz) or TorchScript module (.pt,
 // .pth, .ts, .torchscript) to either form, by OUT's extension. TorchScript → .npz keeps the weights
 // under the official names with imuposer's metadata (so the Eigen path and refinement use them);
-// .npz → TorchScript gives a module torch.jit.load reads in Python.
+// .npz → TorchScript gives a module torch.jit.load reads in Python. `--meta EXTRA.json` (to .npz): its
+// top-level keys replace the model's (e.g. training_data and licence for weights trained without them).
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "common_options.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_extension.h"
+#include "imuposer/core/text_file.h"
 #include "imuposer/model/pose_model.h"
 
 namespace imuposer::cli {
@@ -22,14 +24,29 @@ void add_model_convert(CLI::App& model) {
   add_model_option(*cmd, *in, /*torchscript=*/true);
   cmd->add_option("--out", *out, "File to write: .npz (model file) or .pt/.pth/.ts/.torchscript (TorchScript)")
       ->required();
-  cmd->callback([in, out] {
+  auto extra = std::make_shared<std::string>();
+  cmd->add_option("--meta", *extra,
+                  "JSON object whose top-level keys replace the model's metadata (training_data, licence, ...; .npz only)");
+  cmd->callback([in, out, extra] {
     check_output_file(*out, "--out", /*streams_ok=*/false);
     const PoseModel m = PoseModel::load_or_default(*in);
     if (lower_extension(*out) == ".npz") {
       nlohmann::ordered_json meta = nlohmann::ordered_json::parse(m.metadata_json());
       if (m.is_torchscript()) meta["converted_from"] = in->empty() ? "the shipped model" : *in;
+      if (!extra->empty()) {
+        const std::string text = read_text_file(*extra, "metadata (--meta)");
+        nlohmann::ordered_json add;
+        try {
+          add = nlohmann::ordered_json::parse(text);
+        } catch (const nlohmann::json::exception& e) {
+          throw InputError(*extra + ": not valid JSON (" + std::string(e.what()) + ")");
+        }
+        if (!add.is_object()) throw InputError(*extra + ": expected a JSON object");
+        for (const auto& [k, v] : add.items()) meta[k] = v;
+      }
       m.save(*out, meta.dump());
     } else if (is_torchscript_path(*out)) {
+      if (!extra->empty()) throw CLI::ValidationError("--meta", "goes with an .npz --out (a TorchScript module keeps no metadata)");
       m.save_torchscript(*out);
     } else {
       throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");

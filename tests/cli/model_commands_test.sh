@@ -76,6 +76,17 @@ check "model convert → TorchScript" test -s "$tmp/m.pt"
 check "predict with a TorchScript module" test -s "$tmp/pt.npz"
 "$bin" model convert --model "$tmp/m.pt" --out "$tmp/back.npz" >/dev/null
 check "model convert → .npz" test -s "$tmp/back.npz"
+# model convert --meta: its top-level keys replace the model's, the weights and training record stay.
+echo '{"licence": "CC0 (a test)", "training_data": {"source": "two walks"}}' >"$tmp/extra_meta.json"
+"$bin" model convert --model "$tmp/m.npz" --meta "$tmp/extra_meta.json" --out "$tmp/meta.npz" >/dev/null
+/usr/bin/python3 -c "
+import json, sys, numpy as np
+a = json.loads(bytes(np.load('$tmp/m.npz')['meta']).decode()); b = json.loads(bytes(np.load('$tmp/meta.npz')['meta']).decode())
+sys.exit(0 if b['licence'] == 'CC0 (a test)' and b['training_data']['source'] == 'two walks' and b['training'] == a['training'] else 1)"
+check "model convert --meta merges the keys and keeps the training record" test $? -eq 0
+echo '[1]' >"$tmp/list_meta.json"
+expect_exit "model convert: --meta not an object" 1 "list_meta.json: expected a JSON object" "$bin" model convert --model "$tmp/m.npz" --meta "$tmp/list_meta.json" --out "$tmp/x.npz"
+expect_exit "model convert: --meta with TorchScript" 2 "--meta" "$bin" model convert --model "$tmp/m.npz" --meta "$tmp/extra_meta.json" --out "$tmp/x.pt"
 # A module exported from PyTorch as docs/pose-model.md says (Debian's python3-torch, installed by setup.sh).
 py=/usr/bin/python3
 if "$py" -c 'import torch, numpy' 2>/dev/null; then
