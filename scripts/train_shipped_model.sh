@@ -26,10 +26,11 @@
 #   MAX_SECONDS (9000: a stage still running after 2.5 h of training, resumed time included, ends
 #   there with its best model so far — on a slow machine, fewer epochs than the recipe; the metadata
 #   records the epoch and seconds). Early stopping (patience 25 epochs) may end a stage sooner.
-#   New people (issue 32; measured not to pay on the test actors, docs/accuracy.md "New people", so off in
-#   the shipped recipe): BODIES (fixed; proportions: stages 2 and 3 on shards with a body drawn per
-#   sequence), PLACEMENT (0; 1: train --placement in stages 2 and 3), TEMPO (empty; e.g. 0.8,1.25: train
-#   --tempo in stages 2 and 3).
+#   New people (issue 32, docs/accuracy.md "New people"): BODIES (fixed; proportions: stages 2 and 3 on
+#   shards with a body drawn per sequence), PLACEMENT (0; 1: train --placement in stages 2 and 3), TEMPO
+#   (empty; e.g. 0.8,1.25: train --tempo in stages 2 and 3). The shipped default is stage 3 polished with
+#   all three: BODIES=proportions PLACEMENT=1 TEMPO=0.8,1.25 POLISH_EPOCHS=12 THREADS=1 ... --polish-from
+#   STAGE3.npz (stages 1 and 2 were never trained with them, so they stay off by default).
 # --open-data-only trains on HDM05 (CC BY-SA 3.0) and CMU alone: the weights carry no non-commercial term.
 set -euo pipefail
 cd "$(dirname "$0")/.."
