@@ -7,7 +7,8 @@
 #   offsets    + train --placement-model with every twist and tilt 0 (the devices moved, not turned)
 #   tempo      + train --tempo 0.8,1.25
 #   bodies     shards from synth --bodies proportions
-#   all        the three together
+#   all        the three together (the shipped default)
+#   all_offsets  the three together, placement as offsets only
 # then scores each (and the default itself) offline, noise off, on the test actors (HDM05 mm, tr, CMU 7 apart;
 # the whole test set is their frame-weighted combination) and on validation motion (CMU 6; the 70 Bandai-Namco
 # validation clips numbered 001): WORKDIR/runs/NAME/{test_mm,test_tr,test_007,val,val_bandai}.json.
@@ -16,10 +17,10 @@
 # Usage: bash scripts/ablate_new_people.sh WORKDIR [RECIPE ...]   (BIN, EPOCHS, LANES)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-work=${1:?usage: ablate_new_people.sh WORKDIR [control|placement|offsets|tempo|bodies|all ...]}
+work=${1:?usage: ablate_new_people.sh WORKDIR [control|placement|offsets|tempo|bodies|all|all_offsets ...]}
 shift
 recipes=("$@")
-[ ${#recipes[@]} -gt 0 ] || recipes=(control placement offsets tempo bodies all)
+[ ${#recipes[@]} -gt 0 ] || recipes=(control placement offsets tempo bodies all all_offsets)
 bin=${BIN:-build/bin/imuposer}
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 BIN=$bin bash scripts/import_training_motions.sh "$work"
@@ -47,13 +48,12 @@ recipe() {  # NAME
   case "$name" in
     control) ;;
     placement) extra=(--placement) ;;
-    offsets)
-      echo '{"lw": {"twist_deg": 0, "tilt_deg": 0}, "rw": {"twist_deg": 0, "tilt_deg": 0}, "lp": {"twist_deg": 0, "tilt_deg": 0}, "rp": {"twist_deg": 0, "tilt_deg": 0}, "h": {"twist_deg": 0, "tilt_deg": 0}}' >"$work/offsets_only.json"
-      extra=(--placement-model "$work/offsets_only.json") ;;
+    offsets) extra=(--placement-model "$work/offsets_only.json") ;;
     tempo) extra=(--tempo 0.8,1.25) ;;
     bodies) shards=$work/shards_proportions ;;
     all) shards=$work/shards_proportions extra=(--placement --tempo 0.8,1.25) ;;
-    *) echo "ablate_new_people.sh: unknown recipe '$name' (control, placement, offsets, tempo, bodies, all)" >&2; return 2 ;;
+    all_offsets) shards=$work/shards_proportions extra=(--placement-model "$work/offsets_only.json" --tempo 0.8,1.25) ;;
+    *) echo "ablate_new_people.sh: unknown recipe '$name' (control, placement, offsets, tempo, bodies, all, all_offsets)" >&2; return 2 ;;
   esac
   mkdir -p "$out"
   if [ ! -f "$out/model.done" ]; then
@@ -67,6 +67,7 @@ recipe() {  # NAME
   score "$out/model.npz" "$out"
   echo "$name: $out"
 }
+echo '{"lw": {"twist_deg": 0, "tilt_deg": 0}, "rw": {"twist_deg": 0, "tilt_deg": 0}, "lp": {"twist_deg": 0, "tilt_deg": 0}, "rp": {"twist_deg": 0, "tilt_deg": 0}, "h": {"twist_deg": 0, "tilt_deg": 0}}' >"$work/offsets_only.json"
 mkdir -p "$work/runs/default"
 score assets/models/imuposer_default.npz "$work/runs/default"
 lanes=${LANES:-1}

@@ -35,7 +35,7 @@ def summary(combos):
 if __name__ == '__main__':
     if len(sys.argv) < 2: sys.exit('usage: ablation_table.py WORKDIR [NAME ...]')
     WORK = sys.argv[1]
-    runs = sys.argv[2:] or ['default', 'control', 'placement', 'offsets', 'tempo', 'bodies', 'all']
+    runs = sys.argv[2:] or ['default', 'control', 'placement', 'offsets', 'tempo', 'bodies', 'all', 'all_offsets']
     print('| run | test 1/2/3-device MPJVE cm | 1→3 gain cm (%) | device bones ° lw / rw / lp / rp / h | HDM05 mm | HDM05 tr | CMU 7 | validation: CMU 6 | Bandai-Namco 001 |')
     print('|---|---|---|---|---|---|---|---|---|')
     for n in runs:
