@@ -135,7 +135,8 @@ TEST(TrainingData, DrawnBodiesChangeOnlyTheAccelerationsAndRepeatPerSeed) {
     EXPECT_LT(std::sqrt(diff / norm), 0.5);
     const auto meta_bytes = drawn.at("meta").to_int64();
     const std::string text(meta_bytes.begin(), meta_bytes.end());
-    for (const auto& q : nlohmann::json::parse(text)["sequences"]) {
+    const nlohmann::json meta = nlohmann::json::parse(text);  // kept: a range-for over a temporary's member dangles
+    for (const auto& q : meta["sequences"]) {
       const double stature = q["body"]["stature"].get<double>(), girth = q["body"]["girth"].get<double>();
       EXPECT_GE(stature, 0.9);
       EXPECT_LE(stature, 1.1);
