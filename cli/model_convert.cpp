@@ -13,7 +13,7 @@
 #include "common_options.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_extension.h"
-#include "imuposer/core/text_file.h"
+#include "imuposer/core/json_file.h"
 #include "imuposer/model/pose_model.h"
 
 namespace imuposer::cli {
@@ -29,24 +29,19 @@ void add_model_convert(CLI::App& model) {
                   "JSON object whose top-level keys replace the model's metadata (training_data, licence, ...; .npz only)");
   cmd->callback([in, out, extra] {
     check_output_file(*out, "--out", /*streams_ok=*/false);
+    if (!extra->empty() && is_torchscript_path(*out))
+      throw CLI::ValidationError("--meta", "goes with an .npz --out (a TorchScript module keeps no metadata)");
     const PoseModel m = PoseModel::load_or_default(*in);
     if (lower_extension(*out) == ".npz") {
       nlohmann::ordered_json meta = nlohmann::ordered_json::parse(m.metadata_json());
       if (m.is_torchscript()) meta["converted_from"] = in->empty() ? "the shipped model" : *in;
       if (!extra->empty()) {
-        const std::string text = read_text_file(*extra, "metadata (--meta)");
-        nlohmann::ordered_json add;
-        try {
-          add = nlohmann::ordered_json::parse(text);
-        } catch (const nlohmann::json::exception& e) {
-          throw InputError(*extra + ": not valid JSON (" + std::string(e.what()) + ")");
-        }
+        const nlohmann::json add = read_json_file(*extra, "metadata (--meta)");
         if (!add.is_object()) throw InputError(*extra + ": expected a JSON object");
         for (const auto& [k, v] : add.items()) meta[k] = v;
       }
       m.save(*out, meta.dump());
     } else if (is_torchscript_path(*out)) {
-      if (!extra->empty()) throw CLI::ValidationError("--meta", "goes with an .npz --out (a TorchScript module keeps no metadata)");
       m.save_torchscript(*out);
     } else {
       throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");

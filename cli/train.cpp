@@ -5,7 +5,7 @@
 //                 [--body FILE]`
 #include <unistd.h>
 
-#include <cmath>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 #include <cstdlib>
@@ -18,6 +18,7 @@
 #include "imuposer/body/body_model_io.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/text_file.h"
+#include "imuposer/imu/tempo.h"
 #include "imuposer/model/training.h"
 
 namespace imuposer::cli {
@@ -147,15 +148,12 @@ void add_train(CLI::App& app) {
     if (o->world_size > 1 && o->master.empty()) throw CLI::ValidationError("--master", "HOST:PORT is needed with --world-size above 1");
     if (!tempo->empty()) {
       const std::size_t comma = tempo->find(',');
-      char* end = nullptr;
-      const std::string low = comma == std::string::npos ? "" : tempo->substr(0, comma),
-                        high = comma == std::string::npos ? "" : tempo->substr(comma + 1);
-      o->tempo_low = low.empty() ? NAN : std::strtod(low.c_str(), &end);
-      const bool low_ok = !low.empty() && end && *end == 0;
-      o->tempo_high = high.empty() ? NAN : std::strtod(high.c_str(), &end);
-      const bool high_ok = !high.empty() && end && *end == 0;
-      if (!low_ok || !high_ok || !(o->tempo_low > 0 && o->tempo_low <= 1 && o->tempo_high >= 1 && o->tempo_high <= 4))
+      const std::optional<double> low = comma == std::string::npos ? std::nullopt : parse_finite(tempo->substr(0, comma)),
+                                  high = comma == std::string::npos ? std::nullopt : parse_finite(tempo->substr(comma + 1));
+      if (!low || !high || !valid_tempo_range(*low, *high))
         throw CLI::ValidationError("--tempo", "'" + *tempo + "': expected LOW,HIGH with 0 < LOW <= 1 <= HIGH <= 4 (e.g. 0.8,1.25)");
+      o->tempo_low = *low;
+      o->tempo_high = *high;
     }
     o->random_offsets = !*fixed_windows;
     o->lr_schedule = parse_schedule(*schedule);

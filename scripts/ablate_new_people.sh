@@ -12,8 +12,9 @@
 # then scores each (and the default itself) offline, noise off, on the test actors (HDM05 mm, tr, CMU 7 apart;
 # the whole test set is their frame-weighted combination) and on validation motion (CMU 6; the 70 Bandai-Namco
 # validation clips numbered 001): WORKDIR/runs/NAME/{test_mm,test_tr,test_007,val,val_bandai}.json.
-# Prints the table (scripts/ablation_table.py). Resumable: a finished step is skipped. About 25 minutes of training and 10 of evaluation per recipe on a
-# quiet core; LANES=2 runs two recipes at once.
+# Prints the table (scripts/ablation_table.py). Resumable: a finished step is skipped. About 16 minutes of
+# training (12 epochs at ~110 windows/s) and 5–10 of evaluation per recipe on a quiet core; LANES=2 runs two
+# recipes at once.
 # Usage: bash scripts/ablate_new_people.sh WORKDIR [RECIPE ...]   (BIN, EPOCHS, LANES)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
@@ -13,29 +15,32 @@ namespace {
 
 // Every proportion stays in its documented range, the draws span it, and a seed repeats its bodies.
 TEST(BodyFamily, ProportionsStayInTheirRangesAndRepeatPerSeed) {
+  struct Range {
+    double BodyProportions::*field;
+    double lo, hi;
+  };
+  const Range ranges[] = {{&BodyProportions::stature, 0.90, 1.10},
+                          {&BodyProportions::arm, 0.96, 1.04},
+                          {&BodyProportions::leg, 0.96, 1.04},
+                          {&BodyProportions::girth, 0.88, 1.21}};
   std::mt19937_64 rng(7), again(7), other(8);
-  BodyProportions lo{10, 10, 10, 10}, hi{0, 0, 0, 0};
+  std::vector<BodyProportions> draws;
   for (int i = 0; i < 2000; ++i) {
-    const BodyProportions p = draw_proportions(rng), q = draw_proportions(again), r = draw_proportions(other);
-    EXPECT_EQ(p.stature, q.stature);
-    EXPECT_EQ(p.girth, q.girth);
-    if (i == 0) EXPECT_NE(p.stature, r.stature);
-    lo = {std::min(lo.stature, p.stature), std::min(lo.arm, p.arm), std::min(lo.leg, p.leg), std::min(lo.girth, p.girth)};
-    hi = {std::max(hi.stature, p.stature), std::max(hi.arm, p.arm), std::max(hi.leg, p.leg), std::max(hi.girth, p.girth)};
+    draws.push_back(draw_proportions(rng));
+    const BodyProportions q = draw_proportions(again), r = draw_proportions(other);
+    for (const Range& f : ranges) EXPECT_EQ(draws.back().*f.field, q.*f.field);
+    if (i == 0) EXPECT_NE(draws.back().stature, r.stature);
   }
-  EXPECT_GE(lo.stature, 0.90);
-  EXPECT_LE(hi.stature, 1.10);
-  EXPECT_GE(lo.arm, 0.96);
-  EXPECT_LE(hi.arm, 1.04);
-  EXPECT_GE(lo.leg, 0.96);
-  EXPECT_LE(hi.leg, 1.04);
-  EXPECT_GE(lo.girth, 0.88);
-  EXPECT_LE(hi.girth, 1.21);
-  // 2000 uniform draws come within 1 % of each end.
-  EXPECT_LT(lo.stature, 0.902);
-  EXPECT_GT(hi.stature, 1.098);
-  EXPECT_LT(lo.girth, 0.884);
-  EXPECT_GT(hi.girth, 1.206);
+  for (const Range& f : ranges) {
+    const auto [lo, hi] = std::minmax_element(draws.begin(), draws.end(), [&](const auto& x, const auto& y) {
+      return x.*f.field < y.*f.field;
+    });
+    EXPECT_GE((*lo).*f.field, f.lo);
+    EXPECT_LE((*hi).*f.field, f.hi);
+    // 2000 uniform draws come within 1 % of the range of each end.
+    EXPECT_LT((*lo).*f.field, f.lo + 0.01 * (f.hi - f.lo));
+    EXPECT_GT((*hi).*f.field, f.hi - 0.01 * (f.hi - f.lo));
+  }
 }
 
 // Unit proportions give the body back; a taller, longer-armed, heavier body is as tall, its forearm as

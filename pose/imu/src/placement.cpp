@@ -10,6 +10,12 @@
 namespace imuposer {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
+
+// A bound's name in JSON (from_json_file, json) and its field.
+constexpr std::pair<const char*, double PlacementBounds::*> kBoundFields[] = {{"along_m", &PlacementBounds::along_m},
+                                                                            {"across_m", &PlacementBounds::across_m},
+                                                                            {"twist_deg", &PlacementBounds::twist_deg},
+                                                                            {"tilt_deg", &PlacementBounds::tilt_deg}};
 }  // namespace
 
 // Bounds (design choices from how the devices are worn, not measured on people):
@@ -37,12 +43,10 @@ PlacementModel PlacementModel::from_json_file(const std::string& path) {
     if (l == kLocationCount) throw InputError(path + ":" + location + ": unknown location (expected lw, rw, lp, rp or h)");
     if (!fields.is_object()) throw InputError(path + ":" + location + ": expected an object");
     PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
-    const std::pair<const char*, double*> names[] = {
-        {"along_m", &b.along_m}, {"across_m", &b.across_m}, {"twist_deg", &b.twist_deg}, {"tilt_deg", &b.tilt_deg}};
     for (const auto& [key, value] : fields.items()) {
       double* field = nullptr;
-      for (const auto& [name, f] : names)
-        if (key == name) field = f;
+      for (const auto& [name, member] : kBoundFields)
+        if (key == name) field = &(b.*member);
       if (!field) throw InputError(path + ":" + location + "." + key + ": unknown placement bound");
       if (!value.is_number() || !(value.get<double>() >= 0) || value.get<double>() > 180)
         throw InputError(path + ":" + location + "." + key + ": expected a number in [0, 180]");
@@ -50,6 +54,15 @@ PlacementModel PlacementModel::from_json_file(const std::string& path) {
     }
   }
   return m;
+}
+
+std::string PlacementModel::json() const {
+  nlohmann::ordered_json j;
+  for (int l = 0; l < kLocationCount; ++l) {
+    nlohmann::ordered_json& loc = j[kLocationNames[static_cast<std::size_t>(l)]];
+    for (const auto& [name, member] : kBoundFields) loc[name] = bounds[static_cast<std::size_t>(l)].*member;
+  }
+  return j.dump();
 }
 
 Eigen::Vector3d limb_axis(Location location) {

@@ -43,6 +43,8 @@ ImuSequence change_tempo(const ImuSequence& imu, double factor, long wanted) {
   return out;
 }
 
+bool valid_tempo_range(double low, double high) { return low > 0 && low <= 1 && high >= 1 && high <= 4; }
+
 double draw_tempo(double low, double high, std::mt19937_64& rng) {
   if (low == 1 && high == 1) return 1;
   return std::exp(std::uniform_real_distribution<double>(std::log(low), std::log(high))(rng));

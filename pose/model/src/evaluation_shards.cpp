@@ -65,8 +65,7 @@ std::string eval_run_digest(const PoseModel& model, const BodyModel& body, const
   if (o.placement) {
     d.text("placement");
     d.bytes(&o.seed, sizeof o.seed);
-    for (const PlacementBounds& b : o.placement_model.bounds)
-      for (const double v : {b.along_m, b.across_m, b.twist_deg, b.tilt_deg}) d.number(v);
+    d.text(o.placement_model.json());
   }
   if (o.noise) {
     d.text("noise");

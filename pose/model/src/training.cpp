@@ -146,22 +146,25 @@ Batch slice_batch(const Batch& b, long first, long count) {
           b.mask.narrow(0, first, count), b.devices.narrow(0, first, count)};
 }
 
-// Windows of kModelWindowFrames frames; a shorter one (a sequence shorter than a window) is padded by
-// holding its last frame — zero acceleration, the same orientations and pose, as a body that stands
-// still — and its padding is left out of the loss. (Equal lengths avoid packed sequences, which cost
-// libtorch's CPU LSTM some 40× here.)
-// `rng` draws the combinations (and the noise); without it (validation) window w gets combination
-// w mod 24 and noise from a seed of its own.
-// `combo_of` (parallel to `order`), when given, names each use's combination instead of drawing it.
-// Augmentations of a window use beside noise (issue 32): with `placement`, the devices sit where
-// draw_placement puts them (validation: from a fixed per-window seed, as noise); tempo factors in
-// [tempo_low, tempo_high] (training only: validation keeps the recorded tempo). Off, a window is exactly
-// what it was before these existed (the same draws, the same floats).
+// What make_batch does to each window use's IMUs, in this order (issue 32 added the first two): tempo, a
+// factor drawn in [tempo_low, tempo_high] (training only: validation keeps the recorded tempo); placement,
+// the devices where draw_placement puts them; noise. Validation draws placement and noise from a fixed
+// per-window seed. All off, a window is the shard's rows as they are.
 struct WindowAugmentation {
   const NoiseModel* noise = nullptr;
   const PlacementModel* placement = nullptr;
   double tempo_low = 1, tempo_high = 1;
 };
+
+// Pads `imu` to `frames` by holding its last frame: zero acceleration, the same orientations (a body that
+// stands still; make_batch's padding).
+void hold_last_frame(ImuSequence& imu, int frames) {
+  while (imu.frame_count() < frames) {
+    imu.acceleration.push_back(imu.acceleration.back());
+    for (Eigen::Vector3d& a : imu.acceleration.back()) a.setZero();
+    imu.orientation.push_back(imu.orientation.back());
+  }
+}
 
 // The end of the sequence holding `frame`.
 long sequence_end(const Split& s, long frame) {
@@ -170,6 +173,13 @@ long sequence_end(const Split& s, long frame) {
   return it == s.sequences.end() ? s.frames() : it->second;
 }
 
+// Windows of kModelWindowFrames frames; a shorter one (a sequence shorter than a window) is padded by
+// holding its last frame — zero acceleration, the same orientations and pose, as a body that stands
+// still — and its padding is left out of the loss. (Equal lengths avoid packed sequences, which cost
+// libtorch's CPU LSTM some 40× here.)
+// `rng` draws the combinations and the augmentations; without it (validation) window w gets combination
+// w mod 24, no tempo, and placement and noise from seeds of its own.
+// `combo_of` (parallel to `order`), when given, names each use's combination instead of drawing it.
 Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::size_t first, std::size_t count,
                  const std::vector<LocationSet>& combos, std::mt19937_64* rng, const WindowAugmentation& aug,
                  double acc_scale, unsigned long long seed, const std::vector<int>* combo_of = nullptr) {
@@ -196,34 +206,27 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
       at = tempo_samples(sequence_end(s, start) - start, width, tempo);
       len = static_cast<int>(at.size());
     }
+    const long src_len = tempo != 1.0 ? at.back().frame + (at.back().u > 0 ? 2 : 1) : len;
+    const Eigen::Map<const ModelMatrix> rows(s.input.data() + start * kModelInputWidth, src_len, kModelInputWidth);
     ModelMatrix in(width, kModelInputWidth);
-    if (tempo != 1.0 || aug.placement) {
-      const long src_len = tempo != 1.0 ? at.back().frame + (at.back().u > 0 ? 2 : 1) : len;
-      ImuSequence imu = imu_from_model_input(
-          Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, src_len, kModelInputWidth),
-          acc_scale);
-      if (tempo != 1.0) imu = change_tempo(imu, tempo, width);
-      if (aug.placement) {
-        std::mt19937_64 fixed(seed * 7919ULL + w + 0x9e3779b97f4a7c15ULL);
-        apply_placement(imu, draw_placement(*aug.placement, rng ? *rng : fixed));
+    if (!noise && !aug.placement && tempo == 1.0) {
+      in.topRows(len) = rows;
+      for (int r = len; r < width; ++r) {
+        in.row(r) = in.row(len - 1);
+        in.row(r).head(15).setZero();
       }
-      in.topRows(len) = model_input(imu, LocationSet{0x1f}, acc_scale);
-    } else {
-      in.topRows(len) =
-          Eigen::Map<const ModelMatrix>(s.input.data() + start * kModelInputWidth, len, kModelInputWidth);
-    }
-    for (int r = len; r < width; ++r) {
-      in.row(r) = in.row(len - 1);
-      in.row(r).head(15).setZero();
-    }
-    if (noise) {
-      std::mt19937_64 fixed(seed * 7919ULL + w);
-      std::mt19937_64& r = rng ? *rng : fixed;
-      ImuSequence imu = imu_from_model_input(in, acc_scale);
-      apply_device_noise(imu, draw_arrangement(combo, r), *noise, r);
-      in = model_input(imu, combo, acc_scale);
-    } else {
       mask_model_input(in, combo);
+    } else {  // through the IMUs once: tempo, placement, padding, noise, then the combination's input
+      std::mt19937_64 fixed(seed * 7919ULL + w), fixed_placement(seed * 7919ULL + w + 0x9e3779b97f4a7c15ULL);
+      ImuSequence imu = imu_from_model_input(rows, acc_scale);
+      if (tempo != 1.0) imu = change_tempo(imu, tempo, width);
+      if (aug.placement) apply_placement(imu, draw_placement(*aug.placement, rng ? *rng : fixed_placement));
+      hold_last_frame(imu, width);
+      if (noise) {
+        std::mt19937_64& r = rng ? *rng : fixed;
+        apply_device_noise(imu, draw_arrangement(combo, r), *noise, r);
+      }
+      in = model_input(imu, combo, acc_scale);
     }
     b.x[k].copy_(torch::from_blob(in.data(), {width, kModelInputWidth}, torch::kFloat32));
     if (tempo != 1.0) {
@@ -288,17 +291,6 @@ std::string digest_number(double w) {
   return b;
 }
 
-// The placement bounds as the model's metadata records them (placement.h's units).
-nlohmann::ordered_json placement_json(const PlacementModel& m) {
-  nlohmann::ordered_json j;
-  for (int l = 0; l < kLocationCount; ++l) {
-    const PlacementBounds& b = m.bounds[static_cast<std::size_t>(l)];
-    j[kLocationNames[static_cast<std::size_t>(l)]] = {
-        {"along_m", b.along_m}, {"across_m", b.across_m}, {"twist_deg", b.twist_deg}, {"tilt_deg", b.tilt_deg}};
-  }
-  return j;
-}
-
 std::string options_digest(const TrainOptions& o) {
   std::ostringstream s;
   s << o.architecture.hidden << "/" << o.architecture.layers << "/" << o.architecture.dropout << "/" << o.batch_size
@@ -310,7 +302,7 @@ std::string options_digest(const TrainOptions& o) {
     << (o.device_bone_weight != 0 ? "bones" + digest_number(o.device_bone_weight) + "/" : "")
     << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
-    << (o.placement ? "placement" + placement_json(o.placement_model).dump() + "/" : "")
+    << (o.placement ? "placement" + o.placement_model.json() + "/" : "")
     << (o.tempo_low != 1 || o.tempo_high != 1 ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
@@ -432,7 +424,7 @@ class Trainer {
       throw OptionError("joint_position_weight", "\x1f must be a weight in [0, 1e6)");
     if (o_.combinations_per_window < 1 || o_.combinations_per_window > 24)
       throw OptionError("combinations_per_window", "\x1f must be 1–24");
-    if (!(o_.tempo_low > 0 && o_.tempo_low <= 1 && o_.tempo_high >= 1 && o_.tempo_high <= 4))
+    if (!valid_tempo_range(o_.tempo_low, o_.tempo_high))
       throw OptionError("tempo", "\x1f must be LOW,HIGH with 0 < LOW ≤ 1 ≤ HIGH ≤ 4 (e.g. 0.8,1.25)");
     if (o_.world_size < 1) throw OptionError("world_size", "\x1f must be positive");
     if (o_.rank < 0 || o_.rank >= o_.world_size)
@@ -632,7 +624,7 @@ class Trainer {
     meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
     meta["training"]["joint_position_loss_weight"] = o_.joint_position_weight;
     meta["training"]["combinations_per_window"] = o_.combinations_per_window;
-    if (o_.placement) meta["training"]["placement_augmentation"] = placement_json(o_.placement_model);
+    if (o_.placement) meta["training"]["placement_augmentation"] = nlohmann::ordered_json::parse(o_.placement_model.json());
     if (o_.tempo_low != 1 || o_.tempo_high != 1)
       meta["training"]["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
     meta["training"]["headings"] = heading_;

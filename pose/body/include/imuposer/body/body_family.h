@@ -6,9 +6,8 @@
 //   procedural body's 1.70 m, 1.53–1.87 m, from about the 5th percentile of women (≈ 152 cm) to the 95th of
 //   men (≈ 187 cm) in ANSUR II (Gordon et al., "2012 Anthropometric Survey of U.S. Army Personnel", 2014;
 //   means about 163 cm for women and 176 cm for men). Arm and leg length beyond stature × U[0.96, 1.04]:
-//   limbs per stature differ by a few per cent between adults of one height (the relative limb lengths of
-//   the tables in Pheasant & Haslegrave, "Bodyspace", 3rd ed., 2006); ±4 % is this project's choice, not
-//   a fitted range. Girth (every segment's cross-section, not its length)
+//   adults of one height differ in limb length by a few per cent; ±4 % is this project's assumption, not a
+//   range fitted to a survey. Girth (every segment's cross-section, not its length)
 //   × U[0.88, 1.21]: a circumference grows about as √BMI at one height, and BMI 18.5–35 against 24 gives
 //   √(18.5/24) ≈ 0.88 to √(35/24) ≈ 1.21.
 // - shapes (a body with shape blend shapes): betas drawn per sequence. An SMPL-family body (unnamed betas,

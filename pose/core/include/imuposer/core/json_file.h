@@ -1,4 +1,4 @@
-// Reading a JSON file with errors that name it (internal to the pose library).
+// Reading a JSON file with errors that name it (the pose library and the programs).
 #pragma once
 #include <nlohmann/json.hpp>
 

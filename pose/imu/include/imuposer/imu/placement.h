@@ -42,6 +42,8 @@ struct PlacementModel {
   // locations and fields keep their defaults (e.g. every twist and tilt 0: offsets only). InputError naming
   // the file and field for unknown names or negative values.
   static PlacementModel from_json_file(const std::string& path);
+  // The bounds in from_json_file's form, every location and field (for metadata and digests).
+  std::string json() const;
 };
 
 struct Placement {

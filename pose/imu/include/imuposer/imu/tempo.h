@@ -3,8 +3,8 @@
 // (frames at the same rate). Positions p'(t) = p(f t), so free acceleration scales with f²
 // (a'(t) = f² a(f t)); orientations and poses are the source's, sampled at the new times (slerp).
 // Applied in the training loop to the shards' 25 Hz IMUs (docs/pose-model.md, "Augmentations" measures the
-// cost against resynthesizing); the synthesis's moving average then spans 5 / f output frames of the new
-// motion instead of 5, a difference within 20 % of a 0.2 s smoothing for f in 0.8–1.25.
+// cost against resynthesizing); the synthesis's 5-frame moving average then spans 5 / f frames of the new
+// motion (6.25 at f = 0.8, 4 at 1.25) instead of 5.
 #pragma once
 #include <random>
 #include <vector>
@@ -26,6 +26,9 @@ std::vector<TempoSample> tempo_samples(long available, long wanted, double facto
 // `imu` played `factor` times as fast, at most `wanted` frames (−1: as many as it holds): acceleration
 // interpolated linearly and scaled by factor², orientations slerped, positions interpolated; same fps.
 ImuSequence change_tempo(const ImuSequence& imu, double factor, long wanted = -1);
+
+// A tempo range training takes: 0 < low ≤ 1 ≤ high ≤ 4 (NaN: false).
+bool valid_tempo_range(double low, double high);
 
 // The factor of one window use: log-uniform in [low, high] (so f and 1/f are equally likely when
 // low = 1/high); exactly 1 when low = high = 1, with no draw.

@@ -50,7 +50,8 @@ void compute_device_use(EvalResults& r);
 // "groups": {...}, "devices": {"1", "2", "3"}, "device_use": {"lw": {"bone", "region",
 // "bone_rotation_deg": {"present", "absent"}, "region_mpjve_cm": {"present", "absent"},
 // "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" | "recorded",
-// and when there are any, "other_sets": {"6imu": {...}} and "missing": ["SEQ/COMBO", ...]};
+// "placement": true when eval moved the devices, and when there are any, "other_sets": {"6imu": {...}} and
+// "missing": ["SEQ/COMBO", ...]};
 // keys stable, NaN written as null. Written atomically.
 std::string results_json(const EvalResults& results);
 // results.json back (figures, reports); InputError naming `what` for missing keys.
