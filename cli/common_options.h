@@ -108,6 +108,13 @@ inline void add_aa_option(CLI::App& cmd, std::string& aa) {
       ->default_val("fxaa")
       ->check(parsed_by([](const std::string& v) { parse_anti_aliasing(v); }, "AA"));
 }
+// --space world|root (issue 31): bodies at their own roots, or root-centred; "" when not given (the caller's default).
+inline void add_space_option(CLI::App& cmd, std::string& space) {
+  cmd.add_option("--space", space,
+                 "world: each body at its own root, the camera following the truth, a top-view path inset | root: "
+                 "both root-centred (default: world when the prediction carries a root translation)")
+      ->check(CLI::IsMember({"world", "root"}));
+}
 inline void add_colour_map_option(CLI::App& cmd, std::string& colour_map) {
   cmd.add_option("--colour-map", colour_map, "Error colours: white-red (the paper's) | viridis | turbo")
       ->default_val("white-red")

@@ -27,7 +27,9 @@ void add_demo(CLI::App& app) {
   add_size_option(*cmd, *size, "640x360");
   auto aa = std::make_shared<std::string>("fxaa");
   add_aa_option(*cmd, *aa);
-  cmd->callback([out, size, aa] {
+  auto space = std::make_shared<std::string>();
+  add_space_option(*cmd, *space);
+  cmd->callback([out, size, aa, space] {
     const BodyModel body = load_default_body();
     ReportOptions o;
     o.title = "imuposer demo: motion capture × 24 device-location combinations (shipped model, refined)";
@@ -38,6 +40,7 @@ void add_demo(CLI::App& app) {
     o.video.anti_aliasing = parse_anti_aliasing(*aa);
     check_size_for(o.video.width, o.video.height, o.video.anti_aliasing);
     o.out_dir = *out;
+    o.space = *space;
     const Progress progress("demo", "items");
     const ReportSummary s =
         run_report(body, o, [&](int done, int total, long frames) { progress(done, total, frames); });

@@ -30,6 +30,7 @@ inline std::string flag_for(const std::string& option) {
       {"heading", "--heading"},
       {"heading_error_deg", "--heading-error"},
       {"finetune", "--finetune"},
+      {"translation", "--translation"},
       {"device_bone_weight", "--device-bone-loss"},
       {"joint_position_weight", "--joint-loss"},
       {"refine_weights", "--refine-smoothing"},

@@ -182,7 +182,9 @@ std::string escaped(std::string_view d) {
   return out;
 }
 
-// The JSON line of one tick: {"tick", "t", "locations", "feeds": {"lw": "Left_watch", …}, "pose": 72 numbers}.
+// The JSON line of one tick: {"tick", "t", "locations", "feeds": {"lw": "Left_watch", …}, "pose": 72 numbers,
+// "root": [x, y, z] (metres, the model's world: +Y up, the stream starting at x = z = 0; zeros for a model without
+// root motion)}.
 std::string json_line(const LiveFrame& f) {
   nlohmann::ordered_json j;
   j["tick"] = f.tick;
@@ -198,6 +200,7 @@ std::string json_line(const LiveFrame& f) {
     pose.insert(pose.end(), {a.x(), a.y(), a.z()});
   }
   j["pose"] = pose;
+  j["root"] = {f.pose.translation.x(), f.pose.translation.y(), f.pose.translation.z()};
   return j.dump() + "\n";
 }
 
@@ -299,9 +302,9 @@ CLI::App* add_live(CLI::App& app) {
     const std::vector<int> ports = parse_ports(a->ports);
     const std::vector<AddressRange> allow =
         a->allow.empty() ? std::vector<AddressRange>{} : parse_address_ranges(a->allow);
+    const BodyModel body = load_body_or_default(a->body);  // the view's mesh and the root tracker's feet
     std::unique_ptr<LiveView> view;
-    if (!a->view.empty())
-      view = std::make_unique<LiveView>(a->view, "--view", body_json(load_body_or_default(a->body)));
+    if (!a->view.empty()) view = std::make_unique<LiveView>(a->view, "--view", body_json(body));
     std::vector<int> fds;
     for (const int p : ports) fds.push_back(bind_udp(a->bind, p));
     const auto sender = [](const Endpoint& e) {
@@ -354,6 +357,7 @@ CLI::App* add_live(CLI::App& app) {
     lo.delay_s = a->delay_ms / 1000;
     lo.threads = a->threads;
     lo.fp16_recurrent = a->fp16;
+    lo.root_body = &body;  // a model with root motion: each pose carries the root (the JSON's "root")
     LivePoser live(model, lo);
     std::vector<LiveFrame> recorded;
     const auto t0 = std::chrono::steady_clock::now();

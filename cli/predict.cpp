@@ -48,16 +48,17 @@ void add_predict(CLI::App& app) {
       throw CLI::ValidationError("--imu", "give --imu IMU.npz or --motion M.npz");
     const LocationSet present = parse_location_set(*combo);
     const PoseModel model = PoseModel::load_or_default(*model_path);
+    const BodyModel body = load_body_or_default(*body_path);
     EstimateOptions estimate_options;
     estimate_options.online = *online;
     estimate_options.refine = *refine;
     estimate_options.batch = *batch;
+    estimate_options.root_body = &body;  // a model with root motion writes the tracked root as `trans`
     const MotionEstimator estimator(model, estimate_options);
     ImuSequence imu;
     if (!imu_path->empty()) {
       imu = imus_at_rate(read_imu_file(*imu_path), kModelFps);
     } else {  // the motion framed as the model expects (calibrated heading), as eval and report do
-      const BodyModel body = load_body_or_default(*body_path);
       const Motion motion = estimator.frame_motion(read_amass_motion(*motion_path));
       try {
         imu = synthesize_imus(body, motion, kModelFps);

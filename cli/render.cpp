@@ -1,9 +1,11 @@
 // `imuposer render --truth M.npz --pred P.npz --out OUT.mp4|DIR/ [--body FILE] [--combo NAME]
 //                  [--title TEXT] [--size WxH] [--view front|side|top] [--second-row VIEW] [--crf N] [--preset P]
-//                  [--colour-map MAP] [--error-max M] [--gl auto|osmesa|egl] [--aa MODE]`
+//                  [--colour-map MAP] [--error-max M] [--gl auto|osmesa|egl] [--aa MODE] [--space world|root]
+//                  [--pred-heading calibrated|as-recorded]`
 // A comparison video: ground truth | prediction coloured by per-vertex error, with the overlay of
 // report/compositor.h. The truth (any rate) is resampled to the prediction's rate; then both must have
-// the same number of frames.
+// the same number of frames. --space world (the default when the prediction carries a root translation, as a
+// model with root motion writes it) shows each body at its own root (comparison_video.h).
 #include <filesystem>
 #include <iostream>
 
@@ -17,8 +19,10 @@
 #include "imuposer/gl/camera.h"
 #include "imuposer/gl/colour_map.h"
 #include "imuposer/imu/device_model.h"
+#include "imuposer/motion/heading.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/motion/prediction_file.h"
+#include "imuposer/scoring/root_motion.h"
 #include "progress.h"
 
 namespace imuposer::cli {
@@ -27,7 +31,8 @@ void add_render(CLI::App& app) {
   auto* cmd = add_command(app, "render");
   struct Args {
     std::string truth, pred, out, body, combo, title, size = "1280x720", view = "front", second_row, colour_map = "white-red",
-                                               gl = "auto", aa = "fxaa", preset = "veryfast";
+                                               gl = "auto", aa = "fxaa", preset = "veryfast", space,
+                                               pred_heading = "calibrated";
     int crf = 20;
     double error_max = 0.5;
   };
@@ -52,6 +57,12 @@ void add_render(CLI::App& app) {
   add_error_max_option(*cmd, a->error_max);
   add_gl_option(*cmd, a->gl);
   add_aa_option(*cmd, a->aa);
+  add_space_option(*cmd, a->space);
+  cmd->add_option("--pred-heading", a->pred_heading,
+                  "How the truth is framed to meet the prediction: calibrated (turned to face +Z at frame 0, as "
+                  "`predict --motion` outputs) or as-recorded")
+      ->default_val("calibrated")
+      ->check(CLI::IsMember({"calibrated", "as-recorded"}));
   cmd->callback([a, title] {
     ComparisonOptions o;
     parse_size(a->size, o.width, o.height);
@@ -70,11 +81,12 @@ void add_render(CLI::App& app) {
     o.title = title->count() > 0 ? a->title : std::filesystem::path(a->truth).stem().string();
     const BodyModel body = load_body_or_default(a->body);
     const Motion pred = read_prediction(a->pred);
-    const Motion truth = resample(read_amass_motion(a->truth), pred.fps);
+    const Motion truth = resample(framed_as(read_amass_motion(a->truth), parse_heading_mode(a->pred_heading)), pred.fps);
     if (truth.frame_count() != pred.frame_count())
       throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " +
                        std::to_string(pred.fps) + " fps, " + a->pred + " " + std::to_string(pred.frame_count()) +
                        ": not the same sequence?");
+    o.world = a->space.empty() ? has_root_translation(pred) : a->space == "world";
     const Progress progress("render", "frames");
     const PoseErrors e =
         write_comparison_video(body, truth, pred, o, a->out, [&](int done, int total) { progress(done, total, done); });

@@ -41,7 +41,7 @@ void print_report_summary(const ReportSummary& s, const std::string& out) {
 void add_report(CLI::App& app) {
   auto* cmd = add_command(app, "report");
   struct Args {
-    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row,
+    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row, space,
                                   shard = "1/1",
                                   body, imu, baseline, max_regression = "5%", difference, pred_heading = "calibrated";
     std::vector<std::string> motions, methods;
@@ -65,6 +65,7 @@ void add_report(CLI::App& app) {
   add_crf_option(*cmd, a->crf, "given with a spec: overrides its \"crf\"");
   add_preset_option(*cmd, a->preset, "given with a spec: overrides its \"preset\"");
   add_aa_option(*cmd, a->aa);
+  add_space_option(*cmd, a->space);
   cmd->add_option("--second-row", a->second_row, "A second row from another view (overrides a spec's \"second_row\")")
       ->check(view_check());
   add_shard_option(*cmd, a->shard, "this run's share of the items (cluster job arrays)")->default_val("1/1");
@@ -145,6 +146,7 @@ void add_report(CLI::App& app) {
     if (given("--preset")) o.video.video.preset = a->preset;
     if (given("--aa")) o.video.anti_aliasing = parse_anti_aliasing(a->aa);
     if (!a->second_row.empty()) o.video.second_row = parse_view(a->second_row);
+    o.space = a->space;
     check_size_for(o.video.width, o.video.height, o.video.anti_aliasing);
     if (!a->out.empty()) o.out_dir = a->out;
     if (o.out_dir.empty()) throw CLI::RequiredError("--out (the spec names no \"out\")");

@@ -2,6 +2,7 @@
 //                 [--patience P] [--lr LR] [--lr-schedule constant|cosine] [--seed S] [--threads T] [--resume]
 //                 [--max-seconds S]
 //                 [--noise [--noise-model FILE.json]] [--placement [--placement-model FILE.json]] [--tempo LOW,HIGH] [--meta EXTRA.json]
+//                 [--translation [--translation-hidden H]] (with --finetune: train the root-motion network only)
 //                 [--body FILE]`
 #include <unistd.h>
 
@@ -107,6 +108,13 @@ void add_train(CLI::App& app) {
   auto placement_model = std::make_shared<std::string>();
   cmd->add_option("--placement-model", *placement_model,
                   "Placement bounds per location (JSON; default: the built-in ones); implies --placement");
+  cmd->add_flag("--translation", o->translation,
+                "Train the root-motion network (foot contacts + root velocity, docs/pose-model.md \"Root motion\") of the "
+                "--finetune model; its pose network is kept as it is");
+  cmd->add_option("--translation-hidden", o->translation_architecture.hidden,
+                  "Hidden size of a new root-motion network (one the --finetune model has keeps its own)")
+      ->default_val(64)
+      ->check(CLI::Range(1, 4096));
   auto tempo = std::make_shared<std::string>();
   cmd->add_option("--tempo", *tempo,
                   "LOW,HIGH: tempo augmentation, each training window use played at a factor drawn log-uniformly in "
@@ -146,6 +154,8 @@ void add_train(CLI::App& app) {
       throw CLI::ValidationError("--rank", std::to_string(o->rank) + ": a rank of " + std::to_string(o->world_size) +
                                                " processes is 0 … " + std::to_string(o->world_size - 1));
     if (o->world_size > 1 && o->master.empty()) throw CLI::ValidationError("--master", "HOST:PORT is needed with --world-size above 1");
+    if (o->translation && o->finetune.empty())
+      throw CLI::ValidationError("--translation", "trains the root motion of a pose model: name it with --finetune MODEL.npz");
     if (!tempo->empty()) {
       const std::size_t comma = tempo->find(',');
       const std::optional<double> low = comma == std::string::npos ? std::nullopt : parse_finite(tempo->substr(0, comma)),

@@ -35,10 +35,13 @@ add_executable(imuposer_tests
   scoring/refinement_test.cpp
   scoring/prediction_folder_test.cpp
   scoring/regression_gate_test.cpp
+  scoring/root_motion_test.cpp
+  scoring/root_metrics_test.cpp
   model/eigen_pose_network_test.cpp
   model/evaluation_test.cpp
   model/pose_model_test.cpp
   model/training_test.cpp
+  model/root_network_test.cpp
   gl/renderer_test.cpp
   gl/shading_test.cpp
   video/video_test.cpp

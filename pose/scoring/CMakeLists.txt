@@ -7,6 +7,8 @@ imuposer_part(scoring
   src/refinement.cpp
   src/prediction_folder.cpp
   src/mean_pose.cpp
+  src/root_motion.cpp
+  src/root_metrics.cpp
   src/regression_gate.cpp
 )
 target_link_libraries(imuposer_scoring PUBLIC imuposer::imu)

@@ -154,6 +154,21 @@ done
 frames=$("$bin" motion info "$tmp/p.npz" --json | sed -n 's/.*"frames": \([0-9]*\).*/\1/p')
 "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/p.npz" --size 320x180 --out "$tmp/pngs" >/dev/null 2>&1
 check "render → one PNG per frame" test "$(ls "$tmp/pngs" | wc -l)" -eq "$frames"
+# Root motion (issue 31): train --translation on the tiny model, eval's root metrics beside the zero-translation
+# baseline, predict's root as trans, render in world space by default (--space root: root-centred), errors.
+"$bin" train --data "$tmp/shards" --out "$tmp/root.npz" --finetune "$tmp/m.npz" --translation --translation-hidden 8 \
+  --batch-size 4 --epochs 1 --threads 1 >/dev/null 2>&1
+check "train --translation" test -s "$tmp/root.npz"
+"$bin" eval --model "$tmp/root.npz" --motions "$tmp/motions" --combos lw_rp_h --out "$tmp/root_results.json" >/dev/null 2>&1
+check "eval: root metrics in results.json" grep -qF '"displacement_5s_cm"' "$tmp/root_results.json"
+check "eval: the zero-translation baseline beside them" grep -qF '"zero_translation"' "$tmp/root_results.json"
+"$bin" predict --model "$tmp/root.npz" --motion "$tmp/motions/a/walk.npz" --combo lw_rp_h --out "$tmp/root_p.npz" >/dev/null 2>&1
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/root_p.npz" --size 320x180 --out "$tmp/world_pngs" >/dev/null 2>&1
+check "render: world space → one PNG per frame" test "$(ls "$tmp/world_pngs" | wc -l)" -eq "$frames"
+"$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/root_p.npz" --size 320x180 --space root --out "$tmp/root_pngs" >/dev/null 2>&1
+check "render: --space root draws another picture" bash -c "! cmp -s '$tmp/world_pngs/frame_000050.png' '$tmp/root_pngs/frame_000050.png'"
+expect_exit "render: an unknown --space" 2 "--space" "$bin" render --truth "$tmp/motions/a/walk.npz" --pred "$tmp/root_p.npz" --space room --out "$tmp/x.mp4"
+expect_exit "train --translation without --finetune" 2 "--finetune" "$bin" train --data "$tmp/shards" --out "$tmp/x.npz" --translation
 # A render killed mid-write (kill -9) leaves its hidden temporary; the next render of the same output
 # removes it once it is 10 minutes old and no process holds it (aged here with touch).
 mkdir "$tmp/killed"

@@ -101,6 +101,51 @@ TEST(ComposedFrame, MatchesTheGoldenImage) {
   test::update_or_compare(image, "composed_frame");
 }
 
+// World mode (issue 31): each body at its own root, the top-view path inset; a golden image at 720p
+// (tests/golden/world_frame.png).
+Scene world_scene(const Eigen::Vector3d& shift, bool world_tiles) {
+  Pose truth = bent(), predicted = identity_pose(24);
+  truth.translation = Eigen::Vector3d(0.4, 0, 0.3) + shift;
+  predicted.translation = Eigen::Vector3d(0.6, 0, 0.1) + shift;
+  Scene s = compose_world_pair(body(), predicted, truth, ColourMap::white_red, 0, 1, View::front, 1280.0 / 720);
+  s.floor_world_tiles = world_tiles;
+  return s;
+}
+
+TEST(WorldFrame, MatchesTheGoldenImage) {
+  Renderer renderer(GlBackend::osmesa, {1280, 720, AntiAliasing::fxaa});
+  Image image = renderer.render(world_scene(Eigen::Vector3d::Zero(), true));
+  FrameOverlay o = overlay();
+  for (int f = 0; f < 50; ++f) {  // a walk bending left, the prediction drifting out and short
+    const double t = f / 25.0;
+    o.truth_path.emplace_back(0.4 * std::sin(t), 1.2 * t);
+    o.predicted_path.emplace_back(0.5 * std::sin(t) + 0.1 * t, 1.0 * t);
+    o.path_error_m.push_back((o.truth_path.back() - o.predicted_path.back()).norm());
+  }
+  o.frame = 35;
+  Compositor(1280, 720).draw(image, o);
+  image = image.with_channels(3);
+  test::update_or_compare(image, "world_frame");
+}
+
+TEST(WorldFrame, TheFloorsCheckerIsFixedToTheWorld) {
+  // Bodies and camera moved together by two squares (1 m) look the same; by half a square, the floor differs.
+  // Root-centred scenes' checker moves with the bodies: half a square looks the same too.
+  Renderer renderer(GlBackend::osmesa, {320, 180, AntiAliasing::none});
+  const auto shot = [&](const Eigen::Vector3d& d, bool world) {
+    Scene s = world_scene(d, world);
+    Scene base = world_scene(Eigen::Vector3d::Zero(), world);
+    s.camera = base.camera;
+    s.camera.eye += d;
+    s.camera.target += d;
+    return renderer.render(s).with_channels(3);
+  };
+  const Image here = shot(Eigen::Vector3d::Zero(), true);
+  EXPECT_LE(compare_images(here, shot({1.0, 0, 0}, true), 8).differing, 40);
+  EXPECT_GT(compare_images(here, shot({0.25, 0, 0}, true), 8).differing, 2000);
+  EXPECT_LE(compare_images(shot(Eigen::Vector3d::Zero(), false), shot({0.25, 0, 0}, false), 8).differing, 40);
+}
+
 TEST(ComposedFrame, PictogramLightsExactlyTheDeviceLocations) {
   // On a white frame at 720p the dots sit at fixed places (compositor.cpp): red where a device is.
   const auto dot = [](const Image& im, double dx, double dy) {

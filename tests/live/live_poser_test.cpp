@@ -7,6 +7,7 @@
 
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/motion_estimator.h"
+#include "imuposer/scoring/root_motion.h"
 #include "test_support.h"
 
 namespace imuposer {
@@ -79,6 +80,46 @@ TEST(LivePoser, StreamedDevicesGiveTheOnlineEstimateAndALeavingDeviceLeavesNothi
   EXPECT_LT(worst_refined, 2e-3);
   // Which is a real test: the estimate with the watch is another one.
   EXPECT_GT(max_difference(both_raw.frames[gone + 5], pocket_raw.frames[gone + 5]), 1e-2);
+}
+
+// Root motion (issue 31): with root_body, each tick's pose carries the root the estimator tracks for the same
+// IMUs (the root-motion network stepped one frame a tick, eigen_root_network.h, vs libtorch over the sequence:
+// the same to float rounding), held while no device is present; without root_body, no translation.
+TEST(LivePoser, TicksCarryTheEstimatorsRootWhileTheDevicesStay) {
+  PoseModel model = PoseModel::load_default();
+  if (!model.has_translation()) model.add_translation({16, 2}, 1);  // equality holds for any weights
+  const Motion motion = test::walking_motion(150, 25, 0.4);
+  const ImuSequence imu = synthesize_imus(test::default_body(), motion, 25);
+  const int n = imu.frame_count(), lw = static_cast<int>(Location::lw), rp = static_cast<int>(Location::rp);
+  const auto stream = [&](const BodyModel* body) {
+    LivePoseOptions lo;
+    lo.root_body = body;
+    LivePoser live(model, lo);
+    std::vector<LiveFrame> frames;
+    for (int f = 0; f < n; ++f) {
+      const double t = f / 25.0;
+      live.on_datagram(message("left;watch", t, imu.orientation[f][lw], imu.acceleration[f][lw]), t + 0.01);
+      live.on_datagram(message("right;phone", t, imu.orientation[f][rp], imu.acceleration[f][rp]), t + 0.01);
+      frames.push_back(live.tick(t + 0.01));
+    }
+    frames.push_back(live.tick(n / 25.0 + 2.0));  // the devices gone: the rest pose, the root held
+    return frames;
+  };
+  const std::vector<LiveFrame> with_root = stream(&test::default_body()), without = stream(nullptr);
+  EstimateOptions eo;
+  eo.online = true;
+  eo.refine = true;
+  eo.root_body = &test::default_body();
+  const Motion est = MotionEstimator(model, eo).estimate(imu, parse_location_set("lw_rp"), "walk");
+  double worst = 0;
+  for (int f = 0; f < n; ++f) {
+    worst = std::max(worst, (with_root[f].pose.translation - est.frames[f].translation).norm());
+    EXPECT_EQ(without[f].pose.translation, Eigen::Vector3d::Zero()) << f;
+  }
+  EXPECT_LT(worst, 0.005);  // metres, over 6 s
+  EXPECT_EQ(with_root.back().locations.name(), "none");
+  EXPECT_EQ(with_root.back().pose.translation, with_root[n - 1].pose.translation);
+  EXPECT_TRUE(has_root_translation(est));  // a real comparison: the root moves
 }
 
 // The shipped model with fp16 recurrent weights (live --fp16): every joint's rotation within 0.1° of

@@ -1,7 +1,9 @@
 #include "imuposer/live_pose/live_poser.h"
 
 #include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/model/eigen_root_network.h"
 #include "imuposer/scoring/model_input.h"
+#include "imuposer/scoring/root_motion.h"
 
 namespace imuposer {
 namespace {
@@ -16,7 +18,12 @@ LivePoser::LivePoser(const PoseModel& model, LivePoseOptions options)
           options.fp16_recurrent ? EigenPoseNetwork::Recurrent::fp16 : EigenPoseNetwork::Recurrent::fp32)),
       net_cache_(std::make_unique<SlidingWindowCache>()),
       tracker_(options.tracking),
-      refiner_(options.refinement) {}
+      refiner_(options.refinement) {
+  if (options.root_body && model.has_translation()) {
+    root_net_ = std::make_unique<EigenRootNetwork>(model);
+    root_tracker_ = std::make_unique<RootTracker>(*options.root_body, kModelFps);
+  }
+}
 
 LivePoser::~LivePoser() = default;
 
@@ -144,6 +151,7 @@ LiveFrame LivePoser::tick(double now) {
   if (f.locations.bits == 0) {
     ++counters_.ticks_without_devices;
     f.pose.rotations.assign(24, Eigen::Matrix3d::Identity());
+    f.pose.translation = root_;
     return f;
   }
   // The window masked to this tick's locations (model_input's layout: zeros where no data).
@@ -163,6 +171,13 @@ LiveFrame LivePoser::tick(double now) {
   out.row(0) = net_->last_frame(in, net_cache_.get()).transpose();
   f.pose = poses_from_model_output(out).front();
   if (o_.refine) refiner_.refine(f.pose, f.orientation, f.locations);
+  if (root_net_) {
+    if (f.locations != root_locations_) root_net_->reset();
+    root_locations_ = f.locations;
+    const std::array<float, kRootOutputWidth> r = root_net_->step(in.row(in.rows() - 1).data());
+    root_ = root_tracker_->step(f.pose, r.data());
+    f.pose.translation = root_;
+  }
   return f;
 }
 

@@ -1,4 +1,5 @@
 #include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/model/eigen_root_network.h"
 
 #include <atomic>
 #include <cmath>
@@ -219,6 +220,63 @@ Eigen::VectorXf EigenPoseNetwork::last_frame(const ModelMatrix& window, SlidingW
   Eigen::VectorXf last(2 * hidden_);
   last << f_last.transpose(), b_last.transpose();
   return w2_ * last + b2_;
+}
+
+struct EigenRootNetwork::Weights {
+  const lstm::Kernels* kernels = &lstm::kernels();
+  int hidden = 0;
+  Matrix w1;  // H × 60
+  Eigen::VectorXf b1;
+  std::vector<lstm::PackedGates> w_ih, w_hh;  // per layer
+  std::vector<std::vector<float>> bias;      // b_ih + b_hh (4H) per layer
+  Matrix w2;                                 // 5 × H
+  Eigen::VectorXf b2;
+};
+
+EigenRootNetwork::EigenRootNetwork(const PoseModel& model) : w_(std::make_unique<Weights>()) {
+  if (!model.has_translation()) throw InputError("this model has no root-motion network (train one with train --translation)");
+  const NpzArchive a = model.weights();
+  const int H = model.translation_architecture().hidden, layers = model.translation_architecture().layers;
+  w_->hidden = H;
+  w_->w1 = weight(a, "translation.linear1.weight", H, kModelInputWidth);
+  w_->b1 = vector(a, "translation.linear1.bias", H);
+  for (int l = 0; l < layers; ++l) {
+    const std::string suffix = "_l" + std::to_string(l);
+    w_->w_ih.push_back(lstm::pack_gates(weight(a, "translation.rnn.weight_ih" + suffix, 4 * H, H).data(), H, H));
+    w_->w_hh.push_back(lstm::pack_gates(weight(a, "translation.rnn.weight_hh" + suffix, 4 * H, H).data(), H, H));
+    const Eigen::VectorXf bias =
+        vector(a, "translation.rnn.bias_ih" + suffix, 4 * H) + vector(a, "translation.rnn.bias_hh" + suffix, 4 * H);
+    w_->bias.emplace_back(bias.data(), bias.data() + bias.size());
+  }
+  w_->w2 = weight(a, "translation.linear2.weight", kRootOutputWidth, H);
+  w_->b2 = vector(a, "translation.linear2.bias", kRootOutputWidth);
+  reset();
+}
+
+EigenRootNetwork::~EigenRootNetwork() = default;
+
+void EigenRootNetwork::reset() {
+  const auto H = static_cast<std::size_t>(w_->hidden);
+  h_.assign(w_->w_ih.size(), std::vector<float>(H, 0.0f));
+  c_.assign(w_->w_ih.size(), std::vector<float>(H, 0.0f));
+}
+
+std::array<float, kRootOutputWidth> EigenRootNetwork::step(const float* input) {
+  const int H = w_->hidden;
+  const Eigen::Map<const Eigen::VectorXf> x(input, kModelInputWidth);
+  Eigen::VectorXf layer_in = (w_->w1 * x + w_->b1).cwiseMax(0.0f);
+  std::vector<float> gates(static_cast<std::size_t>(4 * H)), next(static_cast<std::size_t>(H));
+  for (std::size_t l = 0; l < w_->w_ih.size(); ++l) {
+    const int panels = w_->w_hh[l].panels;
+    w_->kernels->project(w_->w_ih[l], w_->bias[l].data(), layer_in.data(), H, 1, gates.data(), 0, panels);
+    w_->kernels->step(w_->w_hh[l], gates.data(), h_[l].data(), next.data(), c_[l].data(), 0, panels);
+    h_[l] = next;
+    layer_in = Eigen::Map<const Eigen::VectorXf>(h_[l].data(), H);
+  }
+  const Eigen::VectorXf y = w_->w2 * layer_in + w_->b2;
+  std::array<float, kRootOutputWidth> out{};
+  for (int k = 0; k < kRootOutputWidth; ++k) out[static_cast<std::size_t>(k)] = k < 2 ? 1.0f / (1.0f + std::exp(-y[k])) : y[k];
+  return out;
 }
 
 }  // namespace imuposer

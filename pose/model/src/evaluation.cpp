@@ -27,7 +27,7 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
     throw InputError("placement is for virtual IMUs: recorded IMUs (--imu) come from where their devices were");
   if (shards < 1 || shard < 1 || shard > shards) throw InputError("bad shard");
   require_distinct(o.combinations, "evaluation");
-  const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement});
+  const MotionEstimator estimator(model, {o.online, o.refine, o.batch, o.refinement, &body});
   std::vector<ClipEvaluation> out;
   int mine = 0;
   for (std::size_t i = 0; i < clips.size(); ++i) mine += static_cast<int>(i % shards) == shard - 1;
@@ -69,7 +69,9 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
         std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<unsigned long long>(i) * 1009ULL + k);
         apply_device_noise(seen, draw_arrangement(c, rng), o.noise_model, rng);
       }
-      PoseErrors pe = pose_errors(body, estimator.estimate(seen, c, clip), truth);
+      const Motion predicted = estimator.estimate(seen, c, clip);
+      PoseErrors pe = pose_errors(body, predicted, truth);
+      if (model.has_translation()) pe.root = root_errors(body, predicted, truth);
       pe.frame_mpjpe_cm.clear();  // per-frame series: not aggregated
       pe.frame_mpjve_cm.clear();
       e.errors.push_back(std::move(pe));

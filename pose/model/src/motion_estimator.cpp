@@ -5,6 +5,7 @@
 #include "imuposer/model/eigen_pose_network.h"
 #include "imuposer/scoring/model_input.h"
 #include "imuposer/scoring/refinement.h"
+#include "imuposer/scoring/root_motion.h"
 
 namespace imuposer {
 
@@ -35,6 +36,10 @@ Motion MotionEstimator::estimate(const ImuSequence& imu, LocationSet present, co
   m.fps = kModelFps;
   m.frames = poses_from_model_output(out);
   if (options_.refine) refine_poses(m.frames, imu, present, options_.refinement);
+  if (options_.root_body && model_.has_translation()) {
+    const std::vector<Eigen::Vector3d> root = track_root(*options_.root_body, m.frames, model_.predict_root(in));
+    for (std::size_t f = 0; f < root.size(); ++f) m.frames[f].translation = root[f];
+  }
   return m;
 }
 

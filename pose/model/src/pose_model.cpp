@@ -15,6 +15,8 @@
 namespace imuposer {
 
 namespace {
+const std::string kTranslationPrefix = "translation.";
+
 // The metadata's `input_heading` (absent: as-recorded; "random" is a training mode, not an input
 // framing). InputError "WHAT: input_heading ..." otherwise.
 template <class Json>
@@ -28,13 +30,14 @@ HeadingMode input_heading_of(const Json& meta, const std::string& what) {
 }
 }  // namespace
 
-PoseNetworkImpl::PoseNetworkImpl(int hidden, int layers, double p) {
+PoseNetworkImpl::PoseNetworkImpl(int hidden, int layers, double p, int outputs, bool bidirectional) {
   dropout = register_module("dropout", torch::nn::Dropout(torch::nn::DropoutOptions(p)));
   linear1 = register_module("linear1", torch::nn::Linear(kModelInputWidth, hidden));
-  rnn = register_module(
-      "rnn",
-      torch::nn::LSTM(torch::nn::LSTMOptions(hidden, hidden).num_layers(layers).bidirectional(true).batch_first(true)));
-  linear2 = register_module("linear2", torch::nn::Linear(2 * hidden, kModelOutputWidth));
+  rnn = register_module("rnn", torch::nn::LSTM(torch::nn::LSTMOptions(hidden, hidden)
+                                                   .num_layers(layers)
+                                                   .bidirectional(bidirectional)
+                                                   .batch_first(true)));
+  linear2 = register_module("linear2", torch::nn::Linear((bidirectional ? 2 : 1) * hidden, outputs));
 }
 
 torch::Tensor PoseNetworkImpl::forward(const torch::Tensor& x) {
@@ -101,13 +104,45 @@ NpzArchive PoseModel::weights() const {
         "this TorchScript module's parameters do not carry the official names (linear1.weight, rnn.weight_ih_l0, …); "
         "only its own forward can run it");
   NpzArchive a;
-  for (const auto& item : impl_->network->named_parameters()) {
-    const torch::Tensor t = item.value().detach().contiguous().to(torch::kFloat32);
-    std::vector<std::int64_t> shape(t.sizes().begin(), t.sizes().end());
-    a[item.key()] =
-        NpyArray::from_floats(std::span<const float>(t.data_ptr<float>(), static_cast<std::size_t>(t.numel())), shape);
-  }
+  auto add = [&a](const PoseNetwork& net, const std::string& prefix) {
+    for (const auto& item : net->named_parameters()) {
+      const torch::Tensor t = item.value().detach().contiguous().to(torch::kFloat32);
+      std::vector<std::int64_t> shape(t.sizes().begin(), t.sizes().end());
+      a[prefix + item.key()] = NpyArray::from_floats(
+          std::span<const float>(t.data_ptr<float>(), static_cast<std::size_t>(t.numel())), shape);
+    }
+  };
+  add(impl_->network, "");
+  if (impl_->translation) add(impl_->translation, kTranslationPrefix);
   return a;
+}
+
+bool PoseModel::has_translation() const {
+  return static_cast<bool>(impl_->translation);
+}
+const TranslationArchitecture& PoseModel::translation_architecture() const {
+  return impl_->translation_architecture;
+}
+
+void PoseModel::add_translation(const TranslationArchitecture& a, unsigned long long seed) {
+  if (a.hidden < 1 || a.hidden > 4096)
+    throw InputError("translation hidden size must be 1–4096 (got " + std::to_string(a.hidden) + ")");
+  if (a.layers < 1 || a.layers > 8) throw InputError("translation layers must be 1–8");
+  torch::manual_seed(seed);
+  impl_->translation = PoseNetwork(a.hidden, a.layers, 0.0, kRootOutputWidth, false);
+  impl_->translation->eval();
+  impl_->translation_architecture = a;
+}
+
+ModelMatrix PoseModel::predict_root(const ModelMatrix& input) const {
+  if (!impl_->translation) throw InputError("this model has no root-motion network (train one with train --translation)");
+  check_model_input(input, "predict");
+  if (input.rows() == 0) return ModelMatrix(0, kRootOutputWidth);
+  torch::NoGradGuard no_grad;
+  impl_->translation->eval();
+  torch::Tensor y = impl_->translation->forward(to_tensor(input).unsqueeze(0)).squeeze(0);
+  y = torch::cat({torch::sigmoid(y.narrow(1, 0, 2)), y.narrow(1, 2, 3)}, 1);
+  return to_matrix(y);
 }
 
 void PoseModel::save(const std::string& path, const std::string& metadata_json) const {
@@ -131,6 +166,25 @@ void PoseModel::save(const std::string& path, const std::string& metadata_json) 
                           {"order", "acc (5 x 3, m/s^2 / acc_scale, world) then ori (5 x 9, row-major, sensor->world)"},
                           {"absent", "zeros"}};
   meta["output_layout"] = "24 SMPL joints x 6D local rotation (first two matrix columns)";
+  if (impl_->translation) {
+    long n = 0;
+    for (const auto& p : impl_->translation->parameters()) n += p.numel();
+    nlohmann::ordered_json t = meta.value("translation", nlohmann::ordered_json::object());
+    t["architecture"] = {{"type", "lstm"},
+                         {"input", kModelInputWidth},
+                         {"hidden", impl_->translation_architecture.hidden},
+                         {"layers", impl_->translation_architecture.layers},
+                         {"bidirectional", false},
+                         {"output", kRootOutputWidth},
+                         {"parameters", n}};
+    t["weights_prefix"] = kTranslationPrefix;
+    t["output_layout"] =
+        "contact logits (left, right ball of the foot; sigmoid: probability), root velocity x, y, z (m/s, the "
+        "pelvis's heading frame)";
+    meta["translation"] = t;
+  } else {
+    meta.erase("translation");
+  }
   meta["acc_scale"] = impl_->acc_scale;
   meta["fps"] = kModelFps;
   meta["window_frames"] = kModelWindowFrames;
@@ -338,19 +392,37 @@ PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) 
   PoseModel model(a_, 0);
   model.impl_->acc_scale = acc_scale;
   torch::NoGradGuard no_grad;
-  for (auto& item : model.impl_->network->named_parameters()) {
-    const NpyArray& w = npz_get(a, item.key(), path);
-    const std::vector<std::int64_t> want(item.value().sizes().begin(), item.value().sizes().end());
-    if (w.shape != want) {
-      std::string ws, hs;
-      for (auto d : want) ws += (ws.empty() ? "" : ", ") + std::to_string(d);
-      for (auto d : w.shape) hs += (hs.empty() ? "" : ", ") + std::to_string(d);
-      throw InputError(path + ":" + item.key() + ": shape (" + hs + "), the architecture needs (" + ws + ")");
+  if (meta.contains("translation")) {
+    TranslationArchitecture t;
+    try {
+      const auto& ta = need(meta["translation"], "architecture", "translation.");
+      t.hidden = need(ta, "hidden", "translation.architecture.").get<int>();
+      t.layers = need(ta, "layers", "translation.architecture.").get<int>();
+      if (need(ta, "output", "translation.architecture.").get<int>() != kRootOutputWidth)
+        throw InputError(path + ":meta: translation.architecture.output must be " + std::to_string(kRootOutputWidth));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path + ":meta: translation: " + std::string(e.what()));
     }
-    const std::vector<double> v = w.to_doubles();
-    std::vector<float> f(v.begin(), v.end());
-    item.value().copy_(torch::from_blob(f.data(), item.value().sizes(), torch::kFloat32));
+    model.add_translation(t, 0);
   }
+  auto fill = [&](PoseNetwork& net, const std::string& prefix) {
+    for (auto& item : net->named_parameters()) {
+      const std::string key = prefix + item.key();
+      const NpyArray& w = npz_get(a, key, path);
+      const std::vector<std::int64_t> want(item.value().sizes().begin(), item.value().sizes().end());
+      if (w.shape != want) {
+        std::string ws, hs;
+        for (auto d : want) ws += (ws.empty() ? "" : ", ") + std::to_string(d);
+        for (auto d : w.shape) hs += (hs.empty() ? "" : ", ") + std::to_string(d);
+        throw InputError(path + ":" + key + ": shape (" + hs + "), the architecture needs (" + ws + ")");
+      }
+      const std::vector<double> v = w.to_doubles();
+      std::vector<float> f(v.begin(), v.end());
+      item.value().copy_(torch::from_blob(f.data(), item.value().sizes(), torch::kFloat32));
+    }
+  };
+  fill(model.impl_->network, "");
+  if (model.impl_->translation) fill(model.impl_->translation, kTranslationPrefix);
   model.impl_->input_heading = input_heading_of(meta, path + ":meta");
   model.impl_->metadata = meta.dump(2);
   return model;

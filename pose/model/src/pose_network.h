@@ -12,8 +12,10 @@
 namespace imuposer {
 
 struct PoseNetworkImpl : torch::nn::Module {
-  PoseNetworkImpl(int hidden, int layers, double dropout);
-  // x: B × T × 60 → B × T × 144 (every sequence T frames long).
+  // The pose network (144 outputs, bidirectional), or with other `outputs` and `bidirectional` = false the
+  // causal root-motion network (pose_model.h; issue 31), which has the same layers.
+  PoseNetworkImpl(int hidden, int layers, double dropout, int outputs = kModelOutputWidth, bool bidirectional = true);
+  // x: B × T × 60 → B × T × outputs (every sequence T frames long).
   torch::Tensor forward(const torch::Tensor& x);
 
   torch::nn::Dropout dropout{nullptr};
@@ -32,6 +34,9 @@ struct PoseModel::Impl {
   // weights are valid only when `weights_known`.
   std::optional<torch::jit::Module> script;
   bool weights_known = true;
+  // The root-motion network (issue 31; null: the model has none), weights under "translation." in the file.
+  PoseNetwork translation{nullptr};
+  TranslationArchitecture translation_architecture;
   // B × T × 60 → B × T × 144 through the script module or the network.
   torch::Tensor forward(const torch::Tensor& x);
 };

@@ -24,6 +24,7 @@
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/placement.h"
 #include "imuposer/imu/tempo.h"
+#include "imuposer/scoring/root_motion.h"
 #include "pose_network.h"
 
 namespace imuposer {
@@ -37,13 +38,14 @@ struct Split {
   std::vector<float> input;                      // frames × 60
   std::vector<float> sixd;                       // frames × 144
   std::vector<float> joints;                     // frames × 24 × 3, root-relative FK positions (metres)
+  std::vector<float> root;                       // frames × 5 root-motion labels (root_motion.h; with_root only)
   std::vector<std::pair<long, long>> sequences;  // [first, end) frames of each sequence
   std::vector<std::pair<long, int>> windows;     // (first frame, length), tiled by training_windows
   long frames() const { return static_cast<long>(input.size() / kModelInputWidth); }
 };
 
 void load_split(const fs::path& dir, const nlohmann::json& names, const BodyModel& body, double acc_scale,
-                Split& split) {
+                bool with_root, Split& split) {
   const Vertices rest = body.rest_joints();
   GlobalPose g;
   for (const auto& name : names) {
@@ -53,6 +55,10 @@ void load_split(const fs::path& dir, const nlohmann::json& names, const BodyMode
                               pose = npz_get(a, "pose", path).to_doubles();
     const std::vector<std::int64_t> starts = npz_get(a, "starts", path).to_int64();
     const long n = static_cast<long>(pose.size() / 72);
+    const std::vector<double> trans = with_root ? npz_get(a, "trans", path).to_doubles() : std::vector<double>{};
+    if (with_root && static_cast<long>(trans.size()) != n * 3)
+      throw InputError(path + ": trans does not have one row per pose frame");
+    std::vector<Pose> world;  // with_root: the shard's poses with their translation
     if (static_cast<long>(acc.size()) != n * 15 || static_cast<long>(ori.size()) != n * 45 || starts.empty() ||
         starts.back() != n)
       throw InputError(path + ": acc/ori/pose/starts do not agree (not an `imuposer synth` shard?)");
@@ -72,9 +78,18 @@ void load_split(const fs::path& dir, const nlohmann::json& names, const BodyMode
       forward_kinematics(body.parents, rest, p, g);
       for (int j = 0; j < J; ++j)
         for (int c = 0; c < 3; ++c) split.joints.push_back(static_cast<float>(g.joints(j, c) - g.joints(0, c)));
+      if (with_root) {
+        p.translation = Eigen::Vector3d(trans[f * 3], trans[f * 3 + 1], trans[f * 3 + 2]);
+        world.push_back(std::move(p));
+      }
     }
-    for (std::size_t s = 0; s + 1 < starts.size(); ++s)
+    for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
       split.sequences.emplace_back(base + starts[s], base + starts[s + 1]);
+      if (!with_root) continue;
+      const std::vector<Pose> seq(world.begin() + starts[s], world.begin() + starts[s + 1]);
+      const ModelMatrix labels = root_motion_labels(body, seq, kModelFps);
+      split.root.insert(split.root.end(), labels.data(), labels.data() + labels.size());
+    }
   }
   split.windows = training_windows(split.sequences, nullptr);
 }
@@ -138,12 +153,29 @@ void tempo_targets(const Split& s, long start, const std::vector<TempoSample>& a
 struct Batch {
   torch::Tensor x, sixd, joints, mask;
   torch::Tensor devices;  // windows × 5: 1 where the window's combination has a device at the location
+  torch::Tensor root;     // windows × frames × 5 root-motion labels (when the split has them), else undefined
 };
 
 // Windows [first, first + count) of `b` (views).
 Batch slice_batch(const Batch& b, long first, long count) {
-  return {b.x.narrow(0, first, count), b.sixd.narrow(0, first, count), b.joints.narrow(0, first, count),
-          b.mask.narrow(0, first, count), b.devices.narrow(0, first, count)};
+  return {b.x.narrow(0, first, count),    b.sixd.narrow(0, first, count),    b.joints.narrow(0, first, count),
+          b.mask.narrow(0, first, count), b.devices.narrow(0, first, count),
+          b.root.defined() ? b.root.narrow(0, first, count) : torch::Tensor()};
+}
+
+// Root-motion labels of a window played at another tempo: contacts from the nearer source frame, the velocity
+// interpolated and scaled by the tempo (the body covers the same ground in 1/tempo of the time).
+void tempo_root(const Split& s, long start, const std::vector<TempoSample>& at, double tempo, std::vector<float>& root) {
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const long a = start + at[i].frame, b = at[i].u > 0 ? a + 1 : a;
+    const double u = at[i].u;
+    const long near = u < 0.5 ? a : b;
+    for (int c = 0; c < 2; ++c) root[i * kRootOutputWidth + c] = s.root[static_cast<std::size_t>(near * kRootOutputWidth + c)];
+    for (int c = 2; c < kRootOutputWidth; ++c)
+      root[i * kRootOutputWidth + c] = static_cast<float>(
+          tempo * ((1 - u) * s.root[static_cast<std::size_t>(a * kRootOutputWidth + c)] +
+                   u * s.root[static_cast<std::size_t>(b * kRootOutputWidth + c)]));
+  }
 }
 
 // What make_batch does to each window use's IMUs, in this order (issue 32 added the first two): tempo, a
@@ -192,6 +224,8 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
   b.joints = torch::zeros({n, width, J, 3});
   b.mask = torch::zeros({n, width});
   b.devices = torch::zeros({n, kLocationCount});
+  const bool with_root = !s.root.empty();
+  if (with_root) b.root = torch::zeros({n, width, kRootOutputWidth});
   for (long k = 0; k < n; ++k) {
     const std::size_t w = order[first + static_cast<std::size_t>(k)];
     const auto [start, window_len] = s.windows[w];
@@ -240,6 +274,18 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
       b.joints[k].narrow(0, 0, len).copy_(
           torch::from_blob(const_cast<float*>(s.joints.data() + start * J * 3), {len, J, 3}, torch::kFloat32));
     }
+    if (with_root) {
+      if (tempo != 1.0) {
+        std::vector<float> root(static_cast<std::size_t>(len) * kRootOutputWidth);
+        tempo_root(s, start, at, tempo, root);
+        b.root[k].narrow(0, 0, len).copy_(torch::from_blob(root.data(), {len, kRootOutputWidth}, torch::kFloat32));
+      } else {
+        b.root[k].narrow(0, 0, len).copy_(torch::from_blob(const_cast<float*>(s.root.data() + start * kRootOutputWidth),
+                                                           {len, kRootOutputWidth}, torch::kFloat32));
+      }
+      // Padding stands still (masked out of the loss): contacts held, no velocity.
+      if (len < width) b.root[k].narrow(0, len, width - len).narrow(1, 0, 2).copy_(b.root[k][len - 1].narrow(0, 0, 2).unsqueeze(0).expand({width - len, 2}));
+    }
     if (len < width) {
       b.sixd[k]
           .narrow(0, len, width - len)
@@ -281,6 +327,27 @@ torch::Tensor batch_loss(PoseNetwork& net, const Batch& b, const torch::Tensor& 
   return rot_loss + joint_weight * joint_loss + device_bone_weight * site_loss;
 }
 
+// The root-motion loss (training.h): the contacts' binary cross-entropy on the logits plus, for blocks of 1, 5
+// and 25 frames, the MSE (m²/s²) of the block-mean velocity (its drift over 0.2 s and 1 s, not only each
+// frame's), over real frames (blocks wholly real). `whole`: as batch_loss.
+torch::Tensor root_loss(PoseNetwork& net, const Batch& b, const Batch* whole = nullptr) {
+  const torch::Tensor y = net->forward(b.x);
+  const torch::Tensor m = b.mask.unsqueeze(-1);
+  const torch::Tensor mask_all = whole ? whole->mask : b.mask;
+  const torch::Tensor frames = mask_all.sum();
+  const torch::Tensor bce = torch::binary_cross_entropy_with_logits(y.narrow(-1, 0, 2), b.root.narrow(-1, 0, 2), {}, {},
+                                                                    at::Reduction::None);
+  torch::Tensor loss = (bce * m).sum() / (frames * 2);
+  const torch::Tensor dv = (y.narrow(-1, 2, 3) - b.root.narrow(-1, 2, 3)).transpose(1, 2);  // windows × 3 × frames
+  for (int block : {1, 5, 25}) {
+    const torch::Tensor mean_dv = torch::avg_pool1d(dv * b.mask.unsqueeze(1), {block}, {block});
+    const torch::Tensor real = (torch::avg_pool1d(b.mask.unsqueeze(1), {block}, {block}) > 0.999).to(torch::kFloat32);
+    const torch::Tensor real_all = whole ? (torch::avg_pool1d(mask_all.unsqueeze(1), {block}, {block}) > 0.999).to(torch::kFloat32) : real;
+    loss = loss + (mean_dv.pow(2) * real).sum() / (real_all.sum().clamp_min(1) * 3);
+  }
+  return loss;
+}
+
 // A weight as the digest writes it: std::to_string's 6 decimals (what checkpoints written so far hold)
 // when that is exact, else every digit, so that two weights never share a digest.
 std::string digest_number(double w) {
@@ -306,6 +373,9 @@ std::string options_digest(const TrainOptions& o) {
     << (o.tempo_low != 1 || o.tempo_high != 1 ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/" : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
+    << (o.translation ? "translation" + std::to_string(o.translation_architecture.hidden) + "x" +
+                            std::to_string(o.translation_architecture.layers) + "/"
+                      : "")
     << fs::absolute(o.shards_dir).lexically_normal().string();
   return s.str();
 }
@@ -319,7 +389,9 @@ class Trainer {
         progress_(progress),
         threads_(set_threads(o.threads)),
         model_(o.finetune.empty() ? PoseModel(o.architecture, o.seed) : PoseModel::load(o.finetune)),
-        rng_(o.seed) {}
+        rng_(o.seed) {
+    if (o.translation && !model_.has_translation()) model_.add_translation(o.translation_architecture, o.seed);
+  }
 
   TrainSummary run() {
     check_options();
@@ -371,7 +443,12 @@ class Trainer {
     torch::set_num_threads(std::max(1, threads));
     return std::max(1, threads);
   }
-  PoseNetwork& net() { return model_.impl().network; }
+  // The network trained: the pose network, or with `translation` the root-motion network.
+  PoseNetwork& net() { return o_.translation ? model_.impl().translation : model_.impl().network; }
+  torch::Tensor loss(const Batch& b, const Batch* whole = nullptr) {
+    if (o_.translation) return root_loss(net(), b, whole);
+    return batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight, whole);
+  }
 
   // Rank 0's parameters on every rank (a sum in which the others contribute zeros).
   void broadcast_parameters() {
@@ -431,6 +508,8 @@ class Trainer {
       throw OptionError("rank", "\x1f " + std::to_string(o_.rank) + ": a rank of " + std::to_string(o_.world_size) +
                                     " processes is 0 … " + std::to_string(o_.world_size - 1));
     if (o_.world_size > 1 && o_.master.empty()) throw OptionError("master", "\x1f HOST:PORT is needed with several ranks");
+    if (o_.translation && o_.finetune.empty())
+      throw OptionError("translation", "\x1f trains the root motion of a pose model: name it with --finetune MODEL.npz");
   }
 
   // The manifest's train and val shards, the body's bone offsets, the combinations and noise.
@@ -460,8 +539,8 @@ class Trainer {
     }
     heading_ = {{"heading", heading}, {"heading_error_deg", manifest.value("heading_error_deg", 0.0)}};
     try {
-      load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, train_);
-      load_split(dir, manifest.at("val").at("shards"), body_, acc_scale_, val_);
+      load_split(dir, manifest.at("train").at("shards"), body_, acc_scale_, o_.translation, train_);
+      load_split(dir, manifest.at("val").at("shards"), body_, acc_scale_, o_.translation, val_);
     } catch (const nlohmann::json::exception& e) {
       throw InputError(manifest_path.string() + ": expected train.shards and val.shards (" + std::string(e.what()) +
                        ")");
@@ -545,18 +624,17 @@ class Trainer {
       optimizer_->zero_grad();
       double loss_value = 0;
       if (!group_) {
-        const torch::Tensor loss = batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight);
-        loss.backward();
-        loss_value = loss.item<double>();
+        const torch::Tensor l = loss(b);
+        l.backward();
+        loss_value = l.item<double>();
       } else {
         const long mine_first = std::min<long>(static_cast<long>(count), static_cast<long>(o_.rank) * o_.batch_size);
         const long mine = std::min<long>(static_cast<long>(count) - mine_first, o_.batch_size);
         torch::Tensor part_loss = torch::zeros({1});
         if (mine > 0) {
-          const torch::Tensor loss = batch_loss(net(), slice_batch(b, mine_first, mine), offsets_,
-                                                o_.joint_position_weight, o_.device_bone_weight, &b);
-          loss.backward();
-          part_loss = loss.detach().reshape({1});
+          const torch::Tensor l = loss(slice_batch(b, mine_first, mine), &b);
+          l.backward();
+          part_loss = l.detach().reshape({1});
         }
         loss_value = sum_gradients(part_loss);
       }
@@ -586,8 +664,7 @@ class Trainer {
       const std::size_t count = std::min<std::size_t>(256, order.size() - first);
       const Batch b = make_batch(val_, order, first, count, combos_, nullptr, augmentation_, acc_scale_, o_.seed);
       const double frames = b.mask.sum().item<double>();
-      val_sum +=
-          batch_loss(net(), b, offsets_, o_.joint_position_weight, o_.device_bone_weight).item<double>() * frames;
+      val_sum += loss(b).item<double>() * frames;
       val_frames += static_cast<long>(frames);
     }
     if (group_) {
@@ -608,6 +685,7 @@ class Trainer {
     summary_.best_val_loss = p.val_loss;
     summary_.best_epoch = p.epoch;
     stale_ = 0;
+    if (o_.translation) return keep_root_motion(p);
     nlohmann::ordered_json meta = nlohmann::ordered_json::parse(o_.metadata_json);
     meta["training"]["epoch"] = summary_.best_epoch;
     meta["training"]["val_loss"] = summary_.best_val_loss;
@@ -637,6 +715,38 @@ class Trainer {
                                                                                         : HeadingMode::as_recorded);
     meta["training"]["seconds"] = elapsed_() + resumed_seconds_;
     if (o_.world_size > 1) meta["training"]["ranks"] = o_.world_size;
+    if (o_.rank == 0) model_.save(o_.out, meta.dump());
+  }
+
+  // With `translation`: the fine-tuned model's metadata as it was (its pose network is), the extra metadata
+  // merged in, and the root-motion network's training record under translation.training.
+  void keep_root_motion(const TrainProgress& p) {
+    nlohmann::ordered_json meta = nlohmann::ordered_json::parse(model_metadata_at_start_);
+    const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(o_.metadata_json);
+    for (const auto& [k, v] : extra.items()) meta[k] = v;
+    nlohmann::ordered_json t = {{"epoch", summary_.best_epoch},
+                                {"val_loss", summary_.best_val_loss},
+                                {"train_loss", p.train_loss},
+                                {"train_windows", summary_.train_windows},
+                                {"val_windows", summary_.val_windows},
+                                {"batch_size", o_.batch_size},
+                                {"learning_rate", o_.learning_rate},
+                                {"learning_rate_schedule", schedule_name(o_.lr_schedule)},
+                                {"seed", o_.seed},
+                                {"noise_augmentation", o_.noise},
+                                {"headings", heading_},
+                                {"loss", "contact BCE + block-mean velocity MSE over 1, 5, 25 frames"}};
+    if (o_.lr_schedule != LearningRateSchedule::constant) t["epochs_scheduled"] = o_.max_epochs;
+    if (o_.placement) t["placement_augmentation"] = nlohmann::ordered_json::parse(o_.placement_model.json());
+    if (o_.tempo_low != 1 || o_.tempo_high != 1)
+      t["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
+    t["seconds"] = elapsed_() + resumed_seconds_;
+    meta["translation"]["training"] = t;
+    meta["translation"]["labels"] = {{"contact_joints", {"left_foot", "right_foot"}},
+                                     {"contact_speed_m_s", kContactSpeed},
+                                     {"contact_height_m", kContactHeight},
+                                     {"floor", "5th percentile of both balls' heights per sequence"},
+                                     {"velocity", "backward difference of trans x fps, pelvis heading frame"}};
     if (o_.rank == 0) model_.save(o_.out, meta.dump());
   }
 

@@ -36,7 +36,11 @@ Motion rotate_heading(const Motion& m, double radians) {
 }
 
 double facing_angle(const Motion& m, int frame) {
-  const Eigen::Vector3d left = m.frames.at(static_cast<std::size_t>(frame)).rotations[0].col(0);
+  return facing_angle(m.frames.at(static_cast<std::size_t>(frame)).rotations[0]);
+}
+
+double facing_angle(const Eigen::Matrix3d& pelvis) {
+  const Eigen::Vector3d left = pelvis.col(0);
   // forward = left × up, on the floor: (−left.z, 0, left.x).
   return std::atan2(-left.z(), left.x());
 }

@@ -219,6 +219,9 @@ PoseErrors mean_errors(const std::vector<PoseErrors>& parts) {
     var += static_cast<double>(p.frames) / static_cast<double>(m.frames) * (p.mpjve_cm - m.mpjve_cm) *
            (p.mpjve_cm - m.mpjve_cm);
   m.mpjve_cm_sd = std::sqrt(var);
+  std::vector<RootErrors> roots;
+  for (const PoseErrors& p : parts) roots.push_back(p.root);
+  m.root = mean_root_errors(roots);
   return m;
 }
 

@@ -85,6 +85,29 @@ nlohmann::ordered_json to_json(const PoseErrors& e) {
   j["bone_rotation_deg"] = e.bone_rotation_deg;
   j["pelvis_rotation_deg"] = e.pelvis_rotation_deg;
   j["pelvis_yaw_deg"] = e.pelvis_yaw_deg;
+  if (e.root.clips > 0) {
+    const RootErrors& r = e.root;
+    j["root"] = {{"clips", r.clips},
+                 {"path_m", r.path_m},
+                 {"displacement_1s_cm", r.displacement_1s_cm},
+                 {"displacement_5s_cm", r.displacement_5s_cm},
+                 {"distance_error_pct", r.distance_error_pct},
+                 {"distance_error_pct_median", r.distance_error_pct_median},
+                 {"foot_skating_cm_s", r.foot_skating_cm_s},
+                 {"lowest_vertex_cm", r.lowest_vertex_cm},
+                 {"lowest_vertex_min_cm", r.lowest_vertex_min_cm},
+                 {"zero_translation",
+                  {{"displacement_1s_cm", r.zero_displacement_1s_cm},
+                   {"displacement_5s_cm", r.zero_displacement_5s_cm},
+                   {"distance_error_pct", 100.0},
+                   {"foot_skating_cm_s", r.zero_foot_skating_cm_s}}},
+                 {"truth", {{"foot_skating_cm_s", r.truth_foot_skating_cm_s}, {"lowest_vertex_cm", r.truth_lowest_vertex_cm}}},
+                 {"windows_1s", r.windows_1s},
+                 {"windows_5s", r.windows_5s},
+                 {"contact_frames", r.contact_frames},
+                 {"frames", r.frames},
+                 {"clip_distance_error_pct", r.clip_distance_error_pct}};
+  }
   return j;
 }
 
@@ -125,6 +148,30 @@ PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
     e.bone_rotation_deg = j.value("bone_rotation_deg", std::map<std::string, double>{});
     e.pelvis_rotation_deg = j.value("pelvis_rotation_deg", 0.0);
     e.pelvis_yaw_deg = j.value("pelvis_yaw_deg", 0.0);
+    if (j.contains("root")) {
+      const nlohmann::json& r = j.at("root");
+      RootErrors& o = e.root;
+      o.clips = r.at("clips").get<int>();
+      o.path_m = r.at("path_m").get<double>();
+      o.displacement_1s_cm = r.at("displacement_1s_cm").get<double>();
+      o.displacement_5s_cm = r.at("displacement_5s_cm").get<double>();
+      o.distance_error_pct = r.at("distance_error_pct").get<double>();
+      o.distance_error_pct_median = r.at("distance_error_pct_median").get<double>();
+      o.foot_skating_cm_s = r.at("foot_skating_cm_s").get<double>();
+      o.lowest_vertex_cm = r.at("lowest_vertex_cm").get<double>();
+      o.lowest_vertex_min_cm = r.at("lowest_vertex_min_cm").get<double>();
+      const nlohmann::json& z = r.at("zero_translation");
+      o.zero_displacement_1s_cm = z.at("displacement_1s_cm").get<double>();
+      o.zero_displacement_5s_cm = z.at("displacement_5s_cm").get<double>();
+      o.zero_foot_skating_cm_s = z.at("foot_skating_cm_s").get<double>();
+      o.truth_foot_skating_cm_s = r.at("truth").at("foot_skating_cm_s").get<double>();
+      o.truth_lowest_vertex_cm = r.at("truth").at("lowest_vertex_cm").get<double>();
+      o.windows_1s = r.at("windows_1s").get<long>();
+      o.windows_5s = r.at("windows_5s").get<long>();
+      o.contact_frames = r.at("contact_frames").get<long>();
+      o.frames = r.at("frames").get<long>();
+      o.clip_distance_error_pct = r.at("clip_distance_error_pct").get<std::vector<double>>();
+    }
   } catch (const nlohmann::json::exception& x) {
     throw InputError(what + ": " + std::string(x.what()));
   }

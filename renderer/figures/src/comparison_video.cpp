@@ -6,12 +6,20 @@
 #include "encode_queue.h"
 #include "imuposer/figures/compositor.h"
 #include "imuposer/gl/body_scene.h"
+#include "imuposer/scoring/root_motion.h"
 
 namespace imuposer {
 namespace {
 
+// The horizontal point the world mode's camera follows at frame f: the truth's root; the origin otherwise.
+Eigen::Vector3d followed(const Motion& truth, int f, const ComparisonOptions& o) {
+  if (!o.world) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& t = truth.frames[static_cast<std::size_t>(f)].translation;
+  return {t.x(), 0, t.z()};
+}
+
 // A camera for the whole sequence: `view`'s framing of the union of the pair's bounds over up to 32
-// evenly spaced frames.
+// evenly spaced frames (world mode: relative to the followed point, which camera_at adds back per frame).
 Camera sequence_camera(const BodyModel& body, const Motion& truth, const Motion& predicted, const ComparisonOptions& o,
                        View view, double aspect) {
   const int n = truth.frame_count(), samples = std::min(n, 32);
@@ -19,25 +27,52 @@ Camera sequence_camera(const BodyModel& body, const Motion& truth, const Motion&
   for (int k = 0; k < samples; ++k) {
     const int f = samples == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (samples - 1)));
     const Bounds b = comparison_scene(body, truth.frames[f], predicted.frames[f], o, view, aspect).bounds();
-    all.lo = all.lo.cwiseMin(b.lo);
-    all.hi = all.hi.cwiseMax(b.hi);
+    const Eigen::Vector3d c = followed(truth, f, o);
+    all.lo = all.lo.cwiseMin(b.lo - c);
+    all.hi = all.hi.cwiseMax(b.hi - c);
   }
   return frame_view(view, all, aspect);
 }
 
+Camera camera_at(const Camera& base, const Motion& truth, int f, const ComparisonOptions& o) {
+  Camera c = base;
+  const Eigen::Vector3d d = followed(truth, f, o);
+  c.eye += d;
+  c.target += d;
+  return c;
+}
+
 }  // namespace
+
+void place_in_world(const BodyModel& body, Motion& truth, Motion& predicted) {
+  if (truth.frames.empty() || predicted.frames.empty()) return;
+  const double floor = foot_floor(body, truth.frames);
+  for (Pose& p : truth.frames) p.translation.y() -= floor;
+  // Met at the truth's first frame after its last cut (root_motion.h: CMU's leading T-pose frame stands metres
+  // from the take), else at frame 0.
+  const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
+  std::size_t k = 0;
+  for (std::size_t f = 0; f < cut.size() && f < predicted.frames.size(); ++f)
+    if (cut[f]) k = f;
+  Eigen::Vector3d shift = truth.frames[k].translation - predicted.frames[k].translation;
+  shift.y() = 0;
+  for (Pose& p : predicted.frames) p.translation += shift;
+}
 
 Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted, const ComparisonOptions& o,
                        View view, double aspect) {
+  if (o.world) return compose_world_pair(body, predicted, truth, o.colour_map, 0, o.error_max_m, view, aspect);
   Pose shown = predicted;
   shown.translation = truth.translation;
   return compose_error_pair(body, shown, truth, o.colour_map, 0, o.error_max_m, view, aspect);
 }
 
-PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, const Motion& predicted,
+PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth_in, const Motion& predicted_in,
                                   const ComparisonOptions& o, const std::string& out,
                                   const std::function<void(int, int)>& progress,
                                   const std::function<void(int, const Image&)>& on_frame) {
+  Motion truth = truth_in, predicted = predicted_in;
+  if (o.world) place_in_world(body, truth, predicted);
   if (truth.frame_count() != predicted.frame_count())
     throw InputError("the truth has " + std::to_string(truth.frame_count()) + " frames, the prediction " +
                      std::to_string(predicted.frame_count()) + " (same length and rate needed)");
@@ -66,12 +101,25 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth, co
   overlay.colour_map = o.colour_map;
   overlay.error_max_m = o.error_max_m;
   overlay.frames = truth.frame_count();
+  if (o.world)
+    for (int f = 0; f < truth.frame_count(); ++f) {
+      // Before a cut (place_in_world) the truth stands where the take starts: no line across the jump.
+      const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
+      int start = 0;
+      for (int g = 0; g < truth.frame_count(); ++g)
+        if (cut[static_cast<std::size_t>(g)]) start = g;
+      const Eigen::Vector3d& t = truth.frames[static_cast<std::size_t>(std::max(f, start))].translation;
+      const Eigen::Vector3d& p = predicted.frames[static_cast<std::size_t>(f)].translation;
+      overlay.truth_path.emplace_back(t.x(), t.z());
+      overlay.predicted_path.emplace_back(p.x(), p.z());
+      overlay.path_error_m.push_back(std::hypot(p.x() - t.x(), p.z() - t.z()));
+    }
   Image frame(o.width, o.height, 4), row;
   EncodeQueue queue(writer, 2);
   for (int f = 0; f < truth.frame_count(); ++f) {
     for (int r = 0; r < rows; ++r) {
       Scene scene = comparison_scene(body, truth.frames[f], predicted.frames[f], o, views[r], aspect);
-      scene.camera = cameras[r];
+      scene.camera = camera_at(cameras[r], truth, f, o);
       renderer.render(scene, rows == 1 ? frame : row);
       if (rows > 1)
         std::copy(row.pixels.begin(), row.pixels.end(),

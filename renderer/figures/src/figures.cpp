@@ -224,6 +224,26 @@ void write_figure_files(const fs::path& dir, const std::string& name, double W, 
   written.push_back(png.string());
 }
 
+// A vertical colour bar of `map` over 0 … max_m metres at (bx, by), bh high, labelled at 0, ½ and 1, `caption` above.
+void figure_colour_bar(cairo_t* cr, ColourMap map, double max_m, double bx, double by, double bh, const char* caption) {
+  cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
+  for (int s = 0; s <= 16; ++s) {
+    const Eigen::Vector3f col = map_colour(map, s / 16.0, 0.0, 1.0);
+    cairo_pattern_add_color_stop_rgb(grad, s / 16.0, col.x(), col.y(), col.z());
+  }
+  cairo_rectangle(cr, bx, by, 14, bh);
+  cairo_set_source(cr, grad);
+  cairo_fill(cr);
+  cairo_pattern_destroy(grad);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  for (int s = 0; s <= 2; ++s) {
+    char label[32];
+    std::snprintf(label, sizeof label, "%.2g m", max_m * s / 2.0);
+    text(cr, label, bx + 18, by + bh * (1 - s / 2.0) + 4, 11);
+  }
+  text(cr, caption, bx + 7, by - 8, 11, 0.5);
+}
+
 void write_text(const fs::path& path, const std::string& content, std::vector<std::string>& written) {
   write_text_file(path.string(), content);
   written.push_back(path.string());
@@ -486,24 +506,8 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
               cairo_restore(cr);
             }
           }
-          const double bx = left + columns.size() * cell_w + 20, by = top,
-                       bh = std::max(40.0, rows.size() * cell_h - 20);
-          cairo_pattern_t* grad = cairo_pattern_create_linear(0, by + bh, 0, by);
-          for (int s = 0; s <= 16; ++s) {
-            const Eigen::Vector3f col = map_colour(map, s / 16.0, 0.0, 1.0);
-            cairo_pattern_add_color_stop_rgb(grad, s / 16.0, col.x(), col.y(), col.z());
-          }
-          cairo_rectangle(cr, bx, by, 14, bh);
-          cairo_set_source(cr, grad);
-          cairo_fill(cr);
-          cairo_pattern_destroy(grad);
-          cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-          for (int s = 0; s <= 2; ++s) {
-            char label[32];
-            std::snprintf(label, sizeof label, "%.2g m", max_m * s / 2.0);
-            text(cr, label, bx + 18, by + bh * (1 - s / 2.0) + 4, 11);
-          }
-          text(cr, "vertex error", bx + 7, by - 8, 11, 0.5);
+          figure_colour_bar(cr, map, max_m, left + columns.size() * cell_w + 20, top,
+                            std::max(40.0, rows.size() * cell_h - 20), "vertex error");
         },
         written);
   } catch (...) {
@@ -511,6 +515,95 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
     throw;
   }
   for (cairo_surface_t* l : loaded) cairo_surface_destroy(l);
+  return written;
+}
+
+std::vector<std::string> write_trajectory_figure(const std::vector<std::string>& rows,
+                                                 const std::vector<std::string>& columns,
+                                                 const std::vector<std::vector<PathPair>>& paths, ColourMap map,
+                                                 double max_m, const std::string& dir) {
+  overlay_font_face();
+  const double cell = 170, left = 150, top = 62, bar = 80;
+  const std::string caption = "Top view of the root's path: ground truth (grey) | prediction (coloured by its distance "
+                              "from the truth), from the truth's start";
+  const double W = std::max(left + columns.size() * cell + bar, 8.0 + 6.6 * caption.size()), H = top + rows.size() * cell + 10;
+  std::vector<std::string> written;
+  write_figure_files(
+      dir, "trajectories", W, H,
+      [&](cairo_t* cr, double, double) {
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+        text(cr, caption, 8, 22, 13);
+        for (std::size_t c = 0; c < columns.size(); ++c) text(cr, columns[c], left + (c + 0.5) * cell, top - 12, 13, 0.5);
+        for (std::size_t r = 0; r < rows.size() && r < paths.size(); ++r) {
+          // One scale per row: every column's truth and prediction fit, at least 1 m across.
+          Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = Eigen::Vector2d::Constant(-HUGE_VAL);
+          for (const PathPair& p : paths[r])
+            for (const auto* path : {&p.truth, &p.predicted})
+              for (const Eigen::Vector2d& q : *path) {
+                lo = lo.cwiseMin(q);
+                hi = hi.cwiseMax(q);
+              }
+          const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1.0});
+          const Eigen::Vector2d mid = 0.5 * (lo + hi);
+          const double k = (cell - 24) / span;
+          cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+          text(cr, rows[r], 8, top + r * cell + cell / 2 - 8, 13);
+          char scale[48];
+          std::snprintf(scale, sizeof scale, "%.1f m across", span * cell / (cell - 24));
+          cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
+          text(cr, scale, 8, top + r * cell + cell / 2 + 10, 11);
+          for (std::size_t c = 0; c < paths[r].size(); ++c) {
+            const double x0 = left + c * cell, y0 = top + r * cell;
+            auto at = [&](const Eigen::Vector2d& q) {
+              return Eigen::Vector2d(x0 + 0.5 * cell + (q.x() - mid.x()) * k, y0 + 0.5 * cell + (q.y() - mid.y()) * k);
+            };
+            cairo_rectangle(cr, x0 + 4, y0 + 4, cell - 8, cell - 8);
+            cairo_set_source_rgb(cr, 0.97, 0.97, 0.975);
+            cairo_fill_preserve(cr);
+            cairo_set_source_rgb(cr, 0.8, 0.8, 0.82);
+            cairo_set_line_width(cr, 0.8);
+            cairo_stroke(cr);
+            const PathPair& p = paths[r][c];
+            cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+            cairo_set_line_width(cr, 2.2);
+            const auto polyline = [&](const std::vector<Eigen::Vector2d>& path) {
+              for (std::size_t f = 0; f < path.size(); ++f) {
+                const Eigen::Vector2d q = at(path[f]);
+                if (f == 0) cairo_move_to(cr, q.x(), q.y());
+                else cairo_line_to(cr, q.x(), q.y());
+              }
+              cairo_stroke(cr);
+            };
+            cairo_set_source_rgb(cr, 0.62, 0.62, 0.65);
+            polyline(p.truth);
+            // A dark casing under the coloured line: the colour map's low end (white) stays visible.
+            cairo_set_line_width(cr, 3.6);
+            cairo_set_source_rgb(cr, 0.25, 0.25, 0.3);
+            polyline(p.predicted);
+            cairo_set_line_width(cr, 2.2);
+            for (std::size_t f = 1; f < p.predicted.size(); ++f) {
+              const double e = f < p.truth.size() ? (p.predicted[f] - p.truth[f]).norm() : 0.0;
+              const Eigen::Vector3f col = map_colour(map, e, 0.0, max_m);
+              cairo_set_source_rgb(cr, col.x(), col.y(), col.z());
+              const Eigen::Vector2d a = at(p.predicted[f - 1]), b = at(p.predicted[f]);
+              cairo_move_to(cr, a.x(), a.y());
+              cairo_line_to(cr, b.x(), b.y());
+              cairo_stroke(cr);
+            }
+            if (!p.truth.empty()) {
+              const Eigen::Vector2d q = at(p.truth.front());
+              cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
+              cairo_arc(cr, q.x(), q.y(), 3, 0, 2 * M_PI);
+              cairo_fill(cr);
+            }
+          }
+        }
+        figure_colour_bar(cr, map, max_m, left + columns.size() * cell + 20, top, std::max(40.0, rows.size() * cell - 20),
+                          "distance");
+      },
+      written);
   return written;
 }
 

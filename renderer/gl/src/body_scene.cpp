@@ -11,6 +11,23 @@ Eigen::RowVector3d right_axis(View view) {
   return view == View::side ? Eigen::RowVector3d(0, 0, -1) : Eigen::RowVector3d(1, 0, 0);
 }
 
+// Both posed, and the prediction's colours by its root-aligned per-vertex error through `map` over [lo, hi].
+struct ErrorPair {
+  Vertices predicted, truth;
+  Eigen::MatrixX3f colours;
+};
+ErrorPair skin_error_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,
+                          double hi) {
+  const Skinner skinner(body);
+  ErrorPair e;
+  GlobalPose pg, tg;
+  skinner.skin(predicted, e.predicted, pg);
+  skinner.skin(truth, e.truth, tg);
+  const Eigen::VectorXd err = vertex_error(e.predicted, pg.joints.row(0).transpose(), e.truth, tg.joints.row(0).transpose());
+  e.colours = error_colours(err, map, lo, hi);
+  return e;
+}
+
 }  // namespace
 
 Scene compose_bodies(const BodyModel& body, const std::vector<Pose>& poses,
@@ -46,13 +63,28 @@ Scene compose_bodies(const BodyModel& body, const std::vector<Pose>& poses,
 
 Scene compose_error_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,
                          double hi, View view, double aspect) {
-  const Skinner skinner(body);
-  Vertices pv, tv;
-  GlobalPose pg, tg;
-  skinner.skin(predicted, pv, pg);
-  skinner.skin(truth, tv, tg);
-  const Eigen::VectorXd err = vertex_error(pv, pg.joints.row(0).transpose(), tv, tg.joints.row(0).transpose());
-  return compose_bodies(body, {truth, predicted}, {Eigen::MatrixX3f(), error_colours(err, map, lo, hi)}, view, aspect);
+  return compose_bodies(body, {truth, predicted}, {Eigen::MatrixX3f(), skin_error_pair(body, predicted, truth, map, lo, hi).colours},
+                        view, aspect);
+}
+
+Scene compose_world_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,
+                         double hi, View view, double aspect, double offset_m) {
+  ErrorPair e = skin_error_pair(body, predicted, truth, map, lo, hi);
+  const Eigen::RowVector3d right = right_axis(view);
+  Scene scene;
+  SceneBody t, p;
+  t.vertices = std::move(e.truth);
+  t.vertices.rowwise() -= offset_m * right;
+  t.faces = &body.faces;
+  p.vertices = std::move(e.predicted);
+  p.vertices.rowwise() += offset_m * right;
+  p.faces = &body.faces;
+  p.colours = std::move(e.colours);
+  scene.bodies.push_back(std::move(t));
+  scene.bodies.push_back(std::move(p));
+  scene.floor_world_tiles = true;
+  scene.camera = frame_view(view, scene.bounds(), aspect);
+  return scene;
 }
 
 }  // namespace imuposer

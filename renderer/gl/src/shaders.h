@@ -69,12 +69,13 @@ uniform float u_fade_start;
 uniform float u_fade_width;
 uniform vec4 u_background;     // sRGB + alpha
 uniform float u_inv_tile;      // 1 / checker square size
+uniform vec2 u_tile_origin;    // a checker corner (x, z)
 uniform sampler2D u_shadow;    // R: darkness
 uniform vec2 u_shadow_origin;
 uniform float u_inv_shadow_extent;
 out vec4 o_colour;
 void main() {
-  vec2 q = floor((v_xz - u_centre) * u_inv_tile);
+  vec2 q = floor((v_xz - u_tile_origin) * u_inv_tile);
   float base = mod(q.x + q.y, 2.0) > 0.5 ? 0.72 : 0.84;
   float dark = texture(u_shadow, (v_xz - u_shadow_origin) * u_inv_shadow_extent).r;
   vec3 lit = vec3(base * (1.0 - 0.5 * dark));

@@ -82,6 +82,7 @@ MethodSources::MethodSources(const BodyModel& body, const ReportOptions& o) : im
   EstimateOptions eo;
   eo.refine = o.refine;
   eo.online = o.online;
+  eo.root_body = &m.body;  // models with root motion: the frames carry the tracked root (world mode)
   Digest d;
   for (const ReportMethod& method : m.methods) {
     d.text(method.name);
@@ -141,6 +142,10 @@ MethodSources::MethodSources(const BodyModel& body, const ReportOptions& o) : im
 }
 
 MethodSources::~MethodSources() = default;
+
+const BodyModel& MethodSources::body() const {
+  return impl_->body;
+}
 
 const std::vector<ReportMethod>& MethodSources::methods() const { return impl_->methods; }
 

@@ -26,6 +26,7 @@ class MethodSources {
   MethodSources& operator=(const MethodSources&) = delete;
 
   const std::vector<ReportMethod>& methods() const;
+  const BodyModel& body() const;
   // What every item shares of its methods (models' weights and options, mean poses, prediction settings).
   std::string digest() const;
   // What one item's prediction files hold (their bytes), "" for methods without files.

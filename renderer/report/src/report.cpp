@@ -23,6 +23,7 @@
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
 #include "imuposer/figures/methods_video.h"
+#include "imuposer/scoring/root_motion.h"
 #include "imuposer/gl/body_scene.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -51,7 +52,7 @@ std::string video_digest(const ComparisonOptions& o) {
   std::ostringstream s;
   s << "r" << kItemRevision << "/" << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/" << static_cast<int>(o.view) << "/"
     << (o.second_row ? static_cast<int>(*o.second_row) : -1) << "/" << static_cast<int>(o.colour_map) << "/"
-    << o.error_max_m << "/" << o.video.crf << "/" << o.video.preset;
+    << o.error_max_m << "/" << o.video.crf << "/" << o.video.preset << (o.world ? "/world" : "");
   return s.str();
 }
 
@@ -159,10 +160,66 @@ void write_sample_grid(const std::vector<Item>& items, const ReportOptions& o, c
                   static_cast<double>(kThumbW) / kGridW);
 }
 
+// The top-view paths of the travelling sequences (the truth's path at least kTravelMetres; at most 8) × the mesh
+// grid's combinations, for the first method (figures.h: write_trajectory_figure), when its predictions carry a
+// root translation; otherwise the figure's files of an earlier run are removed. Returns whether it was written.
+bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& o, MethodSources& sources,
+                           const fs::path& dir) {
+  std::vector<std::string> rows, cols;
+  std::vector<std::vector<PathPair>> paths;
+  const std::vector<std::string> wanted = o.grid_combinations.empty()
+                                              ? std::vector<std::string>{"lw", "rp", "h", "lw_rp", "lw_h", "lw_rp_h"}
+                                              : o.grid_combinations;
+  std::vector<LocationSet> combos;
+  for (const std::string& name : wanted)
+    for (const LocationSet& c : o.combinations)
+      if (c.name() == name) combos.push_back(c);
+  for (const LocationSet& c : combos) cols.push_back(c.name());
+  bool travels = false;
+  for (const ReportSequence& s : o.sequences) {
+    if (rows.size() == 8 || combos.empty()) break;
+    Motion truth = sources.truth(s);
+    if (path_length([&] {
+          std::vector<Eigen::Vector3d> t;
+          for (const Pose& p : truth.frames) t.push_back(p.translation);
+          return t;
+        }(), root_cuts(truth.frames, truth.fps), static_cast<int>(std::lround(truth.fps))) < kTravelMetres)
+      continue;
+    std::vector<PathPair> row;
+    for (const LocationSet& c : combos)
+      for (const Item& it : items)
+        if (it.sequence == &s && it.combination == c) {
+          Motion t = truth, p = read_amass_motion(it.predictions.front().string());
+          if (p.frame_count() != t.frame_count()) continue;
+          travels = travels || has_root_translation(p);
+          place_in_world(sources.body(), t, p);
+          PathPair pair;
+          const std::vector<bool> cut = root_cuts(t.frames, t.fps);
+          int start = 0;
+          for (int f = 0; f < t.frame_count(); ++f)
+            if (cut[static_cast<std::size_t>(f)]) start = f;
+          for (int f = start; f < t.frame_count(); ++f) {
+            pair.truth.emplace_back(t.frames[static_cast<std::size_t>(f)].translation.x(), t.frames[static_cast<std::size_t>(f)].translation.z());
+            pair.predicted.emplace_back(p.frames[static_cast<std::size_t>(f)].translation.x(), p.frames[static_cast<std::size_t>(f)].translation.z());
+          }
+          row.push_back(std::move(pair));
+        }
+    rows.push_back(s.name);
+    paths.push_back(std::move(row));
+  }
+  if (!travels || rows.empty()) {
+    std::error_code ec;
+    for (const char* ext : {".svg", ".pdf", ".png"}) fs::remove(dir / (std::string("trajectories") + ext), ec);
+    return false;
+  }
+  write_trajectory_figure(rows, cols, paths, o.video.colour_map, 1.0, dir.string());
+  return true;
+}
+
 // index.html: the methods' table (the paper's Table 2 shape), every combination's metrics per method (a user
 // picks the methods shown and the combination), the figures and the videos.
 void write_index(const std::vector<Item>& items, const std::vector<std::string>& methods,
-                 const std::vector<EvalResults>& results, const ReportOptions& o, const fs::path& out) {
+                 const std::vector<EvalResults>& results, const ReportOptions& o, const fs::path& out, bool trajectories) {
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(o.title)
     << "</title>\n"
@@ -248,7 +305,12 @@ void write_index(const std::vector<Item>& items, const std::vector<std::string>&
       << ".pdf\">PDF</a></figcaption></figure>\n";
   h << "<figure><a href=\"figures/sample_meshes.svg\"><img src=\"figures/sample_meshes.png\" width=\"900\" "
        "alt=\"sample mesh predictions\"></a><figcaption><a href=\"figures/sample_meshes.svg\">SVG</a> · <a "
-       "href=\"figures/sample_meshes.pdf\">PDF</a></figcaption></figure>\n<h2>Videos</h2>\n";
+       "href=\"figures/sample_meshes.pdf\">PDF</a></figcaption></figure>\n";
+  if (trajectories)
+    h << "<figure><a href=\"figures/trajectories.svg\"><img src=\"figures/trajectories.png\" width=\"900\" "
+         "alt=\"top-view root paths\"></a><figcaption><a href=\"figures/trajectories.svg\">SVG</a> · <a "
+         "href=\"figures/trajectories.pdf\">PDF</a></figcaption></figure>\n";
+  h << "<h2>Videos</h2>\n";
   for (const LocationSet& c : o.combinations) {
     h << "<section class=\"combo\" data-combo=\"" << c.name() << "\"><h3 id=\"" << c.name() << "\">" << c.name()
       << "</h3>\n<div class=\"grid\">\n";
@@ -427,6 +489,7 @@ struct ItemRenderer {
     };
     std::vector<PoseErrors> errors;
     if (methods.size() == 1 && !difference) {  // both bodies in one scene, the second row if asked
+      vo.world = o.space == "world" || (o.space.empty() && has_root_translation(preds.front()));
       errors.push_back(write_comparison_video(body, truth, preds.front(), vo, it.video.string(), {}, keep_poster));
     } else {
       MethodsVideoOptions mo;
@@ -546,7 +609,8 @@ bool write_summary(const std::vector<Item>& items, const ReportOptions& o, Metho
   }
   write_figures(series, (out / "figures").string());
   write_sample_grid(items, o, names, frames_25hz, out / "figures");
-  write_index(items, names, results, o, out);
+  const bool trajectories = write_trajectory_grid(items, o, sources, out / "figures");
+  write_index(items, names, results, o, out, trajectories);
   return true;
 }
 
@@ -564,6 +628,7 @@ ReportSummary run_report(const BodyModel& body, const ReportOptions& o,
                                                                           "," + std::to_string(difference->second)
                                                                     : std::string());
   for (const double f : grid_fractions(o)) common += "/" + std::to_string(f);
+  if (!o.space.empty()) common += "/space " + o.space;
   const std::vector<Item> items = make_items(o, sources, out, common);
   ReportSummary summary;
   std::vector<const Item*> mine;

@@ -29,6 +29,8 @@
 namespace imuposer {
 
 class EigenPoseNetwork;
+class EigenRootNetwork;
+class RootTracker;
 struct SlidingWindowCache;
 
 struct LivePoseOptions {
@@ -48,6 +50,11 @@ struct LivePoseOptions {
   // flood (20,000 datagrams/s of tiny sensor steps) from stalling the clock: what a device costs a tick
   // is bounded by count, not only by the time its samples span.
   int max_samples_per_tick = 64;
+  // Root motion (issue 31): when set and the model has a root-motion network, each tick's pose carries the
+  // root's translation — the network stepped one frame per tick (eigen_root_network.h, its state restarted
+  // when the locations change: it was trained on windows of one combination) and tracked on this body
+  // (root_motion.h's RootTracker; the stream starts at x = z = 0). Must outlive the poser.
+  const BodyModel* root_body = nullptr;
 };
 
 struct LiveFrame {
@@ -59,7 +66,9 @@ struct LiveFrame {
   // world), for locations in `locations`.
   std::array<Eigen::Vector3d, kLocationCount> acceleration;
   std::array<Eigen::Matrix3d, kLocationCount> orientation;
-  Pose pose;  // 24 SMPL local rotations (no translation: the network predicts none); identity without devices
+  // 24 SMPL local rotations, identity without devices; translation: the tracked root (root_body and a model
+  // with root motion; held while no device is present), else zero.
+  Pose pose;
 };
 
 struct LiveCounters {
@@ -115,6 +124,10 @@ class LivePoser {
   LivePoseOptions o_;
   std::unique_ptr<EigenPoseNetwork> net_;
   std::unique_ptr<SlidingWindowCache> net_cache_;  // the window's first-layer gates, kept across ticks
+  std::unique_ptr<EigenRootNetwork> root_net_;      // root motion (root_body and a model with it), else null
+  std::unique_ptr<RootTracker> root_tracker_;
+  LocationSet root_locations_;                      // the locations root_net_'s state has seen
+  Eigen::Vector3d root_ = Eigen::Vector3d::Zero();  // the last tick's root translation
   DeviceTracker tracker_;
   PoseRefiner refiner_;
   std::map<int, DeviceStream> streams_;

@@ -10,6 +10,7 @@
 #include "imuposer/model/pose_model.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/scoring/refinement.h"
+#include "imuposer/body/body_model.h"
 
 namespace imuposer {
 
@@ -21,6 +22,11 @@ struct EstimateOptions {
   bool refine = false;  // refinement.h on the predicted poses
   int batch = 64;       // online windows per libtorch forward (TorchScript modules without official names only)
   RefineOptions refinement;  // its weights, when `refine`
+  // Root motion (issue 31): when set and the model has a root-motion network, each predicted frame carries the
+  // root's translation tracked on this body (root_motion.h's RootTracker: x = z = 0 at the first frame, the
+  // lowest foot vertex on y = 0); else translation zero. Causal, so online and offline agree. Must outlive the
+  // estimator.
+  const BodyModel* root_body = nullptr;
 };
 
 class MotionEstimator {

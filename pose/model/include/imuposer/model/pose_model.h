@@ -8,6 +8,16 @@
 // (144, 2H), `linear2.bias`; float32) and `meta` (uint8 JSON: see docs/pose-model.md — architecture,
 // input layout, acc_scale, fps, window, training data and licence, evaluation results).
 //
+// Root motion (issue 31, optional): a second, causal network on the same input — Linear(60 → Ht) + ReLU →
+// Ht-unit unidirectional LSTM (`layers`) → Linear(Ht → 5): the two contact logits and the root velocity
+// (model_input.h's root layout; the contacts pass through a sigmoid in predict_root). Causal, so a frame's
+// output depends on the frames up to it only: offline and online are the same pass, and the live mode steps
+// it one frame at a time. Its weights sit in the same file under "translation." (`translation.linear1.weight`
+// (Ht, 60), `translation.rnn.weight_ih_l0` (4Ht, Ht), …, `translation.linear2.weight` (5, Ht)) and the
+// metadata's `translation` object (its architecture, output layout, and the labels' thresholds) says it is
+// there; files without it load as pose-only models. The pose network does not see it: fine-tuning it in
+// (train --translation) leaves the pose weights bit for bit as they were.
+//
 // TorchScript: `load` also takes a TorchScript module (.pt, .pth, .ts, .torchscript; e.g. the official
 // PyTorch model exported with torch.jit.trace, docs/pose-model.md) whose forward maps B × T × 60 to
 // B × T × 144 (or a tuple whose first element does). That module runs inference as it is; when its
@@ -29,6 +39,11 @@ struct ModelArchitecture {
   int hidden = 512;  // H (the paper's 512: 10.7 M parameters)
   int layers = 2;
   double dropout = 0.2;
+};
+
+struct TranslationArchitecture {
+  int hidden = 64;
+  int layers = 2;
 };
 
 // The embedded shipped model file's bytes (empty when the build has none).
@@ -71,7 +86,15 @@ class PoseModel {
   // Windows are batched `batch` at a time.
   ModelMatrix predict_online(const ModelMatrix& input, int batch = 64) const;
 
-  // The weights as float32 arrays under their state-dict names. InputError for a TorchScript module
+  // Root motion (above): whether the model has it, and frames × 60 → frames × 5 (contact probabilities,
+  // heading-frame root velocity m/s), one causal pass. InputError when the model has none.
+  bool has_translation() const;
+  const TranslationArchitecture& translation_architecture() const;
+  ModelMatrix predict_root(const ModelMatrix& input) const;
+  // Gives the model a fresh root-motion network, initialized as PyTorch does from `seed` (replacing any).
+  void add_translation(const TranslationArchitecture& architecture, unsigned long long seed);
+
+  // The weights as float32 arrays under their state-dict names (the root-motion network's under "translation."). InputError for a TorchScript module
   // whose parameters do not carry the official names.
   NpzArchive weights() const;
   bool is_torchscript() const;

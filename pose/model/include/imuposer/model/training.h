@@ -73,6 +73,14 @@ struct TrainOptions {
   // log-uniformly in [tempo_low, tempo_high] (accelerations × f², rotations and targets resampled);
   // 1, 1: off. Validation keeps the recorded tempo. 0 < tempo_low ≤ 1 ≤ tempo_high ≤ 4.
   double tempo_low = 1, tempo_high = 1;
+  // Root motion (issue 31; pose_model.h): train the root-motion network of the `finetune` model (a fresh one of
+  // `translation_architecture` when it has none) on labels from the shards' own translation (root_motion.h),
+  // with the same windows, combinations and augmentations; the pose network is not trained and is written back
+  // bit for bit. Loss: the contacts' binary cross-entropy + the MSE of the velocity's means over blocks of 1, 5
+  // and 25 frames (m²/s²). The model file keeps the fine-tuned model's metadata; the run's record goes under
+  // translation.training.
+  bool translation = false;
+  TranslationArchitecture translation_architecture;
   std::string metadata_json = "{}";  // extra metadata for the model file (training data, licence, …)
   // Data-parallel training (issue 30; PyTorch's c10d with Gloo): `world_size` processes, this one `rank`
   // (0 … world_size − 1), meeting at `master` (HOST:PORT, where rank 0 listens). Every rank draws the same

@@ -23,6 +23,8 @@ HeadingMode parse_heading_mode(const std::string& text);
 Motion rotate_heading(const Motion& motion, double radians);
 // The facing angle (radians, atan2(forward.x, forward.z): 0 = facing +Z) of frame `frame`'s pelvis.
 double facing_angle(const Motion& motion, int frame = 0);
+// The same of a pelvis's global rotation.
+double facing_angle(const Eigen::Matrix3d& pelvis);
 // The motion turned so that frame 0 faces +Z (an empty motion is returned as it is).
 Motion face_forward_at_start(const Motion& motion);
 // A recorded motion framed as `mode` says: calibrated = face_forward_at_start, else as it is (random is a

@@ -22,6 +22,7 @@
 
 #include "imuposer/body/body_model.h"
 #include "imuposer/motion/motion.h"
+#include "imuposer/scoring/root_metrics.h"
 
 namespace imuposer {
 
@@ -34,6 +35,8 @@ struct PoseErrors {
   long frames = 0;
   double mpjve_cm_sd = 0;  // mean_errors: frame-weighted standard deviation of the parts' MPJVE (0 for one part)
   std::vector<double> frame_mpjpe_cm, frame_mpjve_cm;  // per frame (pose_errors only; mean_errors leaves them empty)
+  // Root motion (root_metrics.h): filled by eval for models with a root-motion network; clips = 0 otherwise.
+  RootErrors root;
 };
 
 // Throws InputError when the two motions differ in frame count.

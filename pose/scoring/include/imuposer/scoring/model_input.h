@@ -5,6 +5,10 @@
 // without a device is all zeros (acceleration and orientation alike).
 // Output, per frame (144 floats): SMPL's 24 local joint rotations in 6D (the first two columns of each
 // rotation matrix, column after column), SMPL joint order.
+// Root motion (issue 31; models with a root-motion network only), per frame (5 floats): the left and right
+// feet's ground-contact probabilities (0–1; the balls of the feet, root_motion.h), then the root's velocity
+// (x, y, z, m/s) in the heading frame of that frame's pelvis (the world turned about +Y so that the pelvis
+// faces +Z: facing_angle, heading.h).
 #pragma once
 #include <Eigen/Core>
 
@@ -18,6 +22,7 @@ namespace imuposer {
 
 constexpr int kModelInputWidth = 60;
 constexpr int kModelOutputWidth = 144;
+constexpr int kRootOutputWidth = 5;
 constexpr int kModelWindowFrames = 125;  // 5 s at 25 Hz: training windows and the online window
 constexpr double kModelFps = 25.0;
 constexpr double kDefaultAccScale = 30.0;

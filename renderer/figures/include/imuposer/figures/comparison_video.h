@@ -30,7 +30,16 @@ struct ComparisonOptions {
   std::string combination;  // shown with its pictogram when it names a location set
   std::string title;        // the sequence's name, shown bottom left (empty: none)
   VideoOptions video;       // fps is taken from the motions
+  // World mode (issue 31; for predictions that carry a root translation): each body at its own root
+  // (compose_world_pair), the prediction started at the truth's first position and the truth stood on y = 0
+  // (foot_floor, root_motion.h), the camera following the truth horizontally over a floor whose checker is
+  // fixed to the world, and a top-view path inset (compositor.h). Off: both root-centred, as before.
+  bool world = false;
 };
+
+// The world mode's motions: `predicted` moved horizontally to meet the truth at its first frame (after the last
+// cut in the truth, root_motion.h, if any), `truth` moved down onto y = 0 (foot_floor).
+void place_in_world(const BodyModel& body, Motion& truth, Motion& predicted);
 
 // One comparison frame's scene from `view`: the truth beside the prediction coloured by its
 // root-aligned vertex error, the prediction placed on the truth's root translation (it has none of its

@@ -44,4 +44,17 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
                                          const std::vector<std::vector<std::string>>& images, ColourMap map,
                                          double max_m, const std::string& dir, double image_scale = 1.0);
 
+// trajectories.svg/.pdf/.png in `dir` (world mode, issue 31): the top view of the root's path (+X right, +Z down,
+// as the front view's camera sees the floor) per sequence (rows) and combination (columns): the truth in grey,
+// the prediction coloured by its horizontal distance from the truth (`map` over 0 … max_m metres), both from the
+// truth's start (place_in_world); one scale per row, written in its label. paths[row][column] = (truth,
+// prediction), per frame (x, z) metres. Returns the paths.
+struct PathPair {
+  std::vector<Eigen::Vector2d> truth, predicted;
+};
+std::vector<std::string> write_trajectory_figure(const std::vector<std::string>& rows,
+                                                 const std::vector<std::string>& columns,
+                                                 const std::vector<std::vector<PathPair>>& paths, ColourMap map,
+                                                 double max_m, const std::string& dir);
+
 }  // namespace imuposer

@@ -29,6 +29,9 @@ struct Scene {
   Shading shading = Shading::lit;
   bool floor = true;    // a checker ground plane under the lowest vertex
   bool shadows = true;  // a soft key-light shadow and contact darkening on the floor (floor_shadow.h)
+  // The checker squares fixed to the world (a corner at x = z = 0) instead of to the bodies' centre, so that
+  // bodies that travel are seen to move over the floor (world mode, issue 31).
+  bool floor_world_tiles = false;
 
   // Bounds of all bodies' vertices.
   Bounds bounds() const;

@@ -71,6 +71,10 @@ struct ReportOptions {
   bool online =
       false;  // each frame from its 125-frame window's end, as a live system (the paper's table); else offline
   ComparisonOptions video;
+  // World mode (issue 31, comparison_video.h): "world", "root", or "" — world for the one-method videos whose
+  // prediction carries a root translation (a model with root motion), root-centred otherwise. Several methods
+  // side by side stay root-centred.
+  std::string space;
   std::string out_dir;
   int shard = 1, shards = 1;  // this run's part: 1 … shards
 };
