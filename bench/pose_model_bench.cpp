@@ -4,15 +4,20 @@
 // same run. Targets on 2 cores: ≤ 20 ms/frame at H = 512, ≤ 5 ms/frame for the shipped model. Also
 // the Eigen path on a stream (the window slid by one frame per step, as the live mode and online
 // evaluation run it) with its SlidingWindowCache, and with fp16 recurrent weights too (live --fp16),
-// against the same path without either.
+// against the same path without either. Root motion (issue 31): one live tick's root-motion step
+// (eigen_root_network.h + RootTracker, the shipped model's, or a fresh one of the shipped size) beside the
+// pose frame of the same H: pose + root within the shipped model's 5 ms.
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "imuposer/body/body_model_io.h"
 #include "imuposer/model/eigen_pose_network.h"
+#include "imuposer/model/eigen_root_network.h"
 #include "imuposer/model/pose_model.h"
+#include "imuposer/scoring/root_motion.h"
 #include "summary_reporter.h"
 
 namespace {
@@ -99,6 +104,30 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
   }
+  benchmark::RegisterBenchmark("RootStep",
+                               [](benchmark::State& state) {
+                                 PoseModel m = [] {
+                                   try {
+                                     PoseModel d = PoseModel::load_default();
+                                     if (d.has_translation()) return d;
+                                   } catch (const std::exception&) {
+                                   }
+                                   PoseModel fresh(ModelArchitecture{128, 2, 0.2}, 0);
+                                   fresh.add_translation({}, 0);
+                                   return fresh;
+                                 }();
+                                 EigenRootNetwork net(m);
+                                 const BodyModel body = load_default_body();
+                                 RootTracker tracker(body);
+                                 const Pose pose = identity_pose(24);
+                                 long k = 0;
+                                 for (auto _ : state) {
+                                   const auto out = net.step(stream().row(k++ % 1000).data());
+                                   benchmark::DoNotOptimize(tracker.step(pose, out.data()));
+                                 }
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   return imuposer::bench::run_with_summary(argc, argv, [shipped](imuposer::bench::Results& r) {
     std::printf("\nsummary (online, batch 1, one 125-frame window per frame)\n");
     // Targets: 5 ms at the shipped H = 128, 20 ms for any larger size up to the paper's 512.
@@ -125,6 +154,14 @@ int main(int argc, char** argv) {
           "  H = %-4d on a stream: %.2f ms/frame with the sliding-window cache, %.2f without (%.2f x); fp16 recurrent "
           "weights too: %.2f ms (%.2f x)\n",
           h, cached, plain, cached / plain, half, half / plain);
+    }
+    const std::string S = std::to_string(shipped);
+    if (ran({"RootStep", "EigenSlidingCached_H" + S})) {
+      const double root = r["RootStep"].real_time, pose = r["EigenSlidingCached_H" + S].real_time;
+      std::printf(
+          "  root motion (network step + tracker): %.3f ms/frame = %.2f x the H = %d pose frame on a stream; pose + "
+          "root %.2f ms, target <= 5 ms: %s\n",
+          root, root / pose, shipped, pose + root, pose + root <= 5.0 ? "met" : "MISSED");
     }
   });
 }

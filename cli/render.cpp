@@ -30,9 +30,9 @@ namespace imuposer::cli {
 void add_render(CLI::App& app) {
   auto* cmd = add_command(app, "render");
   struct Args {
-    std::string truth, pred, out, body, combo, title, size = "1280x720", view = "front", second_row, colour_map = "white-red",
-                                               gl = "auto", aa = "fxaa", preset = "veryfast", space,
-                                               pred_heading = "calibrated";
+    std::string truth, pred, out, body, combo, title, size = "1280x720", view = "front", second_row,
+                                                      colour_map = "white-red", gl = "auto", aa = "fxaa",
+                                                      preset = "veryfast", space, pred_heading = "calibrated";
     int crf = 20;
     double error_max = 0.5;
   };
@@ -81,7 +81,8 @@ void add_render(CLI::App& app) {
     o.title = title->count() > 0 ? a->title : std::filesystem::path(a->truth).stem().string();
     const BodyModel body = load_body_or_default(a->body);
     const Motion pred = read_prediction(a->pred);
-    const Motion truth = resample(framed_as(read_amass_motion(a->truth), parse_heading_mode(a->pred_heading)), pred.fps);
+    const Motion truth =
+        resample(framed_as(read_amass_motion(a->truth), parse_heading_mode(a->pred_heading)), pred.fps);
     if (truth.frame_count() != pred.frame_count())
       throw InputError(a->truth + " has " + std::to_string(truth.frame_count()) + " frames at " +
                        std::to_string(pred.fps) + " fps, " + a->pred + " " + std::to_string(pred.frame_count()) +

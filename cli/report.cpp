@@ -41,9 +41,9 @@ void print_report_summary(const ReportSummary& s, const std::string& out) {
 void add_report(CLI::App& app) {
   auto* cmd = add_command(app, "report");
   struct Args {
-    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row, space,
-                                  shard = "1/1",
-                                  body, imu, baseline, max_regression = "5%", difference, pred_heading = "calibrated";
+    std::string spec, out, model, combos = "all", size = "1280x720", preset = "veryfast", aa = "fxaa", second_row,
+                                  space, shard = "1/1", body, imu, baseline, max_regression = "5%", difference,
+                                  pred_heading = "calibrated";
     std::vector<std::string> motions, methods;
     double pred_fps = 25;
     int crf = 20;

@@ -1,7 +1,8 @@
 // `imuposer train --data SHARDS --out MODEL.npz [--hidden H] [--batch-size B] [--epochs N]
 //                 [--patience P] [--lr LR] [--lr-schedule constant|cosine] [--seed S] [--threads T] [--resume]
 //                 [--max-seconds S]
-//                 [--noise [--noise-model FILE.json]] [--placement [--placement-model FILE.json]] [--tempo LOW,HIGH] [--meta EXTRA.json]
+//                 [--noise [--noise-model FILE.json]] [--placement [--placement-model FILE.json]] [--tempo LOW,HIGH]
+//                 [--meta EXTRA.json]
 //                 [--translation [--translation-hidden H]] (with --finetune: train the root-motion network only)
 //                 [--body FILE]`
 #include <unistd.h>
@@ -108,9 +109,10 @@ void add_train(CLI::App& app) {
   auto placement_model = std::make_shared<std::string>();
   cmd->add_option("--placement-model", *placement_model,
                   "Placement bounds per location (JSON; default: the built-in ones); implies --placement");
-  cmd->add_flag("--translation", o->translation,
-                "Train the root-motion network (foot contacts + root velocity, docs/pose-model.md \"Root motion\") of the "
-                "--finetune model; its pose network is kept as it is");
+  cmd->add_flag(
+      "--translation", o->translation,
+      "Train the root-motion network (foot contacts + root velocity, docs/pose-model.md \"Root motion\") of the "
+      "--finetune model; its pose network is kept as it is");
   cmd->add_option("--translation-hidden", o->translation_architecture.hidden,
                   "Hidden size of a new root-motion network (one the --finetune model has keeps its own)")
       ->default_val(64)
@@ -155,7 +157,8 @@ void add_train(CLI::App& app) {
                                                " processes is 0 … " + std::to_string(o->world_size - 1));
     if (o->world_size > 1 && o->master.empty()) throw CLI::ValidationError("--master", "HOST:PORT is needed with --world-size above 1");
     if (o->translation && o->finetune.empty())
-      throw CLI::ValidationError("--translation", "trains the root motion of a pose model: name it with --finetune MODEL.npz");
+      throw CLI::ValidationError("--translation",
+                                 "trains the root motion of a pose model: name it with --finetune MODEL.npz");
     if (!tempo->empty()) {
       const std::size_t comma = tempo->find(',');
       const std::optional<double> low = comma == std::string::npos ? std::nullopt : parse_finite(tempo->substr(0, comma)),

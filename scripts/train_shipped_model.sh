@@ -15,11 +15,16 @@
 #   3. polish: fine-tuned from stage 2 on the same shards for POLISH_EPOCHS epochs with the learning rate
 #      falling from 3e-4 to 0 (cosine).
 # Outputs: WORKDIR/base.npz (stage 1: assets/models/imuposer_any_heading.npz), WORKDIR/calibrated.npz (stage 2)
-# and WORKDIR/imuposer_default.npz (stage 3: assets/models/imuposer_default.npz, the embedded default).
+# and WORKDIR/polished.npz (stage 3; stage 4 below adds root motion to it: WORKDIR/imuposer_default.npz).
 # Resumable: rerun with --resume after an interruption (finished stages are kept).
 # --polish-from FILE: skip stages 1 and 2 and polish FILE (how the shipped default was made from the
 #   previous one; see docs/accuracy.md, "The shipped models").
-# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only] [--polish-from FILE]
+# Stage 4 (issue 31): the root-motion network (foot contacts + root velocity, docs/pose-model.md "Root motion")
+#   of stage 3's model, 30 epochs (ROOT_EPOCHS; H = ROOT_HIDDEN, 64) on the fixed-body calibrated shards with noise,
+#   placement and tempo; the pose weights stay stage 3's bit for bit. --root-from FILE: skip stages 1–3 and add
+#   root motion to FILE (how the shipped default was made from the previous one).
+# Outputs: WORKDIR/polished.npz (stage 3) and WORKDIR/imuposer_default.npz (stage 4: the embedded default).
+# Usage: bash scripts/train_shipped_model.sh WORKDIR [--resume] [--open-data-only] [--polish-from FILE] [--root-from FILE]
 #   WORKDIR keeps motions, shards and checkpoints. Environment: HIDDEN (128), BASE_EPOCHS (43),
 #   CALIBRATED_EPOCHS (46), POLISH_EPOCHS (24), THREADS (2; the shipped files: 1), BATCH (64),
 #   NOISE (1: consumer-device noise augmentation), HEADING_ERROR (10), DEVICE_BONE_LOSS (0.25),
@@ -39,23 +44,31 @@ shift
 resume=""
 open_only=""
 polish_from=""
+root_from=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --resume) resume=1 ;;
     --open-data-only) open_only=1 ;;
+    --root-from)
+      [ $# -ge 2 ] || { echo "train_shipped_model.sh: --root-from needs a model file" >&2; exit 2; }
+      root_from=$2
+      shift
+      [ -f "$root_from" ] || { echo "train_shipped_model.sh: --root-from $root_from: no such file" >&2; exit 1; }
+      ;;
     --polish-from)
       [ $# -ge 2 ] || { echo "train_shipped_model.sh: --polish-from needs a model file" >&2; exit 2; }
       polish_from=$2
       shift
       [ -f "$polish_from" ] || { echo "train_shipped_model.sh: --polish-from $polish_from: no such file" >&2; exit 1; }
       ;;
-    *) echo "train_shipped_model.sh: unknown option '$1' (expected --resume, --open-data-only or --polish-from FILE)" >&2; exit 2 ;;
+    *) echo "train_shipped_model.sh: unknown option '$1' (expected --resume, --open-data-only, --polish-from FILE or --root-from FILE)" >&2; exit 2 ;;
   esac
   shift
 done
 bin=${BIN:-build/bin/imuposer}  # BIN: a copy of the binaries, so that rebuilding does not touch a running stage
 BIN=$bin bash scripts/import_training_motions.sh "$work" ${open_only:+--open-data-only}
 val=$(cat "$work/val_subjects")
+[ -n "$root_from" ] && polish_from=$root_from  # stages 1–3 skipped too
 if [ -z "$polish_from" ] && [ ! -f "$work/shards_train/manifest.json" ]; then  # stage 1's shards
   "$bin" synth --motions "$work/motions_train" --out "$work/shards_train" --val-subjects "$val" \
     --heading random
@@ -89,6 +102,7 @@ else
 fi
 polish_note=""
 [ -n "$polish_from" ] && polish_note="; stages 1 and 2 not run: stage 3 polished $(basename "$polish_from")"
+[ -n "$root_from" ] && polish_note="; stages 1 to 3 not run: stage 4 (root motion) added to $(basename "$root_from")"
 cat >"$work/meta.json" <<JSON
 {
   "training_data": {
@@ -121,8 +135,25 @@ if [ -z "$polish_from" ] && [ ! -f "$work/calibrated.done" ]; then
     ${cal_resume:+--resume}
   touch "$work/calibrated.done"
 fi
-polish_resume=""
-[ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && polish_resume=1
-OPENBLAS_NUM_THREADS=1 "$bin" train --data "$calibrated" --out "$work/imuposer_default.npz" \
-  --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" "${people[@]}" \
-  ${polish_resume:+--resume}
+if [ -z "$root_from" ] && [ ! -f "$work/polished.done" ]; then
+  polish_resume=""
+  [ -n "$resume" ] && [ -d "$work/polished.npz.ckpt" ] && polish_resume=1
+  OPENBLAS_NUM_THREADS=1 "$bin" train --data "$calibrated" --out "$work/polished.npz" \
+    --finetune "${polish_from:-$work/calibrated.npz}" --device-bone-loss "${DEVICE_BONE_LOSS:-0.25}" "${polish[@]}" "${people[@]}" \
+    ${polish_resume:+--resume}
+  touch "$work/polished.done"
+fi
+# Stage 4, root motion (issue 31): the root-motion network of stage 3's model (its pose weights kept bit for bit),
+# on the fixed-body calibrated shards (their translation is the body's own: drawn bodies' travel is scaled),
+# with noise, placement and tempo (velocities × tempo).
+fixed_shards=$work/shards_calibrated
+if [ ! -f "$fixed_shards/manifest.json" ]; then
+  "$bin" synth --motions "$work/motions_train" --out "$fixed_shards" --val-subjects "$val" \
+    --heading calibrated --heading-error "${HEADING_ERROR:-10}"
+fi
+root_resume=""
+[ -n "$resume" ] && [ -d "$work/imuposer_default.npz.ckpt" ] && root_resume=1
+OPENBLAS_NUM_THREADS=1 "$bin" train --data "$fixed_shards" --out "$work/imuposer_default.npz" \
+  --finetune "${root_from:-$work/polished.npz}" --translation --translation-hidden "${ROOT_HIDDEN:-64}" \
+  "${shared[@]}" --placement --tempo 0.8,1.25 --epochs "${ROOT_EPOCHS:-30}" --lr 1e-3 --lr-schedule cosine \
+  ${root_resume:+--resume}

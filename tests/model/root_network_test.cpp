@@ -62,8 +62,9 @@ TEST(RootNetwork, TheModelFileKeepsItAndModelsWithoutItStayPoseOnly) {
   NpzArchive w = m.weights();
   w.erase("translation.linear2.bias");
   const std::string text = m.metadata_json();
-  w["meta"] = NpyArray::from_bytes(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
-                                   {static_cast<std::int64_t>(text.size())});
+  w["meta"] = NpyArray::from_bytes(
+      std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+      {static_cast<std::int64_t>(text.size())});
   EXPECT_NE(test::error_of([&] { PoseModel::from_archive(w, "cut.npz"); }).find("translation.linear2.bias"),
             std::string::npos);
 }
@@ -88,7 +89,8 @@ TEST(RootNetwork, TrainingItKeepsThePoseNetworkBitForBit) {
   const fs::path dir = test::scratch_dir();
   for (const char* s : {"a", "b"}) {
     fs::create_directories(dir / "motions" / s);
-    write_amass_motion(test::walking_motion(300, 60, s[0] == 'a' ? 0.0 : 1.0), (dir / "motions" / s / "clip.npz").string());
+    write_amass_motion(test::walking_motion(300, 60, s[0] == 'a' ? 0.0 : 1.0),
+                       (dir / "motions" / s / "clip.npz").string());
   }
   SynthOptions so;
   so.motions_dir = (dir / "motions").string();
@@ -121,8 +123,9 @@ TEST(RootNetwork, TrainingItKeepsThePoseNetworkBitForBit) {
   EXPECT_EQ(meta.at("translation").at("training").at("epoch"), s.best_epoch);
   EXPECT_DOUBLE_EQ(meta.at("translation").at("labels").at("contact_speed_m_s").get<double>(), 0.4);
   // The walking motion moves 1 m/s forward: the network learns a forward velocity (well above zero).
-  const ModelMatrix x = model_input(synthesize_imus(test::default_body(), resample(test::walking_motion(300, 60, 0.0), 25), 25),
-                                    parse_location_set("lw_rp_h"));
+  const ModelMatrix x =
+      model_input(synthesize_imus(test::default_body(), resample(test::walking_motion(300, 60, 0.0), 25), 25),
+                  parse_location_set("lw_rp_h"));
   const ModelMatrix r = trained.predict_root(x);
   EXPECT_GT(r.col(4).mean(), 0.3f);
   // Without --finetune there is no pose model to add it to.

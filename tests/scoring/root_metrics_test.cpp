@@ -57,7 +57,7 @@ TEST(RootErrors, AShortClipIsOneWindowAndAStillOneIsNotScored) {
   const BodyModel& body = test::default_body();
   const RootErrors e = root_errors(body, glide(2, 0.5), glide(2, 1.0));  // 2 s: no 5 s window
   EXPECT_EQ(e.windows_5s, 1);
-  EXPECT_NEAR(e.displacement_5s_cm, 100.0, 1e-9);  // over the whole clip: 1 m vs 2 m
+  EXPECT_NEAR(e.displacement_5s_cm, 100.0, 1e-9);                       // over the whole clip: 1 m vs 2 m
   EXPECT_EQ(root_errors(body, glide(6, 0.1), glide(6, 0.1)).clips, 0);  // 0.6 m of path: does not travel
 }
 

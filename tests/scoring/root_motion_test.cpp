@@ -64,7 +64,7 @@ TEST(RootMotionLabels, VelocityIsInThePelvisHeadingFrameAndCutsAreZero) {
   for (int f = 0; f < 30; ++f) {
     Pose p = identity_pose(24);
     p.rotations[0] = axis_angle_to_matrix(Eigen::Vector3d(0, std::numbers::pi / 2, 0));  // facing +X
-    p.translation = Eigen::Vector3d(1.5 * f / 25.0, 0, 0);                                 // walking along +X
+    p.translation = Eigen::Vector3d(1.5 * f / 25.0, 0, 0);                               // walking along +X
     if (f == 0) p.translation = Eigen::Vector3d(0, 0, -3);  // a T-pose frame 3 m away (CMU's BVH): a cut
     frames.push_back(p);
   }
@@ -74,7 +74,7 @@ TEST(RootMotionLabels, VelocityIsInThePelvisHeadingFrameAndCutsAreZero) {
   EXPECT_FALSE(root_cuts(frames, 25)[0]);
   EXPECT_TRUE(root_cuts(frames, 25)[1]);
   for (int c = 2; c < 5; ++c) EXPECT_EQ(l(1, c), 0.0f);  // the cut's step is no velocity
-  for (int f = 2; f < 30; ++f) {  // forward in the heading frame: +Z at 1.5 m/s
+  for (int f = 2; f < 30; ++f) {                         // forward in the heading frame: +Z at 1.5 m/s
     EXPECT_NEAR(l(f, 2), 0.0, 1e-5) << f;
     EXPECT_NEAR(l(f, 3), 0.0, 1e-5) << f;
     EXPECT_NEAR(l(f, 4), 1.5, 1e-5) << f;
@@ -107,8 +107,8 @@ TEST(RootTracker, ASyntheticWalkTravelsItsKnownSteps) {
   const std::vector<Eigen::Vector3d> q = track_root(body, poses, root, fps);
   // Each step moves the root by the stance ball's excursion between the extreme poses (forward kinematics).
   GlobalPose fwd, back;
-  forward_kinematics(body.parents, body.rest_joints(), stride(-A), fwd);   // the left leg forward
-  forward_kinematics(body.parents, body.rest_joints(), stride(A), back);   // the left leg back
+  forward_kinematics(body.parents, body.rest_joints(), stride(-A), fwd);  // the left leg forward
+  forward_kinematics(body.parents, body.rest_joints(), stride(A), back);  // the left leg back
   const double step = fwd.joints(kContactJoints[0], 2) - back.joints(kContactJoints[0], 2);
   ASSERT_GT(step, 0.3);
   EXPECT_NEAR(q.back().z() - q.front().z(), 8 * step, 0.01);

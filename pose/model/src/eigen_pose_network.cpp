@@ -1,11 +1,11 @@
 #include "imuposer/model/eigen_pose_network.h"
-#include "imuposer/model/eigen_root_network.h"
 
 #include <atomic>
 #include <cmath>
 #include <thread>
 
 #include "imuposer/core/error.h"
+#include "imuposer/model/eigen_root_network.h"
 #include "lstm_step.h"
 
 namespace imuposer {
@@ -228,13 +228,14 @@ struct EigenRootNetwork::Weights {
   Matrix w1;  // H × 60
   Eigen::VectorXf b1;
   std::vector<lstm::PackedGates> w_ih, w_hh;  // per layer
-  std::vector<std::vector<float>> bias;      // b_ih + b_hh (4H) per layer
-  Matrix w2;                                 // 5 × H
+  std::vector<std::vector<float>> bias;       // b_ih + b_hh (4H) per layer
+  Matrix w2;                                  // 5 × H
   Eigen::VectorXf b2;
 };
 
 EigenRootNetwork::EigenRootNetwork(const PoseModel& model) : w_(std::make_unique<Weights>()) {
-  if (!model.has_translation()) throw InputError("this model has no root-motion network (train one with train --translation)");
+  if (!model.has_translation())
+    throw InputError("this model has no root-motion network (train one with train --translation)");
   const NpzArchive a = model.weights();
   const int H = model.translation_architecture().hidden, layers = model.translation_architecture().layers;
   w_->hidden = H;
@@ -275,7 +276,8 @@ std::array<float, kRootOutputWidth> EigenRootNetwork::step(const float* input) {
   }
   const Eigen::VectorXf y = w_->w2 * layer_in + w_->b2;
   std::array<float, kRootOutputWidth> out{};
-  for (int k = 0; k < kRootOutputWidth; ++k) out[static_cast<std::size_t>(k)] = k < 2 ? 1.0f / (1.0f + std::exp(-y[k])) : y[k];
+  for (int k = 0; k < kRootOutputWidth; ++k)
+    out[static_cast<std::size_t>(k)] = k < 2 ? 1.0f / (1.0f + std::exp(-y[k])) : y[k];
   return out;
 }
 

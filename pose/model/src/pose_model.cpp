@@ -33,10 +33,10 @@ HeadingMode input_heading_of(const Json& meta, const std::string& what) {
 PoseNetworkImpl::PoseNetworkImpl(int hidden, int layers, double p, int outputs, bool bidirectional) {
   dropout = register_module("dropout", torch::nn::Dropout(torch::nn::DropoutOptions(p)));
   linear1 = register_module("linear1", torch::nn::Linear(kModelInputWidth, hidden));
-  rnn = register_module("rnn", torch::nn::LSTM(torch::nn::LSTMOptions(hidden, hidden)
-                                                   .num_layers(layers)
-                                                   .bidirectional(bidirectional)
-                                                   .batch_first(true)));
+  rnn = register_module(
+      "rnn",
+      torch::nn::LSTM(
+          torch::nn::LSTMOptions(hidden, hidden).num_layers(layers).bidirectional(bidirectional).batch_first(true)));
   linear2 = register_module("linear2", torch::nn::Linear((bidirectional ? 2 : 1) * hidden, outputs));
 }
 
@@ -135,7 +135,8 @@ void PoseModel::add_translation(const TranslationArchitecture& a, unsigned long 
 }
 
 ModelMatrix PoseModel::predict_root(const ModelMatrix& input) const {
-  if (!impl_->translation) throw InputError("this model has no root-motion network (train one with train --translation)");
+  if (!impl_->translation)
+    throw InputError("this model has no root-motion network (train one with train --translation)");
   check_model_input(input, "predict");
   if (input.rows() == 0) return ModelMatrix(0, kRootOutputWidth);
   torch::NoGradGuard no_grad;

@@ -1,7 +1,5 @@
 #include "imuposer/model/training.h"
 
-#include "data_parallel.h"
-
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "data_parallel.h"
 #include "imuposer/body/forward_kinematics.h"
 #include "imuposer/body/smpl_skeleton.h"
 #include "imuposer/core/error.h"
@@ -158,23 +157,25 @@ struct Batch {
 
 // Windows [first, first + count) of `b` (views).
 Batch slice_batch(const Batch& b, long first, long count) {
-  return {b.x.narrow(0, first, count),    b.sixd.narrow(0, first, count),    b.joints.narrow(0, first, count),
-          b.mask.narrow(0, first, count), b.devices.narrow(0, first, count),
-          b.root.defined() ? b.root.narrow(0, first, count) : torch::Tensor()};
+  return {b.x.narrow(0, first, count),       b.sixd.narrow(0, first, count),
+          b.joints.narrow(0, first, count),  b.mask.narrow(0, first, count),
+          b.devices.narrow(0, first, count), b.root.defined() ? b.root.narrow(0, first, count) : torch::Tensor()};
 }
 
 // Root-motion labels of a window played at another tempo: contacts from the nearer source frame, the velocity
 // interpolated and scaled by the tempo (the body covers the same ground in 1/tempo of the time).
-void tempo_root(const Split& s, long start, const std::vector<TempoSample>& at, double tempo, std::vector<float>& root) {
+void tempo_root(const Split& s, long start, const std::vector<TempoSample>& at, double tempo,
+                std::vector<float>& root) {
   for (std::size_t i = 0; i < at.size(); ++i) {
     const long a = start + at[i].frame, b = at[i].u > 0 ? a + 1 : a;
     const double u = at[i].u;
     const long near = u < 0.5 ? a : b;
-    for (int c = 0; c < 2; ++c) root[i * kRootOutputWidth + c] = s.root[static_cast<std::size_t>(near * kRootOutputWidth + c)];
+    for (int c = 0; c < 2; ++c)
+      root[i * kRootOutputWidth + c] = s.root[static_cast<std::size_t>(near * kRootOutputWidth + c)];
     for (int c = 2; c < kRootOutputWidth; ++c)
-      root[i * kRootOutputWidth + c] = static_cast<float>(
-          tempo * ((1 - u) * s.root[static_cast<std::size_t>(a * kRootOutputWidth + c)] +
-                   u * s.root[static_cast<std::size_t>(b * kRootOutputWidth + c)]));
+      root[i * kRootOutputWidth + c] =
+          static_cast<float>(tempo * ((1 - u) * s.root[static_cast<std::size_t>(a * kRootOutputWidth + c)] +
+                                      u * s.root[static_cast<std::size_t>(b * kRootOutputWidth + c)]));
   }
 }
 
@@ -284,7 +285,11 @@ Batch make_batch(const Split& s, const std::vector<std::size_t>& order, std::siz
                                                            {len, kRootOutputWidth}, torch::kFloat32));
       }
       // Padding stands still (masked out of the loss): contacts held, no velocity.
-      if (len < width) b.root[k].narrow(0, len, width - len).narrow(1, 0, 2).copy_(b.root[k][len - 1].narrow(0, 0, 2).unsqueeze(0).expand({width - len, 2}));
+      if (len < width)
+        b.root[k]
+            .narrow(0, len, width - len)
+            .narrow(1, 0, 2)
+            .copy_(b.root[k][len - 1].narrow(0, 0, 2).unsqueeze(0).expand({width - len, 2}));
     }
     if (len < width) {
       b.sixd[k]
@@ -335,14 +340,15 @@ torch::Tensor root_loss(PoseNetwork& net, const Batch& b, const Batch* whole = n
   const torch::Tensor m = b.mask.unsqueeze(-1);
   const torch::Tensor mask_all = whole ? whole->mask : b.mask;
   const torch::Tensor frames = mask_all.sum();
-  const torch::Tensor bce = torch::binary_cross_entropy_with_logits(y.narrow(-1, 0, 2), b.root.narrow(-1, 0, 2), {}, {},
-                                                                    at::Reduction::None);
+  const torch::Tensor bce =
+      torch::binary_cross_entropy_with_logits(y.narrow(-1, 0, 2), b.root.narrow(-1, 0, 2), {}, {}, at::Reduction::None);
   torch::Tensor loss = (bce * m).sum() / (frames * 2);
   const torch::Tensor dv = (y.narrow(-1, 2, 3) - b.root.narrow(-1, 2, 3)).transpose(1, 2);  // windows × 3 × frames
   for (int block : {1, 5, 25}) {
     const torch::Tensor mean_dv = torch::avg_pool1d(dv * b.mask.unsqueeze(1), {block}, {block});
     const torch::Tensor real = (torch::avg_pool1d(b.mask.unsqueeze(1), {block}, {block}) > 0.999).to(torch::kFloat32);
-    const torch::Tensor real_all = whole ? (torch::avg_pool1d(mask_all.unsqueeze(1), {block}, {block}) > 0.999).to(torch::kFloat32) : real;
+    const torch::Tensor real_all =
+        whole ? (torch::avg_pool1d(mask_all.unsqueeze(1), {block}, {block}) > 0.999).to(torch::kFloat32) : real;
     loss = loss + (mean_dv.pow(2) * real).sum() / (real_all.sum().clamp_min(1) * 3);
   }
   return loss;
@@ -370,7 +376,9 @@ std::string options_digest(const TrainOptions& o) {
     << (o.joint_position_weight != 1 ? "joints" + digest_number(o.joint_position_weight) + "/" : "")
     << (o.combinations_per_window != 1 ? "combos" + std::to_string(o.combinations_per_window) + "/" : "")
     << (o.placement ? "placement" + o.placement_model.json() + "/" : "")
-    << (o.tempo_low != 1 || o.tempo_high != 1 ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/" : "")
+    << (o.tempo_low != 1 || o.tempo_high != 1
+            ? "tempo" + digest_number(o.tempo_low) + "-" + digest_number(o.tempo_high) + "/"
+            : "")
     << (o.finetune.empty() ? "" : "finetune " + fs::absolute(o.finetune).lexically_normal().string() + "/")
     << (o.world_size > 1 ? "ranks" + std::to_string(o.world_size) + "/" : "")
     << (o.translation ? "translation" + std::to_string(o.translation_architecture.hidden) + "x" +
@@ -509,7 +517,8 @@ class Trainer {
                                     " processes is 0 … " + std::to_string(o_.world_size - 1));
     if (o_.world_size > 1 && o_.master.empty()) throw OptionError("master", "\x1f HOST:PORT is needed with several ranks");
     if (o_.translation && o_.finetune.empty())
-      throw OptionError("translation", "\x1f trains the root motion of a pose model: name it with --finetune MODEL.npz");
+      throw OptionError("translation",
+                        "\x1f trains the root motion of a pose model: name it with --finetune MODEL.npz");
   }
 
   // The manifest's train and val shards, the body's bone offsets, the combinations and noise.

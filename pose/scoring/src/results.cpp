@@ -87,26 +87,27 @@ nlohmann::ordered_json to_json(const PoseErrors& e) {
   j["pelvis_yaw_deg"] = e.pelvis_yaw_deg;
   if (e.root.clips > 0) {
     const RootErrors& r = e.root;
-    j["root"] = {{"clips", r.clips},
-                 {"path_m", r.path_m},
-                 {"displacement_1s_cm", r.displacement_1s_cm},
-                 {"displacement_5s_cm", r.displacement_5s_cm},
-                 {"distance_error_pct", r.distance_error_pct},
-                 {"distance_error_pct_median", r.distance_error_pct_median},
-                 {"foot_skating_cm_s", r.foot_skating_cm_s},
-                 {"lowest_vertex_cm", r.lowest_vertex_cm},
-                 {"lowest_vertex_min_cm", r.lowest_vertex_min_cm},
-                 {"zero_translation",
-                  {{"displacement_1s_cm", r.zero_displacement_1s_cm},
-                   {"displacement_5s_cm", r.zero_displacement_5s_cm},
-                   {"distance_error_pct", 100.0},
-                   {"foot_skating_cm_s", r.zero_foot_skating_cm_s}}},
-                 {"truth", {{"foot_skating_cm_s", r.truth_foot_skating_cm_s}, {"lowest_vertex_cm", r.truth_lowest_vertex_cm}}},
-                 {"windows_1s", r.windows_1s},
-                 {"windows_5s", r.windows_5s},
-                 {"contact_frames", r.contact_frames},
-                 {"frames", r.frames},
-                 {"clip_distance_error_pct", r.clip_distance_error_pct}};
+    j["root"] = {
+        {"clips", r.clips},
+        {"path_m", r.path_m},
+        {"displacement_1s_cm", r.displacement_1s_cm},
+        {"displacement_5s_cm", r.displacement_5s_cm},
+        {"distance_error_pct", r.distance_error_pct},
+        {"distance_error_pct_median", r.distance_error_pct_median},
+        {"foot_skating_cm_s", r.foot_skating_cm_s},
+        {"lowest_vertex_cm", r.lowest_vertex_cm},
+        {"lowest_vertex_min_cm", r.lowest_vertex_min_cm},
+        {"zero_translation",
+         {{"displacement_1s_cm", r.zero_displacement_1s_cm},
+          {"displacement_5s_cm", r.zero_displacement_5s_cm},
+          {"distance_error_pct", 100.0},
+          {"foot_skating_cm_s", r.zero_foot_skating_cm_s}}},
+        {"truth", {{"foot_skating_cm_s", r.truth_foot_skating_cm_s}, {"lowest_vertex_cm", r.truth_lowest_vertex_cm}}},
+        {"windows_1s", r.windows_1s},
+        {"windows_5s", r.windows_5s},
+        {"contact_frames", r.contact_frames},
+        {"frames", r.frames},
+        {"clip_distance_error_pct", r.clip_distance_error_pct}};
   }
   return j;
 }

@@ -109,7 +109,8 @@ RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Mot
   std::tie(r.displacement_5s_cm, r.windows_5s) = displacement_error(pt, tt, cut, 5 * second);
   r.zero_displacement_1s_cm = displacement_error(still, tt, cut, second).first;
   r.zero_displacement_5s_cm = displacement_error(still, tt, cut, 5 * second).first;
-  for (double* v : {&r.displacement_1s_cm, &r.displacement_5s_cm, &r.zero_displacement_1s_cm, &r.zero_displacement_5s_cm})
+  for (double* v :
+       {&r.displacement_1s_cm, &r.displacement_5s_cm, &r.zero_displacement_1s_cm, &r.zero_displacement_5s_cm})
     *v *= 100.0;
   const std::vector<bool> no_cut(pt.size(), false);
   const double pred_path = path_length(pt, no_cut, second);
@@ -165,7 +166,8 @@ RootErrors mean_root_errors(const std::vector<RootErrors>& parts) {
     const double f = static_cast<double>(p.frames) / static_cast<double>(m.frames);
     const double a = m.windows_1s > 0 ? static_cast<double>(p.windows_1s) / static_cast<double>(m.windows_1s) : 0;
     const double b = m.windows_5s > 0 ? static_cast<double>(p.windows_5s) / static_cast<double>(m.windows_5s) : 0;
-    const double k = m.contact_frames > 0 ? static_cast<double>(p.contact_frames) / static_cast<double>(m.contact_frames) : 0;
+    const double k =
+        m.contact_frames > 0 ? static_cast<double>(p.contact_frames) / static_cast<double>(m.contact_frames) : 0;
     w1 += a;
     w5 += b;
     m.path_m += c * p.path_m;

@@ -1,9 +1,9 @@
 #include "imuposer/scoring/root_motion.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "imuposer/body/forward_kinematics.h"
 #include "imuposer/motion/heading.h"
@@ -69,7 +69,8 @@ ModelMatrix root_motion_labels(const BodyModel& body, const std::vector<Pose>& f
     if (n < 2) continue;
     const Eigen::Index a = f == 0 ? 0 : f - 1, b = f == 0 ? 1 : f;
     if (cut[static_cast<std::size_t>(b)]) continue;
-    const Eigen::Vector3d v = (frames[static_cast<std::size_t>(b)].translation - frames[static_cast<std::size_t>(a)].translation) * fps;
+    const Eigen::Vector3d v =
+        (frames[static_cast<std::size_t>(b)].translation - frames[static_cast<std::size_t>(a)].translation) * fps;
     const Eigen::Vector3d h = turn_y(-facing_angle(frames[static_cast<std::size_t>(f)].rotations[0])) * v;
     for (int c = 0; c < 3; ++c) out(f, 2 + c) = static_cast<float>(h[c]);
   }
@@ -80,7 +81,8 @@ std::vector<int> foot_vertices(const BodyModel& body) {
   std::vector<double> w(static_cast<std::size_t>(body.vertex_count()), 0.0);
   for (int k = 0; k < body.skinning_weights.outerSize(); ++k)
     for (SparseRows::InnerIterator it(body.skinning_weights, k); it; ++it)
-      if (it.col() == 7 || it.col() == 8 || it.col() == 10 || it.col() == 11) w[static_cast<std::size_t>(it.row())] += it.value();
+      if (it.col() == 7 || it.col() == 8 || it.col() == 10 || it.col() == 11)
+        w[static_cast<std::size_t>(it.row())] += it.value();
   std::vector<int> ids;
   for (std::size_t v = 0; v < w.size(); ++v)
     if (w[v] > 0.5) ids.push_back(static_cast<int>(v));
@@ -124,7 +126,7 @@ Eigen::Vector3d RootTracker::step(const Pose& pose, const float* r) {
   for (int k = 0; k < 2; ++k) ball[static_cast<std::size_t>(k)] = global_.joints.row(kContactJoints[k]).transpose();
   if (started_) {
     const int k = r[1] > r[0] ? 1 : 0;
-    const double w = std::clamp((static_cast<double>(r[k]) - 0.5) / 0.3, 0.0, 1.0);
+    const double w = std::clamp((static_cast<double>(r[k]) - kFootLockFrom) / (1.0 - kFootLockFrom), 0.0, 1.0);
     Eigen::Vector3d foot_step = -(ball[static_cast<std::size_t>(k)] - last_ball_[static_cast<std::size_t>(k)]);
     const Eigen::Vector3d v(r[2], r[3], r[4]);
     Eigen::Vector3d velocity_step = turn_y(facing_angle(global_.rotations[0])) * v / fps_;
@@ -143,7 +145,8 @@ std::vector<Eigen::Vector3d> track_root(const BodyModel& body, const std::vector
   RootTracker tracker(body, fps);
   std::vector<Eigen::Vector3d> out;
   out.reserve(poses.size());
-  for (std::size_t f = 0; f < poses.size(); ++f) out.push_back(tracker.step(poses[f], root.row(static_cast<Eigen::Index>(f)).data()));
+  for (std::size_t f = 0; f < poses.size(); ++f)
+    out.push_back(tracker.step(poses[f], root.row(static_cast<Eigen::Index>(f)).data()));
   return out;
 }
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "imuposer/core/error.h"
 #include "encode_queue.h"
+#include "imuposer/core/error.h"
 #include "imuposer/figures/compositor.h"
 #include "imuposer/gl/body_scene.h"
 #include "imuposer/scoring/root_motion.h"

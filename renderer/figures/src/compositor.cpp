@@ -120,8 +120,10 @@ struct Compositor::Impl {
     auto polyline = [&](const std::vector<Eigen::Vector2d>& path, int from, int to) {
       for (int f = from; f <= to && f < static_cast<int>(path.size()); ++f) {
         const Eigen::Vector2d q = at(path[static_cast<std::size_t>(f)]);
-        if (f == from) cairo_move_to(cr, q.x(), q.y());
-        else cairo_line_to(cr, q.x(), q.y());
+        if (f == from)
+          cairo_move_to(cr, q.x(), q.y());
+        else
+          cairo_line_to(cr, q.x(), q.y());
       }
       cairo_stroke(cr);
     };
@@ -140,7 +142,8 @@ struct Compositor::Impl {
       const double e = f < static_cast<int>(o.path_error_m.size()) ? o.path_error_m[static_cast<std::size_t>(f)] : 0.0;
       const Eigen::Vector3f c = map_colour(o.colour_map, e, 0.0, o.path_error_max_m);
       cairo_set_source_rgb(cr, c.x(), c.y(), c.z());
-      const Eigen::Vector2d a = at(o.predicted_path[static_cast<std::size_t>(f - 1)]), b = at(o.predicted_path[static_cast<std::size_t>(f)]);
+      const Eigen::Vector2d a = at(o.predicted_path[static_cast<std::size_t>(f - 1)]),
+                            b = at(o.predicted_path[static_cast<std::size_t>(f)]);
       cairo_move_to(cr, a.x(), a.y());
       cairo_line_to(cr, b.x(), b.y());
       cairo_stroke(cr);
@@ -252,10 +255,12 @@ void Compositor::draw(Image& image, const FrameOverlay& o) {
     std::snprintf(line, sizeof line, "MPJVE %.1f cm   MPJPE %.1f cm", o.mpjve_cm, o.mpjpe_cm);
     m.text(line, m.width - 22 * u, m.height - 24 * u, 18, 0.2, 0.2, 0.22, 1.0);
   }
+  const bool inset = !o.truth_path.empty();  // the world mode's path inset sits below a shorter bar
   if (o.bars.empty())
-    m.colour_bar({o.colour_map, 0, o.error_max_m, static_cast<double>(m.width), 0.28 * m.height, 0.45 * m.height});
+    m.colour_bar({o.colour_map, 0, o.error_max_m, static_cast<double>(m.width), (inset ? 0.22 : 0.28) * m.height,
+                  (inset ? 0.36 : 0.45) * m.height});
   for (const ColourBar& b : o.bars) m.colour_bar(b);
-  if (!o.truth_path.empty()) m.path_inset(o, m.width - 130 * u, m.height - 56 * u, 190 * u);
+  if (inset) m.path_inset(o, m.width - 20 * u, m.height - 50 * u, 130 * u);
   cairo_surface_flush(m.surface);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* s = m.bgra.data() + i * 4;

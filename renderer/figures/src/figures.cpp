@@ -524,9 +524,11 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
                                                  double max_m, const std::string& dir) {
   overlay_font_face();
   const double cell = 170, left = 150, top = 62, bar = 80;
-  const std::string caption = "Top view of the root's path: ground truth (grey) | prediction (coloured by its distance "
-                              "from the truth), from the truth's start";
-  const double W = std::max(left + columns.size() * cell + bar, 8.0 + 6.6 * caption.size()), H = top + rows.size() * cell + 10;
+  const std::string caption =
+      "Top view of the root's path: ground truth (grey) | prediction (coloured by its distance "
+      "from the truth), from the truth's start";
+  const double W = std::max(left + columns.size() * cell + bar, 8.0 + 6.6 * caption.size()),
+               H = top + rows.size() * cell + 10;
   std::vector<std::string> written;
   write_figure_files(
       dir, "trajectories", W, H,
@@ -535,7 +537,8 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
         cairo_paint(cr);
         cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
         text(cr, caption, 8, 22, 13);
-        for (std::size_t c = 0; c < columns.size(); ++c) text(cr, columns[c], left + (c + 0.5) * cell, top - 12, 13, 0.5);
+        for (std::size_t c = 0; c < columns.size(); ++c)
+          text(cr, columns[c], left + (c + 0.5) * cell, top - 12, 13, 0.5);
         for (std::size_t r = 0; r < rows.size() && r < paths.size(); ++r) {
           // One scale per row: every column's truth and prediction fit, at least 1 m across.
           Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = Eigen::Vector2d::Constant(-HUGE_VAL);
@@ -571,8 +574,10 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
             const auto polyline = [&](const std::vector<Eigen::Vector2d>& path) {
               for (std::size_t f = 0; f < path.size(); ++f) {
                 const Eigen::Vector2d q = at(path[f]);
-                if (f == 0) cairo_move_to(cr, q.x(), q.y());
-                else cairo_line_to(cr, q.x(), q.y());
+                if (f == 0)
+                  cairo_move_to(cr, q.x(), q.y());
+                else
+                  cairo_line_to(cr, q.x(), q.y());
               }
               cairo_stroke(cr);
             };
@@ -600,8 +605,8 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
             }
           }
         }
-        figure_colour_bar(cr, map, max_m, left + columns.size() * cell + 20, top, std::max(40.0, rows.size() * cell - 20),
-                          "distance");
+        figure_colour_bar(cr, map, max_m, left + columns.size() * cell + 20, top,
+                          std::max(40.0, rows.size() * cell - 20), "distance");
       },
       written);
   return written;

@@ -23,7 +23,8 @@ ErrorPair skin_error_pair(const BodyModel& body, const Pose& predicted, const Po
   GlobalPose pg, tg;
   skinner.skin(predicted, e.predicted, pg);
   skinner.skin(truth, e.truth, tg);
-  const Eigen::VectorXd err = vertex_error(e.predicted, pg.joints.row(0).transpose(), e.truth, tg.joints.row(0).transpose());
+  const Eigen::VectorXd err =
+      vertex_error(e.predicted, pg.joints.row(0).transpose(), e.truth, tg.joints.row(0).transpose());
   e.colours = error_colours(err, map, lo, hi);
   return e;
 }
@@ -63,8 +64,9 @@ Scene compose_bodies(const BodyModel& body, const std::vector<Pose>& poses,
 
 Scene compose_error_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,
                          double hi, View view, double aspect) {
-  return compose_bodies(body, {truth, predicted}, {Eigen::MatrixX3f(), skin_error_pair(body, predicted, truth, map, lo, hi).colours},
-                        view, aspect);
+  return compose_bodies(body, {truth, predicted},
+                        {Eigen::MatrixX3f(), skin_error_pair(body, predicted, truth, map, lo, hi).colours}, view,
+                        aspect);
 }
 
 Scene compose_world_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,

@@ -279,7 +279,8 @@ void Renderer::Impl::render(const Scene& scene, Image& out) {
     gl.Uniform1f(floor.uniform("u_fade_width"), 0.45f * r);
     gl.Uniform4fv(floor.uniform("u_background"), 1, scene.background.data());
     gl.Uniform1f(floor.uniform("u_inv_tile"), 2.0f);
-    gl.Uniform2f(floor.uniform("u_tile_origin"), scene.floor_world_tiles ? 0.0f : c.x(), scene.floor_world_tiles ? 0.0f : c.y());
+    gl.Uniform2f(floor.uniform("u_tile_origin"), scene.floor_world_tiles ? 0.0f : c.x(),
+                 scene.floor_world_tiles ? 0.0f : c.y());
     gl.Uniform1i(floor.uniform("u_shadow"), 0);
     gl.Uniform2f(floor.uniform("u_shadow_origin"), shadow.origin.x(), shadow.origin.y());
     gl.Uniform1f(floor.uniform("u_inv_shadow_extent"), 1.0f / shadow.extent);

@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "digest.h"
-#include "method_sources.h"
 #include "imuposer/body/body_digest.h"
 #include "imuposer/core/error.h"
 #include "imuposer/core/file_lock.h"
@@ -23,7 +22,6 @@
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/figures.h"
 #include "imuposer/figures/methods_video.h"
-#include "imuposer/scoring/root_motion.h"
 #include "imuposer/gl/body_scene.h"
 #include "imuposer/imu/imu_file.h"
 #include "imuposer/imu/imu_synthesis.h"
@@ -34,7 +32,9 @@
 #include "imuposer/motion/keyframe_motion.h"
 #include "imuposer/motion/resample_grid.h"
 #include "imuposer/scoring/model_input.h"
+#include "imuposer/scoring/root_motion.h"
 #include "imuposer/video/video_reader.h"
+#include "method_sources.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -50,9 +50,10 @@ constexpr int kItemRevision = 3;
 
 std::string video_digest(const ComparisonOptions& o) {
   std::ostringstream s;
-  s << "r" << kItemRevision << "/" << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/" << static_cast<int>(o.view) << "/"
-    << (o.second_row ? static_cast<int>(*o.second_row) : -1) << "/" << static_cast<int>(o.colour_map) << "/"
-    << o.error_max_m << "/" << o.video.crf << "/" << o.video.preset << (o.world ? "/world" : "");
+  s << "r" << kItemRevision << "/" << o.width << "x" << o.height << "/" << static_cast<int>(o.anti_aliasing) << "/"
+    << static_cast<int>(o.view) << "/" << (o.second_row ? static_cast<int>(*o.second_row) : -1) << "/"
+    << static_cast<int>(o.colour_map) << "/" << o.error_max_m << "/" << o.video.crf << "/" << o.video.preset
+    << (o.world ? "/world" : "");
   return s.str();
 }
 
@@ -179,11 +180,13 @@ bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& 
   for (const ReportSequence& s : o.sequences) {
     if (rows.size() == 8 || combos.empty()) break;
     Motion truth = sources.truth(s);
-    if (path_length([&] {
-          std::vector<Eigen::Vector3d> t;
-          for (const Pose& p : truth.frames) t.push_back(p.translation);
-          return t;
-        }(), root_cuts(truth.frames, truth.fps), static_cast<int>(std::lround(truth.fps))) < kTravelMetres)
+    if (path_length(
+            [&] {
+              std::vector<Eigen::Vector3d> t;
+              for (const Pose& p : truth.frames) t.push_back(p.translation);
+              return t;
+            }(),
+            root_cuts(truth.frames, truth.fps), static_cast<int>(std::lround(truth.fps))) < kTravelMetres)
       continue;
     std::vector<PathPair> row;
     for (const LocationSet& c : combos)
@@ -199,8 +202,10 @@ bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& 
           for (int f = 0; f < t.frame_count(); ++f)
             if (cut[static_cast<std::size_t>(f)]) start = f;
           for (int f = start; f < t.frame_count(); ++f) {
-            pair.truth.emplace_back(t.frames[static_cast<std::size_t>(f)].translation.x(), t.frames[static_cast<std::size_t>(f)].translation.z());
-            pair.predicted.emplace_back(p.frames[static_cast<std::size_t>(f)].translation.x(), p.frames[static_cast<std::size_t>(f)].translation.z());
+            pair.truth.emplace_back(t.frames[static_cast<std::size_t>(f)].translation.x(),
+                                    t.frames[static_cast<std::size_t>(f)].translation.z());
+            pair.predicted.emplace_back(p.frames[static_cast<std::size_t>(f)].translation.x(),
+                                        p.frames[static_cast<std::size_t>(f)].translation.z());
           }
           row.push_back(std::move(pair));
         }
@@ -219,7 +224,8 @@ bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& 
 // index.html: the methods' table (the paper's Table 2 shape), every combination's metrics per method (a user
 // picks the methods shown and the combination), the figures and the videos.
 void write_index(const std::vector<Item>& items, const std::vector<std::string>& methods,
-                 const std::vector<EvalResults>& results, const ReportOptions& o, const fs::path& out, bool trajectories) {
+                 const std::vector<EvalResults>& results, const ReportOptions& o, const fs::path& out,
+                 bool trajectories) {
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html_escape(o.title)
     << "</title>\n"

@@ -124,7 +124,7 @@ class LivePoser {
   LivePoseOptions o_;
   std::unique_ptr<EigenPoseNetwork> net_;
   std::unique_ptr<SlidingWindowCache> net_cache_;  // the window's first-layer gates, kept across ticks
-  std::unique_ptr<EigenRootNetwork> root_net_;      // root motion (root_body and a model with it), else null
+  std::unique_ptr<EigenRootNetwork> root_net_;     // root motion (root_body and a model with it), else null
   std::unique_ptr<RootTracker> root_tracker_;
   LocationSet root_locations_;                      // the locations root_net_'s state has seen
   Eigen::Vector3d root_ = Eigen::Vector3d::Zero();  // the last tick's root translation

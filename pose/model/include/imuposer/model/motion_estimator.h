@@ -5,12 +5,12 @@
 #include <memory>
 #include <string>
 
+#include "imuposer/body/body_model.h"
 #include "imuposer/imu/device_model.h"
 #include "imuposer/imu/imu_synthesis.h"
 #include "imuposer/model/pose_model.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/scoring/refinement.h"
-#include "imuposer/body/body_model.h"
 
 namespace imuposer {
 

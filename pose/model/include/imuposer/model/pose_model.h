@@ -94,8 +94,8 @@ class PoseModel {
   // Gives the model a fresh root-motion network, initialized as PyTorch does from `seed` (replacing any).
   void add_translation(const TranslationArchitecture& architecture, unsigned long long seed);
 
-  // The weights as float32 arrays under their state-dict names (the root-motion network's under "translation."). InputError for a TorchScript module
-  // whose parameters do not carry the official names.
+  // The weights as float32 arrays under their state-dict names (the root-motion network's under "translation.").
+  // InputError for a TorchScript module whose parameters do not carry the official names.
   NpzArchive weights() const;
   bool is_torchscript() const;
 

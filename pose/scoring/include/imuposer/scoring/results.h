@@ -49,14 +49,14 @@ void compute_device_use(EvalResults& r);
 // "regions_mpjpe_cm": {...}, "regions_mpjve_cm": {...}, "bone_rotation_deg": {"lw", ...}}, ...},
 // "groups": {...}, "devices": {"1", "2", "3"}, "device_use": {"lw": {"bone", "region",
 // "bone_rotation_deg": {"present", "absent"}, "region_mpjve_cm": {"present", "absent"},
-// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" | "recorded",
-// "placement": true when eval moved the devices; for models with root motion, each combination, group and
+// "combinations": {"present", "absent"}}, ...}, "sequences", "frames", "mode", "refined", "noise", "imus": "virtual" |
+// "recorded", "placement": true when eval moved the devices; for models with root motion, each combination, group and
 // device count also carries "root": {"clips", "path_m", "displacement_1s_cm", "displacement_5s_cm",
 // "distance_error_pct", "distance_error_pct_median", "foot_skating_cm_s", "lowest_vertex_cm",
 // "lowest_vertex_min_cm", "zero_translation": {...the same for standing still}, "truth": {"foot_skating_cm_s",
-// "lowest_vertex_cm"}, counts, "clip_distance_error_pct": [...]} (root_metrics.h); and when there are any, "other_sets": {"6imu": {...}} and
-// "missing": ["SEQ/COMBO", ...]};
-// keys stable, NaN written as null. Written atomically.
+// "lowest_vertex_cm"}, counts, "clip_distance_error_pct": [...]} (root_metrics.h); and when there are any,
+// "other_sets": {"6imu": {...}} and "missing": ["SEQ/COMBO", ...]}; keys stable, NaN written as null. Written
+// atomically.
 std::string results_json(const EvalResults& results);
 // results.json back (figures, reports); InputError naming `what` for missing keys.
 EvalResults parse_results_json(const std::string& text, const std::string& what);

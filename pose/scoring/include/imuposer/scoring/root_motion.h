@@ -12,9 +12,12 @@
 //            T-pose frame metres away from the take), and is labelled 0
 // Fusion (RootTracker, per frame, causal: the same online and offline): the horizontal step is the contact
 // ball's step undone (the foot stays put: Δq = −(b_k(t) − b_k(t−1)), b from forward kinematics of the
-// predicted pose at the origin, k the likelier foot), blended by w = clamp((c_k − 0.5) / 0.3, 0, 1) with the
-// regressed velocity's step R_y(θ) v / fps; the height puts the lowest foot vertex (vertices skinned mostly to
-// the ankles and feet) on the floor y = 0.
+// predicted pose at the origin, k the likelier foot), blended by w = clamp((c_k − kFootLockFrom) / (1 −
+// kFootLockFrom), 0, 1) with the regressed velocity's step R_y(θ) v / fps; the height puts the lowest foot vertex
+// (vertices skinned mostly to the ankles and feet) on the floor y = 0. kFootLockFrom = 0.9 was chosen on the
+// validation clips (docs/accuracy.md, "Root translation"): the foot step follows the predicted pose, whose feet
+// jitter online, so pinning a foot pays only when the contact is near certain (0.5 drifted 10 % further; the
+// velocity alone slid the feet 25 % more).
 #pragma once
 #include <Eigen/Core>
 
@@ -29,10 +32,11 @@
 
 namespace imuposer {
 
-constexpr double kContactSpeed = 0.4;   // m/s
-constexpr double kContactHeight = 0.06;  // m above the clip's floor
+constexpr double kContactSpeed = 0.4;        // m/s
+constexpr double kContactHeight = 0.06;      // m above the clip's floor
 constexpr int kContactJoints[2] = {10, 11};  // left, right ball of the foot
 constexpr double kMaxRootSpeed = 12.0;       // m/s: faster root steps are cuts (above)
+constexpr double kFootLockFrom = 0.9;        // contact probability from which the foot step takes over (above)
 
 // Per frame, whether the root's step into it (from the frame before) is a cut (above); frame 0: false.
 std::vector<bool> root_cuts(const std::vector<Pose>& frames, double fps);

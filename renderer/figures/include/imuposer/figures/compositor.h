@@ -48,11 +48,11 @@ struct FrameOverlay {
   std::vector<PanelText> panels;  // non-empty: these instead of panel_labels (grids of panels)
   bool compact_devices = false;   // the pictogram alone, small, in the top-left corner (the name is elsewhere)
   std::vector<ColourBar> bars;    // non-empty: these instead of the one error bar at the right edge
-  // World mode (issue 31): a top view of the root's path in the bottom-right corner (+X right, +Z down, as the
-  // front view's camera sees the floor), scaled to
-  // both paths: the truth's whole path in light grey, its part up to `frame` darker, the prediction's part up
-  // to `frame` coloured by its distance from the truth (colour_map over 0 … path_error_max_m), a dot at each
-  // current position. Per frame (x, z) metres; empty: no inset.
+  // World mode (issue 31): a top view of the root's path in the bottom-right corner, below the colour bar (which
+  // is shorter then; +X right, +Z down, as the front view's camera sees the floor), scaled to both paths: the truth's
+  // whole path in light grey, its part up to `frame` darker, the prediction's part up to `frame` coloured by its
+  // distance from the truth (colour_map over 0 … path_error_max_m), a dot at each current position. Per frame (x, z)
+  // metres; empty: no inset.
   std::vector<Eigen::Vector2d> truth_path, predicted_path;
   std::vector<double> path_error_m;  // per frame |p_pred − p_true| (horizontal)
   double path_error_max_m = 1.0;
