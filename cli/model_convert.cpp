@@ -43,6 +43,9 @@ void add_model_convert(CLI::App& model) {
       m.save(*out, meta.dump());
     } else if (is_torchscript_path(*out)) {
       m.save_torchscript(*out);
+      if (m.has_translation())  // the official module's forward has no place for it
+        std::cerr << "model convert: " << *out
+                  << " holds the pose network only (its root-motion network stays in the .npz)\n";
     } else {
       throw InputError("--out " + *out + ": expected .npz or .pt/.pth/.ts/.torchscript");
     }

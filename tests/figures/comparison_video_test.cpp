@@ -18,6 +18,7 @@
 #include "imuposer/core/image_io.h"
 #include "imuposer/figures/compositor.h"
 #include "imuposer/gl/body_scene.h"
+#include "imuposer/scoring/root_motion.h"
 #include "imuposer/video/video_reader.h"
 #include "test_support.h"
 
@@ -126,6 +127,25 @@ TEST(WorldFrame, MatchesTheGoldenImage) {
   Compositor(1280, 720).draw(image, o);
   image = image.with_channels(3);
   test::update_or_compare(image, "world_frame");
+}
+
+TEST(WorldFrame, PlaceInWorldMeetsTheTruthAfterItsCutAndStandsItOnTheFloor) {
+  Motion truth, predicted;
+  truth.fps = predicted.fps = 25;
+  for (int f = 0; f < 30; ++f) {
+    Pose t = identity_pose(24), p = identity_pose(24);
+    t.translation = Eigen::Vector3d(2 + 0.04 * f, 0.1, 1);
+    p.translation = Eigen::Vector3d(0, 0.3, 0.05 * f);
+    truth.frames.push_back(t);
+    predicted.frames.push_back(p);
+  }
+  truth.frames[0].translation = Eigen::Vector3d(-3, 0.1, -3);  // a T-pose frame metres away: a cut into frame 1
+  place_in_world(body(), truth, predicted);
+  EXPECT_NEAR(predicted.frames[1].translation.x(), truth.frames[1].translation.x(), 1e-12);
+  EXPECT_NEAR(predicted.frames[1].translation.z(), truth.frames[1].translation.z(), 1e-12);
+  EXPECT_NEAR(predicted.frames[1].translation.y(), 0.3, 1e-12);  // the prediction's height is its own
+  EXPECT_NEAR(foot_floor(body(), truth.frames), 0.0, 1e-9);      // the truth's feet on y = 0
+  EXPECT_NEAR(predicted.frames[29].translation.z() - predicted.frames[1].translation.z(), 0.05 * 28, 1e-12);
 }
 
 TEST(WorldFrame, TheFloorsCheckerIsFixedToTheWorld) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -120,6 +121,27 @@ TEST(LivePoser, TicksCarryTheEstimatorsRootWhileTheDevicesStay) {
   EXPECT_EQ(with_root.back().locations.name(), "none");
   EXPECT_EQ(with_root.back().pose.translation, with_root[n - 1].pose.translation);
   EXPECT_TRUE(has_root_translation(est));  // a real comparison: the root moves
+  // Devices gone for a second and back: the root goes on from where it was, with no step across the gap.
+  LivePoseOptions lo;
+  lo.root_body = &test::default_body();
+  LivePoser live(model, lo);
+  std::vector<LiveFrame> gap;
+  for (int f = 0; f < n; ++f) {
+    const double t = f / 25.0 + (f >= 60 ? 1.0 : 0.0);
+    if (f == 60)  // a second without datagrams first: its ticks, the devices timing out
+      for (double s = 59 / 25.0 + 0.04; s < t - 0.02; s += 0.04) gap.push_back(live.tick(s + 0.01));
+    live.on_datagram(message("left;watch", t, imu.orientation[f][lw], imu.acceleration[f][lw]), t + 0.01);
+    live.on_datagram(message("right;phone", t, imu.orientation[f][rp], imu.acceleration[f][rp]), t + 0.01);
+    gap.push_back(live.tick(t + 0.01));
+  }
+  const auto back =
+      std::find_if(gap.begin() + 60, gap.end(), [](const LiveFrame& f) { return f.locations.name() == "none"; });
+  ASSERT_NE(back, gap.end()) << "the devices never timed out";
+  const auto again = std::find_if(back, gap.end(), [](const LiveFrame& f) { return f.locations.name() == "lw_rp"; });
+  ASSERT_NE(again, gap.end());
+  const Eigen::Vector3d before = std::prev(again)->pose.translation, after = again->pose.translation;
+  EXPECT_DOUBLE_EQ(after.x(), before.x());
+  EXPECT_DOUBLE_EQ(after.z(), before.z());
 }
 
 // The shipped model with fp16 recurrent weights (live --fp16): every joint's rotation within 0.1° of

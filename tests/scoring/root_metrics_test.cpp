@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "imuposer/scoring/results.h"
 #include "imuposer/scoring/root_motion.h"
 #include "test_support.h"
 
@@ -97,6 +100,25 @@ TEST(RootErrors, MeansWeighWindowsAndMediansTakeEveryClip) {
   EXPECT_NEAR(m.distance_error_pct_median, 20.0, 1e-12);
   EXPECT_NEAR(m.lowest_vertex_min_cm, -4.0, 1e-12);
   EXPECT_EQ(mean_root_errors({none}).clips, 0);
+}
+
+TEST(RootErrors, ResultsJsonCarriesThemAndReadsThemBackNaNsIncluded) {
+  PoseErrors e;
+  e.frames = 10;
+  e.root = root_errors(test::default_body(), glide(6, 0.5), glide(6, 1.0));
+  e.root.lowest_vertex_min_cm = NAN;  // written as null
+  e.root.clip_distance_error_pct.push_back(NAN);
+  const std::string text = pose_errors_json(e);
+  EXPECT_NE(text.find("\"zero_translation\""), std::string::npos);
+  const PoseErrors back = parse_pose_errors_json(text, "test");
+  EXPECT_EQ(back.root.clips, 1);
+  EXPECT_DOUBLE_EQ(back.root.displacement_5s_cm, e.root.displacement_5s_cm);
+  EXPECT_DOUBLE_EQ(back.root.zero_displacement_1s_cm, e.root.zero_displacement_1s_cm);
+  EXPECT_TRUE(std::isnan(back.root.lowest_vertex_min_cm));
+  ASSERT_EQ(back.root.clip_distance_error_pct.size(), 2u);
+  EXPECT_TRUE(std::isnan(back.root.clip_distance_error_pct[1]));
+  // A pose-only result has no root block.
+  EXPECT_EQ(pose_errors_json(PoseErrors{}).find("\"root\""), std::string::npos);
 }
 
 }  // namespace

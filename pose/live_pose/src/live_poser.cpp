@@ -152,6 +152,7 @@ LiveFrame LivePoser::tick(double now) {
     ++counters_.ticks_without_devices;
     f.pose.rotations.assign(24, Eigen::Matrix3d::Identity());
     f.pose.translation = root_;
+    root_locations_ = LocationSet{};  // the next tick with devices starts the root motion afresh
     return f;
   }
   // The window masked to this tick's locations (model_input's layout: zeros where no data).
@@ -172,7 +173,10 @@ LiveFrame LivePoser::tick(double now) {
   f.pose = poses_from_model_output(out).front();
   if (o_.refine) refiner_.refine(f.pose, f.orientation, f.locations);
   if (root_net_) {
-    if (f.locations != root_locations_) root_net_->reset();
+    if (f.locations != root_locations_) {  // a new combination, or devices back after a gap
+      root_net_->reset();
+      root_tracker_->restart();
+    }
     root_locations_ = f.locations;
     const std::array<float, kRootOutputWidth> r = root_net_->step(in.row(in.rows() - 1).data());
     root_ = root_tracker_->step(f.pose, r.data());

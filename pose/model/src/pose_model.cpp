@@ -127,7 +127,8 @@ const TranslationArchitecture& PoseModel::translation_architecture() const {
 void PoseModel::add_translation(const TranslationArchitecture& a, unsigned long long seed) {
   if (a.hidden < 1 || a.hidden > 4096)
     throw InputError("translation hidden size must be 1–4096 (got " + std::to_string(a.hidden) + ")");
-  if (a.layers < 1 || a.layers > 8) throw InputError("translation layers must be 1–8");
+  if (a.layers < 1 || a.layers > 8)
+    throw InputError("translation layers must be 1–8 (got " + std::to_string(a.layers) + ")");
   torch::manual_seed(seed);
   impl_->translation = PoseNetwork(a.hidden, a.layers, 0.0, kRootOutputWidth, false);
   impl_->translation->eval();
@@ -170,7 +171,9 @@ void PoseModel::save(const std::string& path, const std::string& metadata_json) 
   if (impl_->translation) {
     long n = 0;
     for (const auto& p : impl_->translation->parameters()) n += p.numel();
-    nlohmann::ordered_json t = meta.value("translation", nlohmann::ordered_json::object());
+    nlohmann::ordered_json t = meta.contains("translation") && meta["translation"].is_object()
+                                   ? meta["translation"]
+                                   : nlohmann::ordered_json::object();
     t["architecture"] = {{"type", "lstm"},
                          {"input", kModelInputWidth},
                          {"hidden", impl_->translation_architecture.hidden},
@@ -404,7 +407,11 @@ PoseModel PoseModel::from_archive(const NpzArchive& a, const std::string& path) 
     } catch (const nlohmann::json::exception& e) {
       throw InputError(path + ":meta: translation: " + std::string(e.what()));
     }
-    model.add_translation(t, 0);
+    try {
+      model.add_translation(t, 0);
+    } catch (const InputError& e) {
+      throw InputError(path + ":meta: " + e.what());
+    }
   }
   auto fill = [&](PoseNetwork& net, const std::string& prefix) {
     for (auto& item : net->named_parameters()) {

@@ -59,7 +59,7 @@ void load_split(const fs::path& dir, const nlohmann::json& names, const BodyMode
       throw InputError(path + ": trans does not have one row per pose frame");
     std::vector<Pose> world;  // with_root: the shard's poses with their translation
     if (static_cast<long>(acc.size()) != n * 15 || static_cast<long>(ori.size()) != n * 45 || starts.empty() ||
-        starts.back() != n)
+        starts.front() != 0 || starts.back() != n || !std::is_sorted(starts.begin(), starts.end()))
       throw InputError(path + ": acc/ori/pose/starts do not agree (not an `imuposer synth` shard?)");
     const long base = split.frames();
     for (long f = 0; f < n; ++f) {

@@ -71,6 +71,10 @@ void compute_device_use(EvalResults& r) {
 }
 
 namespace {
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
 nlohmann::ordered_json to_json(const PoseErrors& e) {
   nlohmann::ordered_json j;
   j["mpjre_deg"] = e.mpjre_deg;
@@ -87,33 +91,33 @@ nlohmann::ordered_json to_json(const PoseErrors& e) {
   j["pelvis_yaw_deg"] = e.pelvis_yaw_deg;
   if (e.root.clips > 0) {
     const RootErrors& r = e.root;
+    const auto n = [](double v) { return number_or_null(v); };
+    nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+    for (const double v : r.clip_distance_error_pct) clips.push_back(n(v));
     j["root"] = {
         {"clips", r.clips},
-        {"path_m", r.path_m},
-        {"displacement_1s_cm", r.displacement_1s_cm},
-        {"displacement_5s_cm", r.displacement_5s_cm},
-        {"distance_error_pct", r.distance_error_pct},
-        {"distance_error_pct_median", r.distance_error_pct_median},
-        {"foot_skating_cm_s", r.foot_skating_cm_s},
-        {"lowest_vertex_cm", r.lowest_vertex_cm},
-        {"lowest_vertex_min_cm", r.lowest_vertex_min_cm},
+        {"path_m", n(r.path_m)},
+        {"displacement_1s_cm", n(r.displacement_1s_cm)},
+        {"displacement_5s_cm", n(r.displacement_5s_cm)},
+        {"distance_error_pct", n(r.distance_error_pct)},
+        {"distance_error_pct_median", n(r.distance_error_pct_median)},
+        {"foot_skating_cm_s", n(r.foot_skating_cm_s)},
+        {"lowest_vertex_cm", n(r.lowest_vertex_cm)},
+        {"lowest_vertex_min_cm", n(r.lowest_vertex_min_cm)},
         {"zero_translation",
-         {{"displacement_1s_cm", r.zero_displacement_1s_cm},
-          {"displacement_5s_cm", r.zero_displacement_5s_cm},
+         {{"displacement_1s_cm", n(r.zero_displacement_1s_cm)},
+          {"displacement_5s_cm", n(r.zero_displacement_5s_cm)},
           {"distance_error_pct", 100.0},
-          {"foot_skating_cm_s", r.zero_foot_skating_cm_s}}},
-        {"truth", {{"foot_skating_cm_s", r.truth_foot_skating_cm_s}, {"lowest_vertex_cm", r.truth_lowest_vertex_cm}}},
+          {"foot_skating_cm_s", n(r.zero_foot_skating_cm_s)}}},
+        {"truth",
+         {{"foot_skating_cm_s", n(r.truth_foot_skating_cm_s)}, {"lowest_vertex_cm", n(r.truth_lowest_vertex_cm)}}},
         {"windows_1s", r.windows_1s},
         {"windows_5s", r.windows_5s},
         {"contact_frames", r.contact_frames},
         {"frames", r.frames},
-        {"clip_distance_error_pct", r.clip_distance_error_pct}};
+        {"clip_distance_error_pct", clips}};
   }
   return j;
-}
-
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
 nlohmann::ordered_json to_json(const DeviceUse& u) {
@@ -153,25 +157,26 @@ PoseErrors from_json(const nlohmann::json& j, const std::string& what) {
       const nlohmann::json& r = j.at("root");
       RootErrors& o = e.root;
       o.clips = r.at("clips").get<int>();
-      o.path_m = r.at("path_m").get<double>();
-      o.displacement_1s_cm = r.at("displacement_1s_cm").get<double>();
-      o.displacement_5s_cm = r.at("displacement_5s_cm").get<double>();
-      o.distance_error_pct = r.at("distance_error_pct").get<double>();
-      o.distance_error_pct_median = r.at("distance_error_pct_median").get<double>();
-      o.foot_skating_cm_s = r.at("foot_skating_cm_s").get<double>();
-      o.lowest_vertex_cm = r.at("lowest_vertex_cm").get<double>();
-      o.lowest_vertex_min_cm = r.at("lowest_vertex_min_cm").get<double>();
+      o.path_m = number_at(r, "path_m");
+      o.displacement_1s_cm = number_at(r, "displacement_1s_cm");
+      o.displacement_5s_cm = number_at(r, "displacement_5s_cm");
+      o.distance_error_pct = number_at(r, "distance_error_pct");
+      o.distance_error_pct_median = number_at(r, "distance_error_pct_median");
+      o.foot_skating_cm_s = number_at(r, "foot_skating_cm_s");
+      o.lowest_vertex_cm = number_at(r, "lowest_vertex_cm");
+      o.lowest_vertex_min_cm = number_at(r, "lowest_vertex_min_cm");
       const nlohmann::json& z = r.at("zero_translation");
-      o.zero_displacement_1s_cm = z.at("displacement_1s_cm").get<double>();
-      o.zero_displacement_5s_cm = z.at("displacement_5s_cm").get<double>();
-      o.zero_foot_skating_cm_s = z.at("foot_skating_cm_s").get<double>();
-      o.truth_foot_skating_cm_s = r.at("truth").at("foot_skating_cm_s").get<double>();
-      o.truth_lowest_vertex_cm = r.at("truth").at("lowest_vertex_cm").get<double>();
+      o.zero_displacement_1s_cm = number_at(z, "displacement_1s_cm");
+      o.zero_displacement_5s_cm = number_at(z, "displacement_5s_cm");
+      o.zero_foot_skating_cm_s = number_at(z, "foot_skating_cm_s");
+      o.truth_foot_skating_cm_s = number_at(r.at("truth"), "foot_skating_cm_s");
+      o.truth_lowest_vertex_cm = number_at(r.at("truth"), "lowest_vertex_cm");
       o.windows_1s = r.at("windows_1s").get<long>();
       o.windows_5s = r.at("windows_5s").get<long>();
       o.contact_frames = r.at("contact_frames").get<long>();
       o.frames = r.at("frames").get<long>();
-      o.clip_distance_error_pct = r.at("clip_distance_error_pct").get<std::vector<double>>();
+      for (const nlohmann::json& v : r.at("clip_distance_error_pct"))
+        o.clip_distance_error_pct.push_back(v.is_null() ? NAN : v.get<double>());
     }
   } catch (const nlohmann::json::exception& x) {
     throw InputError(what + ": " + std::string(x.what()));

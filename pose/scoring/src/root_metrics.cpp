@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "imuposer/body/skinning.h"
 #include "imuposer/core/error.h"
@@ -74,6 +76,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 double path_length(const std::vector<Eigen::Vector3d>& root, const std::vector<bool>& cut, int step) {
+  if (step < 1 || cut.size() != root.size())
+    throw std::invalid_argument("path_length: step " + std::to_string(step) + ", " + std::to_string(root.size()) +
+                                " positions, " + std::to_string(cut.size()) + " cut flags");
   double length = 0;
   const std::size_t n = root.size();
   std::size_t first = 0;  // each part between cuts: samples first, first + step, …, and its last frame
@@ -94,6 +99,9 @@ RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Mot
   if (predicted.frame_count() != truth.frame_count())
     throw InputError("root metrics: the prediction has " + std::to_string(predicted.frame_count()) +
                      " frames, the truth " + std::to_string(truth.frame_count()));
+  if (std::abs(predicted.fps - truth.fps) > 1e-6 || !(truth.fps >= 1))
+    throw InputError("root metrics: the prediction is at " + std::to_string(predicted.fps) + " fps, the truth at " +
+                     std::to_string(truth.fps));
   RootErrors r;
   const double fps = truth.fps;
   const std::vector<Eigen::Vector3d> pt = translations(predicted), tt = translations(truth);
@@ -128,7 +136,7 @@ RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Mot
   const Skinner skinner(body);
   Vertices verts;
   GlobalPose g;
-  const double truth_floor = floor_height(truth_feet);
+  const double truth_floor = foot_floor(body, truth.frames);  // as the prediction's: its lowest foot vertex
   double lowest_sum = 0, truth_sum = 0;
   r.lowest_vertex_min_cm = HUGE_VAL;
   for (int f = 0; f < truth.frame_count(); ++f) {

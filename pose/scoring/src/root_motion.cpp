@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "imuposer/body/forward_kinematics.h"
 #include "imuposer/motion/heading.h"
@@ -39,6 +41,7 @@ double floor_height(const FootTracks& t) {
 
 std::vector<std::array<bool, 2>> foot_contacts(const FootTracks& t, double fps) {
   const std::size_t n = t.ball[0].size();
+  if (t.ball[1].size() != n) throw std::invalid_argument("foot_contacts: the two feet's tracks differ in length");
   const double floor = floor_height(t);
   std::vector<std::array<bool, 2>> c(n, {false, false});
   for (std::size_t f = 0; f < n; ++f)
@@ -118,6 +121,10 @@ void RootTracker::reset() {
   position_.setZero();
 }
 
+void RootTracker::restart() {
+  started_ = false;
+}
+
 Eigen::Vector3d RootTracker::step(const Pose& pose, const float* r) {
   Pose at_origin = pose;
   at_origin.translation.setZero();
@@ -142,6 +149,9 @@ Eigen::Vector3d RootTracker::step(const Pose& pose, const float* r) {
 
 std::vector<Eigen::Vector3d> track_root(const BodyModel& body, const std::vector<Pose>& poses, const ModelMatrix& root,
                                         double fps) {
+  if (root.cols() != kRootOutputWidth || root.rows() < static_cast<Eigen::Index>(poses.size()))
+    throw std::invalid_argument("track_root: " + std::to_string(poses.size()) + " poses but root outputs " +
+                                std::to_string(root.rows()) + " x " + std::to_string(root.cols()));
   RootTracker tracker(body, fps);
   std::vector<Eigen::Vector3d> out;
   out.reserve(poses.size());

@@ -101,19 +101,20 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth_in,
   overlay.colour_map = o.colour_map;
   overlay.error_max_m = o.error_max_m;
   overlay.frames = truth.frame_count();
-  if (o.world)
+  if (o.world) {
+    // Before a cut (place_in_world) the truth stands where the take starts: no line across the jump.
+    const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
+    int start = 0;
+    for (int g = 0; g < truth.frame_count(); ++g)
+      if (cut[static_cast<std::size_t>(g)]) start = g;
     for (int f = 0; f < truth.frame_count(); ++f) {
-      // Before a cut (place_in_world) the truth stands where the take starts: no line across the jump.
-      const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
-      int start = 0;
-      for (int g = 0; g < truth.frame_count(); ++g)
-        if (cut[static_cast<std::size_t>(g)]) start = g;
       const Eigen::Vector3d& t = truth.frames[static_cast<std::size_t>(std::max(f, start))].translation;
       const Eigen::Vector3d& p = predicted.frames[static_cast<std::size_t>(f)].translation;
       overlay.truth_path.emplace_back(t.x(), t.z());
       overlay.predicted_path.emplace_back(p.x(), p.z());
       overlay.path_error_m.push_back(std::hypot(p.x() - t.x(), p.z() - t.z()));
     }
+  }
   Image frame(o.width, o.height, 4), row;
   EncodeQueue queue(writer, 2);
   for (int f = 0; f < truth.frame_count(); ++f) {

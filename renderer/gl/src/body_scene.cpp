@@ -1,5 +1,7 @@
 #include "imuposer/gl/body_scene.h"
 
+#include <algorithm>
+
 #include "imuposer/body/skinning.h"
 #include "imuposer/gl/vertex_error.h"
 
@@ -85,6 +87,7 @@ Scene compose_world_pair(const BodyModel& body, const Pose& predicted, const Pos
   scene.bodies.push_back(std::move(t));
   scene.bodies.push_back(std::move(p));
   scene.floor_world_tiles = true;
+  scene.floor_y = std::min(0.0, scene.bounds().lo.y());
   scene.camera = frame_view(view, scene.bounds(), aspect);
   return scene;
 }

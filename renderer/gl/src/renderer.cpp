@@ -252,7 +252,7 @@ void Renderer::Impl::render(const Scene& scene, Image& out) {
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   if (scene.floor) {
-    const float y = static_cast<float>(bounds.lo.y());
+    const float y = static_cast<float>(std::isnan(scene.floor_y) ? bounds.lo.y() : scene.floor_y);
     const float r = static_cast<float>(std::max(3.0, 2.5 * radius));
     const Eigen::Vector2f c(static_cast<float>(centre.x()), static_cast<float>(centre.z()));
     const float quad[] = {c.x() - r, y, c.y() - r, c.x() + r, y, c.y() - r, c.x() + r, y, c.y() + r,

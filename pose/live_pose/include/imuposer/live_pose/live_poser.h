@@ -52,8 +52,9 @@ struct LivePoseOptions {
   int max_samples_per_tick = 64;
   // Root motion (issue 31): when set and the model has a root-motion network, each tick's pose carries the
   // root's translation — the network stepped one frame per tick (eigen_root_network.h, its state restarted
-  // when the locations change: it was trained on windows of one combination) and tracked on this body
-  // (root_motion.h's RootTracker; the stream starts at x = z = 0). Must outlive the poser.
+  // when the locations change or devices return after a tick without any: it was trained on windows of one
+  // combination) and tracked on this body (root_motion.h's RootTracker; the stream starts at x = z = 0, and a run
+  // after a gap goes on from where the last one ended, without a step across the gap). Must outlive the poser.
   const BodyModel* root_body = nullptr;
 };
 
@@ -126,7 +127,7 @@ class LivePoser {
   std::unique_ptr<SlidingWindowCache> net_cache_;  // the window's first-layer gates, kept across ticks
   std::unique_ptr<EigenRootNetwork> root_net_;     // root motion (root_body and a model with it), else null
   std::unique_ptr<RootTracker> root_tracker_;
-  LocationSet root_locations_;                      // the locations root_net_'s state has seen
+  LocationSet root_locations_;                      // the locations root_net_'s state has seen (none: restart)
   Eigen::Vector3d root_ = Eigen::Vector3d::Zero();  // the last tick's root translation
   DeviceTracker tracker_;
   PoseRefiner refiner_;

@@ -12,7 +12,7 @@
 //                       prediction's. 2 cm: the ball joint sits ~2–3 cm above the floor when planted, so this is
 //                       the planted foot (6 cm would take in feet landing and lifting at speed)
 //   lowest vertex       the posed mesh's lowest vertex above the floor (cm; the prediction's floor is y = 0, the
-//                       truth's the floor under its balls, floor_height): mean and minimum over frames
+//                       truth's its foot_floor, root_motion.h: the floor each stands its feet on): mean and minimum
 // and the same for zero translation (the predicted poses standing still at the truth's first position: the
 // baseline every table shows): its displacement error is |Δp_true|, its distance error 100 %.
 // truth_foot_skating_cm_s: the truth's own (what a prediction that follows it exactly has).
@@ -38,10 +38,11 @@ struct RootErrors {
   std::vector<double> clip_distance_error_pct;  // per clip (for medians over combinations and groups)
 };
 
-// The horizontal path (metres) of root positions sampled every `step` frames (cut steps left out).
+// The horizontal path (metres) of root positions sampled every `step` frames (cut steps left out); `cut` per
+// position (root_cuts), step ≥ 1 (std::invalid_argument otherwise).
 double path_length(const std::vector<Eigen::Vector3d>& root, const std::vector<bool>& cut, int step);
 
-// `predicted`: poses with the tracked root translation; `truth`: the recorded motion, both at `fps` (25 Hz),
+// `predicted`: poses with the tracked root translation; `truth`: the recorded motion, both at one rate (25 Hz),
 // the same frame count (InputError otherwise). clips = 0 when the truth does not travel.
 RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Motion& truth);
 

@@ -49,7 +49,8 @@ struct FootTracks {
 FootTracks foot_tracks(const BodyModel& body, const std::vector<Pose>& frames);
 // The floor under the tracks (above); 0 for no frames.
 double floor_height(const FootTracks& tracks);
-// Per frame, left and right contact (above), `fps` the tracks' rate.
+// Per frame, left and right contact (above), `fps` the tracks' rate; std::invalid_argument when the two tracks
+// differ in length.
 std::vector<std::array<bool, 2>> foot_contacts(const FootTracks& tracks, double fps);
 
 // Frames × 5 (model_input.h's root layout; contacts 0 or 1) of a world-space motion at `fps`.
@@ -72,7 +73,10 @@ class RootTracker {
   // The next frame's root translation (world, metres; the first frame starts at x = z = 0) from its predicted
   // local rotations (`pose.translation` is not read) and its 5 root-motion outputs.
   Eigen::Vector3d step(const Pose& pose, const float* root_output);
+  // Back to x = z = 0 with no previous frame.
   void reset();
+  // The next frame starts a new run at the current position (no step from the frame before: after a gap).
+  void restart();
 
  private:
   const BodyModel& body_;
@@ -86,7 +90,8 @@ class RootTracker {
   GlobalPose global_;
 };
 
-// RootTracker over a whole sequence: `poses` (frames) and `root` (frames × 5) → each frame's translation.
+// RootTracker over a whole sequence: `poses` (frames) and `root` (at least frames × 5) → each frame's translation;
+// std::invalid_argument when `root` has fewer rows or another width.
 std::vector<Eigen::Vector3d> track_root(const BodyModel& body, const std::vector<Pose>& poses, const ModelMatrix& root,
                                         double fps = kModelFps);
 

@@ -22,8 +22,9 @@ Scene compose_error_pair(const BodyModel& body, const Pose& predicted, const Pos
 
 // World mode (issue 31): the truth and the prediction each posed at its own root translation, the truth moved
 // `offset_m` to the image-left of `view` and the prediction as far to the right (side by side while they walk
-// the same path), the prediction coloured as compose_error_pair colours it; the floor's checker fixed to the
-// world. The camera frames this frame alone (comparison videos replace it).
+// the same path), the prediction coloured as compose_error_pair colours it; the floor at y = 0 (lower only under a
+// body that goes lower), its checker fixed to the world. The camera frames this frame alone (comparison videos replace
+// it).
 Scene compose_world_pair(const BodyModel& body, const Pose& predicted, const Pose& truth, ColourMap map, double lo,
                          double hi, View view, double aspect, double offset_m = 0.45);
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <Eigen/Core>
 
+#include <cmath>
 #include <vector>
 
 #include "imuposer/body/body_model.h"
@@ -32,6 +33,9 @@ struct Scene {
   // The checker squares fixed to the world (a corner at x = z = 0) instead of to the bodies' centre, so that
   // bodies that travel are seen to move over the floor (world mode, issue 31).
   bool floor_world_tiles = false;
+  // The floor's height (metres); NaN: under the lowest vertex. World scenes stand on y = 0 (and sink it only under
+  // a body that goes lower), so a jump leaves the floor.
+  double floor_y = NAN;
 
   // Bounds of all bodies' vertices.
   Bounds bounds() const;
