@@ -101,6 +101,14 @@ for l in lines:
     assert len(l["pose"]) == 72 and all(math.isfinite(x) for x in l["pose"])
 moving = [l for l in both if any(abs(x) > 1e-3 for x in l["pose"])]
 assert len(moving) == len(both)
+# The root (issue 31; the shipped model has root motion): three finite numbers a line, moving while the devices
+# stream, and never jumping (the watch leaving restarts the root network: no tick moves it 25 cm, 6 m/s).
+for l in lines:
+    assert len(l["root"]) == 3 and all(math.isfinite(x) for x in l["root"]), l["root"]
+travel = math.hypot(with_devices[-1]["root"][0] - with_devices[0]["root"][0], with_devices[-1]["root"][2] - with_devices[0]["root"][2])
+assert travel > 0.3, travel
+steps = [math.hypot(b["root"][0] - a["root"][0], b["root"][2] - a["root"][2]) for a, b in zip(lines, lines[1:])]
+assert max(steps) < 0.25, max(steps)
 off = [l for l in open(t + "/official.txt") if l.strip()]
 assert len(off) == len(lines), (len(off), len(lines))
 a, q = off[-1].strip().rstrip("$").split("#")
@@ -130,6 +138,8 @@ for j in range(24):
         G[j], p[j] = R[j], J[j]
     else:
         G[j], p[j] = G[P[j]] @ R[j], p[P[j]] + G[P[j]] @ (J[j] - J[P[j]])
+shown_root = [float(x) for x in attrs["root"].split(",")]
+assert max(abs(a - b) for a, b in zip(shown_root, line["root"])) < 2e-6, (shown_root, line["root"])
 for name, j in (("left-wrist", 20), ("head", 15)):
     shown = np.array([float(x) for x in attrs[name].split(",")])
     assert np.abs(shown - (p[j] - p[0])).max() < 2e-6, (name, shown, p[j] - p[0])
