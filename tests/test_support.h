@@ -12,6 +12,7 @@
 #include "imuposer/core/error.h"
 #include "imuposer/core/image.h"
 #include "imuposer/core/rotation.h"
+#include "imuposer/imu/training_data.h"
 #include "imuposer/motion/motion.h"
 #include "imuposer/scoring/model_input.h"
 
@@ -78,6 +79,20 @@ inline Motion walking_motion(int frames, double fps, double phase) {
     m.frames.push_back(p);
   }
   return m;
+}
+
+// Shards under DIR/shards of two walking clips: subject a trains, subject b validates.
+inline SynthOptions two_subject_shards(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "motions" / "a");
+  std::filesystem::create_directories(dir / "motions" / "b");
+  write_amass_motion(walking_motion(300, 60, 0.0), (dir / "motions" / "a" / "clip.npz").string());
+  write_amass_motion(walking_motion(200, 60, 1.0), (dir / "motions" / "b" / "clip.npz").string());
+  SynthOptions so;
+  so.motions_dir = (dir / "motions").string();
+  so.out_dir = (dir / "shards").string();
+  so.val_subjects = {"b"};
+  synthesize_dataset(default_body(), so);
+  return so;
 }
 
 // A 3-joint chain along +X (root at the origin, joints at x = 0, 1, 2) with 4 vertices:

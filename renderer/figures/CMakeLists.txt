@@ -7,5 +7,6 @@ imuposer_part(figures
   src/comparison_video.cpp
   src/methods_video.cpp
   src/figures.cpp
+  src/top_view.cpp
 )
 target_link_libraries(imuposer_figures PUBLIC imuposer::gl imuposer::video imuposer::scoring PRIVATE PkgConfig::CAIRO)

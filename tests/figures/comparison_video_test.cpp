@@ -121,7 +121,6 @@ TEST(WorldFrame, MatchesTheGoldenImage) {
     const double t = f / 25.0;
     o.truth_path.emplace_back(0.4 * std::sin(t), 1.2 * t);
     o.predicted_path.emplace_back(0.5 * std::sin(t) + 0.1 * t, 1.0 * t);
-    o.path_error_m.push_back((o.truth_path.back() - o.predicted_path.back()).norm());
   }
   o.frame = 35;
   Compositor(1280, 720).draw(image, o);

@@ -87,16 +87,7 @@ TEST(RootNetwork, TheOneFrameEigenPathEqualsLibtorch) {
 
 TEST(RootNetwork, TrainingItKeepsThePoseNetworkBitForBit) {
   const fs::path dir = test::scratch_dir();
-  for (const char* s : {"a", "b"}) {
-    fs::create_directories(dir / "motions" / s);
-    write_amass_motion(test::walking_motion(300, 60, s[0] == 'a' ? 0.0 : 1.0),
-                       (dir / "motions" / s / "clip.npz").string());
-  }
-  SynthOptions so;
-  so.motions_dir = (dir / "motions").string();
-  so.out_dir = (dir / "shards").string();
-  so.val_subjects = {"b"};
-  synthesize_dataset(test::default_body(), so);
+  const SynthOptions so = test::two_subject_shards(dir);
   PoseModel base({16, 2, 0.0}, 1);
   base.save((dir / "base.npz").string(), R"({"note": "the base"})");
   TrainOptions o;

@@ -22,20 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::error_of;
 
-// Shards under DIR/shards of two walking clips: subject a trains, subject b validates.
-SynthOptions two_subject_shards(const fs::path& dir) {
-  fs::create_directories(dir / "motions" / "a");
-  fs::create_directories(dir / "motions" / "b");
-  write_amass_motion(test::walking_motion(300, 60, 0.0), (dir / "motions" / "a" / "clip.npz").string());
-  write_amass_motion(test::walking_motion(200, 60, 1.0), (dir / "motions" / "b" / "clip.npz").string());
-  SynthOptions so;
-  so.motions_dir = (dir / "motions").string();
-  so.out_dir = (dir / "shards").string();
-  so.val_subjects = {"b"};
-  synthesize_dataset(test::default_body(), so);
-  return so;
-}
-
 // Options for a two-epoch run of a tiny network (H = 16) on `shards`, writing DIR/NAME.
 TrainOptions tiny_run(const SynthOptions& shards, const fs::path& dir, const std::string& name) {
   TrainOptions o;
@@ -94,7 +80,7 @@ TEST(Training, TinyModelOverfitsTinySetAndResumes) {
 
 TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   auto options = [&](const std::string& name, bool noise, int epochs) {
     TrainOptions o = tiny_run(so, dir, name);
     o.max_epochs = epochs;
@@ -121,7 +107,7 @@ TEST(Training, NoiseAugmentationIsSeededAndRecorded) {
 // metadata, part of the checkpoint's options, and they change what is learned.
 TEST(Training, PlacementAndTempoAugmentationAreSeededAndRecorded) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   auto options = [&](const std::string& name, bool placement, double low, double high) {
     TrainOptions o = tiny_run(so, dir, name);
     o.placement = placement;
@@ -161,7 +147,7 @@ TEST(Training, PlacementAndTempoAugmentationAreSeededAndRecorded) {
 // model (its architecture, not --hidden) and records it; calibrated shards make a calibrated model.
 TEST(Training, DeviceBoneLossAndFineTuningAreRecordedAndCalibratedShardsMakeACalibratedModel) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   SynthOptions random = so;
   random.out_dir = (dir / "shards_random").string();
   random.heading = HeadingMode::random;
@@ -295,7 +281,7 @@ TEST(Training, CosineScheduleFallsFromTheRateToZeroOverTheEpochs) {
 // and length, and a resume under another schedule or length is refused.
 TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   auto options = [&](const std::string& name, LearningRateSchedule schedule) {
     TrainOptions o = tiny_run(so, dir, name);
     o.learning_rate = 3e-3;
@@ -326,7 +312,7 @@ TEST(Training, TheScheduleIsAppliedRecordedAndPartOfTheCheckpointOptions) {
 // --max-seconds bounds the whole run: a resumed run counts the seconds its checkpoint records.
 TEST(Training, MaxSecondsCountsTheTimeBeforeAResume) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   TrainOptions o = tiny_run(so, dir, "bounded.npz");
   o.max_epochs = 4;
   o.max_seconds = 1e-9;
@@ -345,7 +331,7 @@ TEST(Training, MaxSecondsCountsTheTimeBeforeAResume) {
 // A cosine run stopped after its first epoch and resumed ends where the uninterrupted run does.
 TEST(Training, AResumedCosineRunEqualsAnUninterruptedOne) {
   const fs::path dir = test::scratch_dir();
-  const SynthOptions so = two_subject_shards(dir);
+  const SynthOptions so = test::two_subject_shards(dir);
   auto options = [&](const std::string& name) {
     TrainOptions o = tiny_run(so, dir, name);
     o.max_epochs = 3;

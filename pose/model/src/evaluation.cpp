@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "imuposer/core/error.h"
 #include "imuposer/core/rotation.h"
@@ -58,6 +59,9 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
       turn_imus(imu, turn);
     }
     e.frames = truth.frame_count();
+    // The truth's share of the root metrics, once for the clip's 24 combinations.
+    const std::optional<RootTruth> root_truth_of_clip =
+        model.has_translation() ? std::optional<RootTruth>(root_truth(body, truth)) : std::nullopt;
     for (std::size_t k = 0; k < o.combinations.size(); ++k) {
       const LocationSet& c = o.combinations[k];
       ImuSequence seen = imu;
@@ -71,7 +75,7 @@ std::vector<ClipEvaluation> evaluate_clips(const PoseModel& model, const BodyMod
       }
       const Motion predicted = estimator.estimate(seen, c, clip);
       PoseErrors pe = pose_errors(body, predicted, truth);
-      if (model.has_translation()) pe.root = root_errors(body, predicted, truth);
+      if (root_truth_of_clip) pe.root = root_errors(body, predicted, *root_truth_of_clip);
       pe.frame_mpjpe_cm.clear();  // per-frame series: not aggregated
       pe.frame_mpjve_cm.clear();
       e.errors.push_back(std::move(pe));

@@ -696,25 +696,8 @@ class Trainer {
     stale_ = 0;
     if (o_.translation) return keep_root_motion(p);
     nlohmann::ordered_json meta = nlohmann::ordered_json::parse(o_.metadata_json);
-    meta["training"]["epoch"] = summary_.best_epoch;
-    meta["training"]["val_loss"] = summary_.best_val_loss;
-    meta["training"]["train_loss"] = p.train_loss;
-    meta["training"]["train_windows"] = summary_.train_windows;
-    meta["training"]["val_windows"] = summary_.val_windows;
-    meta["training"]["batch_size"] = o_.batch_size;
-    meta["training"]["learning_rate"] = o_.learning_rate;
-    meta["training"]["learning_rate_schedule"] = schedule_name(o_.lr_schedule);
-    if (o_.lr_schedule != LearningRateSchedule::constant) meta["training"]["epochs_scheduled"] = o_.max_epochs;
-    meta["training"]["seed"] = o_.seed;
-    meta["training"]["noise_augmentation"] = o_.noise;
-    meta["training"]["random_window_offsets"] = o_.random_offsets;
-    meta["training"]["device_bone_loss_weight"] = o_.device_bone_weight;
-    meta["training"]["joint_position_loss_weight"] = o_.joint_position_weight;
-    meta["training"]["combinations_per_window"] = o_.combinations_per_window;
-    if (o_.placement) meta["training"]["placement_augmentation"] = nlohmann::ordered_json::parse(o_.placement_model.json());
-    if (o_.tempo_low != 1 || o_.tempo_high != 1)
-      meta["training"]["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
-    meta["training"]["headings"] = heading_;
+    const nlohmann::ordered_json record = training_record(p);
+    for (const auto& [k, v] : record.items()) meta["training"][k] = v;
     if (!o_.finetune.empty()) {
       const auto base = nlohmann::ordered_json::parse(model_metadata_at_start_);
       meta["training"]["finetuned_from"] = {{"file", fs::path(o_.finetune).filename().string()},
@@ -727,28 +710,43 @@ class Trainer {
     if (o_.rank == 0) model_.save(o_.out, meta.dump());
   }
 
+  // The run's record as the model file keeps it (the pose network's under `training`, the root-motion network's
+  // under `translation.training`): the best epoch and its losses, windows, optimizer, seed, the pose losses'
+  // weights (pose runs only) and the augmentations.
+  nlohmann::ordered_json training_record(const TrainProgress& p) const {
+    nlohmann::ordered_json t;
+    t["epoch"] = summary_.best_epoch;
+    t["val_loss"] = summary_.best_val_loss;
+    t["train_loss"] = p.train_loss;
+    t["train_windows"] = summary_.train_windows;
+    t["val_windows"] = summary_.val_windows;
+    t["batch_size"] = o_.batch_size;
+    t["learning_rate"] = o_.learning_rate;
+    t["learning_rate_schedule"] = schedule_name(o_.lr_schedule);
+    if (o_.lr_schedule != LearningRateSchedule::constant) t["epochs_scheduled"] = o_.max_epochs;
+    t["seed"] = o_.seed;
+    t["noise_augmentation"] = o_.noise;
+    t["random_window_offsets"] = o_.random_offsets;
+    if (!o_.translation) {
+      t["device_bone_loss_weight"] = o_.device_bone_weight;
+      t["joint_position_loss_weight"] = o_.joint_position_weight;
+      t["combinations_per_window"] = o_.combinations_per_window;
+    }
+    if (o_.placement) t["placement_augmentation"] = nlohmann::ordered_json::parse(o_.placement_model.json());
+    if (o_.tempo_low != 1 || o_.tempo_high != 1)
+      t["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
+    t["headings"] = heading_;
+    return t;
+  }
+
   // With `translation`: the fine-tuned model's metadata as it was (its pose network is), the extra metadata
   // merged in, and the root-motion network's training record under translation.training.
   void keep_root_motion(const TrainProgress& p) {
     nlohmann::ordered_json meta = nlohmann::ordered_json::parse(model_metadata_at_start_);
     const nlohmann::ordered_json extra = nlohmann::ordered_json::parse(o_.metadata_json);
     for (const auto& [k, v] : extra.items()) meta[k] = v;
-    nlohmann::ordered_json t = {{"epoch", summary_.best_epoch},
-                                {"val_loss", summary_.best_val_loss},
-                                {"train_loss", p.train_loss},
-                                {"train_windows", summary_.train_windows},
-                                {"val_windows", summary_.val_windows},
-                                {"batch_size", o_.batch_size},
-                                {"learning_rate", o_.learning_rate},
-                                {"learning_rate_schedule", schedule_name(o_.lr_schedule)},
-                                {"seed", o_.seed},
-                                {"noise_augmentation", o_.noise},
-                                {"headings", heading_},
-                                {"loss", "contact BCE + block-mean velocity MSE over 1, 5, 25 frames"}};
-    if (o_.lr_schedule != LearningRateSchedule::constant) t["epochs_scheduled"] = o_.max_epochs;
-    if (o_.placement) t["placement_augmentation"] = nlohmann::ordered_json::parse(o_.placement_model.json());
-    if (o_.tempo_low != 1 || o_.tempo_high != 1)
-      t["tempo_augmentation"] = {{"low", o_.tempo_low}, {"high", o_.tempo_high}, {"draw", "log-uniform"}};
+    nlohmann::ordered_json t = training_record(p);
+    t["loss"] = "contact BCE + block-mean velocity MSE over 1, 5, 25 frames";
     t["seconds"] = elapsed_() + resumed_seconds_;
     meta["translation"]["training"] = t;
     meta["translation"]["labels"] = {{"contact_joints", {"left_foot", "right_foot"}},

@@ -13,12 +13,6 @@
 namespace imuposer {
 
 namespace {
-std::vector<Eigen::Vector3d> translations(const Motion& m) {
-  std::vector<Eigen::Vector3d> t;
-  for (const Pose& p : m.frames) t.push_back(p.translation);
-  return t;
-}
-
 // Mean over windows of `w` frames (not across a cut) of |Δa − Δb| (metres), and their count; a clip shorter than
 // a window is one window, its whole length (between cuts: the longest part).
 std::pair<double, long> displacement_error(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b,
@@ -95,66 +89,92 @@ double path_length(const std::vector<Eigen::Vector3d>& root, const std::vector<b
   return length;
 }
 
-RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Motion& truth) {
-  if (predicted.frame_count() != truth.frame_count())
-    throw InputError("root metrics: the prediction has " + std::to_string(predicted.frame_count()) +
-                     " frames, the truth " + std::to_string(truth.frame_count()));
-  if (std::abs(predicted.fps - truth.fps) > 1e-6 || !(truth.fps >= 1))
-    throw InputError("root metrics: the prediction is at " + std::to_string(predicted.fps) + " fps, the truth at " +
-                     std::to_string(truth.fps));
-  RootErrors r;
-  const double fps = truth.fps;
-  const std::vector<Eigen::Vector3d> pt = translations(predicted), tt = translations(truth);
-  const std::vector<bool> cut = root_cuts(truth.frames, fps);
-  const double path = path_length(tt, cut, static_cast<int>(std::lround(fps)));
-  if (path < kTravelMetres) return r;
-  r.clips = 1;
-  r.path_m = path;
-  r.frames = truth.frame_count();
-  const std::vector<Eigen::Vector3d> still(tt.size(), tt.empty() ? Eigen::Vector3d::Zero() : tt[0]);
-  const int second = static_cast<int>(std::lround(fps));
-  std::tie(r.displacement_1s_cm, r.windows_1s) = displacement_error(pt, tt, cut, second);
-  std::tie(r.displacement_5s_cm, r.windows_5s) = displacement_error(pt, tt, cut, 5 * second);
-  r.zero_displacement_1s_cm = displacement_error(still, tt, cut, second).first;
-  r.zero_displacement_5s_cm = displacement_error(still, tt, cut, 5 * second).first;
-  for (double* v :
-       {&r.displacement_1s_cm, &r.displacement_5s_cm, &r.zero_displacement_1s_cm, &r.zero_displacement_5s_cm})
-    *v *= 100.0;
-  const std::vector<bool> no_cut(pt.size(), false);
-  const double pred_path = path_length(pt, no_cut, second);
-  r.distance_error_pct = std::abs(pred_path - path) / path * 100.0;
-  r.distance_error_pct_median = r.distance_error_pct;
-  r.clip_distance_error_pct = {r.distance_error_pct};
-  const FootTracks truth_feet = foot_tracks(body, truth.frames);
-  Motion zero = predicted;
-  for (Pose& p : zero.frames) p.translation = still[0];
-  double v;
-  std::tie(v, r.contact_frames) = skating(foot_tracks(body, predicted.frames), cut, fps);
-  r.foot_skating_cm_s = v * 100.0;
-  r.zero_foot_skating_cm_s = skating(foot_tracks(body, zero.frames), cut, fps).first * 100.0;
-  r.truth_foot_skating_cm_s = skating(truth_feet, cut, fps).first * 100.0;
+RootTruth root_truth(const BodyModel& body, const Motion& truth) {
+  if (!(truth.fps >= 1)) throw InputError("root metrics: the truth is at " + std::to_string(truth.fps) + " fps");
+  RootTruth t;
+  t.fps = truth.fps;
+  t.position = root_positions(truth);
+  t.cut = root_cuts(truth.frames, truth.fps);
+  t.path_m = path_length(t.position, t.cut, static_cast<int>(std::lround(truth.fps)));
+  if (!t.travels()) return t;  // not scored: nothing more to compute
+  t.skating_cm_s = skating(foot_tracks(body, truth.frames), t.cut, truth.fps).first * 100.0;
   const Skinner skinner(body);
   Vertices verts;
   GlobalPose g;
-  const double truth_floor = foot_floor(body, truth.frames);  // as the prediction's: its lowest foot vertex
-  double lowest_sum = 0, truth_sum = 0;
+  const double floor = foot_floor(body, truth.frames);  // as the prediction's: its lowest foot vertex
+  double sum = 0;
+  for (const Pose& p : truth.frames) {
+    skinner.skin(p, verts, g);
+    sum += (verts.col(1).minCoeff() - floor) * 100.0;
+  }
+  t.lowest_vertex_cm = sum / truth.frame_count();
+  return t;
+}
+
+RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Motion& truth) {
+  return root_errors(body, predicted, root_truth(body, truth));
+}
+
+RootErrors root_errors(const BodyModel& body, const Motion& predicted, const RootTruth& truth) {
+  const int n = static_cast<int>(truth.position.size());
+  if (predicted.frame_count() != n)
+    throw InputError("root metrics: the prediction has " + std::to_string(predicted.frame_count()) +
+                     " frames, the truth " + std::to_string(n));
+  if (std::abs(predicted.fps - truth.fps) > 1e-6)
+    throw InputError("root metrics: the prediction is at " + std::to_string(predicted.fps) + " fps, the truth at " +
+                     std::to_string(truth.fps));
+  RootErrors r;
+  if (!truth.travels()) return r;
+  const double fps = truth.fps;
+  const std::vector<Eigen::Vector3d>& tt = truth.position;
+  const std::vector<Eigen::Vector3d> pt = root_positions(predicted);
+  r.clips = 1;
+  r.path_m = truth.path_m;
+  r.frames = n;
+  const std::vector<Eigen::Vector3d> still(tt.size(), tt[0]);
+  const int second = static_cast<int>(std::lround(fps));
+  std::tie(r.displacement_1s_cm, r.windows_1s) = displacement_error(pt, tt, truth.cut, second);
+  std::tie(r.displacement_5s_cm, r.windows_5s) = displacement_error(pt, tt, truth.cut, 5 * second);
+  r.zero_displacement_1s_cm = displacement_error(still, tt, truth.cut, second).first;
+  r.zero_displacement_5s_cm = displacement_error(still, tt, truth.cut, 5 * second).first;
+  for (double* v :
+       {&r.displacement_1s_cm, &r.displacement_5s_cm, &r.zero_displacement_1s_cm, &r.zero_displacement_5s_cm})
+    *v *= 100.0;
+  const double pred_path = path_length(pt, std::vector<bool>(pt.size(), false), second);
+  r.distance_error_pct = std::abs(pred_path - truth.path_m) / truth.path_m * 100.0;
+  r.distance_error_pct_median = r.distance_error_pct;
+  r.clip_distance_error_pct = {r.distance_error_pct};
+  // The balls standing still (the predicted poses at the truth's first position), and where the prediction's
+  // translation takes them: the same forward kinematics, shifted.
+  Motion zero = predicted;
+  for (Pose& p : zero.frames) p.translation = still[0];
+  const FootTracks zero_feet = foot_tracks(body, zero.frames);
+  FootTracks feet = zero_feet;
+  for (int k = 0; k < 2; ++k)
+    for (int f = 0; f < n; ++f) feet.ball[k][static_cast<std::size_t>(f)] += pt[static_cast<std::size_t>(f)] - still[0];
+  double v;
+  std::tie(v, r.contact_frames) = skating(feet, truth.cut, fps);
+  r.foot_skating_cm_s = v * 100.0;
+  r.zero_foot_skating_cm_s = skating(zero_feet, truth.cut, fps).first * 100.0;
+  r.truth_foot_skating_cm_s = truth.skating_cm_s;
+  const Skinner skinner(body);
+  Vertices verts;
+  GlobalPose g;
+  double lowest_sum = 0;
   r.lowest_vertex_min_cm = HUGE_VAL;
-  for (int f = 0; f < truth.frame_count(); ++f) {
-    skinner.skin(predicted.frames[static_cast<std::size_t>(f)], verts, g);
+  for (const Pose& p : predicted.frames) {
+    skinner.skin(p, verts, g);
     const double low = verts.col(1).minCoeff() * 100.0;
     lowest_sum += low;
     r.lowest_vertex_min_cm = std::min(r.lowest_vertex_min_cm, low);
-    skinner.skin(truth.frames[static_cast<std::size_t>(f)], verts, g);
-    truth_sum += (verts.col(1).minCoeff() - truth_floor) * 100.0;
   }
-  r.lowest_vertex_cm = lowest_sum / truth.frame_count();
-  r.truth_lowest_vertex_cm = truth_sum / truth.frame_count();
+  r.lowest_vertex_cm = lowest_sum / n;
+  r.truth_lowest_vertex_cm = truth.lowest_vertex_cm;
   return r;
 }
 
 RootErrors mean_root_errors(const std::vector<RootErrors>& parts) {
   RootErrors m;
-  double w1 = 0, w5 = 0;
   m.lowest_vertex_min_cm = HUGE_VAL;
   for (const RootErrors& p : parts) {
     if (p.clips == 0) continue;
@@ -176,8 +196,6 @@ RootErrors mean_root_errors(const std::vector<RootErrors>& parts) {
     const double b = m.windows_5s > 0 ? static_cast<double>(p.windows_5s) / static_cast<double>(m.windows_5s) : 0;
     const double k =
         m.contact_frames > 0 ? static_cast<double>(p.contact_frames) / static_cast<double>(m.contact_frames) : 0;
-    w1 += a;
-    w5 += b;
     m.path_m += c * p.path_m;
     m.displacement_1s_cm += a * p.displacement_1s_cm;
     m.zero_displacement_1s_cm += a * p.zero_displacement_1s_cm;
@@ -185,8 +203,10 @@ RootErrors mean_root_errors(const std::vector<RootErrors>& parts) {
     m.zero_displacement_5s_cm += b * p.zero_displacement_5s_cm;
     m.distance_error_pct += c * p.distance_error_pct;
     m.foot_skating_cm_s += k * p.foot_skating_cm_s;
-    m.zero_foot_skating_cm_s += k * p.zero_foot_skating_cm_s;
-    m.truth_foot_skating_cm_s += k * p.truth_foot_skating_cm_s;
+    // Standing still's and the truth's own skating by frames: the prediction's contact frames are not theirs
+    // (weighted by them, the truth's own read differently per combination).
+    m.zero_foot_skating_cm_s += f * p.zero_foot_skating_cm_s;
+    m.truth_foot_skating_cm_s += f * p.truth_foot_skating_cm_s;
     m.lowest_vertex_cm += f * p.lowest_vertex_cm;
     m.truth_lowest_vertex_cm += f * p.truth_lowest_vertex_cm;
   }

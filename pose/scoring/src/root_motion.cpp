@@ -61,6 +61,21 @@ std::vector<bool> root_cuts(const std::vector<Pose>& frames, double fps) {
   return cut;
 }
 
+int take_start(const std::vector<Pose>& frames, double fps) {
+  const std::vector<bool> cut = root_cuts(frames, fps);
+  int start = 0;
+  for (std::size_t f = 0; f < cut.size(); ++f)
+    if (cut[f]) start = static_cast<int>(f);
+  return start;
+}
+
+std::vector<Eigen::Vector3d> root_positions(const Motion& motion) {
+  std::vector<Eigen::Vector3d> t;
+  t.reserve(motion.frames.size());
+  for (const Pose& p : motion.frames) t.push_back(p.translation);
+  return t;
+}
+
 ModelMatrix root_motion_labels(const BodyModel& body, const std::vector<Pose>& frames, double fps) {
   const auto n = static_cast<Eigen::Index>(frames.size());
   ModelMatrix out = ModelMatrix::Zero(n, kRootOutputWidth);
@@ -115,11 +130,6 @@ bool has_root_translation(const Motion& m) {
 
 RootTracker::RootTracker(const BodyModel& body, double fps)
     : body_(body), fps_(fps), rest_joints_(body.rest_joints()), feet_(body, foot_vertices(body)) {}
-
-void RootTracker::reset() {
-  started_ = false;
-  position_.setZero();
-}
 
 void RootTracker::restart() {
   started_ = false;

@@ -50,13 +50,23 @@ void place_in_world(const BodyModel& body, Motion& truth, Motion& predicted) {
   for (Pose& p : truth.frames) p.translation.y() -= floor;
   // Met at the truth's first frame after its last cut (root_motion.h: CMU's leading T-pose frame stands metres
   // from the take), else at frame 0.
-  const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
-  std::size_t k = 0;
-  for (std::size_t f = 0; f < cut.size() && f < predicted.frames.size(); ++f)
-    if (cut[f]) k = f;
+  const auto k = static_cast<std::size_t>(
+      std::min(take_start(truth.frames, truth.fps), static_cast<int>(predicted.frames.size()) - 1));
   Eigen::Vector3d shift = truth.frames[k].translation - predicted.frames[k].translation;
   shift.y() = 0;
   for (Pose& p : predicted.frames) p.translation += shift;
+}
+
+PathPair world_paths(const Motion& truth, const Motion& predicted) {
+  PathPair paths;
+  const int start = take_start(truth.frames, truth.fps);
+  for (std::size_t f = 0; f < truth.frames.size() && f < predicted.frames.size(); ++f) {
+    const Eigen::Vector3d& t = truth.frames[std::max(f, static_cast<std::size_t>(start))].translation;
+    const Eigen::Vector3d& p = predicted.frames[f].translation;
+    paths.truth.emplace_back(t.x(), t.z());
+    paths.predicted.emplace_back(p.x(), p.z());
+  }
+  return paths;
 }
 
 Scene comparison_scene(const BodyModel& body, const Pose& truth, const Pose& predicted, const ComparisonOptions& o,
@@ -102,18 +112,9 @@ PoseErrors write_comparison_video(const BodyModel& body, const Motion& truth_in,
   overlay.error_max_m = o.error_max_m;
   overlay.frames = truth.frame_count();
   if (o.world) {
-    // Before a cut (place_in_world) the truth stands where the take starts: no line across the jump.
-    const std::vector<bool> cut = root_cuts(truth.frames, truth.fps);
-    int start = 0;
-    for (int g = 0; g < truth.frame_count(); ++g)
-      if (cut[static_cast<std::size_t>(g)]) start = g;
-    for (int f = 0; f < truth.frame_count(); ++f) {
-      const Eigen::Vector3d& t = truth.frames[static_cast<std::size_t>(std::max(f, start))].translation;
-      const Eigen::Vector3d& p = predicted.frames[static_cast<std::size_t>(f)].translation;
-      overlay.truth_path.emplace_back(t.x(), t.z());
-      overlay.predicted_path.emplace_back(p.x(), p.z());
-      overlay.path_error_m.push_back(std::hypot(p.x() - t.x(), p.z() - t.z()));
-    }
+    PathPair paths = world_paths(truth, predicted);
+    overlay.truth_path = std::move(paths.truth);
+    overlay.predicted_path = std::move(paths.predicted);
   }
   Image frame(o.width, o.height, 4), row;
   EncodeQueue queue(writer, 2);

@@ -8,6 +8,7 @@
 
 #include "imuposer/core/error.h"
 #include "overlay_font.h"
+#include "top_view.h"
 
 namespace imuposer {
 
@@ -103,58 +104,21 @@ struct Compositor::Impl {
     cairo_set_source_rgba(cr, 0.6, 0.6, 0.62, 1);
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = Eigen::Vector2d::Constant(-HUGE_VAL);
-    for (const auto* path : {&o.truth_path, &o.predicted_path})
-      for (const Eigen::Vector2d& p : *path) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-      }
-    const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1.0});  // at least 1 m across
-    const Eigen::Vector2d mid = 0.5 * (lo + hi);
-    const double k = (size - 2 * pad) / span;
-    // Seen from above as the front view's camera stands: +X to the right, +Z (towards that camera) down.
-    auto at = [&](const Eigen::Vector2d& p) {
-      return Eigen::Vector2d(x0 + 0.5 * size + (p.x() - mid.x()) * k, y0 + 0.5 * size + (p.y() - mid.y()) * k);
-    };
+    const TopView view = fit_top_view({&o.truth_path, &o.predicted_path}, x0, y0, size, pad);
     const int last = std::min<int>(o.frame, static_cast<int>(o.truth_path.size()) - 1);
-    auto polyline = [&](const std::vector<Eigen::Vector2d>& path, int from, int to) {
-      for (int f = from; f <= to && f < static_cast<int>(path.size()); ++f) {
-        const Eigen::Vector2d q = at(path[static_cast<std::size_t>(f)]);
-        if (f == from)
-          cairo_move_to(cr, q.x(), q.y());
-        else
-          cairo_line_to(cr, q.x(), q.y());
-      }
-      cairo_stroke(cr);
-    };
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_width(cr, 2 * unit());
-    cairo_set_source_rgb(cr, 0.85, 0.85, 0.86);
-    polyline(o.truth_path, 0, static_cast<int>(o.truth_path.size()) - 1);
-    cairo_set_source_rgb(cr, 0.45, 0.45, 0.47);
-    polyline(o.truth_path, 0, last);
-    // A dark casing under the coloured line: the colour map's low end (white) stays visible.
-    cairo_set_line_width(cr, 4.5 * unit());
-    cairo_set_source_rgb(cr, 0.25, 0.25, 0.3);
-    polyline(o.predicted_path, 0, last);
-    cairo_set_line_width(cr, 3 * unit());
-    for (int f = 1; f <= last && f < static_cast<int>(o.predicted_path.size()); ++f) {
-      const double e = f < static_cast<int>(o.path_error_m.size()) ? o.path_error_m[static_cast<std::size_t>(f)] : 0.0;
-      const Eigen::Vector3f c = map_colour(o.colour_map, e, 0.0, o.path_error_max_m);
-      cairo_set_source_rgb(cr, c.x(), c.y(), c.z());
-      const Eigen::Vector2d a = at(o.predicted_path[static_cast<std::size_t>(f - 1)]),
-                            b = at(o.predicted_path[static_cast<std::size_t>(f)]);
-      cairo_move_to(cr, a.x(), a.y());
-      cairo_line_to(cr, b.x(), b.y());
-      cairo_stroke(cr);
-    }
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.86);  // the truth's whole path, lighter
+    stroke_path(cr, view, o.truth_path, static_cast<int>(o.truth_path.size()) - 1);
+    draw_path_pair(cr, view, o.truth_path, o.predicted_path, last, o.colour_map, o.path_error_max_m,
+                   {2 * unit(), 4.5 * unit(), 3 * unit()}, {0.45, 0.45, 0.47});
     if (last >= 0) {
-      const Eigen::Vector2d t = at(o.truth_path[static_cast<std::size_t>(last)]);
+      const Eigen::Vector2d t = view.at(o.truth_path[static_cast<std::size_t>(last)]);
       cairo_set_source_rgb(cr, 0.3, 0.3, 0.32);
       cairo_arc(cr, t.x(), t.y(), 4 * unit(), 0, 2 * M_PI);
       cairo_fill(cr);
       if (last < static_cast<int>(o.predicted_path.size())) {
-        const Eigen::Vector2d p = at(o.predicted_path[static_cast<std::size_t>(last)]);
+        const Eigen::Vector2d p = view.at(o.predicted_path[static_cast<std::size_t>(last)]);
         cairo_set_source_rgb(cr, 0.75, 0.1, 0.1);
         cairo_arc(cr, p.x(), p.y(), 4 * unit(), 0, 2 * M_PI);
         cairo_fill(cr);
@@ -162,7 +126,7 @@ struct Compositor::Impl {
     }
     cairo_restore(cr);
     char scale[64];
-    std::snprintf(scale, sizeof scale, "top view, %.1f m across", span * size / (size - 2 * pad));
+    std::snprintf(scale, sizeof scale, "top view, %.1f m across", view.span_m());
     text(scale, right - 0.5 * size, y0 - 6 * unit(), 13, 0.3, 0.3, 0.33, 0.5);
   }
 

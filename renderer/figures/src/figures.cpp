@@ -18,6 +18,7 @@
 #include "imuposer/core/text_file.h"
 #include "imuposer/figures/compositor.h"
 #include "overlay_font.h"
+#include "top_view.h"
 
 namespace imuposer {
 namespace fs = std::filesystem;
@@ -222,6 +223,30 @@ void write_figure_files(const fs::path& dir, const std::string& name, double W, 
   written.push_back(svg.string());
   written.push_back(pdf.string());
   written.push_back(png.string());
+}
+
+// How far `s` advances at `size` points in the figures' font (DejaVu Sans).
+double text_advance(const std::string& s, double size) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+  cairo_t* cr = cairo_create(scratch);
+  cairo_set_font_face(cr, overlay_font_face());
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_destroy(cr);
+  cairo_surface_destroy(scratch);
+  return e.x_advance;
+}
+
+// A grid figure's white page, its caption at the top left and a label centred over each of its columns
+// (`cell` wide from `left`, labels 12 above `top`).
+void grid_header(cairo_t* cr, const std::string& caption, const std::vector<std::string>& columns, double left,
+                 double cell, double top) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  text(cr, caption, 8, 22, 13);
+  for (std::size_t c = 0; c < columns.size(); ++c) text(cr, columns[c], left + (c + 0.5) * cell, top - 12, 13, 0.5);
 }
 
 // A vertical colour bar of `map` over 0 … max_m metres at (bx, by), bh high, labelled at 0, ½ and 1, `caption` above.
@@ -463,23 +488,9 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
     }
   // The left margin fits the longest row label; the width, at least the caption.
   const std::string caption = "Each cell: ground truth (left) | prediction coloured by its vertex error (right)";
-  double left = 40, caption_w = 0;
-  {
-    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
-    cairo_t* cr = cairo_create(scratch);
-    cairo_set_font_face(cr, overlay_font_face());
-    cairo_set_font_size(cr, 13);
-    for (const std::string& r : rows) {
-      cairo_text_extents_t e;
-      cairo_text_extents(cr, r.c_str(), &e);
-      left = std::max(left, e.x_advance + 20);
-    }
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, caption.c_str(), &e);
-    caption_w = e.x_advance + 16;
-    cairo_destroy(cr);
-    cairo_surface_destroy(scratch);
-  }
+  double left = 40;
+  for (const std::string& r : rows) left = std::max(left, text_advance(r, 13) + 20);
+  const double caption_w = text_advance(caption, 13) + 16;
   const double top = 62, bar = 80;
   const double W = std::max(caption_w, left + columns.size() * cell_w + bar), H = top + rows.size() * cell_h + 10;
   std::vector<std::string> written;
@@ -487,12 +498,7 @@ std::vector<std::string> write_mesh_grid(const std::vector<std::string>& rows, c
     write_figure_files(
         dir, "sample_meshes", W, H,
         [&](cairo_t* cr, double, double) {
-          cairo_set_source_rgb(cr, 1, 1, 1);
-          cairo_paint(cr);
-          cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-          text(cr, caption, 8, 22, 13);
-          for (std::size_t c = 0; c < columns.size(); ++c)
-            text(cr, columns[c], left + (c + 0.5) * cell_w, top - 12, 13, 0.5);
+          grid_header(cr, caption, columns, left, cell_w, top);
           std::size_t k = 0;
           for (std::size_t r = 0; r < rows.size(); ++r) {
             cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
@@ -527,41 +533,28 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
   const std::string caption =
       "Top view of the root's path: ground truth (grey) | prediction (coloured by its distance "
       "from the truth), from the truth's start";
-  const double W = std::max(left + columns.size() * cell + bar, 8.0 + 6.6 * caption.size()),
+  const double W = std::max(left + columns.size() * cell + bar, text_advance(caption, 13) + 16),
                H = top + rows.size() * cell + 10;
   std::vector<std::string> written;
   write_figure_files(
       dir, "trajectories", W, H,
       [&](cairo_t* cr, double, double) {
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_paint(cr);
-        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-        text(cr, caption, 8, 22, 13);
-        for (std::size_t c = 0; c < columns.size(); ++c)
-          text(cr, columns[c], left + (c + 0.5) * cell, top - 12, 13, 0.5);
+        grid_header(cr, caption, columns, left, cell, top);
         for (std::size_t r = 0; r < rows.size() && r < paths.size(); ++r) {
           // One scale per row: every column's truth and prediction fit, at least 1 m across.
-          Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = Eigen::Vector2d::Constant(-HUGE_VAL);
-          for (const PathPair& p : paths[r])
-            for (const auto* path : {&p.truth, &p.predicted})
-              for (const Eigen::Vector2d& q : *path) {
-                lo = lo.cwiseMin(q);
-                hi = hi.cwiseMax(q);
-              }
-          const double span = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1.0});
-          const Eigen::Vector2d mid = 0.5 * (lo + hi);
-          const double k = (cell - 24) / span;
+          std::vector<const std::vector<Eigen::Vector2d>*> all;
+          for (const PathPair& p : paths[r]) all.insert(all.end(), {&p.truth, &p.predicted});
+          const TopView row_view = fit_top_view(all, 0, 0, cell, 12);
           cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
           text(cr, rows[r], 8, top + r * cell + cell / 2 - 8, 13);
           char scale[48];
-          std::snprintf(scale, sizeof scale, "%.1f m across", span * cell / (cell - 24));
+          std::snprintf(scale, sizeof scale, "%.1f m across", row_view.span_m());
           cairo_set_source_rgb(cr, 0.35, 0.35, 0.38);
           text(cr, scale, 8, top + r * cell + cell / 2 + 10, 11);
           for (std::size_t c = 0; c < paths[r].size(); ++c) {
             const double x0 = left + c * cell, y0 = top + r * cell;
-            auto at = [&](const Eigen::Vector2d& q) {
-              return Eigen::Vector2d(x0 + 0.5 * cell + (q.x() - mid.x()) * k, y0 + 0.5 * cell + (q.y() - mid.y()) * k);
-            };
+            TopView view = row_view;  // the row's scale, this cell's centre
+            view.centre_px = Eigen::Vector2d(x0 + 0.5 * cell, y0 + 0.5 * cell);
             cairo_rectangle(cr, x0 + 4, y0 + 4, cell - 8, cell - 8);
             cairo_set_source_rgb(cr, 0.97, 0.97, 0.975);
             cairo_fill_preserve(cr);
@@ -569,36 +562,10 @@ std::vector<std::string> write_trajectory_figure(const std::vector<std::string>&
             cairo_set_line_width(cr, 0.8);
             cairo_stroke(cr);
             const PathPair& p = paths[r][c];
-            cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-            cairo_set_line_width(cr, 2.2);
-            const auto polyline = [&](const std::vector<Eigen::Vector2d>& path) {
-              for (std::size_t f = 0; f < path.size(); ++f) {
-                const Eigen::Vector2d q = at(path[f]);
-                if (f == 0)
-                  cairo_move_to(cr, q.x(), q.y());
-                else
-                  cairo_line_to(cr, q.x(), q.y());
-              }
-              cairo_stroke(cr);
-            };
-            cairo_set_source_rgb(cr, 0.62, 0.62, 0.65);
-            polyline(p.truth);
-            // A dark casing under the coloured line: the colour map's low end (white) stays visible.
-            cairo_set_line_width(cr, 3.6);
-            cairo_set_source_rgb(cr, 0.25, 0.25, 0.3);
-            polyline(p.predicted);
-            cairo_set_line_width(cr, 2.2);
-            for (std::size_t f = 1; f < p.predicted.size(); ++f) {
-              const double e = f < p.truth.size() ? (p.predicted[f] - p.truth[f]).norm() : 0.0;
-              const Eigen::Vector3f col = map_colour(map, e, 0.0, max_m);
-              cairo_set_source_rgb(cr, col.x(), col.y(), col.z());
-              const Eigen::Vector2d a = at(p.predicted[f - 1]), b = at(p.predicted[f]);
-              cairo_move_to(cr, a.x(), a.y());
-              cairo_line_to(cr, b.x(), b.y());
-              cairo_stroke(cr);
-            }
+            draw_path_pair(cr, view, p.truth, p.predicted, static_cast<int>(p.truth.size()) - 1, map, max_m,
+                           {2.2, 3.6, 2.2}, {0.62, 0.62, 0.65});
             if (!p.truth.empty()) {
-              const Eigen::Vector2d q = at(p.truth.front());
+              const Eigen::Vector2d q = view.at(p.truth.front());
               cairo_set_source_rgb(cr, 0.2, 0.2, 0.22);
               cairo_arc(cr, q.x(), q.y(), 3, 0, 2 * M_PI);
               cairo_fill(cr);

@@ -179,14 +179,9 @@ bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& 
   bool travels = false;
   for (const ReportSequence& s : o.sequences) {
     if (rows.size() == 8 || combos.empty()) break;
-    Motion truth = sources.truth(s);
-    if (path_length(
-            [&] {
-              std::vector<Eigen::Vector3d> t;
-              for (const Pose& p : truth.frames) t.push_back(p.translation);
-              return t;
-            }(),
-            root_cuts(truth.frames, truth.fps), static_cast<int>(std::lround(truth.fps))) < kTravelMetres)
+    const Motion& truth = sources.truth(s);
+    if (path_length(root_positions(truth), root_cuts(truth.frames, truth.fps),
+                    static_cast<int>(std::lround(truth.fps))) < kTravelMetres)
       continue;
     std::vector<PathPair> row;
     for (const LocationSet& c : combos)
@@ -196,18 +191,7 @@ bool write_trajectory_grid(const std::vector<Item>& items, const ReportOptions& 
           if (p.frame_count() != t.frame_count()) continue;
           travels = travels || has_root_translation(p);
           place_in_world(sources.body(), t, p);
-          PathPair pair;
-          const std::vector<bool> cut = root_cuts(t.frames, t.fps);
-          int start = 0;
-          for (int f = 0; f < t.frame_count(); ++f)
-            if (cut[static_cast<std::size_t>(f)]) start = f;
-          for (int f = start; f < t.frame_count(); ++f) {
-            pair.truth.emplace_back(t.frames[static_cast<std::size_t>(f)].translation.x(),
-                                    t.frames[static_cast<std::size_t>(f)].translation.z());
-            pair.predicted.emplace_back(p.frames[static_cast<std::size_t>(f)].translation.x(),
-                                        p.frames[static_cast<std::size_t>(f)].translation.z());
-          }
-          row.push_back(std::move(pair));
+          row.push_back(world_paths(t, p));
         }
     rows.push_back(s.name);
     paths.push_back(std::move(row));

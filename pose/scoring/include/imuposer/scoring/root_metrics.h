@@ -42,8 +42,22 @@ struct RootErrors {
 // position (root_cuts), step ≥ 1 (std::invalid_argument otherwise).
 double path_length(const std::vector<Eigen::Vector3d>& root, const std::vector<bool>& cut, int step);
 
+// What root_errors takes of the truth alone: computed once per clip (eval scores 24 combinations against it;
+// the truth's mesh is skinned only when it travels).
+struct RootTruth {
+  double fps = 0;
+  std::vector<Eigen::Vector3d> position;          // root translation per frame
+  std::vector<bool> cut;                          // root_cuts
+  double path_m = 0;                              // path_length, sampled once a second
+  double skating_cm_s = 0, lowest_vertex_cm = 0;  // the truth's own (travelling clips only)
+  bool travels() const { return path_m >= kTravelMetres; }
+};
+// InputError for a rate below 1 fps.
+RootTruth root_truth(const BodyModel& body, const Motion& truth);
+
 // `predicted`: poses with the tracked root translation; `truth`: the recorded motion, both at one rate (25 Hz),
 // the same frame count (InputError otherwise). clips = 0 when the truth does not travel.
+RootErrors root_errors(const BodyModel& body, const Motion& predicted, const RootTruth& truth);
 RootErrors root_errors(const BodyModel& body, const Motion& predicted, const Motion& truth);
 
 // Window-, frame- and clip-weighted means of several parts (medians over all their clips).

@@ -16,8 +16,9 @@
 // kFootLockFrom), 0, 1) with the regressed velocity's step R_y(θ) v / fps; the height puts the lowest foot vertex
 // (vertices skinned mostly to the ankles and feet) on the floor y = 0. kFootLockFrom = 0.9 was chosen on the
 // validation clips (docs/accuracy.md, "Root translation"): the foot step follows the predicted pose, whose feet
-// jitter online, so pinning a foot pays only when the contact is near certain (0.5 drifted 10 % further; the
-// velocity alone slid the feet 25 % more).
+// jitter online, so pinning a foot pays only when the contact is near certain (online, 1/2/3 devices: from 0.5
+// the 5 s drift was 33/28/28 % of standing still against 26/26/25 %; the velocity alone drifted 25/22/21 % but
+// slid the feet 73/65/62 cm/s against 59/51/48).
 #pragma once
 #include <Eigen/Core>
 
@@ -40,6 +41,10 @@ constexpr double kFootLockFrom = 0.9;        // contact probability from which t
 
 // Per frame, whether the root's step into it (from the frame before) is a cut (above); frame 0: false.
 std::vector<bool> root_cuts(const std::vector<Pose>& frames, double fps);
+// The first frame after a motion's last cut (0 without one): where its take starts.
+int take_start(const std::vector<Pose>& frames, double fps);
+// Each frame's root translation.
+std::vector<Eigen::Vector3d> root_positions(const Motion& motion);
 
 // Each ball's world position per frame (metres).
 struct FootTracks {
@@ -73,8 +78,6 @@ class RootTracker {
   // The next frame's root translation (world, metres; the first frame starts at x = z = 0) from its predicted
   // local rotations (`pose.translation` is not read) and its 5 root-motion outputs.
   Eigen::Vector3d step(const Pose& pose, const float* root_output);
-  // Back to x = z = 0 with no previous frame.
-  void reset();
   // The next frame starts a new run at the current position (no step from the frame before: after a gap).
   void restart();
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "imuposer/body/body_model.h"
+#include "imuposer/figures/figures.h"
 #include "imuposer/gl/camera.h"
 #include "imuposer/gl/colour_map.h"
 #include "imuposer/gl/gl_context.h"
@@ -40,6 +41,9 @@ struct ComparisonOptions {
 // The world mode's motions: `predicted` moved horizontally to meet the truth at its first frame (after the last
 // cut in the truth, root_motion.h, if any), `truth` moved down onto y = 0 (foot_floor).
 void place_in_world(const BodyModel& body, Motion& truth, Motion& predicted);
+// Placed motions' top-view paths, (x, z) per frame: the truth held where its take starts before its last cut (no
+// line across the jump), the prediction as it is. The video's inset and the report's trajectories figure.
+PathPair world_paths(const Motion& truth, const Motion& predicted);
 
 // One comparison frame's scene from `view`: the truth beside the prediction coloured by its
 // root-aligned vertex error, the prediction placed on the truth's root translation (it has none of its

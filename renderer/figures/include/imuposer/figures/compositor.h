@@ -54,7 +54,6 @@ struct FrameOverlay {
   // distance from the truth (colour_map over 0 … path_error_max_m), a dot at each current position. Per frame (x, z)
   // metres; empty: no inset.
   std::vector<Eigen::Vector2d> truth_path, predicted_path;
-  std::vector<double> path_error_m;  // per frame |p_pred − p_true| (horizontal)
   double path_error_max_m = 1.0;
 };
 
